@@ -1,0 +1,1 @@
+sidelaunch_module(NAME config DEPS tomlplusplus::tomlplusplus)

@@ -1,0 +1,1 @@
+sidelaunch_module(NAME geometry DEPS Eigen3::Eigen)

@@ -1,0 +1,1 @@
+sidelaunch_module(NAME io DEPS sidelaunch_solver sidelaunch_geometry sidelaunch_hdf5)

@@ -1,0 +1,28 @@
+// Selection of the pressure solver by name (case file key numerics.pressure_solver).
+#include "solver/pressure/pcg_jacobi.hpp"
+#include "solver/pressure/pressure_solver.hpp"
+
+#include <stdexcept>
+
+namespace sl {
+
+std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name) {
+  if (name == "pcg-jacobi") return std::make_unique<PcgJacobi>();
+  throw std::invalid_argument("unknown pressure solver '" + name + "'");
+}
+
+std::vector<std::string> pressure_solver_names() { return {"pcg-jacobi"}; }
+
+void make_compatible(const PoissonOperator& A, Field& b) {
+  const double n = static_cast<double>(A.unknowns());
+  if (n == 0) return;
+  const double mean = A.comm->sum_cells([&](int i, int j, int k) { return A.active(i, j, k) ? b(i, j, k) : 0.0; }) / n;
+  const Grid& g = *A.grid;
+#pragma omp parallel for collapse(2)
+  for (int k = 0; k < g.nz(); ++k)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i)
+        if (A.active(i, j, k)) b(i, j, k) -= mean;
+}
+
+}  // namespace sl

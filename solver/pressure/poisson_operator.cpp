@@ -1,0 +1,91 @@
+// Matrix-free application of the pressure operator (3.18) and its residual.
+#include "solver/pressure/poisson_operator.hpp"
+
+#include <cmath>
+
+namespace sl {
+
+PoissonOperator::PoissonOperator(const Grid& g, const Comm& c)
+    : grid(&g), comm(&c), cx(g, Where::FaceX, "cx"), cy(g, Where::FaceY, "cy"), cz(g, Where::FaceZ, "cz"),
+      dirichlet(g, Where::Cell, "dirichlet"), active(g, Where::Cell, "active") {}
+
+void PoissonOperator::finalize() {
+  const Grid& g = *grid;
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz(), ng = Grid::ng;
+  // Inactive ghosts unless periodic (exchange wraps active flags and coefficients).
+  comm->exchange_periodic(active);
+  for (int k = -ng; k < nz + ng; ++k)
+    for (int j = -ng; j < ny + ng; ++j)
+      for (int i = -ng; i < nx + ng; ++i) {
+        const bool inside = i >= 0 && i < nx && j >= 0 && j < ny && k >= 0 && k < nz;
+        if (!inside) {
+          const bool wrap = (i < 0 || i >= nx ? g.x().periodic() : true) && (j < 0 || j >= ny ? g.y().periodic() : true) &&
+                            (k < 0 || k >= nz ? g.z().periodic() : true);
+          if (!wrap) active(i, j, k) = 0;
+        }
+      }
+#pragma omp parallel for collapse(2)
+  for (int k = -ng; k < nz + ng - 1; ++k)
+    for (int j = -ng; j < ny + ng - 1; ++j)
+      for (int i = -ng; i < nx + ng - 1; ++i) {
+        const bool a = active(i, j, k) != 0;
+        if (!a || !active(i + 1, j, k)) cx(i, j, k) = 0.0;
+        if (!a || !active(i, j + 1, k)) cy(i, j, k) = 0.0;
+        if (!a || !active(i, j, k + 1)) cz(i, j, k) = 0.0;
+        if (!a) dirichlet(i, j, k) = 0.0;
+      }
+  comm->exchange_periodic(cx);
+  comm->exchange_periodic(cy);
+  comm->exchange_periodic(cz);
+}
+
+void PoissonOperator::apply(Field& x, Field& y) const {
+  const Grid& g = *grid;
+  comm->exchange_periodic(x);
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
+  const double* X = x.data();
+  double* Y = y.data();
+  const double *CX = cx.data(), *CY = cy.data(), *CZ = cz.data(), *D = dirichlet.data();
+  const std::uint8_t* act = active.data();
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
+#pragma omp simd
+      for (int i = 0; i < nx; ++i) {
+        const std::ptrdiff_t c = row + i;
+        const double xc = X[c];
+        const double v = CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
+                         CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc;
+        Y[c] = act[c] ? v : 0.0;
+      }
+    }
+}
+
+double PoissonOperator::residual(Field& x, const Field& b, Field& r) const {
+  apply(x, r);
+  const Grid& g = *grid;
+  const std::size_t n = g.size();
+  double* R = r.data();
+  const double* B = b.data();
+  const std::uint8_t* act = active.data();
+#pragma omp parallel for schedule(static)
+  for (std::size_t c = 0; c < n; ++c) R[c] = act[c] ? B[c] - R[c] : 0.0;
+  return std::sqrt(dot(r, r));
+}
+
+bool PoissonOperator::singular() const {
+  const double s = comm->sum_cells([&](int i, int j, int k) { return active(i, j, k) ? dirichlet(i, j, k) : 0.0; });
+  return s == 0.0;
+}
+
+std::size_t PoissonOperator::unknowns() const {
+  return static_cast<std::size_t>(comm->sum_cells([&](int i, int j, int k) { return active(i, j, k) ? 1.0 : 0.0; }));
+}
+
+double PoissonOperator::dot(const Field& a, const Field& b) const {
+  return comm->sum_cells([&](int i, int j, int k) { return active(i, j, k) ? a(i, j, k) * b(i, j, k) : 0.0; });
+}
+
+}  // namespace sl

@@ -1,0 +1,42 @@
+// The common interface of the pressure Poisson solvers (red-black SOR, MG-preconditioned CG,
+// CHOLMOD, and the simple Jacobi-PCG baseline). Solvers see only the PoissonOperator.
+#pragma once
+#include "solver/pressure/poisson_operator.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sl {
+
+struct SolveStats {
+  int iterations = 0;
+  double residual = 0.0;  // final ‖b − A p‖ / ‖b‖ (relative; 0 if b = 0)
+  bool converged = false;
+};
+
+struct SolverOptions {
+  double rel_tol = 1e-10;  // relative residual tolerance
+  int max_iterations = 10000;
+};
+
+class PressureSolver {
+ public:
+  virtual ~PressureSolver() = default;
+  virtual std::string name() const = 0;
+  // (Re)build whatever depends on the operator (coarse levels, factorisation). Called whenever
+  // the operator's coefficients change (every step in a launch).
+  virtual void setup(const PoissonOperator& A) = 0;
+  // Solve A p = b on the active cells, p holding the initial guess (warm start). If A is
+  // singular (no Dirichlet cells) the solver removes b's mean on the active cells first.
+  virtual SolveStats solve(const PoissonOperator& A, const Field& b, Field& p, const SolverOptions& opt) = 0;
+};
+
+// Names: "pcg-jacobi", and whatever solver/pressure/ registers ("sor", "mgpcg", "cholmod").
+std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name);
+std::vector<std::string> pressure_solver_names();
+
+// Remove the mean of b over the active cells (compatibility for singular Neumann problems).
+void make_compatible(const PoissonOperator& A, Field& b);
+
+}  // namespace sl

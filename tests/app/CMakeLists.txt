@@ -1,0 +1,1 @@
+sidelaunch_test_dir(NAME app DEPS sidelaunch_app)

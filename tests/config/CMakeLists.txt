@@ -1,0 +1,1 @@
+sidelaunch_test_dir(NAME config DEPS sidelaunch_config)

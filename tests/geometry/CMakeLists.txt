@@ -1,0 +1,1 @@
+sidelaunch_test_dir(NAME geometry DEPS sidelaunch_geometry)

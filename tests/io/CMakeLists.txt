@@ -1,0 +1,1 @@
+sidelaunch_test_dir(NAME io DEPS sidelaunch_io)

@@ -1,0 +1,1 @@
+sidelaunch_test_dir(NAME motion DEPS sidelaunch_motion)

@@ -1,0 +1,1 @@
+sidelaunch_test_dir(NAME solver DEPS sidelaunch_solver)
