@@ -1,6 +1,7 @@
 // Selection of the pressure solver by name (case file key numerics.pressure_solver).
 #include "solver/pressure/pcg_jacobi.hpp"
 #include "solver/pressure/pressure_solver.hpp"
+#include "solver/pressure/sor.hpp"
 
 #include <stdexcept>
 
@@ -8,10 +9,11 @@ namespace sl {
 
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name) {
   if (name == "pcg-jacobi") return std::make_unique<PcgJacobi>();
+  if (name == "sor") return std::make_unique<RedBlackSor>();
   throw std::invalid_argument("unknown pressure solver '" + name + "'");
 }
 
-std::vector<std::string> pressure_solver_names() { return {"pcg-jacobi"}; }
+std::vector<std::string> pressure_solver_names() { return {"pcg-jacobi", "sor"}; }
 
 void make_compatible(const PoissonOperator& A, Field& b) {
   const double n = static_cast<double>(A.unknowns());

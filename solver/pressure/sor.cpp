@@ -1,0 +1,80 @@
+// Red-black SOR for (3.18)-(3.19) (thesis 3.2.3) with the relaxation factor adjusted from the
+// measured convergence rate (Young's relation, see sor.hpp). Colours from the global index
+// parity, so results do not depend on the thread count.
+#include "solver/pressure/sor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sl {
+
+void sor_sweep(const PoissonOperator& A, const Field& b, Field& p, double omega, bool forward) {
+  const Grid& g = *A.grid;
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
+  const double *CX = A.cx.data(), *CY = A.cy.data(), *CZ = A.cz.data(), *D = A.dirichlet.data(), *B = b.data();
+  const std::uint8_t* act = A.active.data();
+  double* P = p.data();
+  const int x0 = A.comm->x_begin();
+  for (int pass = 0; pass < 2; ++pass) {
+    const int colour = forward ? pass : 1 - pass;
+    A.comm->exchange_periodic(p);
+#pragma omp parallel for collapse(2) schedule(static)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j) {
+        const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
+        const int i0 = (colour + j + k + x0) & 1;
+        for (int i = i0; i < nx; i += 2) {
+          const std::ptrdiff_t c = row + i;
+          if (!act[c]) continue;
+          const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+          if (dg <= 0.0) continue;
+          const double s = B[c] + CX[c - 1] * P[c - 1] + CX[c] * P[c + 1] + CY[c - sy] * P[c - sy] + CY[c] * P[c + sy] +
+                           CZ[c - sz] * P[c - sz] + CZ[c] * P[c + sz];
+          P[c] = (1.0 - omega) * P[c] + omega * s / dg;
+        }
+      }
+  }
+}
+
+SolveStats RedBlackSor::solve(const PoissonOperator& A, const Field& b_in, Field& p, const SolverOptions& opt) {
+  const Grid& g = *A.grid;
+  Field b = b_in;
+  if (A.singular()) make_compatible(A, b);
+  Field r(g, Where::Cell, "r");
+  SolveStats st;
+  const double bnorm = std::sqrt(A.dot(b, b));
+  if (bnorm == 0.0) {
+    p.fill(0.0);
+    st.converged = true;
+    return st;
+  }
+  double rnorm = A.residual(p, b, r);
+  double r_prev = rnorm;
+  int it = 0;
+  const int m = std::max(1, check_every);
+  while (rnorm / bnorm > opt.rel_tol && it < opt.max_iterations) {
+    const int n = std::min(m, opt.max_iterations - it);
+    for (int s = 0; s < n; ++s) sor_sweep(A, b, p, omega_);
+    it += n;
+    rnorm = A.residual(p, b, r);
+    // Young: for ω below the optimum the asymptotic rate λ obeys (λ+ω−1)² = λω²μ², μ the
+    // Jacobi spectral radius. The rate measured over a few sweeps approaches λ from below, so
+    // the estimate of μ (and of ω_opt) grows toward the true value: only increase ω.
+    if (n == m && rnorm > 0.0 && r_prev > 0.0) {
+      const double rate = std::pow(rnorm / r_prev, 1.0 / n);
+      if (rate < 1.0 && rate > 0.0) {
+        const double mu2 = std::clamp((rate + omega_ - 1.0) * (rate + omega_ - 1.0) / (rate * omega_ * omega_), 0.0, 1.0 - 1e-12);
+        const double w = 2.0 / (1.0 + std::sqrt(1.0 - mu2));
+        if (w > omega_) omega_ = std::min(w, 1.995);
+      }
+    }
+    r_prev = rnorm;
+  }
+  st.iterations = it;
+  st.residual = rnorm / bnorm;
+  st.converged = st.residual <= opt.rel_tol;
+  return st;
+}
+
+}  // namespace sl
