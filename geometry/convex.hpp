@@ -26,10 +26,43 @@ struct ConvexPiece {
 };
 
 // |cell ∩ piece|: volume of an axis-aligned box clipped by a convex piece (m³).
+// Planes that do not cut the cell are skipped; one cutting plane uses a closed-form surface
+// integral over the six clipped faces; more use the general polyhedron clip.
 double clipped_volume(const Aabb& cell, const ConvexPiece& piece);
 
 // Area of the axis-aligned rectangle {x_axis = coord, lo <= x <= hi in the two other axes}
 // inside the piece (m²). `face` is the rectangle as a degenerate box (lo[axis] == hi[axis]).
 double clipped_area(int axis, const Aabb& face, const ConvexPiece& piece);
+
+// A convex polyhedron as a list of planar faces. Each face is a polygon whose vertices run
+// counter-clockwise seen from outside (right-hand rule gives the outward normal). tags[f] names
+// where face f came from: -1-a for the six faces of the initial box (a = 2*axis + (hi side ? 1:0)),
+// or the tag given to clip() (by default the index of the clipping plane).
+struct Polyhedron {
+  std::vector<std::vector<Vec3>> faces;
+  std::vector<int> tags;
+
+  static Polyhedron box(const Aabb& b);  // the six faces of b (empty if b is empty)
+  bool empty() const { return faces.empty(); }
+  double volume() const;                  // divergence theorem, m³
+  Vec3 centroid() const;                  // centre of volume (zero vector if empty)
+  // Area of the shadow on the plane normal to dir (half the sum of |A_f · dir/|dir||).
+  double projected_area(const Vec3& dir) const;
+  // Σ of face area vectors with the given tag (outward normals), m²; area_vector(f) of one face.
+  Vec3 area_vector(std::size_t f) const;
+  Vec3 tagged_area_vector(int tag) const;
+  double surface_area() const;
+  Aabb bounds() const;
+  // Intersect in place with the half-space p (n·x <= d); the new cap face gets `tag`.
+  void clip(const Plane& p, int tag);
+};
+
+// The piece (built from its bounds box clipped by its planes) intersected with the extra
+// half-spaces, e.g. {z <= h} for the submerged part of a hull below a flat water level.
+// Faces from piece.planes[i] get tag i; from extra_planes[j] tag planes.size() + j.
+Polyhedron clip(const ConvexPiece& piece, const std::vector<Plane>& extra_planes = {});
+
+// The same starting from an axis-aligned box (e.g. a grid cell) instead of piece.bounds.
+Polyhedron clip_box(const Aabb& box, const ConvexPiece& piece);
 
 }  // namespace sl::geo

@@ -1,0 +1,314 @@
+// Exact clipping of convex polyhedra by half-spaces (Sutherland–Hodgman per face plus the cap
+// polygon) and volumes/centroids by the divergence theorem; the cell and face intersections
+// behind the apertures F_b, A_x, A_y, A_z (thesis 3.2.1, eqs. 3.9–3.10).
+#include "geometry/convex.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace sl::geo {
+namespace {
+
+// Largest |coordinate| of the vertices: bounds the round-off of n·x.
+double max_abs_coord(const std::vector<std::vector<Vec3>>& faces) {
+  double m = 0.0;
+  for (const auto& f : faces)
+    for (const auto& v : f) m = std::max(m, v.cwiseAbs().maxCoeff());
+  return m;
+}
+
+// Sutherland–Hodgman clip of one polygon by {s(x) <= 0}. Vertices with |s| <= eps count as on
+// the plane (inside, not moved). Intersection points are always computed from the inside vertex
+// toward the outside one, so the two faces sharing an edge get bitwise-identical points.
+// Points on the plane (kept on-plane vertices and new intersections) go to *cap if given.
+void clip_polygon(const std::vector<Vec3>& in, const Plane& p, double eps, std::vector<Vec3>& out,
+                  std::vector<Vec3>* cap) {
+  out.clear();
+  const std::size_t m = in.size();
+  if (m == 0) return;
+  double s_prev = p.eval(in[m - 1]);
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec3& a = in[(i + m - 1) % m];
+    const Vec3& b = in[i];
+    const double sa = s_prev;
+    const double sb = p.eval(b);
+    s_prev = sb;
+    const bool a_in = sa <= eps, b_in = sb <= eps;
+    if (a_in && b_in) {
+      out.push_back(b);
+      if (cap && sb >= -eps) cap->push_back(b);
+    } else if (a_in && !b_in) {
+      if (sa < -eps) {
+        const double t = sa / (sa - sb);
+        out.push_back(a + t * (b - a));
+        if (cap) cap->push_back(out.back());
+      }
+    } else if (!a_in && b_in) {
+      if (sb < -eps) {
+        const double t = sb / (sb - sa);
+        out.push_back(b + t * (a - b));
+        if (cap) cap->push_back(out.back());
+      } else if (cap) {
+        cap->push_back(b);
+      }
+      out.push_back(b);
+    }
+  }
+}
+
+// Area of a polygon lying in a plane x_axis = const (sign ignored).
+double polygon_area_axis(const std::vector<Vec3>& poly, int axis) {
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+  const std::size_t m = poly.size();
+  if (m < 3) return 0.0;
+  double s = 0.0;
+  const Vec3& o = poly[0];
+  for (std::size_t i = 1; i + 1 < m; ++i) {
+    const Vec3 e1 = poly[i] - o, e2 = poly[i + 1] - o;
+    s += e1[a] * e2[b] - e1[b] * e2[a];
+  }
+  return 0.5 * std::abs(s);
+}
+
+// Plane expressed in coordinates relative to c.
+Plane shifted(const Plane& p, const Vec3& c) { return Plane{p.n, p.d - p.n.dot(c)}; }
+
+// Planes of `piece` that cut the box (centre c, half widths hw), shifted to local coordinates.
+// Returns false if the box is entirely outside one plane (touching counts as outside).
+bool cutting_planes(const Vec3& c, const Vec3& hw, const ConvexPiece& piece, std::vector<Plane>& cut) {
+  cut.clear();
+  for (const auto& p : piece.planes) {
+    const double sc = p.eval(c);
+    const double r = p.n.cwiseAbs().dot(hw);
+    if (sc + r <= 0.0) continue;
+    if (sc - r >= 0.0) return false;
+    cut.push_back(shifted(p, c));
+  }
+  return true;
+}
+
+}  // namespace
+
+Polyhedron Polyhedron::box(const Aabb& b) {
+  Polyhedron P;
+  if (b.empty()) return P;
+  const double x0 = b.lo.x(), y0 = b.lo.y(), z0 = b.lo.z();
+  const double x1 = b.hi.x(), y1 = b.hi.y(), z1 = b.hi.z();
+  P.faces = {
+      {{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}},  // x lo, normal -x
+      {{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}},  // x hi
+      {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}},  // y lo
+      {{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}},  // y hi
+      {{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}},  // z lo
+      {{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}},  // z hi
+  };
+  P.tags = {-1, -2, -3, -4, -5, -6};
+  return P;
+}
+
+void Polyhedron::clip(const Plane& p, int tag) {
+  if (faces.empty()) return;
+  const double nn = p.n.norm();
+  if (nn == 0.0) {
+    if (p.d < 0.0) { faces.clear(); tags.clear(); }
+    return;
+  }
+  const double eps = 1e-14 * nn * std::max(max_abs_coord(faces), std::abs(p.d) / nn);
+  // Quick classification of all vertices.
+  bool any_out = false, any_strict_in = false;
+  for (const auto& f : faces)
+    for (const auto& v : f) {
+      const double s = p.eval(v);
+      if (s > eps) any_out = true;
+      if (s < -eps) any_strict_in = true;
+    }
+  if (!any_out) return;                                   // entirely inside: unchanged
+  if (!any_strict_in) { faces.clear(); tags.clear(); return; }  // outside or touching
+
+  std::vector<std::vector<Vec3>> nf;
+  std::vector<int> nt;
+  nf.reserve(faces.size() + 1);
+  nt.reserve(faces.size() + 1);
+  std::vector<Vec3> cap, out;
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    clip_polygon(faces[f], p, eps, out, &cap);
+    if (out.size() >= 3) { nf.push_back(out); nt.push_back(tags[f]); }
+  }
+  // Cap polygon: unique on-plane points sorted counter-clockwise about the outward normal n.
+  const double tol2 = std::pow(1e-12 * std::max(1.0, max_abs_coord(faces)), 2);
+  std::vector<Vec3> uniq;
+  for (const auto& q : cap) {
+    bool dup = false;
+    for (const auto& u : uniq)
+      if ((u - q).squaredNorm() <= tol2) { dup = true; break; }
+    if (!dup) uniq.push_back(q);
+  }
+  if (uniq.size() >= 3) {
+    Vec3 c = Vec3::Zero();
+    for (const auto& u : uniq) c += u;
+    c /= static_cast<double>(uniq.size());
+    const Vec3 nh = p.n / nn;
+    Vec3 u = nh.unitOrthogonal();
+    Vec3 v = nh.cross(u);
+    std::vector<std::pair<double, Vec3>> ang;
+    ang.reserve(uniq.size());
+    for (const auto& q : uniq) ang.emplace_back(std::atan2((q - c).dot(v), (q - c).dot(u)), q);
+    std::sort(ang.begin(), ang.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<Vec3> poly;
+    poly.reserve(ang.size());
+    for (const auto& a : ang) poly.push_back(a.second);
+    nf.push_back(std::move(poly));
+    nt.push_back(tag);
+  }
+  faces = std::move(nf);
+  tags = std::move(nt);
+}
+
+Vec3 Polyhedron::area_vector(std::size_t f) const {
+  const auto& poly = faces[f];
+  Vec3 a = Vec3::Zero();
+  if (poly.size() < 3) return a;
+  const Vec3& o = poly[0];
+  for (std::size_t i = 1; i + 1 < poly.size(); ++i) a += (poly[i] - o).cross(poly[i + 1] - o);
+  return 0.5 * a;
+}
+
+Vec3 Polyhedron::tagged_area_vector(int tag) const {
+  Vec3 a = Vec3::Zero();
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    if (tags[f] == tag) a += area_vector(f);
+  return a;
+}
+
+double Polyhedron::surface_area() const {
+  double s = 0.0;
+  for (std::size_t f = 0; f < faces.size(); ++f) s += area_vector(f).norm();
+  return s;
+}
+
+double Polyhedron::volume() const {
+  if (faces.empty()) return 0.0;
+  const Vec3 p0 = faces[0][0];
+  double v6 = 0.0;
+  for (const auto& poly : faces) {
+    const Vec3 a = poly[0] - p0;
+    for (std::size_t i = 1; i + 1 < poly.size(); ++i) v6 += a.dot((poly[i] - p0).cross(poly[i + 1] - p0));
+  }
+  return v6 / 6.0;
+}
+
+Vec3 Polyhedron::centroid() const {
+  if (faces.empty()) return Vec3::Zero();
+  const Vec3 p0 = faces[0][0];
+  double v6 = 0.0;
+  Vec3 m = Vec3::Zero();
+  for (const auto& poly : faces) {
+    const Vec3 a = poly[0] - p0;
+    for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
+      const Vec3 b = poly[i] - p0, c = poly[i + 1] - p0;
+      const double t = a.dot(b.cross(c));
+      v6 += t;
+      m += t * (a + b + c);  // tet (0, a, b, c): centroid (a+b+c)/4 relative to p0
+    }
+  }
+  if (v6 == 0.0) return p0;
+  return p0 + m / (4.0 * v6);
+}
+
+double Polyhedron::projected_area(const Vec3& dir) const {
+  const Vec3 d = dir.normalized();
+  double s = 0.0;
+  for (std::size_t f = 0; f < faces.size(); ++f) s += std::abs(area_vector(f).dot(d));
+  return 0.5 * s;
+}
+
+Aabb Polyhedron::bounds() const {
+  Aabb b;
+  for (const auto& f : faces)
+    for (const auto& v : f) b.expand(v);
+  return b;
+}
+
+Polyhedron clip(const ConvexPiece& piece, const std::vector<Plane>& extra_planes) {
+  Polyhedron P = Polyhedron::box(piece.bounds);
+  for (std::size_t i = 0; i < piece.planes.size() && !P.empty(); ++i) P.clip(piece.planes[i], static_cast<int>(i));
+  for (std::size_t j = 0; j < extra_planes.size() && !P.empty(); ++j)
+    P.clip(extra_planes[j], static_cast<int>(piece.planes.size() + j));
+  return P;
+}
+
+Polyhedron clip_box(const Aabb& box, const ConvexPiece& piece) {
+  Polyhedron P = Polyhedron::box(box);
+  for (std::size_t i = 0; i < piece.planes.size() && !P.empty(); ++i) P.clip(piece.planes[i], static_cast<int>(i));
+  return P;
+}
+
+double clipped_volume(const Aabb& cell, const ConvexPiece& piece) {
+  if (cell.empty() || !cell.overlaps(piece.bounds)) return 0.0;
+  const Vec3 c = 0.5 * (cell.lo + cell.hi);
+  const Vec3 hw = 0.5 * (cell.hi - cell.lo);
+  const double vbox = 8.0 * hw.prod();
+  thread_local std::vector<Plane> cut;
+  if (!cutting_planes(c, hw, piece, cut)) return 0.0;
+  if (cut.empty()) return vbox;
+  if (cut.size() == 1) {
+    // One plane: V = (1/3) ∮ x·n dS over the clipped box faces (x·n = hw_a on face a) and the
+    // cap, on which x·n̂ = d/|n| and whose area vector is minus the sum of the faces' ones.
+    const Plane& p = cut[0];
+    thread_local std::vector<Vec3> rect, out;
+    double sum_faces = 0.0;
+    Vec3 acap = Vec3::Zero();
+    for (int a = 0; a < 3; ++a) {
+      const int b = (a + 1) % 3, e = (a + 2) % 3;
+      for (int side = 0; side < 2; ++side) {
+        const double sg = side == 0 ? -1.0 : 1.0;
+        Vec3 v0 = Vec3::Zero();
+        v0[a] = sg * hw[a];
+        rect.assign(4, v0);
+        rect[0][b] = -hw[b]; rect[0][e] = -hw[e];
+        rect[1][b] = hw[b];  rect[1][e] = -hw[e];
+        rect[2][b] = hw[b];  rect[2][e] = hw[e];
+        rect[3][b] = -hw[b]; rect[3][e] = hw[e];
+        const double eps = 1e-14 * p.n.norm() * hw.maxCoeff();
+        clip_polygon(rect, p, eps, out, nullptr);
+        const double af = polygon_area_axis(out, a);
+        sum_faces += hw[a] * af;
+        acap[a] -= sg * af;
+      }
+    }
+    const double v = (sum_faces + p.d * p.n.dot(acap) / p.n.squaredNorm()) / 3.0;
+    return std::clamp(v, 0.0, vbox);
+  }
+  Polyhedron P = Polyhedron::box(Aabb{-hw, hw});
+  for (std::size_t i = 0; i < cut.size() && !P.empty(); ++i) P.clip(cut[i], static_cast<int>(i));
+  return std::clamp(P.volume(), 0.0, vbox);
+}
+
+double clipped_area(int axis, const Aabb& face, const ConvexPiece& piece) {
+  if (!face.overlaps(piece.bounds)) return 0.0;
+  const int b = (axis + 1) % 3, e = (axis + 2) % 3;
+  const Vec3 c = 0.5 * (face.lo + face.hi);
+  Vec3 hw = 0.5 * (face.hi - face.lo);
+  hw[axis] = 0.0;
+  const double full = 4.0 * hw[b] * hw[e];
+  if (full <= 0.0) return 0.0;
+  thread_local std::vector<Plane> cut;
+  if (!cutting_planes(c, hw, piece, cut)) return 0.0;
+  if (cut.empty()) return full;
+  thread_local std::vector<Vec3> poly, out;
+  poly.assign(4, Vec3::Zero());
+  poly[0][b] = -hw[b]; poly[0][e] = -hw[e];
+  poly[1][b] = hw[b];  poly[1][e] = -hw[e];
+  poly[2][b] = hw[b];  poly[2][e] = hw[e];
+  poly[3][b] = -hw[b]; poly[3][e] = hw[e];
+  for (const auto& p : cut) {
+    const double eps = 1e-14 * p.n.norm() * hw.maxCoeff();
+    clip_polygon(poly, p, eps, out, nullptr);
+    std::swap(poly, out);
+    if (poly.size() < 3) return 0.0;
+  }
+  return std::clamp(polygon_area_axis(poly, axis), 0.0, full);
+}
+
+}  // namespace sl::geo
