@@ -1,0 +1,92 @@
+// Boundary conditions of the flow core: ghost velocities for no-slip, free-slip, moving-lid and
+// periodic domain sides (thesis 3.2.2, velocities at the domain boundary), and the default
+// momentum face mask (faces with a positive edge aperture, thesis 3.2.1).
+#include "solver/flow/flow_state.hpp"
+
+#include <algorithm>
+
+namespace sl {
+
+FlowBoundary FlowBoundary::walls(const Grid& g) {
+  FlowBoundary b;
+  for (int d = 0; d < 3; ++d)
+    for (int hi = 0; hi < 2; ++hi) b.at(d, hi).kind = g.axis(d).periodic() ? SideKind::Periodic : SideKind::NoSlip;
+  return b;
+}
+
+FaceMask open_face_mask(const Grid& g, const Apertures& ap) {
+  FaceMask m(g);
+  const Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
+  for (int d = 0; d < 3; ++d) {
+    LabelField& md = m.at(d);
+    const Field& Ad = *A[d];
+    const int lo[3] = {0, 0, 0};
+    int hi[3] = {g.nx() - 1, g.ny() - 1, g.nz() - 1};
+    hi[d] = last_face(g, d);
+#pragma omp parallel for collapse(2)
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i) md(i, j, k) = Ad(i, j, k) > 0.0 ? 1 : 0;
+    Comm(g).exchange_periodic(md);
+  }
+  return m;
+}
+
+namespace {
+
+// Reference to f at position a along axis d and (b, c) along the two other axes (in x, y, z order).
+inline double& at(Field& f, int d, int a, int b, int c) {
+  if (d == 0) return f(a, b, c);
+  if (d == 1) return f(b, a, c);
+  return f(b, c, a);
+}
+
+void wall_ghosts(const Grid& g, const SideBc& bc, int d, int hi, int q, Field& f) {
+  const int ng = Grid::ng;
+  const int n = g.n(d);
+  const int o1 = (d == 0) ? 1 : 0, o2 = (d == 2) ? 1 : 2;  // the two other axes
+  const int n1 = g.n(o1), n2 = g.n(o2);
+  const bool normal = (q == d);
+  const bool slip = bc.kind == SideKind::FreeSlip;
+  const double U = (bc.kind == SideKind::MovingLid && !normal) ? bc.wall_velocity[q] : 0.0;
+#pragma omp parallel for collapse(2)
+  for (int c = -ng; c < n2 + ng; ++c)
+    for (int b = -ng; b < n1 + ng; ++b) {
+      if (normal) {
+        // wall face: index -1 (lo) or n-1 (hi); ghosts mirrored with opposite sign
+        if (!hi) {
+          at(f, d, -1, b, c) = 0.0;
+          at(f, d, -2, b, c) = -at(f, d, std::min(0, n - 2), b, c);
+        } else {
+          at(f, d, n - 1, b, c) = 0.0;
+          at(f, d, n, b, c) = -at(f, d, std::max(n - 2, -1), b, c);
+          at(f, d, n + 1, b, c) = -at(f, d, std::max(n - 3, -1), b, c);
+        }
+      } else {
+        for (int gi = 1; gi <= ng; ++gi) {
+          const int in = std::min(gi - 1, n - 1);  // interior image of ghost -gi (lo side)
+          if (!hi) {
+            const double ui = at(f, d, in, b, c);
+            at(f, d, -gi, b, c) = slip ? ui : 2.0 * U - ui;
+          } else {
+            const double ui = at(f, d, n - 1 - in, b, c);
+            at(f, d, n - 1 + gi, b, c) = slip ? ui : 2.0 * U - ui;
+          }
+        }
+      }
+    }
+}
+
+}  // namespace
+
+void apply_velocity_bc(const Grid& g, const Comm& comm, const FlowBoundary& bc, Field& u, Field& v, Field& w) {
+  Field* vel[3] = {&u, &v, &w};
+  for (int q = 0; q < 3; ++q) comm.exchange_periodic(*vel[q]);
+  for (int d = 0; d < 3; ++d) {
+    if (g.axis(d).periodic()) continue;
+    for (int hi = 0; hi < 2; ++hi)
+      for (int q = 0; q < 3; ++q) wall_ghosts(g, bc.at(d, hi), d, hi, q, *vel[q]);
+  }
+}
+
+}  // namespace sl

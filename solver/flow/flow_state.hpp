@@ -1,0 +1,74 @@
+// State of the incompressible flow core on the MAC grid (thesis 3.2.2): face velocities u, v, w,
+// cell pressure p, the boundary description of the six domain sides (no-slip, free-slip,
+// periodic, moving lid) and the fluid properties. Ghost velocities are set by apply_velocity_bc.
+#pragma once
+#include "geometry/vec.hpp"
+#include "solver/apertures.hpp"
+#include "solver/comm.hpp"
+#include "solver/field.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace sl {
+
+// Sides in the order x-, x+, y-, y+, z-, z+ (side = 2 d + hi).
+enum class SideKind : std::uint8_t { NoSlip, FreeSlip, Periodic, MovingLid };
+
+struct SideBc {
+  SideKind kind = SideKind::NoSlip;
+  Vec3 wall_velocity = Vec3::Zero();  // MovingLid: tangential wall velocity (m/s); normal part ignored
+};
+
+struct FlowBoundary {
+  std::array<SideBc, 6> side{};
+  const SideBc& at(int d, int hi) const { return side[static_cast<std::size_t>(2 * d + hi)]; }
+  SideBc& at(int d, int hi) { return side[static_cast<std::size_t>(2 * d + hi)]; }
+  // Every side no-slip except the periodic axes of `g`, which become Periodic.
+  static FlowBoundary walls(const Grid& g);
+};
+
+struct FluidProps {
+  double rho = 1000.0;                   // density (kg/m³)
+  double nu = 1.0e-6;                    // kinematic viscosity (m²/s)
+  Vec3 g = Vec3(0.0, 0.0, -9.81);        // gravity (m/s²)
+};
+
+struct FlowState {
+  Field u, v, w;  // face velocities (m/s): u on x-faces, v on y-faces, w on z-faces
+  Field p;        // cell-centred pressure (Pa)
+  double t = 0.0;
+  FlowState() = default;
+  explicit FlowState(const Grid& g)
+      : u(g, Where::FaceX, "u"), v(g, Where::FaceY, "v"), w(g, Where::FaceZ, "w"), p(g, Where::Cell, "p") {}
+  Field& vel(int d) { return d == 0 ? u : (d == 1 ? v : w); }
+  const Field& vel(int d) const { return d == 0 ? u : (d == 1 ? v : w); }
+};
+
+// Faces on which the momentum equation is solved (1) or the velocity is held (0).
+struct FaceMask {
+  LabelField x, y, z;
+  FaceMask() = default;
+  explicit FaceMask(const Grid& g)
+      : x(g, Where::FaceX, "mask_x", 0), y(g, Where::FaceY, "mask_y", 0), z(g, Where::FaceZ, "mask_z", 0) {}
+  LabelField& at(int d) { return d == 0 ? x : (d == 1 ? y : z); }
+  const LabelField& at(int d) const { return d == 0 ? x : (d == 1 ? y : z); }
+};
+
+// The default momentum mask: every face with aperture > 0 that is not on a non-periodic
+// domain edge (a wall).
+FaceMask open_face_mask(const Grid& g, const Apertures& ap);
+
+// Index range of the faces of family d that can be unknowns: [0, n-1) for a walled axis (faces
+// -1 and n-1 are the walls), [0, n) for a periodic one (face n-1 is the image of face -1).
+inline int last_face(const Grid& g, int d) { return g.axis(d).periodic() ? g.n(d) - 1 : g.n(d) - 2; }
+
+// Ghost values of u, v, w: periodic wrap through the comm; at walls the normal velocity is 0 on
+// the wall face and mirrored beyond it, the tangential ghosts give u_wall = U (no-slip / lid:
+// u_g = 2U − u) or zero shear (free-slip: u_g = u).
+void apply_velocity_bc(const Grid& g, const Comm& comm, const FlowBoundary& bc, Field& u, Field& v, Field& w);
+inline void apply_velocity_bc(const Grid& g, const Comm& comm, const FlowBoundary& bc, FlowState& s) {
+  apply_velocity_bc(g, comm, bc, s.u, s.v, s.w);
+}
+
+}  // namespace sl

@@ -1,0 +1,92 @@
+// Momentum predictor (thesis (3.11), (3.13)): loops over the faces of each family, the per-face
+// formula is flow::momentum_rhs (momentum_kernels.hpp); forward Euler ũ = uⁿ + δt Rⁿ.
+#include "solver/flow/predict.hpp"
+
+#include "solver/flow/momentum_kernels.hpp"
+
+namespace sl {
+
+namespace {
+
+flow::MomentumView view_of(const Grid& g, const Apertures& ap, const FlowState& s) {
+  flow::MomentumView m{};
+  m.q[0] = s.u.data();
+  m.q[1] = s.v.data();
+  m.q[2] = s.w.data();
+  m.A[0] = ap.Ax.data();
+  m.A[1] = ap.Ay.data();
+  m.A[2] = ap.Az.data();
+  m.Fb = ap.Fb.data();
+  for (int d = 0; d < 3; ++d) m.s[d] = static_cast<std::ptrdiff_t>(g.stride(d));
+  return m;
+}
+
+// Visit the masked faces of family d: fn(i, j, k, flat index, R without gravity).
+template <class Fn>
+void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, const FluidProps& fluid,
+                      const MomentumOptions& opt, const FaceMask& mask, int d, Fn&& fn) {
+  const flow::MomentumView m = view_of(g, ap, s);
+  const LabelField& md = mask.at(d);
+  int hi[3] = {g.nx() - 1, g.ny() - 1, g.nz() - 1};
+  hi[d] = last_face(g, d);
+  const double beta = opt.upwind_weight();
+  const double nu = fluid.nu;
+  const bool convect = opt.convect;
+  const Axis* ax[3] = {&g.x(), &g.y(), &g.z()};
+  bool per[3];
+  int n[3];
+  for (int e = 0; e < 3; ++e) {
+    per[e] = ax[e]->periodic();
+    n[e] = ax[e]->n();
+  }
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int k = 0; k <= hi[2]; ++k)
+    for (int j = 0; j <= hi[1]; ++j)
+      for (int i = 0; i <= hi[0]; ++i) {
+        const std::size_t f = g.idx(i, j, k);
+        if (!md[f]) continue;
+        const int id[3] = {i, j, k};
+        flow::FaceGeom G{};
+        G.h0 = ax[d]->h(id[d]);
+        G.h1 = ax[d]->h(id[d] + 1);
+        for (int e = 0; e < 3; ++e) {
+          if (e == d) continue;
+          G.h[e] = ax[e]->h(id[e]);
+          G.dm[e] = ax[e]->dc(id[e] - 1);
+          G.dp[e] = ax[e]->dc(id[e]);
+          G.wall_m[e] = !per[e] && id[e] == 0;
+          G.wall_p[e] = !per[e] && id[e] == n[e] - 1;
+        }
+        const double R = flow::momentum_rhs(m, d, static_cast<std::ptrdiff_t>(f), G, nu, beta, convect);
+        fn(f, R);
+      }
+}
+
+}  // namespace
+
+void momentum_rhs(const Grid& g, const Comm& comm, const Apertures& ap, const FlowState& s, const FluidProps& fluid,
+                  const MomentumOptions& opt, const FaceMask& mask, Field& Ru, Field& Rv, Field& Rw) {
+  Field* R[3] = {&Ru, &Rv, &Rw};
+  for (int d = 0; d < 3; ++d) {
+    R[d]->fill(0.0);
+    const double gd = opt.gravity ? fluid.g[d] : 0.0;
+    Field& Rd = *R[d];
+    for_masked_faces(g, ap, s, fluid, opt, mask, d, [&](std::size_t f, double r) { Rd[f] = r + gd; });
+    comm.exchange_periodic(Rd);
+  }
+}
+
+void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, const FlowState& s, const FluidProps& fluid,
+                      const MomentumOptions& opt, const FaceMask& mask, double dt, FlowState& star) {
+  for (int d = 0; d < 3; ++d) {
+    Field& qs = star.vel(d);
+    const Field& qn = s.vel(d);
+    qs = qn;  // held faces and ghosts
+    const double gd = opt.gravity ? fluid.g[d] : 0.0;
+    for_masked_faces(g, ap, s, fluid, opt, mask, d, [&](std::size_t f, double r) { qs[f] = qn[f] + dt * (r + gd); });
+    comm.exchange_periodic(qs);
+  }
+  star.t = s.t + dt;
+}
+
+}  // namespace sl
