@@ -1,4 +1,5 @@
 // Selection of the pressure solver by name (case file key numerics.pressure_solver).
+#include "solver/pressure/cholmod_solver.hpp"
 #include "solver/pressure/pcg_jacobi.hpp"
 #include "solver/pressure/pressure_solver.hpp"
 #include "solver/pressure/sor.hpp"
@@ -10,10 +11,11 @@ namespace sl {
 std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name) {
   if (name == "pcg-jacobi") return std::make_unique<PcgJacobi>();
   if (name == "sor") return std::make_unique<RedBlackSor>();
+  if (name == "cholmod") return std::make_unique<CholmodSolver>();
   throw std::invalid_argument("unknown pressure solver '" + name + "'");
 }
 
-std::vector<std::string> pressure_solver_names() { return {"pcg-jacobi", "sor"}; }
+std::vector<std::string> pressure_solver_names() { return {"pcg-jacobi", "sor", "cholmod"}; }
 
 void make_compatible(const PoissonOperator& A, Field& b) {
   const double n = static_cast<double>(A.unknowns());

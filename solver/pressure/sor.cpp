@@ -50,8 +50,8 @@ SolveStats RedBlackSor::solve(const PoissonOperator& A, const Field& b_in, Field
     return st;
   }
   double rnorm = A.residual(p, b, r);
-  double r_prev = rnorm;
-  int it = 0;
+  double r_mark = rnorm;  // residual when ω was last changed
+  int it = 0, it_mark = 0;
   const int m = std::max(1, check_every);
   while (rnorm / bnorm > opt.rel_tol && it < opt.max_iterations) {
     const int n = std::min(m, opt.max_iterations - it);
@@ -59,17 +59,24 @@ SolveStats RedBlackSor::solve(const PoissonOperator& A, const Field& b_in, Field
     it += n;
     rnorm = A.residual(p, b, r);
     // Young: for ω below the optimum the asymptotic rate λ obeys (λ+ω−1)² = λω²μ², μ the
-    // Jacobi spectral radius. The rate measured over a few sweeps approaches λ from below, so
-    // the estimate of μ (and of ω_opt) grows toward the true value: only increase ω.
-    if (n == m && rnorm > 0.0 && r_prev > 0.0) {
-      const double rate = std::pow(rnorm / r_prev, 1.0 / n);
-      if (rate < 1.0 && rate > 0.0) {
+    // Jacobi spectral radius. The rate, measured as the mean over all sweeps since ω last
+    // changed (the residual of SOR oscillates), approaches λ from below, so the estimate of μ
+    // (and of ω_opt) grows toward the true value: only increase ω. Beyond the optimum
+    // λ = ω − 1 (complex pair), where the relation is a fixed point that noise would ratchet
+    // upward: re-estimate only while λ is clearly above ω − 1.
+    const int span = it - it_mark;
+    if (span >= 2 * m && rnorm > 0.0 && r_mark > 0.0) {
+      const double rate = std::pow(rnorm / r_mark, 1.0 / span);
+      if (rate < 1.0 && rate > (omega_ - 1.0) + 0.3 * (2.0 - omega_)) {
         const double mu2 = std::clamp((rate + omega_ - 1.0) * (rate + omega_ - 1.0) / (rate * omega_ * omega_), 0.0, 1.0 - 1e-12);
-        const double w = 2.0 / (1.0 + std::sqrt(1.0 - mu2));
-        if (w > omega_) omega_ = std::min(w, 1.995);
+        const double w = std::min(2.0 / (1.0 + std::sqrt(1.0 - mu2)), 1.99);
+        if (w > omega_ + 1e-3) {
+          omega_ = w;
+          r_mark = rnorm;
+          it_mark = it;
+        }
       }
     }
-    r_prev = rnorm;
   }
   st.iterations = it;
   st.residual = rnorm / bnorm;
