@@ -1,0 +1,207 @@
+// Geometric, exactly conservative advection of the fluid fraction F_s ∈ [0, F_b] (the kinematic
+// condition (2.52), thesis 3.2.1) by Weymouth & Yue (2010) directional splitting: per sweep
+//   F_s ← F_s − (Φ_{+} − Φ_{−})/V + c₀ δt (A_+ S_+ u_+ − A_− S_− u_−)/V,   c₀ = [c > 1/2] at tⁿ,
+// Φ the PLIC fluid volume in the donor's swept slab through the open face A_f S_f.
+#include "solver/surface/vof.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace sl {
+
+namespace {
+
+// Conservative repair of bound violations: move the excess (F_s − F_b)·V, or the deficit F_s·V,
+// to face neighbours through open faces in proportion to their room; repeated so that an excess
+// pushed into a full neighbour travels on. Serial over the (few) violating cells, in index order.
+void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const std::array<int, 3> n{nx, ny, nz};
+  const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
+  const double tol = vof.opt.clamp_tol, minFb = vof.opt.min_Fb;
+  vof.stats.redistributed_cells = 0;
+  vof.stats.max_violation = 0.0;
+  vof.stats.residual_violation = 0.0;
+  auto violation = [&](int i, int j, int k) {
+    const double Fs = vof.Fs(i, j, k), Fb = ap.Fb(i, j, k);
+    if (Fs > Fb) return Fs - Fb;
+    if (Fs < 0.0) return Fs;
+    return 0.0;
+  };
+  for (int pass = 0; pass < 64; ++pass) {
+    std::vector<std::vector<std::array<int, 3>>> slabs(static_cast<std::size_t>(nz));
+    double vmax = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : vmax)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const double v = std::abs(violation(i, j, k));
+          vmax = std::max(vmax, v);
+          if (v > tol) slabs[static_cast<std::size_t>(k)].push_back({i, j, k});
+        }
+    if (pass == 0) vof.stats.max_violation = vmax;
+    std::size_t count = 0;
+    for (const auto& s : slabs) count += s.size();
+    if (count == 0) break;
+    vof.stats.redistributed_cells += static_cast<int>(count);
+    for (const auto& s : slabs)
+      for (const auto& c : s) {
+        const int i = c[0], j = c[1], k = c[2];
+        const double V = g.cell_volume(i, j, k);
+        const double e = violation(i, j, k) * V;  // > 0 excess, < 0 deficit (m³)
+        if (e == 0.0) continue;
+        std::array<std::array<int, 3>, 6> nb;
+        std::array<double, 6> room{};
+        int m = 0;
+        for (int d = 0; d < 3; ++d)
+          for (int hi = 0; hi < 2; ++hi) {
+            std::array<int, 3> q{i, j, k};
+            const std::size_t ds = static_cast<std::size_t>(d);
+            q[ds] += hi ? 1 : -1;
+            if (q[ds] < 0 || q[ds] >= n[ds]) {
+              if (!per[ds]) continue;
+              q[ds] = (q[ds] + n[ds]) % n[ds];
+            }
+            if (n[ds] == 1) continue;
+            std::array<int, 3> f{i, j, k};
+            if (!hi) f[ds] -= 1;
+            const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
+            if (!(A(f[0], f[1], f[2]) > 0.0) || ap.Fb(q[0], q[1], q[2]) < minFb) continue;
+            const double Vq = g.cell_volume(q[0], q[1], q[2]);
+            const double Fq = vof.Fs(q[0], q[1], q[2]), Fbq = ap.Fb(q[0], q[1], q[2]);
+            nb[static_cast<std::size_t>(m)] = q;
+            room[static_cast<std::size_t>(m)] = std::max(0.0, e > 0 ? (Fbq - Fq) * Vq : Fq * Vq);
+            ++m;
+          }
+        if (m == 0) continue;  // isolated: leave it (reported as residual violation)
+        double total = 0.0;
+        for (int a = 0; a < m; ++a) total += room[static_cast<std::size_t>(a)];
+        // set the cell to its bound, hand the rest out
+        vof.Fs(i, j, k) -= e / V;
+        if (e > 0) vof.Fs(i, j, k) = std::min(vof.Fs(i, j, k), ap.Fb(i, j, k));
+        if (e < 0) vof.Fs(i, j, k) = std::max(vof.Fs(i, j, k), 0.0);
+        const double ae = std::abs(e), sgn = e > 0 ? 1.0 : -1.0;
+        for (int a = 0; a < m; ++a) {
+          const std::size_t as = static_cast<std::size_t>(a);
+          const auto& q = nb[as];
+          double share;
+          if (total >= ae) share = ae * room[as] / total;
+          else share = room[as] + (ae - total) / m;
+          vof.Fs(q[0], q[1], q[2]) += sgn * share / g.cell_volume(q[0], q[1], q[2]);
+        }
+      }
+  }
+  double vres = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : vres)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) vres = std::max(vres, std::abs(violation(i, j, k)));
+  vof.stats.residual_violation = vres;
+}
+
+}  // namespace
+
+void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u, const Field& v, const Field& w,
+            double dt, Vof& vof) {
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const std::array<int, 3> n{nx, ny, nz};
+  const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
+  const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
+  (void)comm;
+
+  equivalent_fraction(g, ap, vof);
+  // c₀ = [c > 1/2] at the start of the step (WY 2010, eq. (9))
+  Field c0(g, Where::Cell, "c0");
+#pragma omp parallel for collapse(2)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) c0(i, j, k) = vof.c(i, j, k) > 0.5 ? 1.0 : 0.0;
+
+  std::vector<int> order;
+  for (int d = g.is_2d() ? 1 : 0; d < 3; ++d) order.push_back(d);
+  if (vof.step_parity) std::reverse(order.begin(), order.end());
+  vof.step_parity ^= 1;
+
+  Field flux(g, Where::Cell, "vof_flux");  // Φ at the high face of each cell (m³)
+  Field qflux(g, Where::Cell, "vol_flux");  // A S u δt at the high face (m³)
+  Field corr_sum(g, Where::Cell, "corr_sum", 0.0);
+
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    const int d = order[s];
+    const std::size_t ds = static_cast<std::size_t>(d);
+    const bool last = s + 1 == order.size();
+    if (s > 0) equivalent_fraction(g, ap, vof);
+    reconstruct(g, ap, vof);
+    const Field& U = d == 0 ? u : (d == 1 ? v : w);
+    const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
+    const Axis& ax = g.axis(d);
+    // fluxes through the high face of every cell (face index = cell index along d)
+#pragma omp parallel for collapse(2) schedule(static)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const std::array<int, 3> L{i, j, k};
+          std::array<int, 3> R = L;
+          R[ds] += 1;
+          double phi = 0.0, q = 0.0;
+          bool open = true;
+          if (R[ds] >= n[ds]) {
+            if (per[ds]) R[ds] = 0; else open = false;
+          }
+          const double Uf = U(i, j, k), Af = A(i, j, k);
+          if (open && Af > 0.0 && Uf != 0.0 && ap.Fb(i, j, k) >= minFb && ap.Fb(R[0], R[1], R[2]) >= minFb) {
+            const double S = g.cell_volume(i, j, k) / ax.h(L[ds]);  // face area
+            q = Af * S * Uf * dt;
+            const std::array<int, 3>& D = Uf > 0.0 ? L : R;  // donor
+            const double VD = g.cell_volume(D[0], D[1], D[2]);
+            const double lam = std::min(1.0, std::abs(Uf) * dt / ax.h(D[ds]));
+            const double cd = vof.c(D[0], D[1], D[2]);
+            double frac;
+            if (cd >= 1.0 - tol) frac = lam;
+            else if (cd <= tol) frac = 0.0;
+            else frac = Uf > 0.0 ? vof::slab_volume(vof.plane(D[0], D[1], D[2]), d, 1.0 - lam, 1.0)
+                                 : vof::slab_volume(vof.plane(D[0], D[1], D[2]), d, 0.0, lam);
+            double vol = Af * VD * frac;
+            vol = std::min(vol, std::max(0.0, vof.Fs(D[0], D[1], D[2])) * VD);  // never more than the donor holds
+            phi = Uf > 0.0 ? vol : -vol;
+          }
+          flux(i, j, k) = phi;
+          qflux(i, j, k) = q;
+        }
+    // update
+#pragma omp parallel for collapse(2) schedule(static)
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          if (ap.Fb(i, j, k) < minFb) continue;
+          std::array<int, 3> W{i, j, k};
+          W[ds] -= 1;
+          double phi_in = 0.0, q_in = 0.0;
+          if (W[ds] < 0) {
+            if (per[ds]) {
+              W[ds] = n[ds] - 1;
+              phi_in = flux(W[0], W[1], W[2]);
+              q_in = qflux(W[0], W[1], W[2]);
+            }
+          } else {
+            phi_in = flux(W[0], W[1], W[2]);
+            q_in = qflux(W[0], W[1], W[2]);
+          }
+          const double V = g.cell_volume(i, j, k);
+          double corr;
+          if (!last) {
+            corr = c0(i, j, k) * (qflux(i, j, k) - q_in) / V;
+            corr_sum(i, j, k) += corr;
+          } else {
+            corr = -corr_sum(i, j, k);  // Σ over sweeps = 0 exactly: volume conserved to round-off
+          }
+          vof.Fs(i, j, k) += (phi_in - flux(i, j, k)) / V + corr;
+        }
+  }
+  redistribute(g, ap, vof);
+  equivalent_fraction(g, ap, vof);
+  reconstruct(g, ap, vof);
+}
+
+}  // namespace sl

@@ -1,0 +1,333 @@
+// PLIC reconstruction of F_s (thesis 3.2.1): normals from height functions (columns of 7 cells
+// along the dominant normal direction) where the columns are complete, Youngs' centred 3×3(×3)
+// gradient elsewhere, plane constant from the analytic inverse (Scardovelli & Zaleski 2000);
+// initial water regions, solid-aware equivalent fractions in cut cells, and E/S/F labels.
+#include "solver/surface/vof.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sl {
+
+namespace {
+
+inline int wrap_clamp(int i, int n, bool periodic) {
+  if (periodic) {
+    i %= n;
+    return i < 0 ? i + n : i;
+  }
+  return std::clamp(i, 0, n - 1);
+}
+
+// Water below level `top` of the open part of `box` (m³).
+double open_volume(const geo::Aabb& box, const std::vector<geo::ConvexPiece>& pieces) {
+  double v = box.volume();
+  if (!(v > 0.0)) return 0.0;
+  for (const auto& p : pieces)
+    if (p.bounds.overlaps(box)) v -= geo::clipped_volume(box, p);
+  return std::max(v, 0.0);
+}
+
+geo::Aabb cell_box(const Grid& g, int i, int j, int k) {
+  geo::Aabb b;
+  b.lo = Vec3(g.x().face(i), g.y().face(j), g.z().face(k));
+  b.hi = Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1));
+  return b;
+}
+
+geo::Aabb intersect(const geo::Aabb& a, const geo::Aabb& b) {
+  geo::Aabb r;
+  r.lo = a.lo.cwiseMax(b.lo);
+  r.hi = a.hi.cwiseMin(b.hi);
+  return r;
+}
+
+}  // namespace
+
+const char* face_label_name(SurfaceFaceLabel l) {
+  static const char* names[] = {"FF", "FS", "SS", "SE", "EE", "FB", "SB", "EB", "BB"};
+  return names[static_cast<int>(l)];
+}
+
+void fill_water_boxes(const Grid& g, const Apertures& ap, const std::vector<geo::Aabb>& boxes,
+                      const std::vector<geo::ConvexPiece>& pieces, Vof& vof) {
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  vof.Fs.fill(0.0);
+#pragma omp parallel for collapse(2) schedule(dynamic)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const geo::Aabb cb = cell_box(g, i, j, k);
+        double v = 0.0;
+        for (const auto& b : boxes) {
+          const geo::Aabb ib = intersect(cb, b);
+          if (ib.empty() || !(ib.volume() > 0.0)) continue;
+          v += open_volume(ib, pieces);
+        }
+        vof.Fs(i, j, k) = std::clamp(v / g.cell_volume(i, j, k), 0.0, ap.Fb(i, j, k));
+      }
+}
+
+void fill_water_level(const Grid& g, const Apertures& ap, double level, const std::vector<geo::ConvexPiece>& pieces,
+                      Vof& vof) {
+  geo::Aabb b;
+  b.lo = Vec3(g.x().lo() - 1.0, g.y().lo() - 1.0, g.z().lo() - 1.0);
+  b.hi = Vec3(g.x().hi() + 1.0, g.y().hi() + 1.0, level);
+  fill_water_boxes(g, ap, {b}, pieces, vof);
+}
+
+void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) {
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
+  const std::vector<geo::ConvexPiece>* pieces = vof.pieces;
+#pragma omp parallel for collapse(2) schedule(dynamic)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double Fb = ap.Fb(i, j, k), Fs = vof.Fs(i, j, k);
+        double c;
+        if (Fb < minFb) {
+          c = 0.0;
+        } else if (Fb >= 1.0 - 1e-14 || pieces == nullptr) {
+          c = Fs / Fb;
+        } else {
+          const double cf = Fs / Fb;
+          if (cf <= tol || cf >= 1.0 - tol) {
+            c = cf;
+          } else {
+            // level η in [z_lo, z_hi] with |open ∩ {z <= η}| = F_s V (monotone; bisection)
+            const geo::Aabb cb = cell_box(g, i, j, k);
+            const double target = Fs * g.cell_volume(i, j, k);
+            double lo = cb.lo.z(), hi = cb.hi.z();
+            for (int it = 0; it < 60 && hi - lo > 1e-15 * (1.0 + std::abs(hi)); ++it) {
+              const double mid = 0.5 * (lo + hi);
+              geo::Aabb sub = cb;
+              sub.hi.z() = mid;
+              if (open_volume(sub, *pieces) < target) lo = mid; else hi = mid;
+            }
+            c = (0.5 * (lo + hi) - cb.lo.z()) / (cb.hi.z() - cb.lo.z());
+          }
+        }
+        vof.c(i, j, k) = std::clamp(c, 0.0, 1.0);
+      }
+}
+
+void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const bool two_d = g.is_2d();
+  const std::array<int, 3> n{nx, ny, nz};
+  const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
+  const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
+  const bool use_hf = vof.opt.height_functions;
+  int hf_count = 0, y_count = 0;
+  // c at a (possibly out-of-range) cell: clamped at walls (zero gradient), wrapped if periodic.
+  auto cell = [&](std::array<int, 3> q) {
+    for (std::size_t d = 0; d < 3; ++d) q[d] = wrap_clamp(q[d], n[d], per[d]);
+    return q;
+  };
+#pragma omp parallel for collapse(2) schedule(dynamic) reduction(+ : hf_count, y_count)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const double cc = vof.c(i, j, k);
+        if (ap.Fb(i, j, k) < minFb || cc <= tol || cc >= 1.0 - tol) {
+          vof.nx(i, j, k) = 0.0;
+          vof.ny(i, j, k) = 0.0;
+          vof.nz(i, j, k) = 1.0;
+          vof.alpha(i, j, k) = cc >= 0.5 ? 1.0 : 0.0;
+          continue;
+        }
+        auto C = [&](int di, int dj, int dk) {
+          const auto q = cell({i + di, j + dj, k + dk});
+          if (ap.Fb(q[0], q[1], q[2]) < minFb) return cc;  // closed: zero gradient
+          return vof.c(q[0], q[1], q[2]);
+        };
+        // Youngs: centred differences of c averaged with weights (1, 2, 1) across (index space).
+        static constexpr int w[3] = {1, 2, 1};
+        std::array<double, 3> grad{0.0, 0.0, 0.0};
+        if (two_d) {
+          for (int o = -1; o <= 1; ++o) {
+            grad[1] += w[o + 1] * (C(0, 1, o) - C(0, -1, o));
+            grad[2] += w[o + 1] * (C(0, o, 1) - C(0, o, -1));
+          }
+        } else {
+          for (int a = -1; a <= 1; ++a)
+            for (int b = -1; b <= 1; ++b) {
+              const double ww = w[a + 1] * w[b + 1];
+              grad[0] += ww * (C(1, a, b) - C(-1, a, b));
+              grad[1] += ww * (C(a, 1, b) - C(a, -1, b));
+              grad[2] += ww * (C(a, b, 1) - C(a, b, -1));
+            }
+        }
+        std::array<double, 3> nrm{-grad[0], -grad[1], -grad[2]};
+        if (std::abs(nrm[0]) + std::abs(nrm[1]) + std::abs(nrm[2]) == 0.0) nrm = {0.0, 0.0, 1.0};
+        bool hf_ok = false;
+        if (use_hf) {
+          // dominant direction of the Youngs normal
+          int dd = 2;
+          double best = -1.0;
+          for (int d = two_d ? 1 : 0; d < 3; ++d)
+            if (std::abs(nrm[static_cast<std::size_t>(d)]) > best) {
+              best = std::abs(nrm[static_cast<std::size_t>(d)]);
+              dd = d;
+            }
+          const bool fluid_low = nrm[static_cast<std::size_t>(dd)] > 0.0;  // n points out of the fluid
+          const std::array<int, 3> base{i, j, k};
+          // column height (m) at transverse offset (t1 along d1, t2 along d2)
+          auto column = [&](int d1, int t1, int d2, int t2, double& H) {
+            H = 0.0;
+            for (int s = -3; s <= 3; ++s) {
+              std::array<int, 3> q = base;
+              q[static_cast<std::size_t>(dd)] += s;
+              if (d1 >= 0) q[static_cast<std::size_t>(d1)] += t1;
+              if (d2 >= 0) q[static_cast<std::size_t>(d2)] += t2;
+              q = cell(q);
+              if (ap.Fb(q[0], q[1], q[2]) < minFb) return false;
+              const double cv = vof.c(q[0], q[1], q[2]);
+              if (s == -3 && !(fluid_low ? cv >= 1.0 - tol : cv <= tol)) return false;
+              if (s == 3 && !(fluid_low ? cv <= tol : cv >= 1.0 - tol)) return false;
+              H += cv * g.axis(dd).h(q[static_cast<std::size_t>(dd)]);
+            }
+            return true;
+          };
+          std::array<double, 3> hn{0.0, 0.0, 0.0};
+          hn[static_cast<std::size_t>(dd)] = (fluid_low ? 1.0 : -1.0) * g.axis(dd).h(base[static_cast<std::size_t>(dd)]);
+          hf_ok = true;
+          double H0;
+          if (!column(-1, 0, -1, 0, H0)) hf_ok = false;
+          for (int t = 0; t < 3 && hf_ok; ++t) {
+            if (t == dd || (two_d && t == 0)) continue;
+            const std::size_t ts = static_cast<std::size_t>(t);
+            const Axis& ax = g.axis(t);
+            const int it = base[ts];
+            const bool has_lo = per[ts] || it > 0, has_hi = per[ts] || it < n[ts] - 1;
+            double Hm = H0, Hp = H0, xm = ax.centre(it), xp = ax.centre(it);
+            if (has_lo) {
+              if (!column(t, -1, -1, 0, Hm)) { hf_ok = false; break; }
+              xm = ax.centre(it - 1);
+            }
+            if (has_hi) {
+              if (!column(t, 1, -1, 0, Hp)) { hf_ok = false; break; }
+              xp = ax.centre(it + 1);
+            }
+            const double slope = xp > xm ? (Hp - Hm) / (xp - xm) : 0.0;
+            hn[ts] = -slope * ax.h(it);
+          }
+          if (hf_ok) nrm = hn;
+        }
+        if (hf_ok) ++hf_count; else ++y_count;
+        if (two_d) nrm[0] = 0.0;
+        const double s = std::abs(nrm[0]) + std::abs(nrm[1]) + std::abs(nrm[2]);
+        for (double& x : nrm) x /= s;
+        vof.nx(i, j, k) = nrm[0];
+        vof.ny(i, j, k) = nrm[1];
+        vof.nz(i, j, k) = nrm[2];
+        vof.alpha(i, j, k) = vof::plane_alpha(nrm, cc);
+      }
+  vof.stats.hf_normals = hf_count;
+  vof.stats.youngs_normals = y_count;
+}
+
+void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const std::array<int, 3> n{nx, ny, nz};
+  const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
+  const double etol = vof.opt.empty_tol, minFb = vof.opt.min_Fb;
+  auto empty = [&](int i, int j, int k) { return vof.Fs(i, j, k) <= etol * ap.Fb(i, j, k); };
+  // neighbour across face side (d, hi) if that face is open; false otherwise
+  auto neighbour = [&](int i, int j, int k, int d, int hi, std::array<int, 3>& q) {
+    q = {i, j, k};
+    const std::size_t ds = static_cast<std::size_t>(d);
+    q[ds] += hi ? 1 : -1;
+    if (q[ds] < 0 || q[ds] >= n[ds]) {
+      if (!per[ds]) return false;
+      q[ds] = wrap_clamp(q[ds], n[ds], true);
+    }
+    const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
+    std::array<int, 3> f{i, j, k};
+    if (!hi) f[ds] -= 1;
+    if (!(A(f[0], f[1], f[2]) > 0.0)) return false;
+    return ap.Fb(q[0], q[1], q[2]) >= minFb;
+  };
+#pragma omp parallel for collapse(2)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        std::uint8_t l;
+        if (ap.Fb(i, j, k) < minFb) {
+          l = kCellX;
+        } else if (empty(i, j, k)) {
+          l = kCellE;
+        } else {
+          l = kCellF;
+          for (int d = 0; d < 3 && l == kCellF; ++d)
+            for (int hi = 0; hi < 2; ++hi) {
+              std::array<int, 3> q;
+              if (neighbour(i, j, k, d, hi, q) && empty(q[0], q[1], q[2])) {
+                l = kCellS;
+                break;
+              }
+            }
+        }
+        vof.cell_label(i, j, k) = l;
+      }
+  // face labels: the face on the high side of every cell, and the domain's low edge
+  for (int d = 0; d < 3; ++d) {
+    LabelField& fl = d == 0 ? vof.face_label_x : (d == 1 ? vof.face_label_y : vof.face_label_z);
+#pragma omp parallel for collapse(2)
+    for (int k = (d == 2 ? -1 : 0); k < nz; ++k)
+      for (int j = (d == 1 ? -1 : 0); j < ny; ++j)
+        for (int i = (d == 0 ? -1 : 0); i < nx; ++i) {
+          // cells f and f+1 along d (wrapped if periodic, absent beyond a wall)
+          std::array<int, 3> L{i, j, k}, R{i, j, k};
+          const std::size_t ds = static_cast<std::size_t>(d);
+          R[ds] += 1;
+          bool hasL = L[ds] >= 0, hasR = R[ds] < n[ds];
+          if (per[ds]) {
+            L[ds] = wrap_clamp(L[ds], n[ds], true);
+            R[ds] = wrap_clamp(R[ds], n[ds], true);
+            hasL = hasR = true;
+          }
+          const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
+          int lL = hasL ? static_cast<int>(vof.cell_label(L[0], L[1], L[2])) : static_cast<int>(kCellX);
+          int lR = hasR ? static_cast<int>(vof.cell_label(R[0], R[1], R[2])) : static_cast<int>(kCellX);
+          if (!(hasL && hasR && A(i, j, k) > 0.0)) {
+            // closed face: the open side against a boundary
+            if (lL == kCellX) lL = lR;
+            lR = kCellX;
+          }
+          const int side[2] = {lL, lR};
+          const int a = side[0], b = side[1];
+          SurfaceFaceLabel lab;
+          const bool ba = a == kCellX, bb = b == kCellX;
+          if (ba && bb) {
+            lab = kFaceBB;
+          } else if (ba || bb) {
+            const int o = ba ? b : a;
+            lab = o == kCellF ? kFaceFB : (o == kCellS ? kFaceSB : kFaceEB);
+          } else {
+            const int lo = std::max(a, b), hi = std::min(a, b);  // F=2 > S=1 > E=0
+            if (lo == kCellF && hi == kCellF) lab = kFaceFF;
+            else if (lo == kCellF && hi == kCellS) lab = kFaceFS;
+            else if (lo == kCellS && hi == kCellS) lab = kFaceSS;
+            else if (hi == kCellE && lo != kCellE) lab = kFaceSE;
+            else lab = kFaceEE;
+          }
+          fl(i, j, k) = static_cast<std::uint8_t>(lab);
+        }
+  }
+}
+
+double water_volume(const Grid& g, const Comm& comm, const Vof& vof) {
+  return comm.sum_cells([&](int i, int j, int k) { return vof.Fs(i, j, k) * g.cell_volume(i, j, k); });
+}
+
+double min_fraction(const Grid&, const Comm& comm, const Vof& vof) {
+  return -comm.max_cells([&](int i, int j, int k) { return -vof.Fs(i, j, k); });
+}
+
+double max_excess(const Grid&, const Comm& comm, const Apertures& ap, const Vof& vof) {
+  return comm.max_cells([&](int i, int j, int k) { return vof.Fs(i, j, k) - ap.Fb(i, j, k); });
+}
+
+}  // namespace sl

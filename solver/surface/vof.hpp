@@ -1,0 +1,112 @@
+// Volume of fluid on the cut-cell grid (thesis 3.2.1): the fluid fraction F_s ∈ [0, F_b] of each
+// cell, its PLIC reconstruction (height-function normals where they exist, Youngs elsewhere),
+// free-surface labels E/S/F and velocity labels FF…EB, and geometric conservative advection
+// (Weymouth & Yue 2010 operator splitting) of (2.52).
+#pragma once
+#include "geometry/convex.hpp"
+#include "solver/apertures.hpp"
+#include "solver/comm.hpp"
+#include "solver/field.hpp"
+#include "solver/surface/plic_kernels.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace sl {
+
+// Free-surface cell labels (thesis 3.2.1). kCellX: closed cell (F_b = 0), no fluid possible.
+enum SurfaceCellLabel : std::uint8_t { kCellE = 0, kCellS = 1, kCellF = 2, kCellX = 3 };
+// Free-surface velocity labels (thesis 3.2.1): the pair of cell labels on either side of a face,
+// B meaning a closed side (solid or X cell, wall, or a face with aperture 0).
+enum SurfaceFaceLabel : std::uint8_t {
+  kFaceFF = 0, kFaceFS, kFaceSS, kFaceSE, kFaceEE, kFaceFB, kFaceSB, kFaceEB, kFaceBB
+};
+const char* face_label_name(SurfaceFaceLabel l);
+
+struct VofOptions {
+  // A cell is E (empty) when F_s <= empty_tol · F_b · … (relative to its open volume).
+  double empty_tol = 1e-10;
+  // Cells whose normalised fraction lies within this of 0 or 1 have no interface plane.
+  double plane_tol = 1e-12;
+  // Violations of [0, F_b] larger than this (absolute, in F_s units) are redistributed to the
+  // face neighbours after each step, conserving Σ F_s V exactly (round-off).
+  double clamp_tol = 1e-14;
+  // Use height-function normals where a 7-cell column exists (else only Youngs).
+  bool height_functions = true;
+  // Minimum open fraction of a cell taking part in advection (smaller cells count as closed).
+  double min_Fb = 1e-12;
+};
+
+struct VofStats {
+  int redistributed_cells = 0;    // cells whose bound violation was redistributed in the last step
+  double max_violation = 0.0;     // largest violation before redistribution (F_s units)
+  double residual_violation = 0.0;  // largest violation left after redistribution
+  int hf_normals = 0, youngs_normals = 0;  // normals of the last reconstruction by method
+};
+
+// The VOF state. F_s is the fluid volume fraction of the whole cell (0 <= F_s <= F_b); c the
+// normalised fraction used by the reconstruction (F_s/F_b in uncut cells; in cut cells the
+// fraction an uncut cell would have with the same water level, see equivalent_fraction); the
+// plane of each interface cell in cell-index coordinates.
+struct Vof {
+  Field Fs;
+  Field c;
+  Field nx, ny, nz, alpha;  // PLIC plane n·ξ <= alpha (valid where 0 < c < 1)
+  LabelField cell_label;
+  LabelField face_label_x, face_label_y, face_label_z;
+  VofOptions opt;
+  VofStats stats;
+  int step_parity = 0;  // alternates the sweep order
+  // Solid pieces (optional): when set, c of cut interface cells is computed solid-aware.
+  const std::vector<geo::ConvexPiece>* pieces = nullptr;
+
+  Vof() = default;
+  explicit Vof(const Grid& g)
+      : Fs(g, Where::Cell, "F_s"), c(g, Where::Cell, "c"), nx(g, Where::Cell, "plic_nx"), ny(g, Where::Cell, "plic_ny"),
+        nz(g, Where::Cell, "plic_nz", 1.0), alpha(g, Where::Cell, "plic_alpha"),
+        cell_label(g, Where::Cell, "surface_label", kCellE), face_label_x(g, Where::FaceX, "face_label_x", kFaceBB),
+        face_label_y(g, Where::FaceY, "face_label_y", kFaceBB), face_label_z(g, Where::FaceZ, "face_label_z", kFaceBB) {}
+
+  vof::PlicPlane plane(int i, int j, int k) const {
+    return vof::PlicPlane{{nx(i, j, k), ny(i, j, k), nz(i, j, k)}, alpha(i, j, k)};
+  }
+  Field& normal(int d) { return d == 0 ? nx : (d == 1 ? ny : nz); }
+};
+
+// Initial water: F_s = |cell ∩ water ∩ open| / |cell| for the union of axis-aligned `boxes`
+// (exact: the box overlap minus its clipped intersection with every solid piece).
+void fill_water_boxes(const Grid& g, const Apertures& ap, const std::vector<geo::Aabb>& boxes,
+                      const std::vector<geo::ConvexPiece>& pieces, Vof& vof);
+// Water below the level z = level (a box covering the whole domain below it).
+void fill_water_level(const Grid& g, const Apertures& ap, double level, const std::vector<geo::ConvexPiece>& pieces,
+                      Vof& vof);
+
+// c from F_s: F_s/F_b in uncut cells; in cut interface cells (F_b < 1, 0 < F_s < F_b) with
+// `vof.pieces` set, the height fraction (η − z_lo)/h_z of the level η at which the open part
+// of the cell below η holds F_s·V (bisection on exact clipped volumes); 0 in closed cells.
+void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof);
+
+// PLIC reconstruction of every interface cell from c (call equivalent_fraction first).
+void reconstruct(const Grid& g, const Apertures& ap, Vof& vof);
+
+// Labels E/S/F per cell and FF…EB per face from F_s (thesis 3.2.1).
+void relabel(const Grid& g, const Apertures& ap, Vof& vof);
+
+// One conservative geometric advection step of F_s with the face velocities u, v, w (m/s) over
+// δt (Weymouth & Yue 2010): directional sweeps (order alternating every step), fluxes from the
+// PLIC of the current fraction through the open part A_f of each face, the dilation correction
+// c₀ δt ∂u_d/∂x_d with c₀ = [c > 1/2] of the step's start, the last sweep's correction replaced by
+// minus the sum of the others so that Σ F_s V changes by round-off only (whatever the discrete
+// divergence), and bound violations redistributed conservatively to the neighbours.
+// Requires δt · |u_d| / h_d <= 1/2 in every cell for boundedness.
+void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u, const Field& v, const Field& w,
+            double dt, Vof& vof);
+
+// Σ F_s · V over the owned cells (m³), deterministic.
+double water_volume(const Grid& g, const Comm& comm, const Vof& vof);
+// min over cells of F_s and max over cells of F_s − F_b (the bound violations; <= 0 when bounded).
+double min_fraction(const Grid& g, const Comm& comm, const Vof& vof);
+double max_excess(const Grid& g, const Comm& comm, const Apertures& ap, const Vof& vof);
+
+}  // namespace sl
