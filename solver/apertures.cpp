@@ -1,0 +1,291 @@
+// Volume aperture F_b and edge apertures A_x, A_y, A_z of the cut-cell grid (thesis 3.2.1,
+// eqs. 3.9–3.10) by exact clipping of cells and faces with the union of convex solid pieces,
+// overlaps between pieces removed pairwise (inclusion–exclusion); geometry labels F/B/X.
+#include "solver/apertures.hpp"
+
+#include "solver/apertures_builder.hpp"
+
+#include <algorithm>
+#include <array>
+#include <utility>
+
+namespace sl {
+namespace {
+
+using geo::Aabb;
+using geo::ConvexPiece;
+
+// A pair of pieces whose bounds overlap: their intersection, subtracted from the sum of their
+// clipped volumes/areas. `volume` is false when the intersection has no volume (pieces that only
+// touch, e.g. adjacent canal columns); such a pair still matters for faces lying in the contact.
+struct PiecePair {
+  int a, b;
+  ConvexPiece both;
+  CellRange cells;
+  bool volume;
+};
+
+struct Prepared {
+  const std::vector<ConvexPiece>* pieces = nullptr;
+  std::vector<CellRange> cells;  // cells overlapping each piece's bounds
+  std::vector<PiecePair> pairs;
+};
+
+Prepared prepare(const Grid& g, const std::vector<ConvexPiece>& pieces) {
+  Prepared P;
+  P.pieces = &pieces;
+  P.cells.reserve(pieces.size());
+  for (const auto& p : pieces) P.cells.push_back(cells_overlapping(g, p.bounds));
+  for (std::size_t a = 0; a < pieces.size(); ++a)
+    for (std::size_t b = a + 1; b < pieces.size(); ++b) {
+      if (P.cells[a].empty() || P.cells[b].empty() || !pieces[a].bounds.overlaps(pieces[b].bounds)) continue;
+      PiecePair pp;
+      pp.a = static_cast<int>(a);
+      pp.b = static_cast<int>(b);
+      pp.both.planes = pieces[a].planes;
+      pp.both.planes.insert(pp.both.planes.end(), pieces[b].planes.begin(), pieces[b].planes.end());
+      pp.both.bounds = Aabb{pieces[a].bounds.lo.cwiseMax(pieces[b].bounds.lo), pieces[a].bounds.hi.cwiseMin(pieces[b].bounds.hi)};
+      const geo::Polyhedron I = geo::clip(pp.both);
+      if (I.empty()) continue;  // disjoint (not even touching)
+      pp.both.bounds = I.bounds();  // tight bounds of the intersection
+      pp.cells = cells_overlapping(g, pp.both.bounds);
+      pp.volume = I.volume() > 1e-13 * std::max(pp.both.bounds.volume(), 0.0) && I.volume() > 0.0;
+      P.pairs.push_back(std::move(pp));
+    }
+  return P;
+}
+
+// Is cell/face index idx inside range r? For a face of axis `axis` (>= 0) the face joins cells
+// idx and idx + e_axis, so the range is widened by one cell below along that axis.
+inline bool in_range(const CellRange& r, const std::array<int, 3>& idx, int axis) {
+  for (int d = 0; d < 3; ++d) {
+    const int lo = r.lo[d] - (d == axis ? 1 : 0);
+    if (idx[d] < lo || idx[d] > r.hi[d]) return false;
+  }
+  return true;
+}
+
+// Solid measure (volume if axis < 0, else area of the face of that axis) of the union of the
+// pieces inside `box`: Σ_i |box ∩ P_i| − Σ_{i<j} |box ∩ P_i ∩ P_j| (exact for up to two
+// mutually overlapping solids, each a union of pieces with disjoint interiors).
+double solid_measure(const Aabb& box, int axis, const std::array<int, 3>& idx, const Prepared& P) {
+  const auto& pieces = *P.pieces;
+  thread_local std::vector<double> val;
+  thread_local std::vector<int> touched;
+  if (val.size() < pieces.size()) val.assign(pieces.size(), 0.0);
+  touched.clear();
+  double s = 0.0;
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    if (!in_range(P.cells[p], idx, axis)) continue;
+    const double v = axis < 0 ? geo::clipped_volume(box, pieces[p]) : geo::clipped_area(axis, box, pieces[p]);
+    if (v > 0.0) {
+      val[p] = v;
+      touched.push_back(static_cast<int>(p));
+      s += v;
+    }
+  }
+  if (touched.size() > 1) {
+    for (const auto& pp : P.pairs) {
+      if (axis < 0 && !pp.volume) continue;
+      if (val[static_cast<std::size_t>(pp.a)] <= 0.0 || val[static_cast<std::size_t>(pp.b)] <= 0.0) continue;
+      if (!in_range(pp.cells, idx, axis)) continue;
+      s -= axis < 0 ? geo::clipped_volume(box, pp.both) : geo::clipped_area(axis, box, pp.both);
+    }
+  }
+  for (int p : touched) val[static_cast<std::size_t>(p)] = 0.0;
+  return s;
+}
+
+Aabb cell_box(const Grid& g, int i, int j, int k) {
+  return Aabb{Vec3(g.x().face(i), g.y().face(j), g.z().face(k)), Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1))};
+}
+
+// The rectangle of face `axis` with index idx (at face(idx[axis] + 1)).
+Aabb face_box(const Grid& g, int axis, const std::array<int, 3>& idx) {
+  Aabb b;
+  for (int d = 0; d < 3; ++d) {
+    if (d == axis) {
+      b.lo[d] = b.hi[d] = g.axis(d).face(idx[d] + 1);
+    } else {
+      b.lo[d] = g.axis(d).face(idx[d]);
+      b.hi[d] = g.axis(d).face(idx[d] + 1);
+    }
+  }
+  return b;
+}
+
+// Cells whose labels depend on F_b in r: r widened by one, clamped to the interior; along a
+// periodic axis, the whole axis once the widened range reaches an end (the neighbour wraps).
+CellRange label_range(const Grid& g, const CellRange& r) {
+  CellRange l;
+  if (r.empty()) return l;
+  for (int d = 0; d < 3; ++d) {
+    const int n = g.n(d);
+    l.lo[d] = std::max(r.lo[d] - 1, 0);
+    l.hi[d] = std::min(r.hi[d] + 1, n - 1);
+    if (g.axis(d).periodic() && (r.lo[d] - 1 < 0 || r.hi[d] + 1 > n - 1)) {
+      l.lo[d] = 0;
+      l.hi[d] = n - 1;
+    }
+  }
+  return l;
+}
+
+void exchange_all(const Comm& comm, Apertures& ap) {
+  comm.exchange_periodic(ap.Fb);
+  comm.exchange_periodic(ap.Ax);
+  comm.exchange_periodic(ap.Ay);
+  comm.exchange_periodic(ap.Az);
+  comm.exchange_periodic(ap.label);
+}
+
+}  // namespace
+
+CellRange cells_overlapping(const Grid& g, const Aabb& b, int pad) {
+  CellRange r;
+  if (b.empty()) return r;
+  for (int d = 0; d < 3; ++d) {
+    const Axis& a = g.axis(d);
+    if (b.hi[d] < a.lo() || b.lo[d] > a.hi()) return CellRange{};
+    r.lo[d] = std::max(a.locate(b.lo[d]) - pad, 0);
+    r.hi[d] = std::min(a.locate(b.hi[d]) + pad, a.n() - 1);
+  }
+  return r;
+}
+
+void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<ConvexPiece>& pieces,
+                          const CellRange& region, Apertures& ap) {
+  if (region.empty()) {
+    exchange_all(comm, ap);
+    return;
+  }
+  const Prepared P = prepare(g, pieces);
+  const CellRange& r = region;
+
+  // F_b = 1 − |cell ∩ solid| / |cell|
+#pragma omp parallel for collapse(2) schedule(dynamic, 4)
+  for (int k = r.lo[2]; k <= r.hi[2]; ++k)
+    for (int j = r.lo[1]; j <= r.hi[1]; ++j)
+      for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
+        const Aabb box = cell_box(g, i, j, k);
+        const double v = box.volume();
+        ap.Fb(i, j, k) = std::clamp(1.0 - solid_measure(box, -1, {i, j, k}, P) / v, 0.0, 1.0);
+      }
+
+  // A_a = 1 − |face ∩ solid| / |face| for the faces attached to the region's cells. On a
+  // non-periodic axis the domain-edge faces (index −1 and n−1) are walls and stay 0; on a
+  // periodic one faces 0..n−1 are computed and face −1 is the wrapped copy of n−1.
+  Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
+  for (int a = 0; a < 3; ++a) {
+    CellRange fr = r;
+    const int n = g.n(a);
+    const int fhi = g.axis(a).periodic() ? n - 1 : n - 2;
+    fr.lo[a] = std::max(r.lo[a] - 1, 0);
+    fr.hi[a] = std::min(r.hi[a], fhi);
+    if (fr.empty()) continue;
+    Field& Af = *A[a];
+#pragma omp parallel for collapse(2) schedule(dynamic, 4)
+    for (int k = fr.lo[2]; k <= fr.hi[2]; ++k)
+      for (int j = fr.lo[1]; j <= fr.hi[1]; ++j)
+        for (int i = fr.lo[0]; i <= fr.hi[0]; ++i) {
+          const std::array<int, 3> idx{i, j, k};
+          const Aabb f = face_box(g, a, idx);
+          const int b = (a + 1) % 3, c = (a + 2) % 3;
+          const double area = (f.hi[b] - f.lo[b]) * (f.hi[c] - f.lo[c]);
+          Af(i, j, k) = std::clamp(1.0 - solid_measure(f, a, idx, P) / area, 0.0, 1.0);
+        }
+  }
+  comm.exchange_periodic(ap.Fb);
+
+  // Labels: F if F_b >= 1/2; B if F_b < 1/2 and a face-neighbour is F; else X.
+  const CellRange l = label_range(g, r);
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int k = l.lo[2]; k <= l.hi[2]; ++k)
+    for (int j = l.lo[1]; j <= l.hi[1]; ++j)
+      for (int i = l.lo[0]; i <= l.hi[0]; ++i) {
+        if (ap.Fb(i, j, k) >= 0.5) {
+          ap.label(i, j, k) = kGeomF;
+          continue;
+        }
+        const bool nb_f = ap.Fb(i - 1, j, k) >= 0.5 || ap.Fb(i + 1, j, k) >= 0.5 || ap.Fb(i, j - 1, k) >= 0.5 ||
+                          ap.Fb(i, j + 1, k) >= 0.5 || ap.Fb(i, j, k - 1) >= 0.5 || ap.Fb(i, j, k + 1) >= 0.5;
+        ap.label(i, j, k) = nb_f ? kGeomB : kGeomX;
+      }
+  comm.exchange_periodic(ap.Ax);
+  comm.exchange_periodic(ap.Ay);
+  comm.exchange_periodic(ap.Az);
+  comm.exchange_periodic(ap.label);
+}
+
+void compute_apertures(const Grid& g, const Comm& comm, const std::vector<ConvexPiece>& pieces, Apertures& ap) {
+  if (ap.Fb.size() != g.size() || &ap.Fb.grid() != &g) ap = Apertures(g);
+  // Ghosts solid, domain-edge faces walls; the interior is overwritten below.
+  ap.Fb.fill(0.0);
+  ap.Ax.fill(0.0);
+  ap.Ay.fill(0.0);
+  ap.Az.fill(0.0);
+  ap.label.fill(kGeomX);
+  CellRange all;
+  for (int d = 0; d < 3; ++d) {
+    all.lo[d] = 0;
+    all.hi[d] = g.n(d) - 1;
+  }
+  compute_apertures_in(g, comm, pieces, all, ap);
+}
+
+ApertureBuilder::ApertureBuilder(const Grid& g, const Comm& comm, std::vector<ConvexPiece> static_pieces)
+    : g_(&g), comm_(&comm), static_pieces_(std::move(static_pieces)), static_(g) {
+  compute_apertures(g, comm, static_pieces_, static_);
+  current_ = static_;
+}
+
+void ApertureBuilder::restore(const CellRange& r) {
+  Apertures& ap = current_;
+  if (r.empty()) return;
+  const CellRange l = label_range(*g_, r);
+  for (int k = l.lo[2] - 1; k <= l.hi[2]; ++k)
+    for (int j = l.lo[1] - 1; j <= l.hi[1]; ++j)
+      for (int i = l.lo[0] - 1; i <= l.hi[0]; ++i) {
+        const bool cell = i >= l.lo[0] && j >= l.lo[1] && k >= l.lo[2];
+        const std::size_t n = g_->idx(i, j, k);
+        if (cell) {
+          ap.Fb[n] = static_.Fb[n];
+          ap.label[n] = static_.label[n];
+        }
+        // face a with index (i,j,k) is attached to a cell of l if idx ∈ l widened below along a
+        if (j >= l.lo[1] && k >= l.lo[2]) ap.Ax[n] = static_.Ax[n];
+        if (i >= l.lo[0] && k >= l.lo[2]) ap.Ay[n] = static_.Ay[n];
+        if (i >= l.lo[0] && j >= l.lo[1]) ap.Az[n] = static_.Az[n];
+      }
+}
+
+const Apertures& ApertureBuilder::update(const std::vector<ConvexPiece>& moving) {
+  restore(last_region_);
+  CellRange r;
+  bool first = true;
+  for (const auto& p : moving) {
+    const CellRange c = cells_overlapping(*g_, p.bounds, 1);
+    if (c.empty()) continue;
+    if (first) {
+      r = c;
+      first = false;
+    } else {
+      for (int d = 0; d < 3; ++d) {
+        r.lo[d] = std::min(r.lo[d], c.lo[d]);
+        r.hi[d] = std::max(r.hi[d], c.hi[d]);
+      }
+    }
+  }
+  std::vector<ConvexPiece> all;
+  if (!r.empty()) {
+    all.reserve(static_pieces_.size() + moving.size());
+    all = static_pieces_;
+    all.insert(all.end(), moving.begin(), moving.end());
+  }
+  compute_apertures_in(*g_, *comm_, all, r, current_);
+  last_region_ = r;
+  last_cells_ = r.count();
+  return current_;
+}
+
+}  // namespace sl

@@ -1,0 +1,54 @@
+// Apertures of a static solid (canal, quays) cached once, plus moving solids (the hull) placed
+// every time step: only the cells and faces within the moving pieces' bounding boxes (at the
+// previous and the new pose) are recomputed (thesis 3.2.1; DESIGN.md step 2).
+#pragma once
+#include "solver/apertures.hpp"
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+namespace sl {
+
+// Index range of cells [lo, hi] (inclusive) per axis; empty if any hi < lo.
+struct CellRange {
+  std::array<int, 3> lo{0, 0, 0}, hi{-1, -1, -1};
+  bool empty() const { return hi[0] < lo[0] || hi[1] < lo[1] || hi[2] < lo[2]; }
+  std::size_t count() const {
+    return empty() ? 0 : static_cast<std::size_t>(hi[0] - lo[0] + 1) * (hi[1] - lo[1] + 1) * (hi[2] - lo[2] + 1);
+  }
+};
+
+// Cells (interior only) whose boxes overlap `b`, widened by `pad` cells.
+CellRange cells_overlapping(const Grid& g, const geo::Aabb& b, int pad = 0);
+
+// Recompute F_b, A_x, A_y, A_z in the cells/faces of `region` (interior cells; faces attached to
+// them) and the labels of `region` widened by one cell, for the solid `pieces`; the rest of `ap`
+// is left as it is. Ghosts of periodic directions are refreshed. compute_apertures is this on
+// the whole grid after resetting ghosts and walls.
+void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<geo::ConvexPiece>& pieces,
+                          const CellRange& region, Apertures& ap);
+
+// Owns the apertures it updates (so that it knows which cells the previous pose touched).
+class ApertureBuilder {
+ public:
+  ApertureBuilder(const Grid& g, const Comm& comm, std::vector<geo::ConvexPiece> static_pieces);
+  // Apertures of static ∪ moving: the neighbourhoods of the previous and the new moving pieces
+  // are recomputed, everything else is the static cache. Returns apertures().
+  const Apertures& update(const std::vector<geo::ConvexPiece>& moving);
+  const Apertures& apertures() const { return current_; }
+  const Apertures& static_apertures() const { return static_; }
+  const std::vector<geo::ConvexPiece>& static_pieces() const { return static_pieces_; }
+  std::size_t last_recomputed_cells() const { return last_cells_; }
+
+ private:
+  void restore(const CellRange& r);
+  const Grid* g_;
+  const Comm* comm_;
+  std::vector<geo::ConvexPiece> static_pieces_;
+  Apertures static_, current_;
+  CellRange last_region_;
+  std::size_t last_cells_ = 0;
+};
+
+}  // namespace sl
