@@ -1,9 +1,4 @@
-// sidelaunch: command-line entry point (check | run | presets | preset).
-#include <iostream>
+// sidelaunch: command-line entry point (check | run | presets | preset | keys); see app/cli.hpp.
+#include "app/cli.hpp"
 
-#include "app/version.hpp"
-
-int main() {
-  std::cout << sl::version_string() << "\n";
-  return 0;
-}
+int main(int argc, char** argv) { return sl::cli_main(argc, argv); }

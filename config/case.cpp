@@ -1,0 +1,715 @@
+// Case-file loading: TOML (toml++) against the schema, --set overrides, defaults (literal and
+// derived), and cross-key checks of the scenario geometry of thesis Appendix A (Figure A.2).
+// Every problem becomes a Diagnostic with the key, the file and the line; all are reported together.
+#include "config/case.hpp"
+
+#include "config/presets.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace sl::config {
+
+// ---- formatting ------------------------------------------------------------------------------
+
+std::string Diagnostic::format() const {
+  std::ostringstream o;
+  o << file;
+  if (line > 0) {
+    o << ":" << line;
+    if (column > 0) o << ":" << column;
+  }
+  o << ": " << (level == Level::Error ? "error" : "warning") << ": ";
+  if (!key.empty()) o << key << ": ";
+  o << message;
+  return o.str();
+}
+
+int LoadResult::errors() const {
+  return static_cast<int>(std::count_if(diagnostics.begin(), diagnostics.end(),
+                                        [](const Diagnostic& d) { return d.level == Diagnostic::Level::Error; }));
+}
+
+std::string LoadResult::report() const {
+  std::string s;
+  for (const auto& d : diagnostics) s += d.format() + "\n";
+  return s;
+}
+
+namespace {
+
+std::string fmt_double(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest form that round-trips
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  // TOML needs a digit before the exponent's mantissa point: "1e-06" is fine, "1.0" too.
+  return s;
+}
+
+std::string quote(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) {
+    switch (ch) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default: o += ch;
+    }
+  }
+  return o + "\"";
+}
+
+std::string fmt_list(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + fmt_double(v[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+std::string to_toml(const Value& v) {
+  struct V {
+    std::string operator()(double d) const { return fmt_double(d); }
+    std::string operator()(std::int64_t i) const { return std::to_string(i); }
+    std::string operator()(bool b) const { return b ? "true" : "false"; }
+    std::string operator()(const std::string& s) const { return quote(s); }
+    std::string operator()(const std::vector<double>& l) const { return fmt_list(l); }
+    std::string operator()(const std::vector<std::vector<double>>& l) const {
+      std::string s = "[";
+      for (std::size_t i = 0; i < l.size(); ++i) s += (i ? ", " : "") + fmt_list(l[i]);
+      return s + "]";
+    }
+    std::string operator()(const std::vector<std::string>& l) const {
+      std::string s = "[";
+      for (std::size_t i = 0; i < l.size(); ++i) s += (i ? ", " : "") + quote(l[i]);
+      return s + "]";
+    }
+  };
+  return std::visit(V{}, v);
+}
+
+// ---- Case ------------------------------------------------------------------------------------
+
+const Value& Case::value(std::string_view key) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) throw std::logic_error("sl::config::Case: no key '" + std::string(key) + "'");
+  return it->second;
+}
+
+const Origin& Case::origin(std::string_view key) const {
+  static const Origin none{};
+  auto it = origins_.find(key);
+  return it == origins_.end() ? none : it->second;
+}
+
+bool Case::given(std::string_view key) const {
+  const auto k = origin(key).kind;
+  return k == Origin::Kind::File || k == Origin::Kind::Set;
+}
+
+namespace {
+template <class T>
+const T& get_as(const Case& c, std::string_view key, const char* what) {
+  const T* p = std::get_if<T>(&c.value(key));
+  if (!p) throw std::logic_error("sl::config::Case: key '" + std::string(key) + "' is not " + what);
+  return *p;
+}
+}  // namespace
+
+double Case::f(std::string_view key) const { return get_as<double>(*this, key, "a float"); }
+std::int64_t Case::i(std::string_view key) const { return get_as<std::int64_t>(*this, key, "an integer"); }
+bool Case::b(std::string_view key) const { return get_as<bool>(*this, key, "a boolean"); }
+const std::string& Case::s(std::string_view key) const { return get_as<std::string>(*this, key, "a string"); }
+const std::vector<double>& Case::list(std::string_view key) const {
+  return get_as<std::vector<double>>(*this, key, "an array of floats");
+}
+const std::vector<std::vector<double>>& Case::vecs(std::string_view key) const {
+  return get_as<std::vector<std::vector<double>>>(*this, key, "an array of arrays");
+}
+const std::vector<std::string>& Case::strings(std::string_view key) const {
+  return get_as<std::vector<std::string>>(*this, key, "an array of strings");
+}
+
+void Case::set(std::string_view key, Value v, Origin o) {
+  values_.insert_or_assign(std::string(key), std::move(v));
+  origins_.insert_or_assign(std::string(key), std::move(o));
+}
+
+std::string Case::canonical_toml() const {
+  std::ostringstream o;
+  o << "# sidelaunch case '" << name_ << "' (from " << source_ << "), resolved: every key, defaults filled.\n";
+  for (const auto& s : overrides_) o << "# --set " << s << "\n";
+  std::string_view sec;
+  for (const auto& d : schema()) {
+    if (d.section() != sec) {
+      sec = d.section();
+      o << "\n[" << sec << "]\n";
+    }
+    o << d.name() << " = " << to_toml(value(d.key)) << "  #";
+    if (!d.unit.empty() && d.unit != "1") o << " [" << d.unit << "]";
+    o << " " << d.help;
+    if (origin(d.key).kind == Origin::Kind::Derived) o << " (derived: " << d.derive_text << ")";
+    if (origin(d.key).kind == Origin::Kind::Default) o << " (default)";
+    o << "\n";
+  }
+  return o.str();
+}
+
+// ---- loading ---------------------------------------------------------------------------------
+
+struct CaseLoader {
+  Case c;
+  std::vector<Diagnostic> diags;
+
+  void init(const std::string& name, const std::string& file, const std::vector<std::string>& overrides) {
+    c.name_ = name;
+    c.source_ = file;
+    c.overrides_ = overrides;
+  }
+
+  void add(Diagnostic::Level lv, const std::string& file, int line, int col, std::string key, std::string msg) {
+    diags.push_back({lv, file, line, col, std::move(key), std::move(msg)});
+  }
+  void error(const std::string& file, int line, int col, std::string key, std::string msg) {
+    add(Diagnostic::Level::Error, file, line, col, std::move(key), std::move(msg));
+  }
+
+  static std::string expects(const KeyDecl& d) {
+    std::string s = "expects ";
+    switch (d.type) {
+      case Type::Float: s += "a float"; break;
+      case Type::Int: s += "an integer"; break;
+      case Type::Bool: s += "a boolean (true or false)"; break;
+      case Type::String: s += "a string"; break;
+      case Type::Enum: s += "a string"; break;
+      case Type::FloatList: s += "an array of floats"; break;
+      case Type::VecList: s += "an array of arrays of " + std::to_string(d.width) + " floats"; break;
+      case Type::EnumList: s += "an array of strings"; break;
+    }
+    if (!d.unit.empty() && d.unit != "1") s += " in " + std::string(d.unit);
+    if (!d.choices.empty()) {
+      s += ", one of";
+      for (auto ch : d.choices) s += " \"" + std::string(ch) + "\"";
+    }
+    return s;
+  }
+
+  static std::string node_type(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::table: return "a table";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::string: return "the string \"" + n.as_string()->get() + "\"";
+      case toml::node_type::integer: return "the integer " + std::to_string(n.as_integer()->get());
+      case toml::node_type::floating_point: return "the float " + fmt_double(n.as_floating_point()->get());
+      case toml::node_type::boolean: return n.as_boolean()->get() ? "true" : "false";
+      case toml::node_type::date: return "a date";
+      case toml::node_type::time: return "a time";
+      case toml::node_type::date_time: return "a date-time";
+      default: return "nothing";
+    }
+  }
+
+  static std::optional<double> number(const toml::node& n) {
+    if (auto* fl = n.as_floating_point()) return fl->get();
+    if (auto* in = n.as_integer()) return static_cast<double>(in->get());
+    return std::nullopt;
+  }
+
+  static bool check_range(const KeyDecl& d, double v, std::string& why) {
+    if (std::isnan(v)) {
+      why = "is nan";
+      return false;
+    }
+    if (!d.range.contains(v)) {
+      why = "value " + fmt_double(v) + " is out of range " + d.range.describe();
+      if (d.range.lo == 0.0 && (v < 0.0 || (d.range.lo_open && v == 0.0)))
+        why += (d.range.lo_open ? ": it must be positive" : ": it must not be negative");
+      return false;
+    }
+    return true;
+  }
+
+  static std::string enum_hint(const KeyDecl& d, const std::string& v) {
+    std::string h = closest(v, d.choices);
+    return h.empty() ? std::string() : "; did you mean \"" + h + "\"?";
+  }
+
+  // Convert a TOML node to the declared type; on failure return nullopt and the reason.
+  static std::optional<Value> convert(const KeyDecl& d, const toml::node& n, std::string& why) {
+    auto bad = [&]() -> std::optional<Value> {
+      why = expects(d) + ", got " + node_type(n);
+      return std::nullopt;
+    };
+    switch (d.type) {
+      case Type::Float: {
+        auto v = number(n);
+        if (!v) return bad();
+        if (!check_range(d, *v, why)) return std::nullopt;
+        return Value(*v);
+      }
+      case Type::Int: {
+        auto* in = n.as_integer();
+        if (!in) return bad();
+        const auto v = in->get();
+        if (!check_range(d, static_cast<double>(v), why)) return std::nullopt;
+        return Value(static_cast<std::int64_t>(v));
+      }
+      case Type::Bool: {
+        auto* b = n.as_boolean();
+        if (!b) return bad();
+        return Value(b->get());
+      }
+      case Type::String: {
+        auto* s = n.as_string();
+        if (!s) return bad();
+        return Value(s->get());
+      }
+      case Type::Enum: {
+        auto* s = n.as_string();
+        if (!s) return bad();
+        if (std::find(d.choices.begin(), d.choices.end(), s->get()) == d.choices.end()) {
+          why = "\"" + s->get() + "\" is not allowed: " + expects(d) + enum_hint(d, s->get());
+          return std::nullopt;
+        }
+        return Value(s->get());
+      }
+      case Type::FloatList: {
+        auto* a = n.as_array();
+        if (!a) return bad();
+        std::vector<double> out;
+        for (std::size_t k = 0; k < a->size(); ++k) {
+          auto v = number(*a->get(k));
+          if (!v) {
+            why = expects(d) + ", element " + std::to_string(k) + " is " + node_type(*a->get(k));
+            return std::nullopt;
+          }
+          if (!check_range(d, *v, why)) return std::nullopt;
+          out.push_back(*v);
+        }
+        if (d.width > 0 && out.size() != static_cast<std::size_t>(d.width)) {
+          why = expects(d) + " of length " + std::to_string(d.width) + ", got " + std::to_string(out.size());
+          return std::nullopt;
+        }
+        return Value(std::move(out));
+      }
+      case Type::VecList: {
+        auto* a = n.as_array();
+        if (!a) return bad();
+        std::vector<std::vector<double>> out;
+        for (std::size_t k = 0; k < a->size(); ++k) {
+          auto* row = a->get(k)->as_array();
+          if (!row || row->size() != static_cast<std::size_t>(d.width)) {
+            why = expects(d) + ", element " + std::to_string(k) + " is " + node_type(*a->get(k)) +
+                  (row ? " of length " + std::to_string(row->size()) : std::string());
+            return std::nullopt;
+          }
+          std::vector<double> r;
+          for (std::size_t q = 0; q < row->size(); ++q) {
+            auto v = number(*row->get(q));
+            if (!v) {
+              why = expects(d) + ", element [" + std::to_string(k) + "][" + std::to_string(q) + "] is " +
+                    node_type(*row->get(q));
+              return std::nullopt;
+            }
+            r.push_back(*v);
+          }
+          out.push_back(std::move(r));
+        }
+        return Value(std::move(out));
+      }
+      case Type::EnumList: {
+        auto* a = n.as_array();
+        if (!a) return bad();
+        std::vector<std::string> out;
+        for (std::size_t k = 0; k < a->size(); ++k) {
+          auto* s = a->get(k)->as_string();
+          if (!s) {
+            why = expects(d) + ", element " + std::to_string(k) + " is " + node_type(*a->get(k));
+            return std::nullopt;
+          }
+          if (!d.choices.empty() && std::find(d.choices.begin(), d.choices.end(), s->get()) == d.choices.end()) {
+            why = "element \"" + s->get() + "\" is not allowed: " + expects(d) + enum_hint(d, s->get());
+            return std::nullopt;
+          }
+          if (std::find(out.begin(), out.end(), s->get()) != out.end()) {
+            why = "element \"" + s->get() + "\" appears twice";
+            return std::nullopt;
+          }
+          out.push_back(s->get());
+        }
+        return Value(std::move(out));
+      }
+    }
+    return bad();
+  }
+
+  static std::vector<std::string_view> keys_of_section(std::string_view sec) {
+    std::vector<std::string_view> out;
+    for (const auto& d : schema())
+      if (d.section() == sec) out.push_back(d.name());
+    return out;
+  }
+
+  std::string unknown_key_hint(std::string_view sec, std::string_view name) {
+    const std::string near = closest(name, keys_of_section(sec));
+    if (!near.empty()) return "; did you mean '" + std::string(sec) + "." + near + "'?";
+    // A descriptive word for a key ("length" for l_v), possibly misspelt.
+    std::vector<std::string_view> words;
+    for (const auto& [alias, key] : key_aliases())
+      if (alias.substr(0, alias.find('.')) == sec) words.push_back(alias.substr(alias.find('.') + 1));
+    const std::string word = closest(name, words);
+    if (!word.empty())
+      for (const auto& [alias, key] : key_aliases())
+        if (alias == std::string(sec) + "." + word) return "; did you mean '" + std::string(key) + "'?";
+    // The same (or a close) name in another section?
+    std::vector<std::string_view> all;
+    for (const auto& d : schema()) all.push_back(d.key);
+    const std::string other = closest(std::string(sec) + "." + std::string(name), all);
+    if (!other.empty()) return "; did you mean '" + other + "'?";
+    for (const auto& d : schema())
+      if (edit_distance(d.name(), name) <= 1) return "; did you mean '" + std::string(d.key) + "'?";
+    return "; the keys of [" + std::string(sec) + "] are listed by `sidelaunch keys`";
+  }
+
+  void read_file(std::string_view text, const std::string& file) {
+    toml::table root;
+    try {
+      root = toml::parse(text, file);
+    } catch (const toml::parse_error& e) {
+      error(file, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column), "",
+            "malformed TOML: " + std::string(e.description()));
+      return;
+    }
+    const auto secs = sections();
+    for (auto&& [k, node] : root) {
+      const std::string sec(k.str());
+      const int line = static_cast<int>(k.source().begin.line), col = static_cast<int>(k.source().begin.column);
+      auto* tbl = node.as_table();
+      if (!tbl) {
+        std::string hint;
+        for (const auto& d : schema())
+          if (d.name() == sec) {
+            hint = "; did you mean '" + std::string(d.key) + "' (under [" + std::string(d.section()) + "])?";
+            break;
+          }
+        error(file, line, col, sec, "a key outside any section; every key belongs to a section such as [vessel]" + hint);
+        continue;
+      }
+      if (std::find(secs.begin(), secs.end(), sec) == secs.end()) {
+        const std::string near = closest(sec, secs);
+        error(file, line, col, "[" + sec + "]",
+              "unknown section" + (near.empty() ? std::string() : "; did you mean [" + near + "]?"));
+        continue;
+      }
+      for (auto&& [kk, v] : *tbl) {
+        const std::string name(kk.str());
+        const std::string full = sec + "." + name;
+        const int kl = static_cast<int>(kk.source().begin.line), kc = static_cast<int>(kk.source().begin.column);
+        const KeyDecl* d = find_decl(full);
+        if (!d) {
+          error(file, kl, kc, full, "unknown key" + unknown_key_hint(sec, name));
+          continue;
+        }
+        std::string why;
+        auto val = convert(*d, v, why);
+        if (!val) {
+          error(file, kl, kc, full, why);
+          continue;
+        }
+        c.set(full, std::move(*val), Origin{Origin::Kind::File, file, kl, kc});
+      }
+    }
+  }
+
+  void apply_override(const std::string& arg) {
+    const std::string where = "--set " + arg;
+    const auto eq = arg.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      error(where, 0, 0, "", "expected --set section.key=value");
+      return;
+    }
+    auto trim = [](std::string s) {
+      const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+      return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+    };
+    const std::string key = trim(arg.substr(0, eq)), text = trim(arg.substr(eq + 1));
+    const KeyDecl* d = find_decl(key);
+    if (!d) {
+      const auto dot = key.find('.');
+      if (dot == std::string::npos) {
+        std::vector<std::string_view> all;
+        for (const auto& dd : schema()) all.push_back(dd.key);
+        const std::string near = closest(key, all);
+        error(where, 0, 0, key,
+              "unknown key (write section.key)" + (near.empty() ? std::string() : "; did you mean '" + near + "'?"));
+      } else {
+        const std::string sec = key.substr(0, dot), name = key.substr(dot + 1);
+        const auto secs = sections();
+        if (std::find(secs.begin(), secs.end(), sec) == secs.end()) {
+          const std::string near = closest(sec, secs);
+          error(where, 0, 0, key,
+                "unknown section [" + sec + "]" + (near.empty() ? std::string() : "; did you mean [" + near + "]?"));
+        } else {
+          error(where, 0, 0, key, "unknown key" + unknown_key_hint(sec, name));
+        }
+      }
+      return;
+    }
+    std::optional<Value> val;
+    std::string why;
+    toml::table t;
+    bool parsed = false;
+    try {
+      t = toml::parse("v = " + text, where);
+      parsed = t.get("v") != nullptr;
+    } catch (const toml::parse_error&) {
+      parsed = false;
+    }
+    if (parsed) {
+      val = convert(*d, *t.get("v"), why);
+    } else if (d->type == Type::String || d->type == Type::Enum) {
+      // Bare words are strings: --set numerics.convection=central.
+      toml::value<std::string> s(text);
+      val = convert(*d, s, why);
+    } else {
+      why = expects(*d) + ", got '" + text + "'";
+    }
+    if (!val) {
+      error(where, 0, 0, key, why);
+      return;
+    }
+    c.set(key, std::move(*val), Origin{Origin::Kind::Set, where, 0, 0});
+  }
+
+  void fill_defaults(const std::string& file) {
+    for (const auto& d : schema())
+      if (c.values_.find(d.key) == c.values_.end() && !d.derive) c.set(d.key, d.dflt, Origin{Origin::Kind::Default, file, 0, 0});
+    for (const auto& d : schema()) {
+      if (c.values_.find(d.key) != c.values_.end()) continue;
+      Value v = d.derive(c);
+      if (const double* x = std::get_if<double>(&v)) {
+        std::string why;
+        if (!check_range(d, *x, why))
+          error(file, 0, 0, std::string(d.key), "derived value (" + std::string(d.derive_text) + ") " + why + "; set it explicitly");
+      }
+      c.set(d.key, std::move(v), Origin{Origin::Kind::Derived, file, 0, 0});
+    }
+  }
+
+  // Where to point a diagnostic about `key`: its line in the file, its --set, or the file.
+  void at(Diagnostic::Level lv, const std::string& file, const std::string& key, const std::string& msg) {
+    const Origin& o = c.origin(key);
+    if (o.kind == Origin::Kind::File || o.kind == Origin::Kind::Set)
+      add(lv, o.file, o.line, o.column, key, msg);
+    else
+      add(lv, file, 0, 0, key, msg + (o.kind == Origin::Kind::Derived ? " (derived default)" : " (default)"));
+  }
+  // A diagnostic about two keys is put at whichever of them the user gave (the later line).
+  void at2(Diagnostic::Level lv, const std::string& file, const std::string& k1, const std::string& k2,
+           const std::string& msg) {
+    const bool g1 = c.given(k1), g2 = c.given(k2);
+    std::string k = k1;
+    if (g2 && (!g1 || c.origin(k2).kind == Origin::Kind::Set ||
+               (c.origin(k1).kind == Origin::Kind::File && c.origin(k2).line > c.origin(k1).line)))
+      k = k2;
+    at(lv, file, k, msg);
+  }
+
+  void cross_checks(const std::string& file) {
+    using L = Diagnostic::Level;
+    const auto E = L::Error, W = L::Warning;
+    auto F = [&](const char* k) { return c.f(k); };
+    auto v = [](double x) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.6g", x);
+      return std::string(b);
+    };
+    // Vessel: G inside the hull.
+    if (F("vessel.KG") >= F("vessel.h_v"))
+      at2(E, file, "vessel.KG", "vessel.h_v",
+          "the centre of gravity (vessel.KG = " + v(F("vessel.KG")) + " m) must lie below the deck (vessel.h_v = " +
+              v(F("vessel.h_v")) + " m)");
+    if (std::abs(F("vessel.IG")) >= 0.5 * F("vessel.l_v"))
+      at2(E, file, "vessel.IG", "vessel.l_v", "|vessel.IG| must be less than half the vessel length vessel.l_v");
+    if (std::abs(F("vessel.JG")) >= 0.5 * F("vessel.b_v"))
+      at2(E, file, "vessel.JG", "vessel.b_v", "|vessel.JG| must be less than half the beam vessel.b_v");
+    // Vessel in the canal.
+    if (F("vessel.b_v") >= F("canal.b_c"))
+      at2(E, file, "vessel.b_v", "canal.b_c",
+          "the vessel (vessel.b_v = " + v(F("vessel.b_v")) + " m) is wider than the canal (canal.b_c = " +
+              v(F("canal.b_c")) + " m)");
+    if (!c.is_2d() && F("vessel.l_v") > F("canal.l_c"))
+      at2(E, file, "vessel.l_v", "canal.l_c", "the vessel is longer than the canal (canal.l_c)");
+    const double displaced = F("fluid.rho") * F("vessel.l_v") * F("vessel.b_v") * F("vessel.h_v");
+    if (F("vessel.m") >= displaced)
+      at(W, file, "vessel.m",
+         "the vessel (" + v(F("vessel.m")) + " kg) is heavier than the water its hull can displace (" + v(displaced) +
+             " kg): it will sink");
+    if (F("sleigh.b_s") > F("vessel.b_v") + 1e-12)
+      at2(W, file, "sleigh.b_s", "vessel.b_v", "the sleigh is wider than the vessel");
+    // Canal: taluses fit, water below the quays.
+    if (F("canal.h_lwt") > F("canal.h_lc"))
+      at2(E, file, "canal.h_lwt", "canal.h_lc", "the left talus is higher than the left quay (canal.h_lc)");
+    if (F("canal.h_rwt") > F("canal.h_rc"))
+      at2(E, file, "canal.h_rwt", "canal.h_rc", "the right talus is higher than the right quay (canal.h_rc)");
+    if (F("canal.b_lwt") + F("canal.b_rwt") > F("canal.b_c"))
+      at2(E, file, "canal.b_lwt", "canal.b_rwt", "the taluses (canal.b_lwt + canal.b_rwt) are wider than the canal (canal.b_c)");
+    if (F("canal.h_w") > F("canal.h_lc") && F("canal.h_w") > F("canal.h_rc"))
+      at(E, file, "canal.h_w",
+         "the water (canal.h_w = " + v(F("canal.h_w")) + " m) is deeper than the canal: it stands above both quays (canal.h_lc = " +
+             v(F("canal.h_lc")) + " m, canal.h_rc = " + v(F("canal.h_rc")) + " m)");
+    else if (F("canal.h_w") > F("canal.h_lc"))
+      at2(W, file, "canal.h_w", "canal.h_lc",
+          "the water (canal.h_w = " + v(F("canal.h_w")) + " m) stands above the left quay (canal.h_lc = " +
+              v(F("canal.h_lc")) + " m): the quay is submerged");
+    else if (F("canal.h_w") > F("canal.h_rc"))
+      at2(W, file, "canal.h_w", "canal.h_rc", "the water stands above the right quay (canal.h_rc): the quay is submerged");
+    if (c.given("sleigh.alpha") && F("canal.b_lk") > 0.0) {
+      const double a = std::atan2(F("canal.h_lk"), F("canal.b_lk"));
+      if (std::abs(a - F("sleigh.alpha")) > 1e-3)
+        at(W, file, "sleigh.alpha",
+           "differs from the left slope's angle atan(canal.h_lk/canal.b_lk) = " + v(a) + " rad");
+    }
+    // Domain and grid.
+    const char* lo[3] = {"grid.x_lo", "grid.y_lo", "grid.z_lo"};
+    const char* hi[3] = {"grid.x_hi", "grid.y_hi", "grid.z_hi"};
+    bool domain_ok = true;
+    for (int d = 0; d < 3; ++d)
+      if (!(F(lo[d]) < F(hi[d]))) {
+        at2(E, file, lo[d], hi[d], std::string("the domain is empty: ") + lo[d] + " must be less than " + hi[d]);
+        domain_ok = false;
+      }
+    if (!domain_ok) return;
+    const double water_top = F("canal.h_w") - F("canal.h_lc");
+    if (F("grid.z_lo") > -F("canal.h_lc") + 1e-12)
+      at2(E, file, "grid.z_lo", "canal.h_lc", "the domain bottom (grid.z_lo = " + v(F("grid.z_lo")) +
+                                                  " m) lies above the canal bottom (-canal.h_lc = " + v(-F("canal.h_lc")) + " m)");
+    if (water_top >= F("grid.z_hi"))
+      at2(E, file, "canal.h_w", "grid.z_hi",
+          "the water (canal.h_w = " + v(F("canal.h_w")) + " m, surface at z = " + v(water_top) +
+              " m) is deeper than the domain (grid.z_hi = " + v(F("grid.z_hi")) + " m)");
+    if (F("grid.y_hi") < F("canal.b_c") - 1e-12 && F("grid.y_hi") <= F("initial.Y0") + 0.5 * F("vessel.b_v"))
+      at(E, file, "grid.y_hi", "the domain ends before the vessel's far side");
+    if (F("grid.y_lo") > F("initial.Y0") - 0.5 * F("vessel.b_v") + 1e-12)
+      at2(E, file, "grid.y_lo", "initial.Y0",
+          "the vessel at its start position (initial.Y0 - vessel.b_v/2 = " + v(F("initial.Y0") - 0.5 * F("vessel.b_v")) +
+              " m) sticks out of the domain (grid.y_lo = " + v(F("grid.y_lo")) + " m)");
+    const double keel = F("canal.h_lk") + F("initial.Z0") - F("vessel.KG");
+    if (keel + F("vessel.h_v") > F("grid.z_hi"))
+      at(E, file, "grid.z_hi", "the vessel's deck at its start position (z = " + v(keel + F("vessel.h_v")) +
+                                   " m) is above the domain top");
+    if (!c.is_2d() && F("grid.x_hi") - F("grid.x_lo") < F("vessel.l_v"))
+      at2(E, file, "grid.x_lo", "grid.x_hi", "the domain is shorter along x than the vessel (vessel.l_v)");
+    // Resolution: the hull must span at least 2 cells in y and z (mean spacing).
+    const double dy = (F("grid.y_hi") - F("grid.y_lo")) / static_cast<double>(c.i("grid.ny"));
+    const double dz = (F("grid.z_hi") - F("grid.z_lo")) / static_cast<double>(c.i("grid.nz"));
+    if (F("vessel.b_v") < 2.0 * dy)
+      at(E, file, "grid.ny", "grid too small: the vessel's beam spans " + v(F("vessel.b_v") / dy) + " cells (need >= 2)");
+    if (F("vessel.h_v") < 2.0 * dz)
+      at(E, file, "grid.nz", "grid too small: the vessel's height spans " + v(F("vessel.h_v") / dz) + " cells (need >= 2)");
+    if (!c.is_2d()) {
+      const double dx = (F("grid.x_hi") - F("grid.x_lo")) / static_cast<double>(c.i("grid.nx"));
+      if (F("vessel.l_v") < 2.0 * dx)
+        at(E, file, "grid.nx", "grid too small: the vessel's length spans " + v(F("vessel.l_v") / dx) + " cells (need >= 2)");
+    }
+    const double cells = static_cast<double>(c.i("grid.nx")) * static_cast<double>(c.i("grid.ny")) *
+                         static_cast<double>(c.i("grid.nz"));
+    if (cells > 2.0e9) at(E, file, "grid.nx", "the grid has more than 2e9 cells");
+    // Points and boxes inside the domain.
+    auto inside = [&](double x, double y, double z) {
+      return x >= F("grid.x_lo") && x <= F("grid.x_hi") && y >= F("grid.y_lo") && y <= F("grid.y_hi") &&
+             z >= F("grid.z_lo") && z <= F("grid.z_hi");
+    };
+    const auto& pts = c.vecs("probes.points");
+    for (std::size_t k = 0; k < pts.size(); ++k)
+      if (!inside(pts[k][0], pts[k][1], pts[k][2]))
+        at(E, file, "probes.points", "point " + std::to_string(k) + " " + fmt_list(pts[k]) + " lies outside the domain");
+    const auto& boxes = c.vecs("water.boxes");
+    for (std::size_t k = 0; k < boxes.size(); ++k) {
+      const auto& b = boxes[k];
+      if (!(b[0] < b[1] && b[2] < b[3] && b[4] < b[5]))
+        at(E, file, "water.boxes", "box " + std::to_string(k) + " " + fmt_list(b) + " is empty (need x0<x1, y0<y1, z0<z1)");
+      else if (!inside(b[0], b[2], b[4]) || !inside(b[1], b[3], b[5]))
+        at(E, file, "water.boxes", "box " + std::to_string(k) + " " + fmt_list(b) + " reaches outside the domain");
+    }
+    // Numerics and output.
+    if (F("numerics.dt_initial") > F("numerics.dt_max"))
+      at2(E, file, "numerics.dt_initial", "numerics.dt_max", "numerics.dt_initial must not exceed numerics.dt_max");
+    if (F("output.interval") > F("run.t_end"))
+      at2(W, file, "output.interval", "run.t_end", "the output interval is longer than the run: only the initial state is written");
+    if (c.strings("output.fields").empty()) at(W, file, "output.fields", "no fields are written");
+  }
+};
+
+LoadResult parse_case(std::string_view text, const std::string& file, const std::string& name,
+                      const std::vector<std::string>& overrides) {
+  CaseLoader L;
+  L.init(name, file, overrides);
+  L.read_file(text, file);
+  for (const auto& o : overrides) L.apply_override(o);
+  LoadResult r;
+  const bool malformed = !L.diags.empty() && L.diags.front().message.rfind("malformed TOML", 0) == 0;
+  if (!malformed) {
+    L.fill_defaults(file);
+    L.cross_checks(file);
+  }
+  r.diagnostics = std::move(L.diags);
+  if (r.errors() == 0) r.value = std::move(L.c);
+  // Errors first, then warnings; within each, the case file's in line order, then the --set ones.
+  auto group = [&](const Diagnostic& d) { return d.file == file ? 0 : (d.file.rfind("--set ", 0) == 0 ? 1 : 2); };
+  std::stable_sort(r.diagnostics.begin(), r.diagnostics.end(), [&](const Diagnostic& a, const Diagnostic& b) {
+    if (a.level != b.level) return a.level == Diagnostic::Level::Error;
+    if (group(a) != group(b)) return group(a) < group(b);
+    if (group(a) != 0) return false;
+    const int la = a.line > 0 ? a.line : 1 << 30, lb = b.line > 0 ? b.line : 1 << 30;
+    return la != lb ? la < lb : a.column < b.column;
+  });
+  return r;
+}
+
+LoadResult load_case(const std::string& case_arg, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_regular_file(case_arg, ec)) {
+    std::ifstream in(case_arg, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (!in && !in.eof()) {
+      LoadResult r;
+      r.diagnostics.push_back({Diagnostic::Level::Error, case_arg, 0, 0, "", "cannot read the file"});
+      return r;
+    }
+    return parse_case(ss.str(), case_arg, fs::path(case_arg).stem().string(), overrides);
+  }
+  if (const Preset* p = find_preset(case_arg))
+    return parse_case(p->text, "preset " + std::string(p->name), std::string(p->name), overrides);
+  LoadResult r;
+  std::string msg;
+  if (fs::exists(case_arg, ec)) {
+    msg = "is not a regular file";
+  } else {
+    std::vector<std::string_view> names;
+    for (const auto& p : presets()) names.push_back(p.name);
+    const std::string near = closest(case_arg, names);
+    msg = "no such file, and no built-in preset of that name";
+    if (!near.empty() && case_arg.find('/') == std::string::npos && case_arg.find('.') == std::string::npos)
+      msg += "; did you mean the preset '" + near + "'?";
+    msg += " (`sidelaunch presets` lists the presets)";
+  }
+  r.diagnostics.push_back({Diagnostic::Level::Error, case_arg, 0, 0, "", msg});
+  return r;
+}
+
+}  // namespace sl::config

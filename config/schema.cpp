@@ -1,0 +1,322 @@
+// The case-file schema in one table: every key with its type, unit, default, range and help.
+// Vessel/sleigh/canal/initial values and their defaults are Van Hooren's standard case 2a
+// (thesis Appendix A, Tables A.1/A.2, Figure A.2); wind (2.53-2.62); coupling (3.7); CFL (3.20).
+#include "config/schema.hpp"
+
+#include "config/case.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+namespace sl::config {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = std::numbers::pi;
+
+Range positive() { return {0.0, kInf, true, false}; }
+Range nonneg() { return {0.0, kInf, false, false}; }
+Range any() { return {}; }
+Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
+Range open(double lo, double hi) { return {lo, hi, true, true}; }
+
+// ---- derived defaults ------------------------------------------------------------------------
+// Radii of gyration of a homogeneous box (used when the case gives none).
+Value derive_iy(const Case& c) {
+  const double l = c.f("vessel.l_v"), h = c.f("vessel.h_v");
+  return std::sqrt((l * l + h * h) / 12.0);
+}
+Value derive_iz(const Case& c) {
+  const double l = c.f("vessel.l_v"), b = c.f("vessel.b_v");
+  return std::sqrt((l * l + b * b) / 12.0);
+}
+// The slipway angle is the angle of the left slope (Figure A.2): tan(alpha) = h_lk / b_lk.
+Value derive_alpha(const Case& c) {
+  const double b = c.f("canal.b_lk"), h = c.f("canal.h_lk");
+  return b > 0.0 ? std::atan2(h, b) : 0.0;
+}
+// The vessel rests on the sleigh: G is KG + h_s above the slope (Appendix A: 0.162 + 0.032 = 0.194 m).
+Value derive_z0(const Case& c) { return c.f("vessel.KG") + c.f("sleigh.h_s"); }
+Value derive_x_lo(const Case& c) { return c.i("grid.nx") == 1 ? -0.5 : -0.5 * c.f("canal.l_c"); }
+Value derive_x_hi(const Case& c) { return c.i("grid.nx") == 1 ? 0.5 : 0.5 * c.f("canal.l_c"); }
+Value derive_y_lo(const Case& c) {
+  return std::min(-c.f("canal.b_lk"), c.f("initial.Y0") - c.f("vessel.b_v"));
+}
+Value derive_y_hi(const Case& c) { return c.f("canal.b_c"); }
+Value derive_z_lo(const Case& c) { return -c.f("canal.h_lc"); }
+Value derive_z_hi(const Case& c) {
+  // Top of the upright hull at its start position plus a quarter of its height.
+  const double keel = c.f("canal.h_lk") + c.f("initial.Z0") - c.f("vessel.KG");
+  return keel + 1.25 * c.f("vessel.h_v");
+}
+
+std::vector<KeyDecl> build() {
+  using T = Type;
+  std::vector<KeyDecl> s;
+  auto add = [&](std::string_view key, Type type, std::string_view unit, Value dflt, Range range,
+                 std::vector<std::string_view> choices, std::string_view help, DeriveFn derive = nullptr,
+                 std::string_view derive_text = {}, int width = 0) {
+    KeyDecl d;
+    d.key = key;
+    d.type = type;
+    d.unit = unit;
+    d.dflt = std::move(dflt);
+    d.range = range;
+    d.choices = std::move(choices);
+    d.help = help;
+    d.derive = derive;
+    d.derive_text = derive_text;
+    d.width = width;
+    s.push_back(std::move(d));
+  };
+  // clang-format off
+  // [run]
+  add("run.model", T::Enum, "", std::string("coupled"), any(), {"hydrostatic", "fluid", "coupled"},
+       "hydrostatic: launch model with hydrostatic water forces only; fluid: flow solver only; coupled: both");
+  add("run.t_end", T::Float, "s", 3.0, positive(), {}, "simulated time at which the run stops");
+  add("run.title", T::String, "", std::string(""), any(), {}, "free text describing the case");
+  // [vessel] (Figure A.1, Table A.1)
+  add("vessel.hull", T::Enum, "", std::string("box"), any(), {"box"}, "hull shape (box: l_v x b_v x h_v)");
+  add("vessel.l_v", T::Float, "m", 1.76, positive(), {}, "length of the vessel (along x)");
+  add("vessel.b_v", T::Float, "m", 0.47, positive(), {}, "beam (width) of the vessel (along y)");
+  add("vessel.h_v", T::Float, "m", 0.228, positive(), {}, "height of the vessel, keel to deck");
+  add("vessel.m", T::Float, "kg", 47.8, positive(), {}, "mass of the vessel");
+  add("vessel.KG", T::Float, "m", 0.162, positive(), {}, "height of the centre of gravity G above the keel");
+  add("vessel.IG", T::Float, "m", 0.0, any(), {}, "x-offset of G from the middle of the hull");
+  add("vessel.JG", T::Float, "m", 0.0, any(), {}, "y-offset of G from the middle of the hull (+ toward the water)");
+  add("vessel.i_x", T::Float, "m", 0.170, positive(), {}, "radius of gyration about the x axis through G (I_x = m i_x^2)");
+  add("vessel.i_y", T::Float, "m", 0.0, positive(), {}, "radius of gyration about the y axis through G",
+       derive_iy, "homogeneous box: sqrt((l_v^2 + h_v^2)/12)");
+  add("vessel.i_z", T::Float, "m", 0.0, positive(), {}, "radius of gyration about the z axis through G",
+       derive_iz, "homogeneous box: sqrt((l_v^2 + b_v^2)/12)");
+  // [sleigh]
+  add("sleigh.b_s", T::Float, "m", 0.47, positive(), {}, "width of the sleigh (across the slope)");
+  add("sleigh.h_s", T::Float, "m", 0.032, nonneg(), {}, "height of the sleigh between slope and keel");
+  add("sleigh.alpha", T::Float, "rad", 0.0, closed(0.0, kPi / 3.0), {}, "slipway slope angle",
+       derive_alpha, "atan(canal.h_lk / canal.b_lk)");
+  add("sleigh.V", T::Float, "m/s", 0.6, nonneg(), {}, "speed of the sleigh along the slope (initial speed if force-driven)");
+  add("sleigh.mode", T::Enum, "", std::string("constant-speed"), any(), {"constant-speed", "force-driven"},
+       "constant-speed: V imposed until tilting (thesis); force-driven: slide under gravity and friction");
+  add("sleigh.mu_M", T::Float, "1", 0.0, closed(0.0, 1.0), {}, "friction coefficient W = mu_M N (Van Hooren's best fit: 0.07)");
+  // [canal] (Figure A.2, Table A.2)
+  add("canal.l_c", T::Float, "m", 8.5, positive(), {}, "length of the canal (along x)");
+  add("canal.b_c", T::Float, "m", 1.5, positive(), {}, "width of the canal between the quay edges");
+  add("canal.h_lc", T::Float, "m", 0.246, positive(), {}, "height of the left (launching) quay above the canal bottom");
+  add("canal.h_rc", T::Float, "m", 0.246, positive(), {}, "height of the right quay above the canal bottom");
+  add("canal.b_lwt", T::Float, "m", 0.0, nonneg(), {}, "width of the left underwater talus");
+  add("canal.h_lwt", T::Float, "m", 0.0, nonneg(), {}, "height of the left underwater talus");
+  add("canal.b_rwt", T::Float, "m", 0.0, nonneg(), {}, "width of the right underwater talus");
+  add("canal.h_rwt", T::Float, "m", 0.0, nonneg(), {}, "height of the right underwater talus");
+  add("canal.h_w", T::Float, "m", 0.24, positive(), {}, "depth of the still water");
+  add("canal.b_lk", T::Float, "m", 0.3, nonneg(), {}, "width of the left slope (slipway)");
+  add("canal.h_lk", T::Float, "m", 0.021, nonneg(), {}, "height of the left slope (slipway)");
+  add("canal.b_rk", T::Float, "m", 0.0, nonneg(), {}, "width of the right slope");
+  add("canal.h_rk", T::Float, "m", 0.0, nonneg(), {}, "height of the right slope");
+  add("canal.b_rkt", T::Float, "m", 0.0, nonneg(), {}, "width of the talus of the right slope");
+  add("canal.h_rkt", T::Float, "m", 0.0, nonneg(), {}, "height of the talus of the right slope");
+  // [initial]
+  add("initial.Y0", T::Float, "m", 0.0, any(), {}, "initial y of G from the left quay edge (+ toward the water)");
+  add("initial.Z0", T::Float, "m", 0.0, positive(), {}, "initial height of G above the slope",
+       derive_z0, "vessel.KG + sleigh.h_s");
+  add("initial.beta", T::Float, "rad", 0.0, open(-kPi / 2.0, kPi / 2.0), {}, "initial heel angle of the vessel on the sleigh");
+  // [wind] (2.53-2.62)
+  add("wind.speed", T::Float, "m/s", 0.0, nonneg(), {}, "wind speed V_B (0 = no wind)");
+  add("wind.gamma_a", T::Float, "rad", -kPi / 2.0, closed(-kPi, kPi), {},
+       "wind angle in the xy-plane with the vessel's length axis (-pi/2: headwind, toward the quay)");
+  add("wind.gamma_b", T::Float, "rad", 0.0, closed(-kPi / 2.0, kPi / 2.0), {}, "wind angle with the horizontal plane");
+  add("wind.c_D", T::Float, "1", 1.0, nonneg(), {}, "drag coefficient of the dry hull");
+  add("wind.rho_air", T::Float, "kg/m^3", 1.225, positive(), {}, "density of air");
+  add("wind.on_slope", T::Bool, "", false, any(), {}, "let the wind act during phases 1-2 too (the thesis: phase 3 only)");
+  // [fluid]
+  add("fluid.rho", T::Float, "kg/m^3", 999.63, positive(), {}, "density of the water (thesis: 999.63)");
+  add("fluid.nu", T::Float, "m^2/s", 1.0e-6, nonneg(), {}, "kinematic viscosity of the water");
+  add("fluid.g", T::Float, "m/s^2", 9.81, nonneg(), {}, "gravitational acceleration (along -z)");
+  add("fluid.p0", T::Float, "Pa", 0.0, nonneg(), {}, "atmospheric pressure at the free surface (0: gauge pressures)");
+  add("fluid.sigma", T::Float, "N/m", 0.0, nonneg(), {}, "surface tension (0: none; water-air 0.0728)");
+  // [grid]
+  add("grid.nx", T::Int, "1", std::int64_t{1}, closed(1, 4096), {}, "cells along x (1: a 2D run, the vessel length normalised to 1 m)");
+  add("grid.ny", T::Int, "1", std::int64_t{160}, closed(4, 4096), {}, "cells along y (across the canal)");
+  add("grid.nz", T::Int, "1", std::int64_t{60}, closed(4, 4096), {}, "cells along z (vertical)");
+  add("grid.x_lo", T::Float, "m", 0.0, any(), {}, "domain start along x", derive_x_lo, "2D: -0.5; 3D: -canal.l_c/2");
+  add("grid.x_hi", T::Float, "m", 0.0, any(), {}, "domain end along x", derive_x_hi, "2D: 0.5; 3D: canal.l_c/2");
+  add("grid.y_lo", T::Float, "m", 0.0, any(), {}, "domain start along y (on the left quay)", derive_y_lo,
+       "min(-canal.b_lk, initial.Y0 - vessel.b_v)");
+  add("grid.y_hi", T::Float, "m", 0.0, any(), {}, "domain end along y", derive_y_hi, "canal.b_c");
+  add("grid.z_lo", T::Float, "m", 0.0, any(), {}, "domain bottom (z = 0 at the top of the left quay edge)", derive_z_lo,
+       "-canal.h_lc (the canal bottom)");
+  add("grid.z_hi", T::Float, "m", 0.0, any(), {}, "domain top", derive_z_hi,
+       "canal.h_lk + initial.Z0 - vessel.KG + 1.25 vessel.h_v (hull top at the start + h_v/4)");
+  add("grid.stretch_x", T::Float, "1", 1.0, closed(0.5, 2.0), {}, "cell growth ratio from x_lo to x_hi (1: uniform)");
+  add("grid.stretch_y", T::Float, "1", 1.0, closed(0.5, 2.0), {}, "cell growth ratio from y_lo to y_hi (1: uniform)");
+  add("grid.stretch_z", T::Float, "1", 1.0, closed(0.5, 2.0), {}, "cell growth ratio from z_lo to z_hi (1: uniform)");
+  // [water]
+  add("water.fill_canal", T::Bool, "", true, any(), {}, "fill the canal with still water of depth canal.h_w");
+  add("water.boxes", T::VecList, "m", std::vector<std::vector<double>>{}, any(), {},
+       "extra water boxes [x0, x1, y0, y1, z0, z1]", nullptr, {}, 6);
+  // [probes]
+  add("probes.points", T::VecList, "m", std::vector<std::vector<double>>{}, any(), {},
+       "points [x, y, z] whose pressure is recorded as a time series", nullptr, {}, 3);
+  // [numerics]
+  add("numerics.cfl", T::Float, "1", 0.5, open_closed(0.0, 1.0), {}, "maximum CFL number (3.20) for the time step");
+  add("numerics.dt_initial", T::Float, "s", 1.0e-4, positive(), {}, "first time step");
+  add("numerics.dt_max", T::Float, "s", 1.0e-2, positive(), {}, "largest time step");
+  add("numerics.convection", T::Enum, "", std::string("upwind"), any(), {"upwind", "central", "blend"},
+       "convection discretisation (upwind: first order, as the thesis)");
+  add("numerics.blend", T::Float, "1", 0.5, closed(0.0, 1.0), {}, "upwind weight beta of the blend beta*upwind + (1-beta)*central");
+  add("numerics.pressure_solver", T::Enum, "", std::string("mgpcg"), any(), {"sor", "mgpcg", "cholmod", "pcg-jacobi"},
+       "pressure Poisson solver (3.18)");
+  add("numerics.pressure_tol", T::Float, "1", 1.0e-8, open(0.0, 1.0), {}, "relative residual tolerance of the pressure solver");
+  add("numerics.pressure_max_iter", T::Int, "1", std::int64_t{2000}, closed(1, 1e9), {}, "iteration limit of the pressure solver");
+  add("numerics.pressure_filter", T::Bool, "", true, any(), {}, "median-of-three filter of the hull pressure (3.2.3)");
+  add("numerics.coupling", T::Enum, "", std::string("relaxed"), any(), {"relaxed", "aitken", "quasi-simultaneous"},
+       "fluid-body coupling iteration (relaxed: (3.7) with omega halving)");
+  add("numerics.omega", T::Float, "1", 1.0, open_closed(0.0, 1.0), {}, "initial relaxation factor of the coupling iteration (3.7)");
+  add("numerics.coupling_tol", T::Float, "m/s", 1.0e-6, positive(), {}, "coupling stops when the body velocity changes less than this");
+  add("numerics.coupling_max_iter", T::Int, "1", std::int64_t{50}, closed(1, 1e6), {}, "iteration limit of the coupling loop");
+  add("numerics.rk_tol", T::Float, "1", 1.0e-8, open(0.0, 1.0), {}, "error tolerance of the Cash-Karp step doubling (3.1.1)");
+  // [output]
+  add("output.interval", T::Float, "s", 0.05, positive(), {}, "simulated time between field outputs");
+  add("output.fields", T::EnumList, "", std::vector<std::string>{"p", "u", "v", "w", "F_s", "F_b", "labels"}, any(),
+       {"p", "u", "v", "w", "F_s", "F_b", "labels"}, "cell-centred fields written at every output");
+  add("output.timeseries_interval", T::Float, "s", 0.0, nonneg(), {}, "simulated time between time-series samples (0: every step)");
+  // clang-format on
+  return s;
+}
+
+}  // namespace
+
+std::string Range::describe() const {
+  if (std::isinf(lo) && std::isinf(hi)) return "any";
+  char b[96];
+  auto num = [](double v) {
+    char t[40];
+    if (std::isinf(v)) return std::string(v > 0 ? "inf" : "-inf");
+    std::snprintf(t, sizeof t, "%.6g", v);
+    return std::string(t);
+  };
+  std::snprintf(b, sizeof b, "%s%s, %s%s", lo_open || std::isinf(lo) ? "(" : "[", num(lo).c_str(), num(hi).c_str(),
+                hi_open || std::isinf(hi) ? ")" : "]");
+  return b;
+}
+
+const std::vector<KeyDecl>& schema() {
+  static const std::vector<KeyDecl> s = build();
+  return s;
+}
+
+const std::vector<std::pair<std::string_view, std::string_view>>& key_aliases() {
+  // Words a user may write for a key (in its section), used only for did-you-mean hints.
+  static const std::vector<std::pair<std::string_view, std::string_view>> a = {
+      {"vessel.length", "vessel.l_v"},   {"vessel.beam", "vessel.b_v"},        {"vessel.width", "vessel.b_v"},
+      {"vessel.height", "vessel.h_v"},   {"vessel.depth", "vessel.h_v"},       {"vessel.mass", "vessel.m"},
+      {"vessel.shape", "vessel.hull"},   {"vessel.type", "vessel.hull"},       {"vessel.kg", "vessel.KG"},
+      {"vessel.ix", "vessel.i_x"},       {"vessel.iy", "vessel.i_y"},          {"vessel.iz", "vessel.i_z"},
+      {"sleigh.width", "sleigh.b_s"},    {"sleigh.height", "sleigh.h_s"},      {"sleigh.speed", "sleigh.V"},
+      {"sleigh.velocity", "sleigh.V"},   {"sleigh.angle", "sleigh.alpha"},     {"sleigh.slope", "sleigh.alpha"},
+      {"sleigh.friction", "sleigh.mu_M"}, {"sleigh.mu", "sleigh.mu_M"},
+      {"canal.length", "canal.l_c"},     {"canal.width", "canal.b_c"},         {"canal.depth", "canal.h_w"},
+      {"canal.water_depth", "canal.h_w"}, {"canal.hw", "canal.h_w"},           {"canal.quay_height", "canal.h_lc"},
+      {"canal.hlc", "canal.h_lc"},       {"canal.hrc", "canal.h_rc"},          {"canal.blk", "canal.b_lk"},
+      {"canal.hlk", "canal.h_lk"},       {"initial.y", "initial.Y0"},          {"initial.z", "initial.Z0"},
+      {"initial.angle", "initial.beta"}, {"initial.heel", "initial.beta"},     {"wind.velocity", "wind.speed"},
+      {"wind.cd", "wind.c_D"},           {"wind.density", "wind.rho_air"},     {"fluid.density", "fluid.rho"},
+      {"fluid.viscosity", "fluid.nu"},   {"fluid.gravity", "fluid.g"},         {"fluid.surface_tension", "fluid.sigma"},
+      {"run.end", "run.t_end"},          {"run.time", "run.t_end"},            {"run.tend", "run.t_end"},
+      {"numerics.solver", "numerics.pressure_solver"}, {"numerics.tol", "numerics.pressure_tol"},
+      {"numerics.dt", "numerics.dt_initial"}, {"output.dt", "output.interval"},
+  };
+  return a;
+}
+
+const KeyDecl* find_decl(std::string_view key) {
+  for (const auto& d : schema())
+    if (d.key == key) return &d;
+  return nullptr;
+}
+
+std::vector<std::string_view> sections() {
+  std::vector<std::string_view> out;
+  for (const auto& d : schema())
+    if (std::find(out.begin(), out.end(), d.section()) == out.end()) out.push_back(d.section());
+  return out;
+}
+
+std::string_view type_name(Type t) {
+  switch (t) {
+    case Type::Float: return "float";
+    case Type::Int: return "integer";
+    case Type::Bool: return "boolean";
+    case Type::String: return "string";
+    case Type::Enum: return "string (one of the choices)";
+    case Type::FloatList: return "array of floats";
+    case Type::VecList: return "array of arrays of floats";
+    case Type::EnumList: return "array of strings";
+  }
+  return "?";
+}
+
+int edit_distance(std::string_view a, std::string_view b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  auto lower = [](char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; };
+  for (std::size_t i = 1; i <= n; ++i)
+    for (std::size_t j = 1; j <= m; ++j) {
+      // Case differences cost nothing: "kg" is a typo of "KG", not another key.
+      const int cost = lower(a[i - 1]) == lower(b[j - 1]) ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && lower(a[i - 1]) == lower(b[j - 2]) && lower(a[i - 2]) == lower(b[j - 1]))
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[n][m];
+}
+
+std::string closest(std::string_view word, const std::vector<std::string_view>& candidates) {
+  std::string best;
+  int best_d = 1 << 30;
+  for (auto c : candidates) {
+    const int dist = edit_distance(word, c);
+    if (dist < best_d) {
+      best_d = dist;
+      best = std::string(c);
+    }
+  }
+  // A hint is useful if it changes at most a third of the word (and at least 2 edits allowed).
+  const int limit = std::max<int>(2, static_cast<int>(std::max(word.size(), best.size())) / 3);
+  return best_d <= limit ? best : std::string();
+}
+
+std::string schema_reference() {
+  std::ostringstream o;
+  std::string_view sec;
+  for (const auto& d : schema()) {
+    if (d.section() != sec) {
+      sec = d.section();
+      o << "\n[" << sec << "]\n";
+    }
+    o << "  " << d.name() << "  (" << type_name(d.type);
+    if (!d.unit.empty()) o << ", " << d.unit;
+    o << ")";
+    if (d.derive)
+      o << "  default: " << d.derive_text;
+    else
+      o << "  default: " << to_toml(d.dflt);
+    if (d.type == Type::Float || d.type == Type::Int) {
+      if (!(std::isinf(d.range.lo) && std::isinf(d.range.hi))) o << "  range: " << d.range.describe();
+    }
+    if (!d.choices.empty()) {
+      o << "  choices:";
+      for (auto c : d.choices) o << " " << c;
+    }
+    o << "\n      " << d.help << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace sl::config
