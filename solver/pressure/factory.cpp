@@ -1,5 +1,6 @@
 // Selection of the pressure solver by name (case file key numerics.pressure_solver).
 #include "solver/pressure/cholmod_solver.hpp"
+#include "solver/pressure/mgpcg.hpp"
 #include "solver/pressure/pcg_jacobi.hpp"
 #include "solver/pressure/pressure_solver.hpp"
 #include "solver/pressure/sor.hpp"
@@ -12,10 +13,11 @@ std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name) {
   if (name == "pcg-jacobi") return std::make_unique<PcgJacobi>();
   if (name == "sor") return std::make_unique<RedBlackSor>();
   if (name == "cholmod") return std::make_unique<CholmodSolver>();
+  if (name == "mgpcg") return std::make_unique<MgPcg>();
   throw std::invalid_argument("unknown pressure solver '" + name + "'");
 }
 
-std::vector<std::string> pressure_solver_names() { return {"pcg-jacobi", "sor", "cholmod"}; }
+std::vector<std::string> pressure_solver_names() { return {"pcg-jacobi", "sor", "cholmod", "mgpcg"}; }
 
 void make_compatible(const PoissonOperator& A, Field& b) {
   const double n = static_cast<double>(A.unknowns());

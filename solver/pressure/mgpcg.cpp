@@ -1,0 +1,481 @@
+// Multigrid-preconditioned CG for (3.18) (thesis 3.2.3 solves it by SOR; this is the fast
+// replacement). Cycle: ν red-black Gauss–Seidel sweeps (red, black) from a zero guess; residual
+// restricted by R = Pᵀ, P piecewise constant over the 2, 4 or 8 children (semi-coarsening:
+// direction d is halved only while 1.5 h_d ≤ max h, so dx/dy = 12 cells first coarsen in y, z);
+// coarse operator = P0 Galerkin face sums (A_c = PᵀAP: a coarse face sums the fine faces crossing
+// it, the Dirichlet terms add) with each halved direction's coefficients (and the Dirichlet
+// terms) scaled by 1/2, the rediscretisation factor h_f/h_c that P0 Galerkin misses; γ coarse
+// cycles (γ = 2, a W-cycle, keeps P0's convergence level-independent); coarsest level by
+// CHOLMOD; ν black-red sweeps after (the adjoint), so the cycle is a symmetric preconditioner.
+#include "solver/pressure/mgpcg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace sl {
+
+namespace {
+
+// Deterministic reduction over the interior of a level-0 field: per-(k) partials summed in
+// order, independent of the thread count.
+template <class RowFn>
+double slab_sum(int nz, RowFn&& row) {
+  std::vector<double> part(static_cast<std::size_t>(nz), 0.0);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nz; ++k) part[static_cast<std::size_t>(k)] = row(k);
+  double s = 0.0;
+  for (double v : part) s += v;
+  return s;
+}
+
+template <class T>
+void wrap_level(const std::array<int, 3>& n, const std::array<bool, 3>& per, std::ptrdiff_t sy, std::ptrdiff_t sz,
+                std::ptrdiff_t off, T* a) {
+  auto at = [&](int i, int j, int k) -> T& { return a[off + i + sy * j + sz * k]; };
+  if (per[0])
+    for (int k = -1; k <= n[2]; ++k)
+      for (int j = -1; j <= n[1]; ++j) {
+        at(-1, j, k) = at(n[0] - 1, j, k);
+        at(n[0], j, k) = at(0, j, k);
+      }
+  if (per[1])
+    for (int k = -1; k <= n[2]; ++k)
+      for (int i = -1; i <= n[0]; ++i) {
+        at(i, -1, k) = at(i, n[1] - 1, k);
+        at(i, n[1], k) = at(i, 0, k);
+      }
+  if (per[2])
+    for (int j = -1; j <= n[1]; ++j)
+      for (int i = -1; i <= n[0]; ++i) {
+        at(i, j, -1) = at(i, j, n[2] - 1);
+        at(i, j, n[2]) = at(i, j, 0);
+      }
+}
+
+}  // namespace
+
+void MgPcg::exchange(const Level& L, double* a) const {
+  if (!(L.periodic[0] || L.periodic[1] || L.periodic[2])) return;
+  if (L.fx) {
+    if (a == L.fx->data()) op_->comm->exchange_periodic(*L.fx);
+    return;
+  }
+  wrap_level(L.n, L.periodic, L.sy, L.sz, L.off, a);
+}
+
+void MgPcg::setup(const PoissonOperator& A) {
+  op_ = &A;
+  const Grid& g = *A.grid;
+  lv_.clear();
+  lv_.reserve(32);
+  Level L0;
+  for (int d = 0; d < 3; ++d) {
+    L0.n[static_cast<std::size_t>(d)] = g.n(d);
+    L0.periodic[static_cast<std::size_t>(d)] = g.axis(d).periodic();
+    L0.h[static_cast<std::size_t>(d)] = (g.axis(d).hi() - g.axis(d).lo()) / g.n(d);
+  }
+  L0.sy = static_cast<std::ptrdiff_t>(g.stride(1));
+  L0.sz = static_cast<std::ptrdiff_t>(g.stride(2));
+  L0.off = static_cast<std::ptrdiff_t>(g.idx(0, 0, 0));
+  L0.size = g.size();
+  L0.cx = A.cx.data(), L0.cy = A.cy.data(), L0.cz = A.cz.data(), L0.dd = A.dirichlet.data(), L0.act = A.active.data();
+  lv_.push_back(std::move(L0));
+  for (;;) {
+    Level& F = lv_.back();
+    const std::size_t cells = static_cast<std::size_t>(F.n[0]) * static_cast<std::size_t>(F.n[1]) * static_cast<std::size_t>(F.n[2]);
+    if (cells <= mo_.coarsest_cells) break;
+    double maxh = 0.0;
+    for (std::size_t d = 0; d < 3; ++d)
+      if (F.n[d] >= 2) maxh = std::max(maxh, F.h[d]);
+    // Semi-coarsening: halve only the directions clearly finer than the coarsest one; when all
+    // are within the limit of each other, halve all (full coarsening).
+    auto can = [&](std::size_t d) { return F.n[d] >= 2 && (!F.periodic[d] || F.n[d] % 2 == 0); };
+    bool any = false;
+    for (std::size_t d = 0; d < 3; ++d) {
+      F.coarsen[d] = (can(d) && F.h[d] * mo_.anisotropy_limit <= maxh) ? 1 : 0;
+      any = any || F.coarsen[d];
+    }
+    if (!any)
+      for (std::size_t d = 0; d < 3; ++d) {
+        F.coarsen[d] = can(d) ? 1 : 0;
+        any = any || F.coarsen[d];
+      }
+    if (!any) break;
+    build_coarse(lv_.size() - 1);
+  }
+  setup_coarsest();
+  if (r_.size() != g.size() || &r_.grid() != &g) {
+    r_ = Field(g, Where::Cell, "mg_r");
+    z_ = Field(g, Where::Cell, "mg_z");
+    d_ = Field(g, Where::Cell, "mg_d");
+    q_ = Field(g, Where::Cell, "mg_q");
+  }
+}
+
+void MgPcg::build_coarse(std::size_t l) {
+  Level C;
+  {
+    const Level& F = lv_[l];
+    for (std::size_t d = 0; d < 3; ++d) {
+      C.n[d] = F.coarsen[d] ? (F.n[d] + 1) / 2 : F.n[d];
+      C.h[d] = F.h[d] * (F.coarsen[d] ? 2.0 : 1.0);
+      C.periodic[d] = F.periodic[d];
+    }
+    C.sy = C.n[0] + 2;
+    C.sz = C.sy * (C.n[1] + 2);
+    C.off = 1 + C.sy + C.sz;
+    C.size = static_cast<std::size_t>(C.sz) * static_cast<std::size_t>(C.n[2] + 2);
+    C.s_cx.assign(C.size, 0.0), C.s_cy.assign(C.size, 0.0), C.s_cz.assign(C.size, 0.0), C.s_dd.assign(C.size, 0.0);
+    C.s_x.assign(C.size, 0.0), C.s_b.assign(C.size, 0.0);
+    C.s_act.assign(C.size, 0);
+    const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
+    const double w0 = c0 ? 0.5 : 1.0, w1 = c1 ? 0.5 : 1.0, w2 = c2 ? 0.5 : 1.0, wd = (c0 || c1 || c2) ? 0.5 : 1.0;
+    const int N0 = C.n[0], N1 = C.n[1], N2 = C.n[2];
+#pragma omp parallel for collapse(2) schedule(static)
+    for (int K = 0; K < N2; ++K)
+      for (int J = 0; J < N1; ++J)
+        for (int I = 0; I < N0; ++I) {
+          const int i0 = I << c0, i1 = std::min(i0 + c0, F.n[0] - 1);
+          const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
+          const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
+          std::uint8_t a = 0;
+          double sx = 0, sy = 0, sz = 0, sd = 0;
+          for (int k = k0; k <= k1; ++k)
+            for (int j = j0; j <= j1; ++j)
+              for (int i = i0; i <= i1; ++i) {
+                const std::size_t f = F.idx(i, j, k);
+                a = static_cast<std::uint8_t>(a | F.act[f]);
+                sd += F.dd[f];
+                if (i == i1) sx += F.cx[f];
+                if (j == j1) sy += F.cy[f];
+                if (k == k1) sz += F.cz[f];
+              }
+          const std::size_t c = C.idx(I, J, K);
+          C.s_act[c] = a;
+          C.s_cx[c] = w0 * sx, C.s_cy[c] = w1 * sy, C.s_cz[c] = w2 * sz, C.s_dd[c] = a ? wd * sd : 0.0;
+        }
+  }
+  // Ghost faces: zero toward non-periodic edges (already), wrapped otherwise.
+  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_cx.data());
+  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_cy.data());
+  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_cz.data());
+  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_act.data());
+  C.cx = C.s_cx.data(), C.cy = C.s_cy.data(), C.cz = C.s_cz.data(), C.dd = C.s_dd.data(), C.act = C.s_act.data();
+  C.x = C.s_x.data(), C.b = C.s_b.data();
+  lv_.push_back(std::move(C));
+  // vector moves keep their buffers, but re-point to be safe
+  Level& B = lv_.back();
+  B.cx = B.s_cx.data(), B.cy = B.s_cy.data(), B.cz = B.s_cz.data(), B.dd = B.s_dd.data(), B.act = B.s_act.data();
+  B.x = B.s_x.data(), B.b = B.s_b.data();
+}
+
+void MgPcg::setup_coarsest() {
+  const Level& L = lv_.back();
+  coarse_index_.assign(L.size, -1);
+  coarse_cell_.clear();
+  coarse_pins_.clear();
+  auto dg = [&](std::size_t c) {
+    return L.cx[c - 1] + L.cx[c] + L.cy[c - static_cast<std::size_t>(L.sy)] + L.cy[c] + L.cz[c - static_cast<std::size_t>(L.sz)] +
+           L.cz[c] + L.dd[c];
+  };
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j)
+      for (int i = 0; i < L.n[0]; ++i) {
+        const std::size_t c = L.idx(i, j, k);
+        if (L.act[c]) {
+          coarse_index_[c] = static_cast<std::int32_t>(coarse_cell_.size());
+          coarse_cell_.push_back(c);
+        }
+      }
+  // neighbour of unknown u across the ±d face, wrapped for periodic directions
+  std::vector<std::array<int, 3>> ijk(coarse_cell_.size());
+  {
+    std::size_t u = 0;
+    for (int k = 0; k < L.n[2]; ++k)
+      for (int j = 0; j < L.n[1]; ++j)
+        for (int i = 0; i < L.n[0]; ++i)
+          if (L.act[L.idx(i, j, k)]) ijk[u++] = {i, j, k};
+  }
+  auto neighbour = [&](std::size_t u, int d, int dir) {
+    std::array<int, 3> q = ijk[u];
+    q[static_cast<std::size_t>(d)] += dir;
+    const int nd = L.n[static_cast<std::size_t>(d)];
+    if (L.periodic[static_cast<std::size_t>(d)]) q[static_cast<std::size_t>(d)] = (q[static_cast<std::size_t>(d)] + nd) % nd;
+    return L.idx(q[0], q[1], q[2]);
+  };
+  const double* coef[3] = {L.cx, L.cy, L.cz};
+  const std::ptrdiff_t stride[3] = {1, L.sy, L.sz};
+  // components without a Dirichlet term get one pinned cell (the constant null space)
+  std::vector<char> seen(coarse_cell_.size(), 0), pinned(coarse_cell_.size(), 0);
+  std::vector<std::size_t> stack;
+  for (std::size_t u0 = 0; u0 < coarse_cell_.size(); ++u0) {
+    if (seen[u0]) continue;
+    bool has_d = false;
+    seen[u0] = 1;
+    stack.push_back(u0);
+    while (!stack.empty()) {
+      const std::size_t u = stack.back();
+      stack.pop_back();
+      const std::size_t c = coarse_cell_[u];
+      if (L.dd[c] > 0.0) has_d = true;
+      for (int d = 0; d < 3; ++d)
+        for (int dir = -1; dir <= 1; dir += 2) {
+          const double cf = dir > 0 ? coef[d][c] : coef[d][static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) - stride[d])];
+          if (cf == 0.0) continue;
+          const std::int32_t v = coarse_index_[neighbour(u, d, dir)];
+          if (v >= 0 && !seen[static_cast<std::size_t>(v)]) {
+            seen[static_cast<std::size_t>(v)] = 1;
+            stack.push_back(static_cast<std::size_t>(v));
+          }
+        }
+    }
+    if (!has_d) {
+      coarse_pins_.push_back(u0);
+      pinned[u0] = 1;
+    }
+  }
+  std::vector<int> rows, cols;
+  std::vector<double> vals;
+  for (std::size_t u = 0; u < coarse_cell_.size(); ++u) {
+    const std::size_t c = coarse_cell_[u];
+    const int r = static_cast<int>(u);
+    rows.push_back(r), cols.push_back(r), vals.push_back(pinned[u] ? 1.0 : dg(c));
+    if (pinned[u]) continue;
+    for (int d = 0; d < 3; ++d) {
+      const double cf = coef[d][c];
+      if (cf == 0.0) continue;
+      const std::int32_t v = coarse_index_[neighbour(u, d, 1)];
+      if (v < 0 || pinned[static_cast<std::size_t>(v)]) continue;
+      rows.push_back(std::max(r, static_cast<int>(v)));
+      cols.push_back(std::min(r, static_cast<int>(v)));
+      vals.push_back(-cf);
+    }
+  }
+  coarse_.factor(static_cast<int>(coarse_cell_.size()), rows, cols, vals);
+  coarse_rhs_.assign(coarse_cell_.size(), 0.0);
+}
+
+// x = red half-sweep from x = 0: red cells b/diag, black cells 0.
+void MgPcg::smooth_init(const Level& L) {
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+  const std::uint8_t* act = L.act;
+  double* X = L.x;
+  const std::ptrdiff_t sy = L.sy, sz = L.sz;
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j) {
+      const std::ptrdiff_t row = L.off + sy * j + sz * k;
+      for (int i = 0; i < L.n[0]; ++i) {
+        const std::ptrdiff_t c = row + i;
+        const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+        X[c] = (((i + j + k) & 1) == 0 && act[c] && dg > 0.0) ? B[c] / dg : 0.0;
+      }
+    }
+}
+
+void MgPcg::smooth_colour(const Level& L, int colour) {
+  exchange(L, L.x);
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+  const std::uint8_t* act = L.act;
+  double* X = L.x;
+  const std::ptrdiff_t sy = L.sy, sz = L.sz;
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j) {
+      const std::ptrdiff_t row = L.off + sy * j + sz * k;
+      for (int i = (colour + j + k) & 1; i < L.n[0]; i += 2) {
+        const std::ptrdiff_t c = row + i;
+        const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+        if (!act[c] || dg <= 0.0) continue;
+        X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
+                CZ[c] * X[c + sz]) /
+               dg;
+      }
+    }
+}
+
+// b_c = Pᵀ (b_f − A_f x_f): each coarse cell sums its children's residuals (computed on the fly).
+void MgPcg::restrict_residual(const Level& F, Level& C) {
+  exchange(F, F.x);
+  const double *CX = F.cx, *CY = F.cy, *CZ = F.cz, *D = F.dd, *B = F.b, *X = F.x;
+  const std::uint8_t* act = F.act;
+  const std::ptrdiff_t sy = F.sy, sz = F.sz;
+  const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
+  double* BC = C.b;
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int K = 0; K < C.n[2]; ++K)
+    for (int J = 0; J < C.n[1]; ++J)
+      for (int I = 0; I < C.n[0]; ++I) {
+        const int i0 = I << c0, i1 = std::min(i0 + c0, F.n[0] - 1);
+        const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
+        const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
+        double s = 0.0;
+        for (int k = k0; k <= k1; ++k)
+          for (int j = j0; j <= j1; ++j)
+            for (int i = i0; i <= i1; ++i) {
+              const std::ptrdiff_t c = F.off + i + sy * j + sz * k;
+              if (!act[c]) continue;
+              const double xc = X[c];
+              s += B[c] - (CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
+                           CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc);
+            }
+        BC[C.idx(I, J, K)] = s;
+      }
+}
+
+// x_f += P x_c on active fine cells.
+void MgPcg::prolong_add(const Level& C, const Level& F) {
+  const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
+  const double* XC = C.x;
+  double* X = F.x;
+  const std::uint8_t* act = F.act;
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int k = 0; k < F.n[2]; ++k)
+    for (int j = 0; j < F.n[1]; ++j) {
+      const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
+      const std::ptrdiff_t crow = C.off + C.sy * (j >> c1) + C.sz * (k >> c2);
+      for (int i = 0; i < F.n[0]; ++i)
+        if (act[row + i]) X[row + i] += XC[crow + (i >> c0)];
+    }
+}
+
+void MgPcg::vcycle(std::size_t l, bool zero_guess) {
+  Level& L = lv_[l];
+  if (l + 1 == lv_.size()) {
+    const std::size_t n = coarse_cell_.size();
+    for (std::size_t u = 0; u < n; ++u) coarse_rhs_[u] = L.b[coarse_cell_[u]];
+    for (std::size_t u : coarse_pins_) coarse_rhs_[u] = 0.0;
+    coarse_.solve(coarse_rhs_.data(), coarse_rhs_.data());
+    if (zero_guess) std::fill(L.x, L.x + L.size, 0.0);
+    for (std::size_t u = 0; u < n; ++u) L.x[coarse_cell_[u]] = coarse_rhs_[u];  // exact: guess irrelevant
+    return;
+  }
+  if (zero_guess)
+    smooth_init(L);
+  else
+    smooth_colour(L, 0);
+  smooth_colour(L, 1);
+  for (int s = 1; s < mo_.pre_sweeps; ++s) {
+    smooth_colour(L, 0);
+    smooth_colour(L, 1);
+  }
+  restrict_residual(L, lv_[l + 1]);
+  // γ coarse cycles (γ = 2: W-cycle); the second starts from the first's result, so the coarse
+  // approximate inverse is 2B − B A_c B, symmetric like B.
+  const bool coarsest_next = l + 2 == lv_.size();
+  const int gamma = coarsest_next ? 1 : std::max(1, mo_.gamma);
+  for (int c = 0; c < gamma; ++c) vcycle(l + 1, c == 0);
+  prolong_add(lv_[l + 1], L);
+  for (int s = 0; s < mo_.post_sweeps; ++s) {
+    smooth_colour(L, 1);
+    smooth_colour(L, 0);
+  }
+}
+
+void MgPcg::apply_preconditioner(const Field& r, Field& z) {
+  if (lv_.empty()) throw std::logic_error("MgPcg: setup() first");
+  Level& L0 = lv_[0];
+  L0.b = const_cast<double*>(r.data());  // only read
+  L0.x = z.data();
+  L0.fx = &z;
+  vcycle(0, true);
+}
+
+SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, const SolverOptions& opt) {
+  if (op_ != &A || lv_.empty()) setup(A);
+  const Grid& g = *A.grid;
+  const bool sing = A.singular();
+  Field bc;
+  const Field* bp = &b_in;
+  if (sing) {
+    bc = b_in;
+    make_compatible(A, bc);
+    bp = &bc;
+  }
+  const Field& b = *bp;
+  SolveStats st;
+  const double bnorm = std::sqrt(A.dot(b, b));
+  if (bnorm == 0.0) {
+    p.fill(0.0);
+    st.converged = true;
+    return st;
+  }
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  double* P = p.data();
+  double *R = r_.data(), *Z = z_.data(), *D = d_.data(), *Q = q_.data();
+  const std::uint8_t* act = A.active.data();
+  auto row0 = [&](int j, int k) { return static_cast<std::ptrdiff_t>(g.idx(0, j, k)); };
+  double rnorm = A.residual(p, b, r_);
+  auto precondition = [&] {
+    apply_preconditioner(r_, z_);
+    if (sing) make_compatible(A, z_);
+  };
+  int it = 0;
+  if (rnorm / bnorm > opt.rel_tol) {
+    precondition();
+    d_ = z_;
+    double rz = A.dot(r_, z_);
+    while (it < opt.max_iterations) {
+      A.apply(d_, q_);
+      const double dq = A.dot(d_, q_);
+      const double alpha = rz / dq;
+      const double rr = slab_sum(nz, [&](int k) {
+        double s = 0.0;
+        for (int j = 0; j < ny; ++j) {
+          const std::ptrdiff_t row = row0(j, k);
+          for (int i = 0; i < nx; ++i) {
+            const std::ptrdiff_t c = row + i;
+            if (!act[c]) continue;
+            P[c] += alpha * D[c];
+            R[c] -= alpha * Q[c];
+            s += R[c] * R[c];
+          }
+        }
+        return s;
+      });
+      ++it;
+      rnorm = std::sqrt(rr);
+      if (rnorm / bnorm <= opt.rel_tol) break;
+      precondition();
+      const double rz_new = A.dot(r_, z_);
+      const double beta = rz_new / rz;
+      rz = rz_new;
+#pragma omp parallel for collapse(2) schedule(static)
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j) {
+          const std::ptrdiff_t row = row0(j, k);
+          for (int i = 0; i < nx; ++i) D[row + i] = Z[row + i] + beta * D[row + i];
+        }
+    }
+  }
+  rnorm = A.residual(p, b, q_);  // true residual
+  st.iterations = it;
+  st.residual = rnorm / bnorm;
+  st.converged = st.residual <= opt.rel_tol * 1.01;
+  return st;
+}
+
+double MgPcg::vcycle_bytes() const {
+  // Per cell of a level: init 4 coefficient arrays + act + b read, x written (8·4+1+8+8);
+  // each half-sweep touches every cache line of coefficients, act, b and x (read + write);
+  // restriction reads coefficients, act, b, x; prolongation reads act and x_c, updates x.
+  const double init = 49, half = 57, restr = 49, prol = 17;
+  double bytes = 0.0, visits = 1.0;
+  for (std::size_t l = 0; l + 1 < lv_.size(); ++l) {
+    const Level& L = lv_[l];
+    const double cells = static_cast<double>(L.n[0]) * L.n[1] * L.n[2];
+    const int halves = 2 * mo_.pre_sweeps - 1 + 2 * mo_.post_sweeps;
+    bytes += visits * cells * (init + halves * half + restr + prol);
+    if (l + 2 < lv_.size()) visits *= std::max(1, mo_.gamma);
+  }
+  return bytes;
+}
+
+double MgPcg::memory_bytes() const {
+  double b = 4.0 * static_cast<double>(r_.size()) * sizeof(double);
+  for (std::size_t l = 1; l < lv_.size(); ++l) b += static_cast<double>(lv_[l].size) * (6 * sizeof(double) + 1);
+  return b;
+}
+
+}  // namespace sl

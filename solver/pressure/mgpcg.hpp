@@ -1,0 +1,79 @@
+// Multigrid-preconditioned conjugate gradients for the pressure equation (3.18): a symmetric
+// geometric multigrid cycle (red-black Gauss–Seidel, R = Pᵀ with piecewise-constant P,
+// semi-coarsening, coarse operators from the fine face sums, coarsest level by CHOLMOD; V- or
+// W-cycle) as the preconditioner of CG. See mgpcg.cpp for the algorithm.
+#pragma once
+#include "solver/pressure/cholmod_solver.hpp"
+#include "solver/pressure/pressure_solver.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace sl {
+
+struct MgOptions {
+  int pre_sweeps = 2;            // red-black GS sweeps (red+black) before the coarse correction
+  int post_sweeps = 2;           // black-red sweeps after (the adjoint: the V-cycle is symmetric)
+  std::size_t coarsest_cells = 3000;  // stop coarsening at or below this many cells
+  int gamma = 2;                 // coarse cycles per level: 1 V-cycle, 2 W-cycle (default)
+  double anisotropy_limit = 1.5;  // halve d only if limit · h_d ≤ max h (else all when none is)
+};
+
+class MgPcg final : public PressureSolver {
+ public:
+  MgPcg() = default;
+  explicit MgPcg(MgOptions o) : mo_(o) {}
+  std::string name() const override { return "mgpcg"; }
+  void setup(const PoissonOperator& A) override;
+  SolveStats solve(const PoissonOperator& A, const Field& b, Field& p, const SolverOptions& opt) override;
+
+  // z = M⁻¹ r: one cycle from a zero guess (the preconditioner; symmetric positive definite).
+  void apply_preconditioner(const Field& r, Field& z);
+  int levels() const { return static_cast<int>(lv_.size()); }
+  std::array<int, 3> level_cells(int l) const { return lv_[static_cast<std::size_t>(l)].n; }
+  // Model of the memory traffic of one cycle (bytes; counts γ visits of the coarse levels), from the arrays each kernel streams.
+  double vcycle_bytes() const;
+  // Bytes held by the coarse levels and the solver's work fields (for the memory budget).
+  double memory_bytes() const;
+
+ private:
+  struct Level {
+    std::array<int, 3> n{};            // cells per direction
+    std::array<int, 3> coarsen{};      // 1 if the next level halves this direction
+    std::array<bool, 3> periodic{};
+    std::array<double, 3> h{};         // mean spacing (for the coarsening rule)
+    std::ptrdiff_t sy = 0, sz = 0, off = 0;  // storage index = off + i + sy j + sz k
+    std::size_t size = 0;              // storage size
+    const double *cx = nullptr, *cy = nullptr, *cz = nullptr, *dd = nullptr;
+    const std::uint8_t* act = nullptr;
+    double* x = nullptr;               // correction (level 0: z)
+    double* b = nullptr;               // right-hand side (level 0: r)
+    Field* fx = nullptr;               // level 0: the Field behind x (periodic exchange)
+    std::vector<double> s_cx, s_cy, s_cz, s_dd, s_x, s_b;  // coarse-level storage
+    std::vector<std::uint8_t> s_act;
+    std::size_t idx(int i, int j, int k) const {
+      return static_cast<std::size_t>(off + i + sy * j + sz * k);
+    }
+  };
+  void build_coarse(std::size_t l);
+  void setup_coarsest();
+  void vcycle(std::size_t l, bool zero_guess);
+  void exchange(const Level& L, double* a) const;
+  void smooth_init(const Level& L);
+  void smooth_colour(const Level& L, int colour);
+  void restrict_residual(const Level& f, Level& c);
+  void prolong_add(const Level& c, const Level& f);
+
+  MgOptions mo_;
+  const PoissonOperator* op_ = nullptr;
+  std::vector<Level> lv_;
+  SparseCholesky coarse_;
+  std::vector<std::int32_t> coarse_index_;  // coarsest storage index -> unknown, -1 if none
+  std::vector<std::size_t> coarse_cell_;
+  std::vector<std::size_t> coarse_pins_;
+  std::vector<double> coarse_rhs_;
+  Field r_, z_, d_, q_;
+};
+
+}  // namespace sl
