@@ -106,6 +106,7 @@ TEST(ClippedVolume, TwoPlanesAreAdditive) {
   const Aabb cell{Vec3(0, 0, 0), Vec3(1, 2, 0.5)};
   const Vec3 c = 0.5 * (cell.lo + cell.hi);
   double worst = 0.0;
+  int both_cut = 0;  // cases where each of the two plane-pairs really cuts the cell
   for (int t = 0; t < 1000; ++t) {
     const Vec3 n1 = random_normal(rng), n2 = random_normal(rng);
     const double d1 = n1.dot(c) + (u(rng) - 0.5) * 1.5, d2 = n2.dot(c) + (u(rng) - 0.5) * 1.5;
@@ -113,14 +114,17 @@ TEST(ClippedVolume, TwoPlanesAreAdditive) {
     a.planes = {{n1, d1}, {n2, d2}};
     b.planes = {{n1, d1}, {-n2, -d2}};
     a.bounds = b.bounds = Aabb{Vec3::Constant(-10), Vec3::Constant(10)};
-    const double s = clipped_volume(cell, a) + clipped_volume(cell, b);
+    const double va = clipped_volume(cell, a), vb = clipped_volume(cell, b);
+    const double s = va + vb;
+    if (va > 1e-3 * cell.volume() && vb > 1e-3 * cell.volume()) ++both_cut;
     const double ref = ref_box_halfspace_volume(cell.lo, cell.hi, n1, d1);
     worst = std::max(worst, std::abs(s - ref) / cell.volume());
     // The same through the Polyhedron type.
     const double sp = clip_box(cell, a).volume() + clip_box(cell, b).volume();
     worst = std::max(worst, std::abs(sp - ref) / cell.volume());
   }
-  std::printf("two planes: max additivity error / V_cell = %.3e\n", worst);
+  std::printf("two planes: max additivity error / V_cell = %.3e (%d cases with both parts cut)\n", worst, both_cut);
+  EXPECT_GT(both_cut, 300);
   EXPECT_LT(worst, 1e-13);  // round-off only (see above)
 }
 
