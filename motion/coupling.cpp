@@ -1,0 +1,119 @@
+// Velocity coupling iterations: (3.7) with ω halving, Aitken Δ² (Irons & Tuck 1969; Küttler &
+// Wall 2008) and the quasi-simultaneous added-mass variant (Seubers & Veldman, ComFLOW).
+#include "motion/coupling.hpp"
+#include <cmath>
+
+namespace sl::motion {
+namespace {
+bool small_change(const Vec6& dv, const Vec6& v, const CouplingOptions& o) {
+  return dv.norm() <= o.tol * (v.norm() + o.v_floor);
+}
+}  // namespace
+
+CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Vec6& V,
+                                   const CouplingOptions& o) {
+  CouplingReport rep;
+  double omega = o.omega0;
+  Vec6 r_prev = Vec6::Zero();
+  bool have_prev = false;
+  const Vec6 V_start = V;
+  double last_change = 1e300;
+  int growth = 0;
+  for (int k = 0; k < o.max_iter; ++k) {
+    const Vec6 r = G(V) - V;  // residual of (3.7): G(V_k) − V_k
+    ++rep.iterations;
+    if (o.method == CouplingMethod::aitken && have_prev) {
+      const Vec6 dr = r - r_prev;
+      const double dd = dr.squaredNorm();
+      if (dd > 0.0) omega = -omega * r_prev.dot(dr) / dd;
+    }
+    const Vec6 step = omega * r;
+    V += step;
+    const double change = step.norm();
+    rep.changes.push_back(change);
+    if (!std::isfinite(change)) break;
+    if (small_change(step, V, o)) {
+      rep.converged = true;
+      break;
+    }
+    if (o.method == CouplingMethod::relaxed) {
+      // ω halving (thesis 3.1.2): if the change does not decrease, halve ω and restart.
+      growth = change >= last_change ? growth + 1 : 0;
+      if (growth >= 2 && omega > o.omega_min) {
+        omega *= 0.5;
+        ++rep.halvings;
+        V = V_start;
+        growth = 0;
+        last_change = 1e300;
+        continue;
+      }
+    }
+    last_change = change;
+    r_prev = r;
+    have_prev = true;
+  }
+  rep.omega = omega;
+  return rep;
+}
+
+CouplingReport couple_velocity(const Mat6& M, const Vec6& V_n, double dt,
+                               const std::function<Vec6(const Vec6&)>& W_fluid,
+                               const std::function<Vec6(const Vec6&)>& W_body, Vec6& V,
+                               const CouplingOptions& o) {
+  if (o.method != CouplingMethod::quasi_simultaneous) {
+    const Eigen::LDLT<Mat6> Minv(M);
+    auto G = [&](const Vec6& v) -> Vec6 {
+      return V_n + dt * Minv.solve(W_fluid(v) + W_body(v));
+    };
+    return iterate_fixed_point(G, V, o);
+  }
+  // Quasi-simultaneous: V̂ = Vⁿ + (M + s M̃)⁻¹ [δt W(V_k) + s M̃ (V_k − Vⁿ)], then Aitken on the
+  // remainder V_{k+1} = V_k + ω_k (V̂ − V_k). After every fluid evaluation the scale s of the
+  // estimate is refitted from the secant ΔW δt ≈ −s M̃ ΔV (exact when M_a ∝ M̃).
+  CouplingReport rep;
+  double s = 1.0, omega = 1.0;
+  Vec6 Wf = W_fluid(V);
+  Vec6 V_prev = V, Wf_prev = Wf, r_prev = Vec6::Zero();
+  bool have_prev = false;
+  for (int k = 0; k < o.max_iter; ++k) {
+    const Mat6 Mest = s * o.added_mass;
+    const Vec6 Vhat = V_n + (M + Mest).ldlt().solve(dt * (Wf + W_body(V)) + Mest * (V - V_n));
+    const Vec6 r = Vhat - V;
+    if (o.aitken_remainder && have_prev) {
+      const Vec6 dr = r - r_prev;
+      const double dd = dr.squaredNorm();
+      if (dd > 0.0) omega = -omega * r_prev.dot(dr) / dd;
+    }
+    const Vec6 step = omega * r;
+    V_prev = V;
+    V += step;
+    ++rep.iterations;
+    rep.changes.push_back(step.norm());
+    if (!std::isfinite(step.norm())) break;
+    if (small_change(step, V, o)) {
+      rep.converged = true;
+      break;
+    }
+    Wf_prev = Wf;
+    Wf = W_fluid(V);
+    r_prev = r;
+    have_prev = true;
+    if (o.fit_scale) {
+      const Vec6 mdv = o.added_mass * (V - V_prev);
+      const double den = mdv.squaredNorm();
+      if (den > 0.0) {
+        const double s_new = -dt * (Wf - Wf_prev).dot(mdv) / den;
+        if (std::isfinite(s_new) && s_new > 0.0 && std::abs(s_new - s) > 1e-12 * s) {
+          s = s_new;
+          omega = 1.0;       // the map changed: restart the Δ² sequence
+          have_prev = false;
+        }
+      }
+    }
+  }
+  rep.omega = omega;
+  rep.scale = s;
+  return rep;
+}
+
+}  // namespace sl::motion

@@ -1,0 +1,52 @@
+// Fluid–body coupling of the velocities (thesis 3.1.2, eq. (3.5)–(3.7)): the relaxed iteration
+// V_{k+1} = (1−ω) V_k + ω (Vⁿ + δt a(V_k)) with ω halving when it does not converge, Aitken Δ²
+// (Irons–Tuck) dynamic relaxation, and a quasi-simultaneous variant (Seubers & Veldman) that moves
+// an added-mass estimate M̃ to the left-hand side: (M + M̃)(V_{k+1} − Vⁿ) = δt W(V_k) + M̃ (V_k − Vⁿ).
+#pragma once
+#include "motion/body.hpp"
+#include <functional>
+#include <vector>
+
+namespace sl::motion {
+
+enum class CouplingMethod {
+  relaxed,             // (3.7) with ω halving (the thesis)
+  aitken,              // (3.7) with Aitken Δ² dynamic relaxation
+  quasi_simultaneous   // added-mass estimate on the left-hand side, Aitken on the remainder
+};
+
+struct CouplingOptions {
+  CouplingMethod method = CouplingMethod::aitken;
+  double tol = 1e-10;        // stop when |V_{k+1} − V_k| <= tol (|V_{k+1}| + v_floor)
+  double v_floor = 1e-3;     // m/s (or rad/s), guards the relative test near rest
+  int max_iter = 200;
+  double omega0 = 1.0;       // initial relaxation factor
+  double omega_min = 1e-6;   // ω halving stops here
+  // quasi-simultaneous
+  Mat6 added_mass = Mat6::Zero();  // estimate M̃ (kg, kg·m, kg·m²), internal frame
+  bool fit_scale = true;     // rescale M̃ by the secant fit ΔW δt ≈ −s M̃ ΔV after each evaluation
+  bool aitken_remainder = true;
+};
+
+struct CouplingReport {
+  int iterations = 0;         // wrench evaluations after the first (one per update)
+  bool converged = false;
+  double omega = 1.0;         // last relaxation factor
+  int halvings = 0;
+  double scale = 1.0;         // fitted added-mass scale (quasi-simultaneous)
+  std::vector<double> changes;  // |V_{k+1} − V_k| per iteration
+};
+
+// Generic fixed-point iteration V = G(V) with relaxation (relaxed: ω halving; aitken: Δ²).
+// V holds the initial guess on entry and the converged velocity on exit.
+CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Vec6& V,
+                                   const CouplingOptions& o);
+
+// The body's velocity equation δt⁻¹ M (V − Vⁿ) = W_fluid(V) + W_body(V), solved by the method in o.
+// W_fluid is the expensive (re-evaluated) part, W_body the cheap rest (gravity, gyroscopic, wind).
+CouplingReport couple_velocity(const Mat6& M, const Vec6& V_n, double dt,
+                               const std::function<Vec6(const Vec6&)>& W_fluid,
+                               const std::function<Vec6(const Vec6&)>& W_body, Vec6& V,
+                               const CouplingOptions& o);
+
+}  // namespace sl::motion

@@ -1,0 +1,373 @@
+// The launch: phases 1–3 of thesis chapter 2 ((2.23)–(2.33), N of 2.2 and (2.43)), transitions
+// (CoG past the edge; N <= 0 or the sleigh's end past the edge) located by bisection, events, and
+// two integrators: explicit Cash–Karp with step doubling on the full state (3.1.1), or the coupled
+// step — velocities by (3.7)/Aitken/quasi-simultaneous, positions by Cash–Karp with v(t) (5.4 C).
+#include "motion/launch.hpp"
+#include "motion/phase1_slide.hpp"
+#include "motion/phase3_free.hpp"
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace sl::motion {
+
+const char* event_name(EventKind k) {
+  switch (k) {
+    case EventKind::slide_to_tilt: return "slide_to_tilt";
+    case EventKind::contact_lost: return "contact_lost";
+    case EventKind::quay_contact: return "quay_contact";
+    case EventKind::bottom_contact: return "bottom_contact";
+    case EventKind::heel_extremum: return "heel_extremum";
+    case EventKind::capsize: return "capsize";
+    case EventKind::water_entry: return "water_entry";
+  }
+  return "unknown";
+}
+
+Launch::Launch(const LaunchParams& p, const geo::Hull& hull, WrenchFn hydro, const geo::Canal* canal)
+    : p_(p), hull_(&hull), hydro_(std::move(hydro)), canal_(canal), dt_next_(p.dt0) {
+  if (p_.rk.weights.size() == 0) p_.rk.weights = default_state_weights();
+  p_.rk.dt_max = std::min(p_.rk.dt_max, p_.dt_max);
+  s_ = initial_state(p_);
+  record(0.0, 0, nullptr);
+}
+
+TiltGeometry Launch::tilt_geometry() const {
+  return {p_.alpha, p_.beta, p_.KG + p_.sleigh.h_s, p_.mu_M};
+}
+
+RigidState Launch::initial_state(const LaunchParams& p) {
+  const TiltGeometry g{p.alpha, p.beta, p.KG + p.sleigh.h_s, p.mu_M};
+  PlanarState ps;
+  ps.y = p.y0;
+  ps.phi = p.beta;
+  ps.z = 0.0;
+  ps.z -= tilt_constraint(g, ps);  // on the slope: (2.38) with κ = α
+  ps.yd = p.V * std::cos(p.alpha);
+  ps.zd = p.V * std::sin(p.alpha);
+  return from_thesis(ps, p.edge, p.x0);
+}
+
+Wrench Launch::wind_at(LaunchPhase ph, const RigidState& s) const {
+  if (p_.wind.speed == 0.0) return {};
+  if (ph != LaunchPhase::free && !p_.wind.on_quay) return {};
+  return wind_load(*hull_, s, p_.z_water, p_.wind).wrench;
+}
+
+Acceleration Launch::accelerate(LaunchPhase ph, const RigidState& s, const Wrench& external,
+                                double* N, double* W) const {
+  Acceleration a;
+  double n = 0.0, w = 0.0;
+  const double m = p_.body.mass;
+  switch (ph) {
+    case LaunchPhase::slide: {
+      const SlideSolution sol = solve_slide(p_.alpha, m, p_.gravity, to_thesis(external), p_.mu_slide,
+                                            p_.constant_slide_velocity);
+      n = sol.N;
+      w = sol.W;
+      a.v_dot = sol.s_ddot * Vec3(0.0, std::cos(p_.alpha), -std::sin(p_.alpha));
+      break;
+    }
+    case LaunchPhase::tilt: {
+      const double I_x = p_.body.inertia_world(s.q)(0, 0);
+      const TiltSolution sol = solve_tilt(tilt_geometry(), m, I_x, p_.gravity, to_thesis(s, p_.edge),
+                                          to_thesis(external));
+      n = sol.N;
+      w = sol.W;
+      a.v_dot = Vec3(0.0, sol.ydd, -sol.zdd);
+      a.omega_dot = Vec3(-sol.phidd, 0.0, 0.0);
+      break;
+    }
+    case LaunchPhase::free:
+      a = free_acceleration(p_.body, s, external, Vec3(0.0, 0.0, -p_.gravity));
+      break;
+  }
+  if (N) *N = n;
+  if (W) *W = w;
+  return a;
+}
+
+void Launch::enforce_phase(LaunchPhase ph, RigidState& s) const {
+  if (ph == LaunchPhase::free) return;
+  PlanarState ps = to_thesis(s, p_.edge);
+  if (ph == LaunchPhase::slide) {
+    ps.phi = p_.beta;
+    ps.phid = 0.0;
+    project_tilt(tilt_geometry(), ps);  // on the slope plane through the edge
+  } else if (p_.project_constraint) {
+    project_tilt(tilt_geometry(), ps);
+  }
+  s = from_thesis(ps, p_.edge, p_.x0);
+}
+
+OdeVec Launch::rhs(LaunchPhase ph, const OdeVec& y) const {
+  const RigidState s = unpack_state(y);
+  const Wrench ext = hydro_(s) + wind_at(ph, s);
+  return state_derivative(s, accelerate(ph, s, ext, nullptr, nullptr));
+}
+
+double Launch::transition_function(LaunchPhase ph, const RigidState& s, double* which) const {
+  if (which) *which = 0.0;
+  if (ph == LaunchPhase::slide) return to_thesis(s, p_.edge).y;  // CoG past the edge
+  if (ph == LaunchPhase::tilt) {
+    double N = 0.0;
+    accelerate(ph, s, hydro_(s) + wind_at(ph, s), &N, nullptr);
+    const PlanarState ps = to_thesis(s, p_.edge);
+    const double l_back =
+        (0.5 * p_.sleigh.b_s + p_.JG - p_.sleigh.offset_y) / std::cos(p_.alpha - p_.beta);
+    const double g_end = tilt_chi(tilt_geometry(), ps) - l_back;  // sleigh's end past the edge
+    const double g_N = -N / (p_.body.mass * p_.gravity);          // N <= 0
+    if (which) *which = g_N >= g_end ? 1.0 : 2.0;
+    return std::max(g_N, g_end);
+  }
+  return -1.0;
+}
+
+void Launch::enter_phase(LaunchPhase ph, double t, const std::string& why, double value) {
+  LaunchEvent e;
+  e.t = t;
+  e.kind = ph == LaunchPhase::tilt ? EventKind::slide_to_tilt : EventKind::contact_lost;
+  e.description = why;
+  e.value = value;
+  events_.push_back(e);
+  phase_ = ph;
+}
+
+void Launch::record(double dt, int iterations, const Wrench* hydro) {
+  LaunchSample smp;
+  smp.t = t_;
+  smp.phase = phase_;
+  smp.state = s_;
+  const PlanarState ps = to_thesis(s_, p_.edge);
+  smp.y_G = ps.y;
+  smp.z_G = ps.z;
+  smp.phi_G = ps.phi;
+  smp.hydro = hydro ? *hydro : hydro_(s_);
+  smp.wind = wind_at(phase_, s_);
+  accelerate(phase_, s_, smp.hydro + smp.wind, &smp.N, &smp.W);
+  smp.iterations = iterations;
+  smp.dt = dt;
+  const Mat3 R = s_.q.toRotationMatrix();
+  smp.left_chine = s_.x + R * hull_->left_chine();
+  smp.right_chine = s_.x + R * hull_->right_chine();
+  samples_.push_back(smp);
+}
+
+void Launch::check_events(const LaunchSample& prev) {
+  const LaunchSample& cur = samples_.back();
+  const Mat3 R = cur.state.q.toRotationMatrix();
+  if (!wet_) {
+    double zmin = 1e300;
+    for (const auto& v : hull_->body_vertices()) zmin = std::min(zmin, (cur.state.x + R * v).z());
+    if (zmin < p_.z_water) {
+      wet_ = true;
+      events_.push_back({cur.t, EventKind::water_entry, "hull touches the water", zmin});
+    }
+  }
+  if (cur.phase == LaunchPhase::free && prev.phase == LaunchPhase::free) {
+    const double pd0 = -prev.state.omega.x(), pd1 = -cur.state.omega.x();
+    if ((pd0 > 0.0 && pd1 <= 0.0) || (pd0 < 0.0 && pd1 >= 0.0)) {
+      const double tau = pd0 / (pd0 - pd1) * (cur.t - prev.t);
+      const double phi = prev.phi_G + 0.5 * pd0 * tau;
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "heel %s %.4f rad", pd0 > 0.0 ? "maximum" : "minimum", phi);
+      events_.push_back({prev.t + tau, EventKind::heel_extremum, buf, phi});
+    }
+  }
+  if (std::abs(cur.phi_G) > p_.capsize_angle) {
+    events_.push_back({cur.t, EventKind::capsize, "capsize: |phi_G| beyond the capsize angle", cur.phi_G});
+    finished_ = true;
+  }
+  if (canal_ && !(quay_contact_ && bottom_contact_)) {
+    std::vector<geo::ConvexPiece> hp;
+    hull_->pieces_at(cur.state.x, cur.state.q, hp);
+    const double vol_tol = 1e-9 * hull_->volume();
+    for (const auto& cp : canal_->convex_pieces()) {
+      const bool quay = cp.bounds.hi.y() <= p_.edge.y + 1e-9;
+      if (quay && (quay_contact_ || cur.phase != LaunchPhase::free)) continue;
+      if (!quay && bottom_contact_) continue;
+      for (const auto& h : hp) {
+        if (!h.bounds.overlaps(cp.bounds)) continue;
+        const double v = geo::clip(h, cp.planes).volume();
+        if (v > vol_tol) {
+          if (quay) {
+            quay_contact_ = true;
+            events_.push_back({cur.t, EventKind::quay_contact, "hull touches the quay again: failed launch", v});
+          } else {
+            bottom_contact_ = true;
+            events_.push_back({cur.t, EventKind::bottom_contact, "hull touches the canal bottom", v});
+          }
+          if (p_.stop_on_contact) finished_ = true;
+          break;
+        }
+      }
+    }
+  }
+}
+
+bool Launch::step() {
+  if (finished_) return false;
+  // Transitions that hold already (e.g. the CoG starts at the edge, Appendix A: Y0 = 0).
+  for (double which = 0.0; transition_function(phase_, s_, &which) >= 0.0;) {
+    if (phase_ == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
+    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge", 0.0);
+  }
+  const LaunchPhase ph = phase_;
+  const OdeRhs f = [this, ph](double, const OdeVec& y) { return rhs(ph, y); };
+  const OdeFixup fix = [](OdeVec& y) { normalise_quaternion(y); };
+  const OdeVec y0 = pack_state(s_);
+  OdeVec y = y0;
+  double t = t_;
+  const AdaptiveReport rep = adaptive_step(f, t, y, std::min(dt_next_, p_.dt_max), p_.rk, fix);
+  dt_next_ = rep.dt_next;
+  RigidState s_new = unpack_state(y);
+  enforce_phase(ph, s_new);
+  const LaunchSample prev = samples_.back();
+  double which = 0.0;
+  if (ph != LaunchPhase::free && transition_function(ph, s_new, &which) >= 0.0) {
+    // locate the transition: bisection on the length of a single Cash–Karp step
+    double lo = 0.0, hi = rep.dt_taken;
+    RigidState s_hi = s_new;
+    while (hi - lo > p_.event_time_tol) {
+      const double mid = 0.5 * (lo + hi);
+      OdeVec ym = cash_karp_step(f, t_, y0, mid).y5;
+      normalise_quaternion(ym);
+      RigidState sm = unpack_state(ym);
+      enforce_phase(ph, sm);
+      double w2 = 0.0;
+      if (transition_function(ph, sm, &w2) >= 0.0) {
+        hi = mid;
+        s_hi = sm;
+        which = w2;
+      } else {
+        lo = mid;
+      }
+    }
+    s_ = s_hi;
+    t_ += hi;
+    record(hi, rep.evaluations, nullptr);
+    if (ph == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
+    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge",
+                     prev.N);
+  } else {
+    s_ = s_new;
+    t_ = t;
+    record(rep.dt_taken, rep.evaluations, nullptr);
+  }
+  check_events(prev);
+  return !finished_;
+}
+
+void Launch::run(double t_end) {
+  while (!finished_ && t_ < t_end - 1e-12) {
+    dt_next_ = std::min(dt_next_, t_end - t_);
+    step();
+  }
+}
+
+RigidState Launch::advance_pose(const RigidState& sn, const Vec6& Vn, const Vec6& V, double dt) const {
+  RigidState s = sn;
+  if (p_.position_update == PositionUpdate::old_velocity) {
+    s.x = sn.x + dt * Vn.head<3>();
+    const Vec3 w = Vn.tail<3>();
+    const double a = w.norm() * dt;
+    if (a > 0.0) s.q = (Quat(Eigen::AngleAxisd(a, w.normalized())) * sn.q).normalized();
+    return s;
+  }
+  // ẋ = v(τ), q̇ = ½ ω(τ) q with v, ω linear in τ from Vⁿ to V: Cash–Karp with step doubling.
+  const OdeRhs f = [&](double tau, const OdeVec& y) {
+    const double th = tau / dt;
+    const Vec6 Vt = (1.0 - th) * Vn + th * V;
+    OdeVec d(7);
+    d.head<3>() = Vt.head<3>();
+    const Quat q(y[3], y[4], y[5], y[6]);
+    const Quat qd = quaternion_rate(q, Vt.tail<3>());
+    d[3] = qd.w();
+    d[4] = qd.x();
+    d[5] = qd.y();
+    d[6] = qd.z();
+    return d;
+  };
+  OdeVec y(7);
+  y.head<3>() = sn.x;
+  y[3] = sn.q.w();
+  y[4] = sn.q.x();
+  y[5] = sn.q.y();
+  y[6] = sn.q.z();
+  AdaptiveOptions o = p_.rk;
+  o.weights = OdeVec();
+  o.dt_max = dt;
+  integrate_adaptive(f, 0.0, dt, y, dt, o, [](OdeVec& v) {
+    const double n = v.segment<4>(3).norm();
+    v.segment<4>(3) /= n;
+  });
+  s.x = y.head<3>();
+  s.q = Quat(y[3], y[4], y[5], y[6]).normalized();
+  return s;
+}
+
+bool Launch::step_coupled(double dt, const WrenchFn& fluid) {
+  if (finished_) return false;
+  for (double which = 0.0; transition_function(phase_, s_, &which) >= 0.0;) {
+    if (phase_ == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
+    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge", 0.0);
+  }
+  const LaunchPhase ph = phase_;
+  const RigidState sn = s_;
+  const Vec6 Vn = velocity6(sn);
+  auto state_of = [&](const Vec6& V) {
+    RigidState st = advance_pose(sn, Vn, V, dt);
+    set_velocity6(st, V);
+    return st;
+  };
+  const LaunchSample prev = samples_.back();
+  // predictor: explicit Euler with the last fluid wrench
+  Vec6 V = Vn;
+  {
+    const Acceleration a0 = accelerate(ph, sn, prev.hydro + wind_at(ph, sn), nullptr, nullptr);
+    V.head<3>() += dt * a0.v_dot;
+    V.tail<3>() += dt * a0.omega_dot;
+  }
+  Wrench last_fluid = prev.hydro;
+  CouplingReport rep;
+  if (ph == LaunchPhase::free && p_.coupling.method == CouplingMethod::quasi_simultaneous) {
+    const Mat6 M = p_.body.generalised_mass(sn.q);
+    auto Wf = [&](const Vec6& v) {
+      last_fluid = fluid(state_of(v));
+      return wrench6(last_fluid);
+    };
+    auto Wb = [&](const Vec6& v) {
+      const RigidState st = state_of(v);
+      Wrench w = wind_at(ph, st);
+      w.force.z() -= p_.body.mass * p_.gravity;
+      w.torque -= st.omega.cross(p_.body.inertia_world(st.q) * st.omega);
+      return wrench6(w);
+    };
+    rep = couple_velocity(M, Vn, dt, Wf, Wb, V, p_.coupling);
+  } else {
+    CouplingOptions o = p_.coupling;
+    if (o.method == CouplingMethod::quasi_simultaneous) o.method = CouplingMethod::aitken;
+    auto G = [&](const Vec6& v) -> Vec6 {
+      RigidState st = state_of(v);
+      last_fluid = fluid(st);
+      const Acceleration a = accelerate(ph, st, last_fluid + wind_at(ph, st), nullptr, nullptr);
+      Vec6 g6;
+      g6 << a.v_dot, a.omega_dot;
+      return Vn + dt * g6;
+    };
+    rep = iterate_fixed_point(G, V, o);
+  }
+  s_ = state_of(V);
+  enforce_phase(ph, s_);
+  t_ += dt;
+  record(dt, rep.iterations, &last_fluid);
+  double which = 0.0;
+  if (ph != LaunchPhase::free && transition_function(ph, s_, &which) >= 0.0) {
+    if (ph == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
+    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge", prev.N);
+  }
+  check_events(prev);
+  return !finished_;
+}
+
+}  // namespace sl::motion

@@ -1,0 +1,150 @@
+// The launch model (thesis chapter 2 and 3.1): a rigid vessel on a sleigh slides down the slipway
+// (phase 1), tilts over the quay edge (phase 2, (2.25)–(2.27) with N from (2.43)) and moves freely
+// (phase 3, 6-DOF), under gravity, the quay's normal force and friction, wind (2.53)–(2.62) and a
+// hydrodynamic wrench supplied from outside; transitions and safety events are recorded.
+#pragma once
+#include "geometry/canal.hpp"
+#include "geometry/hull.hpp"
+#include "geometry/rigid.hpp"
+#include "motion/body.hpp"
+#include "motion/cash_karp.hpp"
+#include "motion/coupling.hpp"
+#include "motion/phase2_tilt.hpp"
+#include "motion/thesis_frame.hpp"
+#include "motion/wind.hpp"
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace sl::motion {
+
+using WrenchFn = std::function<Wrench(const RigidState&)>;
+
+enum class LaunchPhase { slide = 1, tilt = 2, free = 3 };
+
+// Position update of the coupled step (thesis 5.4 C): the thesis moves the body with the old
+// velocity over the step; `linear` integrates ẋ = v(t), q̇ = ½ω(t)q with v, ω linear from the old to
+// the new velocity (Cash–Karp, step doubling), i.e. it uses the new velocity as well.
+enum class PositionUpdate { old_velocity, linear };
+
+struct SleighParams {
+  double b_s = 0.47;       // m, width of the sleigh (across the canal)
+  double h_s = 0.032;      // m, h_s⁰: sleigh height under G (Appendix A gives Z0 = KG + h_s)
+  double offset_y = 0.0;   // m, sleigh centre relative to the hull's centreline (+ toward water)
+};
+
+struct LaunchParams {
+  BodyProperties body;            // mass and inertia about G
+  double KG = 0.162;              // m, h_cg: G above the keel (sleigh contact along the body axis)
+  double JG = 0.0;                // m, G's offset from the hull centreline (+ toward the water)
+  SleighParams sleigh;
+  double alpha = 0.0699;          // rad, slipway slope (Appendix A: atan(h_lk / b_lk))
+  QuayEdge edge;                  // the edge tilted over (internal frame; canal: y = 0, z = 0)
+  double beta = 0.0;              // rad, initial heel (thesis: φ_G(0) = β; ω = α − β)
+  double x0 = 0.0;                // m, initial x_G
+  double y0 = 0.0;                // m, initial y_G in the thesis frame (relative to the edge)
+  double V = 0.6;                 // m/s, sleigh velocity along the slope at t = 0
+  bool constant_slide_velocity = true;  // thesis: V constant in phase 1; false: from the forces
+  double mu_slide = 0.0;          // friction on the slipway (phase 1, forces option)
+  double mu_M = 0.0;              // friction while tilting (phase 2), thesis 4.6: 0 … 0.14
+  WindParams wind;
+  double z_water = -0.006;        // m, still water level (case 2a: h_w − h_lc)
+  double gravity = 9.81;          // m/s²
+  double capsize_angle = 1.5707963267948966;  // rad, |φ_G| beyond this = capsize (terminal)
+  bool stop_on_contact = true;    // quay re-contact / keel on bottom end the run
+  bool project_constraint = true; // phase 2: project onto (2.38) after every step
+  // integration (explicit mode: full state by Cash–Karp with step doubling)
+  AdaptiveOptions rk;             // tolerances (state units) for the explicit mode
+  double dt0 = 1e-3;              // s, first step
+  double dt_max = 2e-3;           // s, largest step (event resolution)
+  double event_time_tol = 1e-9;   // s, bisection tolerance of phase transitions
+  // coupled mode (fluid): velocity iteration (3.7)/Aitken/quasi-simultaneous + CK positions
+  CouplingOptions coupling;
+  PositionUpdate position_update = PositionUpdate::linear;
+};
+
+struct LaunchSample {
+  double t = 0.0;                 // s
+  LaunchPhase phase = LaunchPhase::slide;
+  RigidState state;               // internal frame
+  double y_G = 0.0, z_G = 0.0, phi_G = 0.0;  // thesis frame (z down, φ toward water)
+  double N = 0.0, W = 0.0;        // normal force and friction on the sleigh, N
+  Wrench hydro, wind;             // about G, internal frame
+  int iterations = 0;             // coupling iterations (coupled mode) or RK evaluations
+  double dt = 0.0;                // s, step that led here
+  Vec3 left_chine = Vec3::Zero(), right_chine = Vec3::Zero();  // internal frame
+};
+
+enum class EventKind {
+  slide_to_tilt,   // CoG past the quay edge: phase 1 → 2
+  contact_lost,    // N <= 0 or the sleigh's end past the edge: phase 2 → 3
+  quay_contact,    // hull touches the launching quay again (failed launch)
+  bottom_contact,  // hull (keel) touches the canal bottom or another part of the canal
+  heel_extremum,   // dφ_G/dt changes sign (phase 3)
+  capsize,         // |φ_G| > capsize_angle
+  water_entry      // hull first touches the water
+};
+const char* event_name(EventKind k);
+
+struct LaunchEvent {
+  double t = 0.0;
+  EventKind kind = EventKind::slide_to_tilt;
+  std::string description;
+  double value = 0.0;   // e.g. the heel angle of an extremum (rad), N at contact loss
+};
+
+class Launch {
+ public:
+  // hydro: the hydrodynamic wrench (e.g. HydrostaticWrench) evaluated at any state (explicit mode).
+  // canal (optional): used for the quay/bottom contact events.
+  Launch(const LaunchParams& p, const geo::Hull& hull, WrenchFn hydro,
+         const geo::Canal* canal = nullptr);
+
+  // One adaptive explicit step (Cash–Karp, step doubling; hydro at every stage). Returns false
+  // once the run has ended (terminal event).
+  bool step();
+  // One coupled step of size dt with `fluid` re-evaluated inside the velocity iteration (the app's
+  // time loop with the Navier–Stokes solver). Returns false once the run has ended.
+  bool step_coupled(double dt, const WrenchFn& fluid);
+  // Explicit steps until t_end or a terminal event.
+  void run(double t_end);
+
+  double time() const { return t_; }
+  LaunchPhase phase() const { return phase_; }
+  const RigidState& state() const { return s_; }
+  bool finished() const { return finished_; }
+  const std::vector<LaunchSample>& samples() const { return samples_; }
+  const std::vector<LaunchEvent>& events() const { return events_; }
+  const LaunchParams& params() const { return p_; }
+  TiltGeometry tilt_geometry() const;
+  // Initial state on the slipway from the parameters.
+  static RigidState initial_state(const LaunchParams& p);
+
+  // Accelerations of the current phase at state s with the external (hydro + wind) wrench; N, W out.
+  Acceleration accelerate(LaunchPhase ph, const RigidState& s, const Wrench& external, double* N,
+                          double* W) const;
+
+ private:
+  Wrench wind_at(LaunchPhase ph, const RigidState& s) const;
+  OdeVec rhs(LaunchPhase ph, const OdeVec& y) const;
+  void enforce_phase(LaunchPhase ph, RigidState& s) const;
+  double transition_function(LaunchPhase ph, const RigidState& s, double* which) const;
+  void record(double dt, int iterations, const Wrench* hydro);
+  void check_events(const LaunchSample& prev);
+  void enter_phase(LaunchPhase ph, double t, const std::string& why, double value);
+  RigidState advance_pose(const RigidState& sn, const Vec6& Vn, const Vec6& V, double dt) const;
+
+  LaunchParams p_;
+  const geo::Hull* hull_;
+  WrenchFn hydro_;
+  const geo::Canal* canal_;
+  RigidState s_;
+  LaunchPhase phase_ = LaunchPhase::slide;
+  double t_ = 0.0, dt_next_;
+  bool finished_ = false, wet_ = false;
+  bool quay_contact_ = false, bottom_contact_ = false;
+  std::vector<LaunchSample> samples_;
+  std::vector<LaunchEvent> events_;
+};
+
+}  // namespace sl::motion

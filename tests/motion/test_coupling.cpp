@@ -1,0 +1,184 @@
+// Velocity coupling (thesis 3.1.2, (3.7)) against a synthetic added-mass fluid
+// W(V) = F_ext − M_a (V − Vⁿ)/δt: the plain iteration with ω = 1 diverges once m_a > m, ω-halving
+// and Aitken converge, and the quasi-simultaneous variant converges in ≤ 5 iterations.
+#include "geometry/box_hull.hpp"
+#include "motion/coupling.hpp"
+#include "motion/hydrostatic.hpp"
+#include "motion/launch.hpp"
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <gtest/gtest.h>
+
+using namespace sl;
+using namespace sl::motion;
+
+namespace {
+const BodyProperties kBody = BodyProperties::from_gyration(47.8, 0.170, 0.44, 0.44);
+const double kDt = 1e-3;
+
+Vec6 f_ext() {
+  Vec6 f;
+  f << 3.0, -40.0, 120.0, 2.5, -1.0, 0.7;
+  return f;
+}
+Vec6 v_n() {
+  Vec6 v;
+  v << 0.01, 0.55, -0.3, 0.8, 0.02, -0.01;
+  return v;
+}
+
+struct Result {
+  CouplingReport rep;
+  double err;  // relative error vs the exact solution of (M + M_a)(V − Vⁿ) = δt F_ext
+};
+
+Result run(const Mat6& Ma, CouplingOptions o) {
+  const Mat6 M = kBody.generalised_mass(Quat::Identity());
+  const Vec6 Vn = v_n(), F = f_ext();
+  auto Wf = [&](const Vec6& V) -> Vec6 { return F - Ma * (V - Vn) / kDt; };
+  auto Wb = [](const Vec6&) -> Vec6 { return Vec6::Zero(); };
+  Vec6 V = Vn;  // the usual first guess: the old velocity
+  Result r;
+  r.rep = couple_velocity(M, Vn, kDt, Wf, Wb, V, o);
+  const Vec6 exact = Vn + (M + Ma).ldlt().solve(kDt * F);
+  r.err = (V - exact).norm() / exact.norm();
+  return r;
+}
+
+// A full, symmetric positive definite 6×6 added mass with sway–roll, heave–pitch couplings etc.,
+// scaled so that its "mass ratio" (largest eigenvalue of M⁻¹ M_a) is r.
+Mat6 full_added_mass(double r) {
+  const Mat6 M = kBody.generalised_mass(Quat::Identity());
+  Mat6 A;
+  A << 1.0, 0.1, 0.0, 0.05, 0.2, 0.1,
+       0.1, 1.6, 0.2, 0.6, 0.0, 0.1,
+       0.0, 0.2, 2.2, 0.1, 0.4, 0.0,
+       0.05, 0.6, 0.1, 1.1, 0.1, 0.2,
+       0.2, 0.0, 0.4, 0.1, 1.3, 0.1,
+       0.1, 0.1, 0.0, 0.2, 0.1, 0.7;
+  const Mat6 Ms = M.diagonal().cwiseSqrt().asDiagonal();
+  const Mat6 Ma = Ms * A * Ms;
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat6> es(Ma, M);
+  return Ma * (r / es.eigenvalues().maxCoeff());
+}
+}  // namespace
+
+// Must show 7a: (3.7) with ω = 1 (no halving): the error is multiplied by −m_a/m per iteration,
+// so it diverges for m_a/m = 2, 5, 10 and converges for 0.1, 0.5.
+TEST(Coupling, PlainIterationDivergesOnceAddedMassExceedsMass) {
+  const Mat6 M = kBody.generalised_mass(Quat::Identity());
+  for (double r : {0.1, 0.5, 2.0, 5.0, 10.0}) {
+    CouplingOptions o;
+    o.method = CouplingMethod::relaxed;
+    o.omega_min = 1.0;  // no halving
+    o.max_iter = 60;
+    const Result res = run(r * M, o);
+    std::printf("[coupling plain w=1] m_a/m=%5.1f converged=%d iterations=%d rel err=%.2e\n", r,
+                res.rep.converged, res.rep.iterations, res.err);
+    if (r < 1.0) {
+      EXPECT_TRUE(res.rep.converged);
+      EXPECT_LT(res.err, 1e-8);
+    } else {
+      EXPECT_FALSE(res.rep.converged);
+      EXPECT_GT(res.err, 1.0);
+    }
+  }
+}
+
+// Must show 7b: ω-halving (thesis) and Aitken Δ² converge for m_a/m in [0.1, 10] to the 1e-10
+// velocity tolerance; error vs the exact solution < 1e-8 relative.
+TEST(Coupling, OmegaHalvingAndAitkenConverge) {
+  const Mat6 M = kBody.generalised_mass(Quat::Identity());
+  for (double r : {0.1, 0.5, 1.0, 2.0, 5.0, 10.0}) {
+    for (CouplingMethod m : {CouplingMethod::relaxed, CouplingMethod::aitken}) {
+      CouplingOptions o;
+      o.method = m;
+      o.max_iter = 500;
+      const Result res = run(r * M, o);
+      std::printf("[coupling %s] m_a/m=%5.1f iterations=%d halvings=%d omega=%.4f rel err=%.2e\n",
+                  m == CouplingMethod::relaxed ? "halving" : "aitken ", r, res.rep.iterations,
+                  res.rep.halvings, res.rep.omega, res.err);
+      EXPECT_TRUE(res.rep.converged);
+      EXPECT_LT(res.err, 1e-8);
+    }
+  }
+}
+
+// Must show 7c: quasi-simultaneous (M + M̃ on the left, Aitken on the remainder, M̃ rescaled by
+// the secant fit) with M̃ = c M_a, c ∈ {0.5, 0.75, 1.25, 1.5}, for m_a/m ∈ [0.1, 10], diagonal
+// (M_a = r M) and full 6×6 M_a: converged to 1e-10 in ≤ 5 iterations, error < 1e-8.
+TEST(Coupling, QuasiSimultaneousConvergesInAtMostFiveIterations) {
+  const Mat6 M = kBody.generalised_mass(Quat::Identity());
+  int worst = 0;
+  for (bool full : {false, true}) {
+    for (double r : {0.1, 0.3, 1.0, 3.0, 10.0}) {
+      const Mat6 Ma = full ? full_added_mass(r) : Mat6(r * M);
+      for (double c : {0.5, 0.75, 1.25, 1.5}) {
+        CouplingOptions o;
+        o.method = CouplingMethod::quasi_simultaneous;
+        o.added_mass = c * Ma;
+        const Result res = run(Ma, o);
+        std::printf("[coupling QS %s] m_a/m=%5.1f estimate=%.2f m_a: iterations=%d scale=%.6f rel err=%.2e\n",
+                    full ? "full6x6" : "diag   ", r, c, res.rep.iterations, res.rep.scale, res.err);
+        EXPECT_TRUE(res.rep.converged);
+        EXPECT_LE(res.rep.iterations, 5);
+        EXPECT_LT(res.err, 1e-8);
+        worst = std::max(worst, res.rep.iterations);
+      }
+    }
+  }
+  std::printf("[coupling QS] worst iteration count %d\n", worst);
+}
+
+// Not a scalar multiple: the estimate has the right diagonal ±50 % per entry but no couplings.
+// Reported (counts), asserted only to converge in < 40 iterations and to the right answer.
+TEST(Coupling, QuasiSimultaneousWithStructurallyWrongEstimate) {
+  for (double r : {0.1, 1.0, 10.0}) {
+    const Mat6 Ma = full_added_mass(r);
+    Mat6 est = Mat6::Zero();
+    for (int i = 0; i < 6; ++i) est(i, i) = Ma(i, i) * (i % 2 ? 1.5 : 0.5);
+    CouplingOptions o;
+    o.method = CouplingMethod::quasi_simultaneous;
+    o.added_mass = est;
+    const Result res = run(Ma, o);
+    std::printf("[coupling QS diag-only estimate] m_a/m=%5.1f iterations=%d rel err=%.2e\n", r,
+                res.rep.iterations, res.err);
+    EXPECT_TRUE(res.rep.converged);
+    EXPECT_LT(res.rep.iterations, 40);
+    EXPECT_LT(res.err, 1e-8);
+  }
+}
+
+// Per-step counts in the launch API: a floating case-2a box (phase 3) coupled step by step to a
+// synthetic fluid = hydrostatics − M_a (V − Vⁿ)/δt with M_a = 3 M (heavier than the body), the
+// estimate 0.6 M_a: every step converges in ≤ 5 iterations.
+TEST(Coupling, LaunchCoupledStepsReportIterations) {
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  HydrostaticParams hp;
+  hp.z_water = 0.0;
+  HydrostaticWrench hydro(hull, hp);
+  LaunchParams p;
+  p.body = kBody;
+  p.y0 = 5.0;  // far beyond the edge: the first step goes straight to phase 3
+  p.V = 0.0;
+  p.z_water = 0.0;
+  p.coupling.method = CouplingMethod::quasi_simultaneous;
+  const Mat6 Ma = 3.0 * kBody.generalised_mass(Quat::Identity());
+  p.coupling.added_mass = 0.6 * Ma;
+  Launch L(p, hull, hydro);
+  // put it in the water, heeled, with some velocity (phase 3 entered on the first step)
+  std::vector<int> its;
+  for (int n = 0; n < 30; ++n) {
+    const Vec6 Vn = velocity6(L.state());
+    L.step_coupled(kDt, [&](const RigidState& s) {
+      return hydro(s) + wrench_from6(-Ma * (velocity6(s) - Vn) / kDt);
+    });
+    if (L.phase() == LaunchPhase::free) its.push_back(L.samples().back().iterations);
+  }
+  std::printf("[coupling launch QS] iterations per step:");
+  for (int i : its) std::printf(" %d", i);
+  std::printf("\n");
+  ASSERT_GT(its.size(), 20u);
+  for (int i : its) EXPECT_LE(i, 5);
+}
