@@ -516,15 +516,11 @@ struct CaseLoader {
     else
       add(lv, file, 0, 0, key, msg + (o.kind == Origin::Kind::Derived ? " (derived default)" : " (default)"));
   }
-  // A diagnostic about two keys is put at whichever of them the user gave (the later line).
+  // A diagnostic about two keys goes to the first (its subject) if the user gave it, else to
+  // the second if given, else to the first's default.
   void at2(Diagnostic::Level lv, const std::string& file, const std::string& k1, const std::string& k2,
            const std::string& msg) {
-    const bool g1 = c.given(k1), g2 = c.given(k2);
-    std::string k = k1;
-    if (g2 && (!g1 || c.origin(k2).kind == Origin::Kind::Set ||
-               (c.origin(k1).kind == Origin::Kind::File && c.origin(k2).line > c.origin(k1).line)))
-      k = k2;
-    at(lv, file, k, msg);
+    at(lv, file, !c.given(k1) && c.given(k2) ? k2 : k1, msg);
   }
 
   void cross_checks(const std::string& file) {
