@@ -11,6 +11,8 @@ FlowBoundary FlowBoundary::walls(const Grid& g) {
   FlowBoundary b;
   for (int d = 0; d < 3; ++d)
     for (int hi = 0; hi < 2; ++hi) b.at(d, hi).kind = g.axis(d).periodic() ? SideKind::Periodic : SideKind::NoSlip;
+  if (g.is_2d() && !g.x().periodic())  // 2D (one cell in x): no shear across x
+    b.at(0, 0).kind = b.at(0, 1).kind = SideKind::FreeSlip;
   return b;
 }
 

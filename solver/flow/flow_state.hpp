@@ -24,7 +24,8 @@ struct FlowBoundary {
   std::array<SideBc, 6> side{};
   const SideBc& at(int d, int hi) const { return side[static_cast<std::size_t>(2 * d + hi)]; }
   SideBc& at(int d, int hi) { return side[static_cast<std::size_t>(2 * d + hi)]; }
-  // Every side no-slip except the periodic axes of `g`, which become Periodic.
+  // Every side no-slip except the periodic axes of `g`, which become Periodic; in 2D (one cell
+  // in x) the x sides are free-slip (the x direction carries no shear).
   static FlowBoundary walls(const Grid& g);
 };
 

@@ -116,7 +116,21 @@ TEST(FlowTaylorGreen, UpwindFirstOrder) {
   const TgvErrors a = run_tgv(32, 0.1, 1.0, 0.5, Convection::Upwind);
   const TgvErrors b = run_tgv(64, 0.1, 1.0, 0.5, Convection::Upwind);
   const double o = std::log2(a.vel_l2 / b.vel_l2);
-  std::printf("TGV upwind: vel L2 %.3e (32) %.3e (64), order %.3f\n", a.vel_l2, b.vel_l2, o);
+  std::printf("TGV upwind: vel L2 %.3e (32) %.3e (64), order %.3f, max iterations %d\n", a.vel_l2, b.vel_l2, o, b.max_iterations);
   EXPECT_GE(o, 0.8);
   EXPECT_LE(o, 1.3);
+}
+
+// The blend β·upwind + (1−β)·central: its leading error is β times the upwind scheme's
+// first-order error, so at 32² the β = 0.5 error lies between central and upwind and is
+// 0.5 ± 0.1 of the upwind error (the central part's O(h²) error is ~0.4 % of upwind's here).
+TEST(FlowTaylorGreen, BlendBetweenCentralAndUpwind) {
+  const TgvErrors c = run_tgv(32, 0.1, 1.0, 0.5, Convection::Central);
+  const TgvErrors u = run_tgv(32, 0.1, 1.0, 0.5, Convection::Upwind);
+  const TgvErrors b = run_tgv(32, 0.1, 1.0, 0.5, Convection::Blend);  // default β = 0.5
+  std::printf("TGV 32²: vel L2 central %.3e, blend(0.5) %.3e, upwind %.3e, blend/upwind %.3f\n", c.vel_l2, b.vel_l2,
+              u.vel_l2, b.vel_l2 / u.vel_l2);
+  EXPECT_LT(c.vel_l2, b.vel_l2);
+  EXPECT_LT(b.vel_l2, u.vel_l2);
+  EXPECT_NEAR(b.vel_l2 / u.vel_l2, 0.5, 0.1);
 }
