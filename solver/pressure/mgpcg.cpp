@@ -17,6 +17,11 @@ namespace sl {
 
 namespace {
 
+// Levels smaller than this run their loops on one thread: a fork/join costs more than the
+// work, and on a loaded machine each barrier can cost a scheduler time slice.
+constexpr double kParallelCells = 32768.0;
+double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) * n[1] * n[2]; }
+
 // Deterministic reduction over the interior of a level-0 field: per-(k) partials summed in
 // order, independent of the thread count.
 template <class RowFn>
@@ -132,7 +137,8 @@ void MgPcg::build_coarse(std::size_t l) {
     const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
     const double w0 = c0 ? 0.5 : 1.0, w1 = c1 ? 0.5 : 1.0, w2 = c2 ? 0.5 : 1.0, wd = (c0 || c1 || c2) ? 0.5 : 1.0;
     const int N0 = C.n[0], N1 = C.n[1], N2 = C.n[2];
-#pragma omp parallel for collapse(2) schedule(static)
+    const bool par = cells_of(F.n) > kParallelCells;
+#pragma omp parallel for collapse(2) schedule(static) if (par)
     for (int K = 0; K < N2; ++K)
       for (int J = 0; J < N1; ++J)
         for (int I = 0; I < N0; ++I) {
@@ -262,7 +268,8 @@ void MgPcg::smooth_init(const Level& L) {
   const std::uint8_t* act = L.act;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
-#pragma omp parallel for collapse(2) schedule(static)
+  const bool par = cells_of(L.n) > kParallelCells;
+#pragma omp parallel for collapse(2) schedule(static) if (par)
   for (int k = 0; k < L.n[2]; ++k)
     for (int j = 0; j < L.n[1]; ++j) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
@@ -280,7 +287,8 @@ void MgPcg::smooth_colour(const Level& L, int colour) {
   const std::uint8_t* act = L.act;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
-#pragma omp parallel for collapse(2) schedule(static)
+  const bool par = cells_of(L.n) > kParallelCells;
+#pragma omp parallel for collapse(2) schedule(static) if (par)
   for (int k = 0; k < L.n[2]; ++k)
     for (int j = 0; j < L.n[1]; ++j) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
@@ -303,7 +311,8 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
   const std::ptrdiff_t sy = F.sy, sz = F.sz;
   const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
   double* BC = C.b;
-#pragma omp parallel for collapse(2) schedule(static)
+  const bool par = cells_of(F.n) > kParallelCells;
+#pragma omp parallel for collapse(2) schedule(static) if (par)
   for (int K = 0; K < C.n[2]; ++K)
     for (int J = 0; J < C.n[1]; ++J)
       for (int I = 0; I < C.n[0]; ++I) {
@@ -330,7 +339,8 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   const double* XC = C.x;
   double* X = F.x;
   const std::uint8_t* act = F.act;
-#pragma omp parallel for collapse(2) schedule(static)
+  const bool par = cells_of(F.n) > kParallelCells;
+#pragma omp parallel for collapse(2) schedule(static) if (par)
   for (int k = 0; k < F.n[2]; ++k)
     for (int j = 0; j < F.n[1]; ++j) {
       const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
