@@ -19,7 +19,10 @@ FlowBoundary FlowBoundary::walls(const Grid& g) {
 FaceMask open_face_mask(const Grid& g, const Apertures& ap) {
   FaceMask m(g);
   const Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
+  Field Fb = ap.Fb;  // periodic images for the neighbour test
+  Comm(g).exchange_periodic(Fb);
   for (int d = 0; d < 3; ++d) {
+    const std::size_t sd = g.stride(d);
     LabelField& md = m.at(d);
     const Field& Ad = *A[d];
     const int lo[3] = {0, 0, 0};
@@ -28,7 +31,10 @@ FaceMask open_face_mask(const Grid& g, const Apertures& ap) {
 #pragma omp parallel for collapse(2)
     for (int k = lo[2]; k <= hi[2]; ++k)
       for (int j = lo[1]; j <= hi[1]; ++j)
-        for (int i = lo[0]; i <= hi[0]; ++i) md(i, j, k) = Ad(i, j, k) > 0.0 ? 1 : 0;
+        for (int i = lo[0]; i <= hi[0]; ++i) {
+          const std::size_t f = g.idx(i, j, k);
+          md[f] = (Ad[f] > 0.0 && Fb[f] > 0.0 && Fb[f + sd] > 0.0) ? 1 : 0;
+        }
     Comm(g).exchange_periodic(md);
   }
   return m;

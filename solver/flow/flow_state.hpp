@@ -56,8 +56,9 @@ struct FaceMask {
   const LabelField& at(int d) const { return d == 0 ? x : (d == 1 ? y : z); }
 };
 
-// The default momentum mask: every face with aperture > 0 that is not on a non-periodic
-// domain edge (a wall).
+// The default momentum mask: every face with aperture > 0 between two cells with F_b > 0
+// (so every masked face is also a pressure-coupled face) that is not on a non-periodic domain
+// edge (a wall).
 FaceMask open_face_mask(const Grid& g, const Apertures& ap);
 
 // Index range of the faces of family d that can be unknowns: [0, n-1) for a walled axis (faces
