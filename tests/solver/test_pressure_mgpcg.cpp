@@ -131,6 +131,23 @@ TEST(PressureMgpcg, PreconditionerSymmetricOnPeriodicGrid) {
   EXPECT_LT(rel_diff(A, p, pref), 1e-9);
 }
 
+// All-Neumann (singular, one connected component): the solvers remove b's mean; MG-PCG's
+// solution, mean removed, agrees with CHOLMOD's pinned one to 1e-9 (same argument as above).
+TEST(PressureMgpcg, SingularNeumannAgreesWithCholmod) {
+  ptest::RandomOptions o{20, 16, 18, 1.0, 0.5, 1.0, 0.0, 0.0, false, 41};
+  auto pr = ptest::make_random_problem(o);
+  ASSERT_TRUE(pr->op.singular());
+  Field pref(pr->grid, Where::Cell, "pref"), p(pr->grid, Where::Cell, "p");
+  auto chol = make_pressure_solver("cholmod");
+  chol->solve(pr->op, pr->rhs, pref, {});
+  MgPcg mg(small_coarsest());
+  SolveStats s = mg.solve(pr->op, pr->rhs, p, {1e-13, 200});
+  EXPECT_TRUE(s.converged);
+  make_compatible(pr->op, p);
+  make_compatible(pr->op, pref);
+  EXPECT_LT(rel_diff(pr->op, p, pref), 1e-9);
+}
+
 int tank_iterations(int nx, int ny, int nz, double hx, double hy, double hz, int* levels = nullptr) {
   auto pr = ptest::make_tank_problem(nx, ny, nz, hx, hy, hz);
   auto mg = make_pressure_solver("mgpcg");
