@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include <omp.h>
+
 #include "solver/flow/filled_flow.hpp"
 #include "solver/flow/open_apertures.hpp"
 
@@ -133,4 +135,18 @@ TEST(FlowTaylorGreen, BlendBetweenCentralAndUpwind) {
   EXPECT_LT(c.vel_l2, b.vel_l2);
   EXPECT_LT(b.vel_l2, u.vel_l2);
   EXPECT_NEAR(b.vel_l2 / u.vel_l2, 0.5, 0.1);
+}
+
+// Every loop writes disjoint faces/cells and every sum goes through the slab-ordered
+// Comm::sum_cells, so the result must not depend on the thread count: bitwise equal errors
+// after 13 steps with 1 and 2 threads (STYLE.md, reductions that tests compare).
+TEST(FlowTaylorGreen, ThreadCountIndependent) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const TgvErrors a = run_tgv(16, 0.1, 1.0, 0.5, Convection::Central);
+  omp_set_num_threads(2);
+  const TgvErrors b = run_tgv(16, 0.1, 1.0, 0.5, Convection::Central);
+  omp_set_num_threads(saved);
+  EXPECT_EQ(a.vel_l2, b.vel_l2);
+  EXPECT_EQ(a.p_linf, b.p_linf);
 }
