@@ -1,6 +1,7 @@
 // Velocity coupling iterations: (3.7) with ω halving, Aitken Δ² (Irons & Tuck 1969; Küttler &
 // Wall 2008) and the quasi-simultaneous added-mass variant (Seubers & Veldman, ComFLOW).
 #include "motion/coupling.hpp"
+#include <Eigen/Dense>
 #include <cmath>
 
 namespace sl::motion {
@@ -69,22 +70,43 @@ CouplingReport couple_velocity(const Mat6& M, const Vec6& V_n, double dt,
   }
   // Quasi-simultaneous: V̂ = Vⁿ + (M + s M̃)⁻¹ [δt W(V_k) + s M̃ (V_k − Vⁿ)], then Aitken on the
   // remainder V_{k+1} = V_k + ω_k (V̂ − V_k). After every fluid evaluation the scale s of the
-  // estimate is refitted from the secant ΔW δt ≈ −s M̃ ΔV (exact when M_a ∝ M̃).
+  // estimate is refitted from the secant ΔW δt ≈ −s M̃ ΔV (exact when M_a ∝ M̃). With
+  // multi_secant, the fluid Jacobian model J = −s M̃/δt is corrected on the span of all (ΔV, ΔW)
+  // pairs, J ← J + (ΔW − J ΔV) ΔV⁺, and V_{k+1} = Vⁿ + (M − δt J)⁻¹ δt [W_k + W_b − J (V_k − Vⁿ)].
   CouplingReport rep;
   double s = 1.0, omega = 1.0;
   Vec6 Wf = W_fluid(V);
   Vec6 V_prev = V, Wf_prev = Wf, r_prev = Vec6::Zero();
   bool have_prev = false;
+  std::vector<Vec6> dVs, dWs;
   for (int k = 0; k < o.max_iter; ++k) {
     const Mat6 Mest = s * o.added_mass;
-    const Vec6 Vhat = V_n + (M + Mest).ldlt().solve(dt * (Wf + W_body(V)) + Mest * (V - V_n));
-    const Vec6 r = Vhat - V;
-    if (o.aitken_remainder && have_prev) {
-      const Vec6 dr = r - r_prev;
-      const double dd = dr.squaredNorm();
-      if (dd > 0.0) omega = -omega * r_prev.dot(dr) / dd;
+    Vec6 step;
+    if (o.multi_secant) {
+      Mat6 J = -Mest / dt;
+      if (!dVs.empty()) {
+        const int m = static_cast<int>(dVs.size());
+        Eigen::MatrixXd D(6, m), E(6, m);
+        for (int j = 0; j < m; ++j) {
+          D.col(j) = dVs[static_cast<std::size_t>(j)];
+          E.col(j) = dWs[static_cast<std::size_t>(j)];
+        }
+        const Eigen::MatrixXd Dp = D.completeOrthogonalDecomposition().pseudoInverse();
+        J += (E - J * D) * Dp;
+      }
+      const Vec6 Vnew = V_n + (M - dt * J).partialPivLu().solve(dt * (Wf + W_body(V) - J * (V - V_n)));
+      step = Vnew - V;
+    } else {
+      const Vec6 Vhat = V_n + (M + Mest).ldlt().solve(dt * (Wf + W_body(V)) + Mest * (V - V_n));
+      const Vec6 r = Vhat - V;
+      if (o.aitken_remainder && have_prev) {
+        const Vec6 dr = r - r_prev;
+        const double dd = dr.squaredNorm();
+        if (dd > 0.0) omega = -omega * r_prev.dot(dr) / dd;
+      }
+      step = omega * r;
+      r_prev = r;
     }
-    const Vec6 step = omega * r;
     V_prev = V;
     V += step;
     ++rep.iterations;
@@ -96,8 +118,15 @@ CouplingReport couple_velocity(const Mat6& M, const Vec6& V_n, double dt,
     }
     Wf_prev = Wf;
     Wf = W_fluid(V);
-    r_prev = r;
     have_prev = true;
+    if (o.multi_secant && step.norm() > 0.0) {
+      dVs.push_back(V - V_prev);
+      dWs.push_back(Wf - Wf_prev);
+      if (dVs.size() > 6) {
+        dVs.erase(dVs.begin());
+        dWs.erase(dWs.begin());
+      }
+    }
     if (o.fit_scale) {
       const Vec6 mdv = o.added_mass * (V - V_prev);
       const double den = mdv.squaredNorm();

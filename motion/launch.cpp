@@ -17,6 +17,7 @@ const char* event_name(EventKind k) {
     case EventKind::contact_lost: return "contact_lost";
     case EventKind::quay_contact: return "quay_contact";
     case EventKind::bottom_contact: return "bottom_contact";
+    case EventKind::far_contact: return "far_contact";
     case EventKind::heel_extremum: return "heel_extremum";
     case EventKind::capsize: return "capsize";
     case EventKind::water_entry: return "water_entry";
@@ -29,6 +30,10 @@ Launch::Launch(const LaunchParams& p, const geo::Hull& hull, WrenchFn hydro, con
   if (p_.rk.weights.size() == 0) p_.rk.weights = default_state_weights();
   p_.rk.dt_max = std::min(p_.rk.dt_max, p_.dt_max);
   s_ = initial_state(p_);
+  if (p_.start_free) {
+    s_ = p_.free_start;
+    phase_ = LaunchPhase::free;
+  }
   record(0.0, 0, nullptr);
 }
 
@@ -178,28 +183,40 @@ void Launch::check_events(const LaunchSample& prev) {
     events_.push_back({cur.t, EventKind::capsize, "capsize: |phi_G| beyond the capsize angle", cur.phi_G});
     finished_ = true;
   }
-  if (canal_ && !(quay_contact_ && bottom_contact_)) {
+  if (canal_ && !(quay_contact_ && bottom_contact_ && far_contact_)) {
+    // Exact overlap of every hull piece with every canal piece, classified by the overlap's
+    // centroid: in the lower half of the water depth = bottom (keel); above it, a wall — the
+    // launching quay if on its side of the edge (y <= edge), the opposite side otherwise.
     std::vector<geo::ConvexPiece> hp;
     hull_->pieces_at(cur.state.x, cur.state.q, hp);
     const double vol_tol = 1e-9 * hull_->volume();
     for (const auto& cp : canal_->convex_pieces()) {
-      const bool quay = cp.bounds.hi.y() <= p_.edge.y + 1e-9;
-      if (quay && (quay_contact_ || cur.phase != LaunchPhase::free)) continue;
-      if (!quay && bottom_contact_) continue;
       for (const auto& h : hp) {
         if (!h.bounds.overlaps(cp.bounds)) continue;
-        const double v = geo::clip(h, cp.planes).volume();
-        if (v > vol_tol) {
-          if (quay) {
-            quay_contact_ = true;
-            events_.push_back({cur.t, EventKind::quay_contact, "hull touches the quay again: failed launch", v});
-          } else {
-            bottom_contact_ = true;
-            events_.push_back({cur.t, EventKind::bottom_contact, "hull touches the canal bottom", v});
-          }
-          if (p_.stop_on_contact) finished_ = true;
-          break;
-        }
+        const geo::Polyhedron P = geo::clip(h, cp.planes);
+        const double v = P.volume();
+        if (v <= vol_tol) continue;
+        const Vec3 c = P.centroid();
+        double z_bottom = 1e300;
+        for (const auto& pp : canal_->profile()) z_bottom = std::min(z_bottom, pp.z);
+        EventKind k = EventKind::bottom_contact;
+        if (c.z() > 0.5 * (z_bottom + p_.z_water))
+          k = c.y() <= p_.edge.y ? EventKind::quay_contact : EventKind::far_contact;
+        bool& flag = k == EventKind::quay_contact ? quay_contact_
+                     : k == EventKind::bottom_contact ? bottom_contact_ : far_contact_;
+        if (flag) continue;
+        // while on the sleigh (phases 1-2) the hull may legitimately be near the quay: only count
+        // the launching quay in phase 3
+        if (k == EventKind::quay_contact && cur.phase != LaunchPhase::free) continue;
+        flag = true;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s at (%.3f, %.3f, %.3f), overlap %.3g m3",
+                      k == EventKind::quay_contact ? "hull touches the launching quay again: failed launch"
+                      : k == EventKind::bottom_contact ? "hull touches the canal bottom"
+                                                       : "hull touches the opposite side of the canal",
+                      c.x(), c.y(), c.z(), v);
+        events_.push_back({cur.t, k, buf, v});
+        if (p_.stop_on_contact) finished_ = true;
       }
     }
   }

@@ -53,6 +53,9 @@ struct LaunchParams {
   double capsize_angle = 1.5707963267948966;  // rad, |φ_G| beyond this = capsize (terminal)
   bool stop_on_contact = true;    // quay re-contact / keel on bottom end the run
   bool project_constraint = true; // phase 2: project onto (2.38) after every step
+  // Start in phase 3 from `free_start` instead of on the slipway (e.g. the thesis' draft test 4.1).
+  bool start_free = false;
+  RigidState free_start;
   // integration (explicit mode: full state by Cash–Karp with step doubling)
   AdaptiveOptions rk;             // tolerances (state units) for the explicit mode
   double dt0 = 1e-3;              // s, first step
@@ -79,7 +82,8 @@ enum class EventKind {
   slide_to_tilt,   // CoG past the quay edge: phase 1 → 2
   contact_lost,    // N <= 0 or the sleigh's end past the edge: phase 2 → 3
   quay_contact,    // hull touches the launching quay again (failed launch)
-  bottom_contact,  // hull (keel) touches the canal bottom or another part of the canal
+  bottom_contact,  // hull (keel) touches the canal bottom (or an underwater talus)
+  far_contact,     // hull touches the opposite quay / another wall of the canal
   heel_extremum,   // dφ_G/dt changes sign (phase 3)
   capsize,         // |φ_G| > capsize_angle
   water_entry      // hull first touches the water
@@ -142,7 +146,7 @@ class Launch {
   LaunchPhase phase_ = LaunchPhase::slide;
   double t_ = 0.0, dt_next_;
   bool finished_ = false, wet_ = false;
-  bool quay_contact_ = false, bottom_contact_ = false;
+  bool quay_contact_ = false, bottom_contact_ = false, far_contact_ = false;
   std::vector<LaunchSample> samples_;
   std::vector<LaunchEvent> events_;
 };

@@ -132,22 +132,44 @@ TEST(Coupling, QuasiSimultaneousConvergesInAtMostFiveIterations) {
 }
 
 // Not a scalar multiple: the estimate has the right diagonal ±50 % per entry but no couplings.
-// Reported (counts), asserted only to converge in < 40 iterations and to the right answer.
+// Aitken on the remainder then needs more iterations (reported; asserted < 40); the multi-secant
+// remainder (least-squares Jacobian correction from this step's pairs, exact on their span for a
+// linear response: the 7th update is exact in 6 DOFs, the 8th sees no change) needs ≤ 8.
 TEST(Coupling, QuasiSimultaneousWithStructurallyWrongEstimate) {
   for (double r : {0.1, 1.0, 10.0}) {
     const Mat6 Ma = full_added_mass(r);
     Mat6 est = Mat6::Zero();
     for (int i = 0; i < 6; ++i) est(i, i) = Ma(i, i) * (i % 2 ? 1.5 : 0.5);
-    CouplingOptions o;
-    o.method = CouplingMethod::quasi_simultaneous;
-    o.added_mass = est;
-    const Result res = run(Ma, o);
-    std::printf("[coupling QS diag-only estimate] m_a/m=%5.1f iterations=%d rel err=%.2e\n", r,
-                res.rep.iterations, res.err);
-    EXPECT_TRUE(res.rep.converged);
-    EXPECT_LT(res.rep.iterations, 40);
-    EXPECT_LT(res.err, 1e-8);
+    for (bool ms : {false, true}) {
+      CouplingOptions o;
+      o.method = CouplingMethod::quasi_simultaneous;
+      o.added_mass = est;
+      o.multi_secant = ms;
+      const Result res = run(Ma, o);
+      std::printf("[coupling QS diag-only estimate, %s] m_a/m=%5.1f iterations=%d rel err=%.2e\n",
+                  ms ? "multi-secant" : "Aitken      ", r, res.rep.iterations, res.err);
+      EXPECT_TRUE(res.rep.converged);
+      EXPECT_LE(res.rep.iterations, ms ? 8 : 39);
+      EXPECT_LT(res.err, 1e-8);
+    }
   }
+}
+
+// The multi-secant variant also meets the ≤ 5 bound of 7c (scalar-multiple estimates).
+TEST(Coupling, MultiSecantWithScaledEstimate) {
+  for (double r : {0.1, 1.0, 10.0})
+    for (double c : {0.5, 1.5}) {
+      const Mat6 Ma = full_added_mass(r);
+      CouplingOptions o;
+      o.method = CouplingMethod::quasi_simultaneous;
+      o.added_mass = c * Ma;
+      o.multi_secant = true;
+      const Result res = run(Ma, o);
+      std::printf("[coupling QS multi-secant full6x6] m_a/m=%5.1f estimate=%.2f m_a: iterations=%d err=%.2e\n",
+                  r, c, res.rep.iterations, res.err);
+      EXPECT_LE(res.rep.iterations, 5);
+      EXPECT_LT(res.err, 1e-8);
+    }
 }
 
 // Per-step counts in the launch API: a floating case-2a box (phase 3) coupled step by step to a
