@@ -12,9 +12,12 @@ namespace sl {
 
 namespace {
 
-// Conservative repair of bound violations: move the excess (F_s − F_b)·V, or the deficit F_s·V,
-// to face neighbours through open faces in proportion to their room; repeated so that an excess
-// pushed into a full neighbour travels on. Serial over the (few) violating cells, in index order.
+// Conservative repair of bound violations: the excess (F_s − F_b)·V, or the deficit F_s·V, goes
+// to the nearest cells (breadth-first through open faces, up to kLayers layers) in proportion to
+// their room (F_b − F_s)V or F_s V, so no cell is pushed past a bound. Serial over the (few)
+// violating cells, in index order (deterministic for any thread count).
+constexpr int kLayers = 4;
+
 void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::array<int, 3> n{nx, ny, nz};
@@ -29,74 +32,73 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
     if (Fs < 0.0) return Fs;
     return 0.0;
   };
-  for (int pass = 0; pass < 64; ++pass) {
-    std::vector<std::vector<std::array<int, 3>>> slabs(static_cast<std::size_t>(nz));
-    double vmax = 0.0;
+  std::vector<std::vector<std::array<int, 3>>> slabs(static_cast<std::size_t>(nz));
+  double vmax = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : vmax)
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
-          const double v = std::abs(violation(i, j, k));
-          vmax = std::max(vmax, v);
-          if (v > tol) slabs[static_cast<std::size_t>(k)].push_back({i, j, k});
-        }
-    if (pass == 0) vof.stats.max_violation = vmax;
-    std::size_t count = 0;
-    for (const auto& s : slabs) count += s.size();
-    if (count == 0) break;
-    vof.stats.redistributed_cells += static_cast<int>(count);
-    for (const auto& s : slabs)
-      for (const auto& c : s) {
-        const int i = c[0], j = c[1], k = c[2];
-        const double V = g.cell_volume(i, j, k);
-        const double e = violation(i, j, k) * V;  // > 0 excess, < 0 deficit (m³)
-        if (e == 0.0) continue;
-        std::array<std::array<int, 3>, 6> nb;
-        std::array<double, 6> room{};
-        int m = 0;
-        for (int d = 0; d < 3; ++d)
-          for (int hi = 0; hi < 2; ++hi) {
-            std::array<int, 3> q{i, j, k};
-            const std::size_t ds = static_cast<std::size_t>(d);
-            q[ds] += hi ? 1 : -1;
-            if (q[ds] < 0 || q[ds] >= n[ds]) {
-              if (!per[ds]) continue;
-              q[ds] = (q[ds] + n[ds]) % n[ds];
-            }
-            if (n[ds] == 1) continue;
-            std::array<int, 3> f{i, j, k};
-            if (!hi) f[ds] -= 1;
-            const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
-            if (!(A(f[0], f[1], f[2]) > 0.0) || ap.Fb(q[0], q[1], q[2]) < minFb) continue;
-            const double Vq = g.cell_volume(q[0], q[1], q[2]);
-            const double Fq = vof.Fs(q[0], q[1], q[2]), Fbq = ap.Fb(q[0], q[1], q[2]);
-            nb[static_cast<std::size_t>(m)] = q;
-            room[static_cast<std::size_t>(m)] = std::max(0.0, e > 0 ? (Fbq - Fq) * Vq : Fq * Vq);
-            ++m;
-          }
-        if (m == 0) continue;  // isolated: leave it (reported as residual violation)
-        double total = 0.0;
-        for (int a = 0; a < m; ++a) total += room[static_cast<std::size_t>(a)];
-        // set the cell to its bound, hand the rest out
-        vof.Fs(i, j, k) -= e / V;
-        if (e > 0) vof.Fs(i, j, k) = std::min(vof.Fs(i, j, k), ap.Fb(i, j, k));
-        if (e < 0) vof.Fs(i, j, k) = std::max(vof.Fs(i, j, k), 0.0);
-        const double ae = std::abs(e), sgn = e > 0 ? 1.0 : -1.0;
-        for (int a = 0; a < m; ++a) {
-          const std::size_t as = static_cast<std::size_t>(a);
-          const auto& q = nb[as];
-          double share;
-          if (total >= ae) share = ae * room[as] / total;
-          else share = room[as] + (ae - total) / m;
-          vof.Fs(q[0], q[1], q[2]) += sgn * share / g.cell_volume(q[0], q[1], q[2]);
-        }
-      }
-  }
-  double vres = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : vres)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) vres = std::max(vres, std::abs(violation(i, j, k)));
+      for (int i = 0; i < nx; ++i) {
+        const double v = std::abs(violation(i, j, k));
+        vmax = std::max(vmax, v);
+        if (v > tol) slabs[static_cast<std::size_t>(k)].push_back({i, j, k});
+      }
+  vof.stats.max_violation = vmax;
+  std::vector<std::array<int, 3>> front, next, visited;
+  std::vector<double> room;
+  double vres = 0.0;
+  for (const auto& sl : slabs)
+    for (const auto& c0 : sl) {
+      const int i = c0[0], j = c0[1], k = c0[2];
+      const double V = g.cell_volume(i, j, k);
+      const double e = violation(i, j, k) * V;  // > 0 excess, < 0 deficit (m³)
+      if (std::abs(e) <= tol * V) continue;
+      ++vof.stats.redistributed_cells;
+      // breadth-first collection of cells with room
+      visited.assign(1, c0);
+      room.assign(1, 0.0);
+      front.assign(1, c0);
+      double total = 0.0;
+      for (int layer = 0; layer < kLayers && total < std::abs(e) && !front.empty(); ++layer) {
+        next.clear();
+        for (const auto& c : front)
+          for (int d = 0; d < 3; ++d)
+            for (int hi = 0; hi < 2; ++hi) {
+              const std::size_t ds = static_cast<std::size_t>(d);
+              if (n[ds] == 1) continue;
+              std::array<int, 3> q = c;
+              q[ds] += hi ? 1 : -1;
+              if (q[ds] < 0 || q[ds] >= n[ds]) {
+                if (!per[ds]) continue;
+                q[ds] = (q[ds] + n[ds]) % n[ds];
+              }
+              std::array<int, 3> f = c;
+              if (!hi) f[ds] -= 1;
+              const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
+              if (!(A(f[0], f[1], f[2]) > 0.0) || ap.Fb(q[0], q[1], q[2]) < minFb) continue;
+              if (std::find(visited.begin(), visited.end(), q) != visited.end()) continue;
+              const double Vq = g.cell_volume(q[0], q[1], q[2]);
+              const double Fq = vof.Fs(q[0], q[1], q[2]), Fbq = ap.Fb(q[0], q[1], q[2]);
+              const double r = std::max(0.0, e > 0 ? (Fbq - Fq) * Vq : Fq * Vq);
+              visited.push_back(q);
+              room.push_back(r);
+              total += r;
+              next.push_back(q);
+            }
+        front.swap(next);
+      }
+      if (!(total > 0.0)) {
+        vres = std::max(vres, std::abs(e) / V);
+        continue;
+      }
+      const double moved = std::min(std::abs(e), total), sgn = e > 0 ? 1.0 : -1.0;
+      vof.Fs(i, j, k) -= sgn * moved / V;
+      if (moved == std::abs(e)) vof.Fs(i, j, k) = e > 0 ? ap.Fb(i, j, k) : 0.0;  // exactly at the bound
+      for (std::size_t a = 1; a < visited.size(); ++a) {
+        const auto& q = visited[a];
+        vof.Fs(q[0], q[1], q[2]) += sgn * moved * (room[a] / total) / g.cell_volume(q[0], q[1], q[2]);
+      }
+      vres = std::max(vres, (std::abs(e) - moved) / V);
+    }
   vof.stats.residual_violation = vres;
 }
 

@@ -137,10 +137,15 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
           vof.alpha(i, j, k) = cc >= 0.5 ? 1.0 : 0.0;
           continue;
         }
+        // c of a neighbour; a closed neighbour takes the value of the centre column at its
+        // height (offset (0, 0, dk)), else the centre's: a level interface against a wall or a
+        // slope keeps a vertical normal.
         auto C = [&](int di, int dj, int dk) {
           const auto q = cell({i + di, j + dj, k + dk});
-          if (ap.Fb(q[0], q[1], q[2]) < minFb) return cc;  // closed: zero gradient
-          return vof.c(q[0], q[1], q[2]);
+          if (ap.Fb(q[0], q[1], q[2]) >= minFb) return vof.c(q[0], q[1], q[2]);
+          const auto r = cell({i, j, k + dk});
+          if (ap.Fb(r[0], r[1], r[2]) >= minFb) return vof.c(r[0], r[1], r[2]);
+          return cc;
         };
         // Youngs: centred differences of c averaged with weights (1, 2, 1) across (index space).
         static constexpr int w[3] = {1, 2, 1};

@@ -1,0 +1,366 @@
+// One free-surface time step (thesis Figure 3.5): momentum (3.11) on faces next to a pressure
+// cell, the Poisson equation (3.18) on cells whose centre lies in the water with the ghost-fluid
+// Dirichlet condition p = p0 at the PLIC interface (the symmetric form of (3.14); Gibou et al.
+// 2002), correction (3.17), conservative VOF advection (2.52), relabelling, extrapolation.
+#include "solver/surface/free_surface_flow.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sl {
+
+namespace {
+
+inline int wrap(int i, int n, bool periodic) {
+  if (!periodic) return i;
+  i %= n;
+  return i < 0 ? i + n : i;
+}
+
+inline Where where_of(int d) { return d == 0 ? Where::FaceX : (d == 1 ? Where::FaceY : Where::FaceZ); }
+
+}  // namespace
+
+FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, const Apertures& ap, const FlowBoundary& bc,
+                                 const FluidProps& fluid, const FreeSurfaceOptions& opt)
+    : g_(g), comm_(comm), ap_(ap), bc_(bc), fluid_(fluid), opt_(opt), vof_(g), s_(g), star_(g), mask_(g),
+      pcell_(g, Where::Cell, "pressure_cell", 0), theta_x_(g, Where::FaceX, "theta_x"),
+      theta_y_(g, Where::FaceY, "theta_y"), theta_z_(g, Where::FaceZ, "theta_z"), op_(g, comm),
+      solver_(make_pressure_solver(opt.pressure_solver)), rhs_(g, Where::Cell, "rhs"), src_(g, Where::Cell, "src") {
+  vof_.opt = opt.vof;
+}
+
+void FreeSurfaceFlow::initialise() {
+  equivalent_fraction(g_, ap_, vof_);
+  reconstruct(g_, ap_, vof_);
+  relabel(g_, ap_, vof_);
+  s_.p.fill(opt_.p0);
+  apply_bc();
+}
+
+double FreeSurfaceFlow::cfl_dt(double cfl) const {
+  const double c1 = cfl_number(g_, comm_, s_, 1.0);
+  return c1 > 0.0 ? cfl / c1 : 1e300;
+}
+
+double FreeSurfaceFlow::max_wet_velocity() const {
+  double m = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    const Field& q = s_.vel(d);
+    const LabelField& md = mask_.at(d);
+    m = std::max(m, comm_.max_cells([&](int i, int j, int k) { return md(i, j, k) ? std::abs(q(i, j, k)) : 0.0; }));
+  }
+  return m;
+}
+
+// θ ∈ [θ_min, 1]: the fraction of the centre distance across face (d; i,j,k) that lies in the
+// water, seen from the water-side cell W (the low cell if low_is_water). From the PLIC plane of W
+// and/or of the other cell N, whichever is an interface cell (the mean if both are); the face
+// itself if neither is (a full cell next to an empty one).
+double FreeSurfaceFlow::theta(int d, int i, int j, int k, bool low_is_water) const {
+  const std::size_t ds = static_cast<std::size_t>(d);
+  std::array<int, 3> L{i, j, k}, R{i, j, k};
+  R[ds] += 1;
+  const std::array<int, 3> W = low_is_water ? L : R, N = low_is_water ? R : L;  // unwrapped indices
+  const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
+  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  auto data = [&](std::array<int, 3> q) {
+    for (std::size_t e = 0; e < 3; ++e) q[e] = wrap(q[e], n[e], per[e]);
+    return q;
+  };
+  auto centre = [&](const std::array<int, 3>& q) {
+    return Vec3(g_.x().centre(q[0]), g_.y().centre(q[1]), g_.z().centre(q[2]));
+  };
+  // plane of cell q (unwrapped q gives its geometry) evaluated at point x
+  auto plane_at = [&](const std::array<int, 3>& q, const Vec3& x) {
+    const auto qd = data(q);
+    const vof::PlicPlane p = vof_.plane(qd[0], qd[1], qd[2]);
+    double s = -p.alpha;
+    for (int e = 0; e < 3; ++e) {
+      const Axis& ax = g_.axis(e);
+      const int qe = q[static_cast<std::size_t>(e)];
+      s += p.n[static_cast<std::size_t>(e)] * (x[e] - ax.face(qe)) / ax.h(qe);
+    }
+    return s;
+  };
+  const double tol = vof_.opt.plane_tol;
+  auto mixed = [&](const std::array<int, 3>& q) {
+    const auto qd = data(q);
+    const double c = vof_.c(qd[0], qd[1], qd[2]);
+    return c > tol && c < 1.0 - tol;
+  };
+  const Vec3 xw = centre(W), xn = centre(N);
+  double sum = 0.0;
+  int cnt = 0;
+  for (const auto& q : {W, N}) {
+    if (!mixed(q)) continue;
+    const double gw = plane_at(q, xw), gn = plane_at(q, xn);
+    if (gw < 0.0 && gn > 0.0) {
+      sum += gw / (gw - gn);
+      ++cnt;
+    } else if (gw < 0.0 && gn <= 0.0) {
+      sum += 1.0;  // this plane puts both centres in the water: the interface is at the far centre
+      ++cnt;
+    }
+  }
+  double th;
+  if (cnt > 0) {
+    th = sum / cnt;
+  } else {
+    const Axis& ax = g_.axis(d);
+    th = 0.5 * ax.h(W[ds]) / ax.dc(L[ds]);  // interface on the face
+  }
+  return std::clamp(th, opt_.theta_min, 1.0);
+}
+
+void FreeSurfaceFlow::classify() {
+  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
+  const double tol = vof_.opt.plane_tol, minFb = vof_.opt.min_Fb;
+  // pressure cells: open cells whose centre is in the water (φ < 0, i.e. c > 1/2 for a plane)
+#pragma omp parallel for collapse(2)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        std::uint8_t wet = 0;
+        const double c = vof_.c(i, j, k);
+        if (ap_.Fb(i, j, k) >= minFb && vof_.Fs(i, j, k) > 0.0) {
+          if (c >= 1.0 - tol) {
+            wet = 1;
+          } else if (c > tol) {
+            const vof::PlicPlane p = vof_.plane(i, j, k);
+            wet = (0.5 * (p.n[0] + p.n[1] + p.n[2]) - p.alpha) < 0.0 ? 1 : 0;
+          }
+        }
+        pcell_(i, j, k) = wet;
+      }
+  comm_.exchange_periodic(pcell_);
+  // momentum mask and Dirichlet faces
+  Field* TH[3] = {&theta_x_, &theta_y_, &theta_z_};
+  const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
+  const std::array<int, 3> n{nx, ny, nz};
+  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  for (int d = 0; d < 3; ++d) {
+    LabelField& md = mask_.at(d);
+    Field& th = *TH[d];
+    md.fill(0);
+    th.fill(0.0);
+    int hi[3] = {nx - 1, ny - 1, nz - 1};
+    hi[d] = last_face(g_, d);
+    const std::size_t ds = static_cast<std::size_t>(d);
+#pragma omp parallel for collapse(2)
+    for (int k = 0; k <= hi[2]; ++k)
+      for (int j = 0; j <= hi[1]; ++j)
+        for (int i = 0; i <= hi[0]; ++i) {
+          if (!((*A[d])(i, j, k) > 0.0)) continue;
+          std::array<int, 3> R{i, j, k};
+          R[ds] = wrap(R[ds] + 1, n[ds], per[ds]);
+          if (ap_.Fb(i, j, k) < minFb || ap_.Fb(R[0], R[1], R[2]) < minFb) continue;
+          const bool wl = pcell_(i, j, k) != 0, wr = pcell_(R[0], R[1], R[2]) != 0;
+          if (!wl && !wr) continue;
+          md(i, j, k) = 1;
+          if (wl != wr) th(i, j, k) = theta(d, i, j, k, wl);
+        }
+    comm_.exchange_periodic(md);
+    comm_.exchange_periodic(th);
+  }
+}
+
+void FreeSurfaceFlow::extrapolate() {
+  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
+  const double minFb = vof_.opt.min_Fb;
+  const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
+  for (int d = 0; d < 3; ++d) {
+    Field& q = s_.vel(d);
+    const LabelField& md = mask_.at(d);
+    LabelField known(g_, where_of(d), "known", 0);
+    Field next = q;
+    int hi[3] = {nx - 1, ny - 1, nz - 1};
+    hi[d] = last_face(g_, d);
+#pragma omp parallel for collapse(2)
+    for (int k = 0; k <= hi[2]; ++k)
+      for (int j = 0; j <= hi[1]; ++j)
+        for (int i = 0; i <= hi[0]; ++i) known(i, j, k) = md(i, j, k);
+    for (int layer = 0; layer < opt_.extrapolation_layers; ++layer) {
+      LabelField newly(g_, where_of(d), "newly", 0);
+#pragma omp parallel for collapse(2)
+      for (int k = 0; k <= hi[2]; ++k)
+        for (int j = 0; j <= hi[1]; ++j)
+          for (int i = 0; i <= hi[0]; ++i) {
+            if (known(i, j, k)) continue;
+            double s = 0.0;
+            int m = 0;
+            const int id[3] = {i, j, k};
+            for (int e = 0; e < 3; ++e)
+              for (int o = -1; o <= 1; o += 2) {
+                int jd[3] = {i, j, k};
+                jd[e] += o;
+                const int lo_e = 0, hi_e = hi[e];
+                if (jd[e] < lo_e || jd[e] > hi_e) continue;
+                if (known(jd[0], jd[1], jd[2])) {
+                  s += q(jd[0], jd[1], jd[2]);
+                  ++m;
+                }
+              }
+            (void)id;
+            if (m > 0) {
+              next(i, j, k) = s / m;
+              newly(i, j, k) = 1;
+            }
+          }
+#pragma omp parallel for collapse(2)
+      for (int k = 0; k <= hi[2]; ++k)
+        for (int j = 0; j <= hi[1]; ++j)
+          for (int i = 0; i <= hi[0]; ++i)
+            if (newly(i, j, k)) {
+              q(i, j, k) = next(i, j, k);
+              known(i, j, k) = 1;
+            }
+    }
+    // faces neither wet nor reached, or closed: no velocity
+#pragma omp parallel for collapse(2)
+    for (int k = 0; k <= hi[2]; ++k)
+      for (int j = 0; j <= hi[1]; ++j)
+        for (int i = 0; i <= hi[0]; ++i)
+          if (!known(i, j, k) || !((*A[d])(i, j, k) > 0.0)) q(i, j, k) = 0.0;
+    (void)minFb;
+  }
+}
+
+FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
+  FreeSurfaceStats st;
+  st.dt = dt;
+  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
+  const double rho = fluid_.rho, p0 = opt_.p0;
+  // 1. pressure cells, wet faces (FF, FS, SS and the ghost-fluid SE faces), θ
+  classify();
+  // 2. momentum: ũ = uⁿ + δt Rⁿ on the wet faces (3.11)
+  apply_bc();
+  predict_velocity(g_, comm_, ap_, s_, fluid_, opt_.momentum, mask_, dt, star_);
+  // 3. D_h^F G_h p = D_h ũ/δt with p = p0 at the interface: c_f/θ on the diagonal, c_f/θ·p0 in b
+  assemble_pressure_operator(g_, comm_, ap_, op_);
+  op_.dirichlet.fill(0.0);
+  src_.fill(0.0);
+  const Field* TH[3] = {&theta_x_, &theta_y_, &theta_z_};
+  const Field* C[3] = {&op_.cx, &op_.cy, &op_.cz};
+  std::size_t nd = 0;
+#pragma omp parallel for collapse(2) reduction(+ : nd)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if (!pcell_(i, j, k)) continue;
+        double dsum = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          int lo[3] = {i, j, k};
+          lo[d] -= 1;
+          const double tl = (*TH[d])(lo[0], lo[1], lo[2]), th = (*TH[d])(i, j, k);
+          if (tl > 0.0) {
+            dsum += (*C[d])(lo[0], lo[1], lo[2]) / tl;
+            ++nd;
+          }
+          if (th > 0.0) {
+            dsum += (*C[d])(i, j, k) / th;
+            ++nd;
+          }
+        }
+        op_.dirichlet(i, j, k) = dsum;
+        src_(i, j, k) = dsum * p0;
+      }
+  std::size_t unknowns = 0;
+#pragma omp parallel for collapse(2) reduction(+ : unknowns)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const bool a = op_.active(i, j, k) && pcell_(i, j, k);
+        op_.active(i, j, k) = a ? 1 : 0;
+        unknowns += a ? 1 : 0;
+      }
+  op_.finalize();
+  build_pressure_rhs(op_, ap_, star_, dt, rho, rhs_, &src_);
+  solver_->setup(op_);
+  st.pressure = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
+  st.unknowns = unknowns;
+  st.dirichlet_faces = nd;
+  // 4. uⁿ⁺¹ = ũ − (δt/ρ) G p (3.17); across a Dirichlet face p_ghost − p_W = (p0 − p_W)/θ
+  correct_velocity(op_, mask_, s_.p, dt, rho, star_, s_);
+  for (int d = 0; d < 3; ++d) {
+    Field& q = s_.vel(d);
+    const Field& qs = star_.vel(d);
+    const Field& th = *TH[d];
+    const Axis& axd = g_.axis(d);
+    const std::size_t sd = g_.stride(d);
+    int hi[3] = {nx - 1, ny - 1, nz - 1};
+    hi[d] = last_face(g_, d);
+    const bool per = axd.periodic();
+    const int nd_ = g_.n(d);
+#pragma omp parallel for collapse(2)
+    for (int k = 0; k <= hi[2]; ++k)
+      for (int j = 0; j <= hi[1]; ++j)
+        for (int i = 0; i <= hi[0]; ++i) {
+          const std::size_t f = g_.idx(i, j, k);
+          if (!(th[f] > 0.0)) continue;
+          const int id[3] = {i, j, k};
+          std::size_t r = f + sd;
+          if (per && id[d] == nd_ - 1) r = f + sd - static_cast<std::size_t>(nd_) * sd;
+          const bool wl = pcell_[f] != 0;
+          const double dp = wl ? (p0 - s_.p[f]) / th[f] : (s_.p[r] - p0) / th[f];  // p_R − p_L
+          q[f] = qs[f] - dt / rho * dp / axd.dc(id[d]);
+        }
+    comm_.exchange_periodic(q);
+  }
+  s_.t = star_.t;
+  st.max_divergence = max_divergence(op_, ap_, s_);
+  // p = p0 outside the water (output, probes, warm start of cells that become wet)
+#pragma omp parallel for collapse(2)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        if (!op_.active(i, j, k)) s_.p(i, j, k) = p0;
+  // 5. velocities of the dry faces next to the water
+  extrapolate();
+  apply_bc();
+  // 6. F_s by conservative geometric advection with uⁿ⁺¹, then labels
+  advect(g_, comm_, ap_, s_.u, s_.v, s_.w, dt, vof_);
+  relabel(g_, ap_, vof_);
+  st.vof = vof_.stats;
+  st.volume = water_volume(g_, comm_, vof_);
+  st.min_Fs = min_fraction(g_, comm_, vof_);
+  st.max_excess = max_excess(g_, comm_, ap_, vof_);
+  record_probes();
+  return st;
+}
+
+double FreeSurfaceFlow::pressure_at(const Vec3& x) const {
+  // trilinear over the 8 surrounding cell centres (clamped to the domain)
+  int base[3];
+  double w[3];
+  for (int d = 0; d < 3; ++d) {
+    const Axis& ax = g_.axis(d);
+    if (ax.n() == 1) {
+      base[d] = 0;
+      w[d] = 0.0;
+      continue;
+    }
+    int i = ax.locate(x[d]);
+    if (x[d] < ax.centre(i)) --i;
+    i = std::clamp(i, 0, ax.n() - 2);
+    base[d] = i;
+    w[d] = std::clamp((x[d] - ax.centre(i)) / ax.dc(i), 0.0, 1.0);
+  }
+  double p = 0.0;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c) {
+        const double wt = (a ? w[0] : 1.0 - w[0]) * (b ? w[1] : 1.0 - w[1]) * (c ? w[2] : 1.0 - w[2]);
+        if (wt == 0.0) continue;
+        p += wt * s_.p(base[0] + a, base[1] + b, base[2] + c);
+      }
+  return p;
+}
+
+void FreeSurfaceFlow::record_probes() {
+  if (probes_.empty()) return;
+  probe_t_.push_back(s_.t);
+  for (std::size_t i = 0; i < probes_.size(); ++i) probe_p_[i].push_back(pressure_at(probes_[i].x));
+}
+
+}  // namespace sl

@@ -1,0 +1,104 @@
+// The free-surface flow step (thesis Figure 3.5 with 3.2.1–3.2.3): labels → momentum on the wet
+// faces (3.11) → pressure Poisson (3.18) over the cells whose centre is in the water, with
+// p = p0 at the interface by the ghost-fluid Dirichlet form of (3.14) (free-surface condition
+// (2.50) without viscous and surface-tension terms, (2.51) implied) → correction (3.17) →
+// VOF advection of F_s (2.52) → relabel → extrapolation of velocities into dry faces; probes.
+#pragma once
+#include "solver/flow/cfl.hpp"
+#include "solver/flow/flow_state.hpp"
+#include "solver/flow/predict.hpp"
+#include "solver/flow/project.hpp"
+#include "solver/pressure/pressure_solver.hpp"
+#include "solver/surface/vof.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sl {
+
+struct FreeSurfaceOptions {
+  MomentumOptions momentum{Convection::Upwind, 0.5, true, true};
+  std::string pressure_solver = "mgpcg";
+  SolverOptions pressure{1e-10, 2000};
+  double p0 = 0.0;            // atmospheric pressure at the interface (Pa)
+  double theta_min = 1e-3;    // lower clamp of the ghost-fluid fraction θ (coefficients <= c_f/θ_min)
+  int extrapolation_layers = 2;  // dry faces next to wet ones receive extrapolated velocities
+  VofOptions vof;
+};
+
+// A pressure probe: name and position (m); its time series is recorded every step.
+struct Probe {
+  std::string name;
+  Vec3 x = Vec3::Zero();
+};
+
+struct FreeSurfaceStats {
+  SolveStats pressure;
+  double dt = 0.0;
+  double volume = 0.0;         // Σ F_s V after the step (m³)
+  double min_Fs = 0.0;         // min F_s after the step
+  double max_excess = 0.0;     // max F_s − F_b after the step
+  double max_divergence = 0.0; // max |D_h uⁿ⁺¹| over the pressure cells (1/s)
+  std::size_t unknowns = 0;    // pressure cells
+  std::size_t dirichlet_faces = 0;
+  VofStats vof;
+};
+
+class FreeSurfaceFlow {
+ public:
+  FreeSurfaceFlow(const Grid& g, const Comm& comm, const Apertures& ap, const FlowBoundary& bc, const FluidProps& fluid,
+                  const FreeSurfaceOptions& opt);
+
+  // After setting vof().Fs (fill_water_*) and optionally the velocity: reconstruct, label, and
+  // set the pressure to p0 + hydrostatic below the interface as a warm start.
+  void initialise();
+  FreeSurfaceStats step(double dt);
+  // Largest δt with CFL number (3.20) <= cfl for the current velocity (1e300 at rest).
+  double cfl_dt(double cfl) const;
+
+  void add_probe(const Probe& p) { probes_.push_back(p); probe_p_.emplace_back(); }
+  const std::vector<Probe>& probes() const { return probes_; }
+  const std::vector<double>& probe_times() const { return probe_t_; }
+  const std::vector<double>& probe_series(std::size_t i) const { return probe_p_[i]; }
+  // Pressure at a point: trilinear in the cell-centred p (p0 in cells outside the water).
+  double pressure_at(const Vec3& x) const;
+
+  Vof& vof() { return vof_; }
+  const Vof& vof() const { return vof_; }
+  FlowState& state() { return s_; }
+  const FlowState& state() const { return s_; }
+  const LabelField& pressure_cells() const { return pcell_; }
+  const FaceMask& wet_faces() const { return mask_; }
+  const PoissonOperator& pressure_operator() const { return op_; }
+  double time() const { return s_.t; }
+  void apply_bc() { apply_velocity_bc(g_, comm_, bc_, s_); }
+  // Largest |u|, |v|, |w| over wet faces (m/s).
+  double max_wet_velocity() const;
+
+ private:
+  void classify();      // pressure cells, θ of every Dirichlet face, momentum mask
+  void extrapolate();   // velocities of dry open faces from their wet neighbours
+  void record_probes();
+  double theta(int d, int i, int j, int k, bool low_is_water) const;
+
+  const Grid& g_;
+  const Comm& comm_;
+  const Apertures& ap_;
+  FlowBoundary bc_;
+  FluidProps fluid_;
+  FreeSurfaceOptions opt_;
+  Vof vof_;
+  FlowState s_, star_;
+  FaceMask mask_;
+  LabelField pcell_;
+  Field theta_x_, theta_y_, theta_z_;  // θ on faces with a ghost-fluid Dirichlet condition (0: none)
+  PoissonOperator op_;
+  std::unique_ptr<PressureSolver> solver_;
+  Field rhs_, src_;
+  std::vector<Probe> probes_;
+  std::vector<double> probe_t_;
+  std::vector<std::vector<double>> probe_p_;
+};
+
+}  // namespace sl
