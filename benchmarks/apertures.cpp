@@ -105,16 +105,17 @@ void micro() {
     }
     double sum = 0.0;
     const int reps = 200;
-    const double t0 = bench::wall_seconds();
+    // Single-threaded: CPU time, robust to other processes on the machine.
+    const std::clock_t t0 = std::clock();
     for (int r = 0; r < reps; ++r)
       for (const auto& p : ps) sum += clipped_volume(cell, p);
-    const double t = (bench::wall_seconds() - t0) / (reps * double(ps.size()));
+    const double t = double(std::clock() - t0) / CLOCKS_PER_SEC / (reps * double(ps.size()));
     double suma = 0.0;
-    const double t1 = bench::wall_seconds();
+    const std::clock_t t1 = std::clock();
     for (int r = 0; r < reps; ++r)
       for (const auto& p : ps) suma += clipped_area(2, Aabb{Vec3(0, 0, 0.5), Vec3(1, 1, 0.5)}, p);
-    const double ta = (bench::wall_seconds() - t1) / (reps * double(ps.size()));
-    std::printf("clipped_volume, %d random plane(s): %7.3f us/call; clipped_area: %7.3f us/call  (checksum %.6f)\n", np,
+    const double ta = double(std::clock() - t1) / CLOCKS_PER_SEC / (reps * double(ps.size()));
+    std::printf("clipped_volume, %d random plane(s): %7.3f us/call; clipped_area: %7.3f us/call (CPU; checksum %.6f)\n", np,
                 1e6 * t, 1e6 * ta, (sum + suma) / (reps * 1000.0));
   }
 }

@@ -4,6 +4,7 @@
 #include "geometry/convex.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <utility>
 
@@ -87,6 +88,132 @@ bool cutting_planes(const Vec3& c, const Vec3& hw, const ConvexPiece& piece, std
   }
   return true;
 }
+
+// Allocation-free clipping of a small polyhedron (a grid cell cut by a few planes), with fixed
+// capacity; the same algorithm as Polyhedron::clip. Returns false if the capacity would be
+// exceeded (the caller then falls back to Polyhedron).
+struct SmallPoly {
+  static constexpr int kFaces = 20, kVerts = 20;
+  int nf = 0;
+  std::array<int, kFaces> nv{};
+  std::array<std::array<Vec3, kVerts>, kFaces> v;
+
+  void box(const Vec3& hw) {
+    const double x0 = -hw.x(), y0 = -hw.y(), z0 = -hw.z(), x1 = hw.x(), y1 = hw.y(), z1 = hw.z();
+    const Vec3 f[6][4] = {
+        {{x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}, {x0, y1, z0}}, {{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}},
+        {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}, {{x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}, {x1, y1, z0}},
+        {{x0, y0, z0}, {x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}}, {{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}}};
+    nf = 6;
+    for (int a = 0; a < 6; ++a) {
+      nv[static_cast<std::size_t>(a)] = 4;
+      for (int b = 0; b < 4; ++b) v[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)] = f[a][b];
+    }
+  }
+
+  // Returns false on capacity overflow (state then undefined).
+  bool clip(const Plane& p, double scale) {
+    if (nf == 0) return true;
+    const double nn = p.n.norm();
+    const double eps = 1e-14 * nn * scale;
+    bool any_out = false, any_in = false;
+    for (int f = 0; f < nf; ++f)
+      for (int i = 0; i < nv[static_cast<std::size_t>(f)]; ++i) {
+        const double sv = p.eval(v[static_cast<std::size_t>(f)][static_cast<std::size_t>(i)]);
+        any_out |= sv > eps;
+        any_in |= sv < -eps;
+      }
+    if (!any_out) return true;
+    if (!any_in) { nf = 0; return true; }
+    std::array<Vec3, kFaces * 2> cap;
+    int ncap = 0;
+    int out_f = 0;
+    std::array<Vec3, kVerts> tmp;
+    for (int f = 0; f < nf; ++f) {
+      const auto& in = v[static_cast<std::size_t>(f)];
+      const int m = nv[static_cast<std::size_t>(f)];
+      int no = 0;
+      double s_prev = p.eval(in[static_cast<std::size_t>(m - 1)]);
+      for (int i = 0; i < m; ++i) {
+        const Vec3& a = in[static_cast<std::size_t>((i + m - 1) % m)];
+        const Vec3& b = in[static_cast<std::size_t>(i)];
+        const double sa = s_prev, sb = p.eval(b);
+        s_prev = sb;
+        const bool a_in = sa <= eps, b_in = sb <= eps;
+        auto emit = [&](const Vec3& q, bool on_plane) {
+          if (no >= kVerts) return false;
+          tmp[static_cast<std::size_t>(no++)] = q;
+          if (on_plane) {
+            if (ncap >= kFaces * 2) return false;
+            cap[static_cast<std::size_t>(ncap++)] = q;
+          }
+          return true;
+        };
+        if (a_in && b_in) {
+          if (!emit(b, sb >= -eps)) return false;
+        } else if (a_in && !b_in) {
+          if (sa < -eps && !emit(a + (sa / (sa - sb)) * (b - a), true)) return false;
+        } else if (!a_in && b_in) {
+          if (sb < -eps) {
+            if (!emit(b + (sb / (sb - sa)) * (a - b), true)) return false;
+            if (!emit(b, false)) return false;
+          } else if (!emit(b, true)) {
+            return false;
+          }
+        }
+      }
+      if (no >= 3) {
+        auto& dst = v[static_cast<std::size_t>(out_f)];
+        for (int i = 0; i < no; ++i) dst[static_cast<std::size_t>(i)] = tmp[static_cast<std::size_t>(i)];
+        nv[static_cast<std::size_t>(out_f)] = no;
+        ++out_f;
+      }
+    }
+    nf = out_f;
+    // Cap: unique on-plane points sorted counter-clockwise about n.
+    const double tol2 = (1e-12 * scale) * (1e-12 * scale);
+    std::array<Vec3, kFaces * 2> uq;
+    int nu = 0;
+    for (int i = 0; i < ncap; ++i) {
+      bool dup = false;
+      for (int j = 0; j < nu && !dup; ++j) dup = (uq[static_cast<std::size_t>(j)] - cap[static_cast<std::size_t>(i)]).squaredNorm() <= tol2;
+      if (!dup) uq[static_cast<std::size_t>(nu++)] = cap[static_cast<std::size_t>(i)];
+    }
+    if (nu >= 3) {
+      if (nf >= kFaces || nu > kVerts) return false;
+      Vec3 c = Vec3::Zero();
+      for (int i = 0; i < nu; ++i) c += uq[static_cast<std::size_t>(i)];
+      c /= nu;
+      const Vec3 nh = p.n / nn;
+      const Vec3 u = nh.unitOrthogonal(), w = nh.cross(u);
+      std::array<double, kFaces * 2> ang;
+      for (int i = 0; i < nu; ++i) {
+        const Vec3 d = uq[static_cast<std::size_t>(i)] - c;
+        ang[static_cast<std::size_t>(i)] = std::atan2(d.dot(w), d.dot(u));
+      }
+      for (int i = 1; i < nu; ++i)  // insertion sort by angle
+        for (int j = i; j > 0 && ang[static_cast<std::size_t>(j)] < ang[static_cast<std::size_t>(j - 1)]; --j) {
+          std::swap(ang[static_cast<std::size_t>(j)], ang[static_cast<std::size_t>(j - 1)]);
+          std::swap(uq[static_cast<std::size_t>(j)], uq[static_cast<std::size_t>(j - 1)]);
+        }
+      auto& dst = v[static_cast<std::size_t>(nf)];
+      for (int i = 0; i < nu; ++i) dst[static_cast<std::size_t>(i)] = uq[static_cast<std::size_t>(i)];
+      nv[static_cast<std::size_t>(nf)] = nu;
+      ++nf;
+    }
+    return true;
+  }
+
+  double volume() const {  // Σ over fan tetrahedra from the origin (the cell centre)
+    double v6 = 0.0;
+    for (int f = 0; f < nf; ++f) {
+      const auto& poly = v[static_cast<std::size_t>(f)];
+      for (int i = 1; i + 1 < nv[static_cast<std::size_t>(f)]; ++i)
+        v6 += poly[0].dot(poly[static_cast<std::size_t>(i)].cross(poly[static_cast<std::size_t>(i + 1)]));
+    }
+    return v6 / 6.0;
+  }
+};
 
 }  // namespace
 
@@ -280,7 +407,13 @@ double clipped_volume(const Aabb& cell, const ConvexPiece& piece) {
     const double v = (sum_faces + p.d * p.n.dot(acap) / p.n.squaredNorm()) / 3.0;
     return std::clamp(v, 0.0, vbox);
   }
-  Polyhedron P = Polyhedron::box(Aabb{-hw, hw});
+  thread_local SmallPoly sp;
+  sp.box(hw);
+  const double scale = hw.maxCoeff();
+  bool ok = true;
+  for (std::size_t i = 0; i < cut.size() && ok && sp.nf > 0; ++i) ok = sp.clip(cut[i], scale);
+  if (ok) return std::clamp(sp.volume(), 0.0, vbox);
+  Polyhedron P = Polyhedron::box(Aabb{-hw, hw});  // capacity exceeded: general path
   for (std::size_t i = 0; i < cut.size() && !P.empty(); ++i) P.clip(cut[i], static_cast<int>(i));
   return std::clamp(P.volume(), 0.0, vbox);
 }
