@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -154,6 +155,8 @@ TEST(H5Output, PythonCheckRejectsWrongXdmf) {
   ss << std::ifstream(xmf).rdbuf();
   const std::string good = ss.str();
   ASSERT_EQ(run_checker(h5, xmf), 0);
+  std::printf("(the two check_h5 FAIL lines that follow are expected)\n");
+  std::fflush(stdout);
   // 1) wrong dimensions of a field (nz ny nx = 4 5 3 -> 4 5 2)
   std::string bad = good;
   const auto pos = bad.find("Dimensions=\"4 5 3\"");
@@ -216,4 +219,28 @@ TEST(Progress, LineAndTtyRule) {
   EXPECT_EQ(sl::io::Progress(3.0).enabled(), isatty(STDERR_FILENO) != 0);
   EXPECT_FALSE(sl::io::Progress(3.0, 0).enabled());
   EXPECT_TRUE(sl::io::Progress(3.0, 1).enabled());
+}
+
+// ParaView itself opens the XDMF sidecar (when ParaView's pvbatch is installed; the Debian
+// package `paraview` + `python3-paraview` is not a build dependency, so the test skips without
+// it): a rectilinear grid of 3x5x4 = 60 cells, 3 time steps, the arrays p, u, v, w, labels.
+TEST(H5Output, ParaViewOpensXdmf) {
+  std::string pvbatch;
+  for (const char* c : {"/usr/bin/pvbatch", "/usr/bin/pvbatch3.11", "/usr/bin/pvbatch3.12", "/usr/bin/pvbatch3.13"})
+    if (fs::exists(c)) {
+      pvbatch = c;
+      break;
+    }
+  if (pvbatch.empty()) GTEST_SKIP() << "ParaView's pvbatch is not installed";
+  const fs::path dir = scratch("paraview");
+  write_run(dir, test_grid(), "pv", 3);
+  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + pvbatch +
+                          " " SIDELAUNCH_SOURCE_DIR "/tests/io/pv_check.py '" + (dir / "run.xmf").string() +
+                          "' 60 3 p u v w labels >'" + (dir / "pv.log").string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream log(dir / "pv.log");
+  for (std::string line; std::getline(log, line);)
+    if (line.rfind("pv_check", 0) == 0) std::printf("%s\n", line.c_str());
+  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+  fs::remove_all(dir);
 }
