@@ -139,7 +139,7 @@ std::vector<KeyDecl> build() {
   add("fluid.p0", T::Float, "Pa", 0.0, nonneg(), {}, "atmospheric pressure at the free surface (0: gauge pressures)");
   add("fluid.sigma", T::Float, "N/m", 0.0, nonneg(), {}, "surface tension (0: none; water-air 0.0728)");
   // [grid]
-  add("grid.nx", T::Int, "1", std::int64_t{1}, closed(1, 4096), {}, "cells along x (1: a 2D run, the vessel length normalised to 1 m)");
+  add("grid.nx", T::Int, "1", std::int64_t{1}, closed(1, 4096), {}, "cells along x (1: a 2D run over 1 m of length, the vessel taken per metre: m/l_v, as the thesis)");
   add("grid.ny", T::Int, "1", std::int64_t{160}, closed(4, 4096), {}, "cells along y (across the canal)");
   add("grid.nz", T::Int, "1", std::int64_t{60}, closed(4, 4096), {}, "cells along z (vertical)");
   add("grid.x_lo", T::Float, "m", 0.0, any(), {}, "domain start along x", derive_x_lo, "2D: -0.5; 3D: -canal.l_c/2");
