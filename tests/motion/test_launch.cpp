@@ -4,6 +4,7 @@
 #include "geometry/canal.hpp"
 #include "motion/hydrostatic.hpp"
 #include "motion/launch.hpp"
+#include "motion/launch_report.hpp"
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -29,13 +30,9 @@ LaunchParams case2a(const geo::Canal& canal) {
 
 void write_csv(const Launch& L, const std::string& path) {
   std::ofstream f(path);
-  f << "t,phase,y_G,z_G,phi_G,N,W,F_hydro_y,F_hydro_z,M_hydro_x,iterations\n";
-  for (const auto& s : L.samples())
-    f << s.t << ',' << static_cast<int>(s.phase) << ',' << s.y_G << ',' << s.z_G << ',' << s.phi_G << ','
-      << s.N << ',' << s.W << ',' << s.hydro.force.y() << ',' << s.hydro.force.z() << ','
-      << s.hydro.torque.x() << ',' << s.iterations << '\n';
-  std::ofstream e(path + ".events");
-  for (const auto& ev : L.events()) e << ev.t << ',' << event_name(ev.kind) << ',' << ev.description << '\n';
+  write_samples_csv(f, L.samples(), L.params().edge);
+  std::ofstream e(path + ".events.csv");
+  write_events_csv(e, L.events());
 }
 }  // namespace
 
@@ -64,6 +61,7 @@ TEST(Launch, Case2aHydrostaticPhases123) {
   }
   for (const auto& e : L.events())
     std::printf("[launch 2a] t=%.6f s  %-15s %s (%.4g)\n", e.t, event_name(e.kind), e.description.c_str(), e.value);
+  std::printf("%s", format_summary(summarise(L), L.events()).c_str());
   double phimax = 0.0;
   for (const auto& s : L.samples()) phimax = std::max(phimax, std::abs(s.phi_G));
   const auto& end = L.samples().back();
@@ -146,4 +144,113 @@ TEST(Launch, HeadwindCausesQuayContactEvent) {
     failed |= e.kind == EventKind::quay_contact;
   }
   EXPECT_TRUE(failed);
+}
+
+// Thesis 5.4 C: the coupled step's position update. Free fall from rest in air (phase 3, no
+// fluid): implicit Euler for the velocity is exact at the nodes for constant g, so the position
+// error is that of the update alone. With v linear over the step (PositionUpdate::linear) x is
+// exact (< 1e-10 m after 50 steps of 0.01 s); with the thesis' old velocity it lags by
+// g t δt / 2 (asserted to 1 %). The same for a constant angular acceleration about a principal
+// axis: the heel angle from the linear-ω update is exact to the Cash–Karp tolerance (1e-9 rad).
+TEST(Launch, CoupledPositionUpdateUsesNewVelocity) {
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  for (PositionUpdate pu : {PositionUpdate::linear, PositionUpdate::old_velocity}) {
+    LaunchParams p;
+    p.body = BodyProperties::from_gyration(47.8, 0.170, 0.44, 0.44);
+    p.start_free = true;
+    p.free_start.x = Vec3(0.0, 1.0, 10.0);
+    p.z_water = -100.0;
+    p.position_update = pu;
+    p.rk.tol_abs = p.rk.tol_rel = 1e-12;
+    const double torque = 5.0, alpha = torque / p.body.inertia_body(0, 0);
+    const WrenchFn fluid = [&](const RigidState&) {
+      Wrench w;
+      w.torque.x() = torque;
+      return w;
+    };
+    Launch L(p, hull, fluid);
+    const double dt = 0.01;
+    for (int n = 0; n < 50; ++n) L.step_coupled(dt, fluid);
+    const double t = L.time();
+    const double z_exact = 10.0 - 0.5 * p.gravity * t * t;
+    const double ang = Eigen::AngleAxisd(L.state().q).angle();
+    std::printf("[5.4C %s] t=%.2f z error %.3e m (g t dt/2 = %.3e), angle error %.3e rad\n",
+                pu == PositionUpdate::linear ? "linear v" : "old v   ", t, L.state().x.z() - z_exact,
+                0.5 * p.gravity * t * dt, ang - 0.5 * alpha * t * t);
+    if (pu == PositionUpdate::linear) {
+      EXPECT_NEAR(L.state().x.z(), z_exact, 1e-10);
+      EXPECT_NEAR(ang, 0.5 * alpha * t * t, 1e-9);
+    } else {
+      EXPECT_NEAR(L.state().x.z() - z_exact, 0.5 * p.gravity * t * dt, 0.01 * 0.5 * p.gravity * t * dt);
+    }
+  }
+}
+
+// The coupled step (velocity iteration + Cash–Karp positions) through all three phases of case 2a
+// with the hydrostatic provider converges to the explicit Cash–Karp solution at first order
+// (implicit Euler in the velocity, transitions at step resolution): the error in (y_G, z_G, φ_G)
+// at t = 0.6 s (phase 3) halves with δt (ratio 2 ± 0.5 between δt = 1e-3 and 5e-4).
+TEST(Launch, CoupledStepConvergesToExplicitAtFirstOrder) {
+  const geo::Canal canal(geo::CanalParams{});
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  HydrostaticParams hp;
+  hp.z_water = canal.water_level();
+  HydrostaticWrench hydro(hull, hp);
+  LaunchParams p = case2a(canal);
+  p.rk.tol_abs = p.rk.tol_rel = 1e-11;
+  const double T = 0.6;
+  Launch ref(p, hull, hydro, &canal);
+  ref.run(T);
+  const LaunchSample r = ref.samples().back();
+  double prev = 0.0;
+  for (double dt : {1e-3, 5e-4, 2.5e-4}) {
+    Launch L(p, hull, hydro, &canal);
+    const int n = static_cast<int>(std::lround(T / dt));
+    for (int i = 0; i < n; ++i) L.step_coupled(dt, hydro);
+    const LaunchSample c = L.samples().back();
+    const double err = std::sqrt(std::pow(c.y_G - r.y_G, 2) + std::pow(c.z_G - r.z_G, 2) +
+                                 std::pow(0.2 * (c.phi_G - r.phi_G), 2));
+    int itmax = 0;
+    for (const auto& s : L.samples()) itmax = std::max(itmax, s.iterations);
+    double t_lost = -1;
+    for (const auto& e : L.events())
+      if (e.kind == EventKind::contact_lost) t_lost = e.t;
+    for (const auto& e : L.events()) if (e.kind == EventKind::contact_lost) std::printf("   %s N_prev=%.4f\n", e.description.c_str(), e.value);
+    std::printf("[coupled 2a] dt=%.2e t=%.4f err=%.3e (ratio %.2f) contact lost %.4f, max iterations %d\n",
+                dt, c.t, err, prev > 0 ? prev / err : 0.0, t_lost, itmax);
+    EXPECT_NEAR(c.t, T, 1e-9);
+    EXPECT_EQ(c.phase, LaunchPhase::free);
+    if (prev > 0) {
+      EXPECT_GT(prev / err, 1.5);
+      EXPECT_LT(prev / err, 2.5);
+    }
+    prev = err;
+  }
+}
+
+// Capsize event: a narrow box (b = 0.2 m) with KG = 0.162 m has GM = T/2 + b²/(12T) − KG =
+// −0.070 m < 0; released from 0.05 rad heel at its draft it capsizes (|φ_G| > π/2).
+TEST(Launch, UnstableBoxCapsizes) {
+  geo::BoxHullParams bp;
+  bp.b_v = 0.2;
+  const geo::BoxHull hull(bp);
+  HydrostaticParams hp;
+  hp.z_water = 0.0;
+  hp.damping.diagonal() << 10, 10, 10, 1, 1, 1;
+  HydrostaticWrench hydro(hull, hp);
+  LaunchParams p;
+  p.body = BodyProperties::from_gyration(47.8, 0.08, 0.44, 0.44);
+  p.start_free = true;
+  const double T = 47.8 / (999.63 * 1.76 * 0.2);
+  p.free_start.x = Vec3(0.0, 0.5, bp.KG - T);
+  p.free_start.q = Quat(Eigen::AngleAxisd(-0.05, Vec3::UnitX()));
+  p.z_water = 0.0;
+  Launch L(p, hull, hydro);
+  L.run(20.0);
+  bool capsized = false;
+  for (const auto& e : L.events()) capsized |= e.kind == EventKind::capsize;
+  std::printf("[capsize] GM=%.4f m, capsized=%d at t=%.3f s\n", 0.5 * T + 0.04 / (12 * T) - bp.KG,
+              capsized, L.time());
+  EXPECT_TRUE(capsized);
+  EXPECT_TRUE(L.finished());
 }

@@ -1,0 +1,82 @@
+// CSV time series / events and the end-of-run summary of a launch.
+#include "motion/launch_report.hpp"
+#include <algorithm>
+#include <cstdio>
+
+namespace sl::motion {
+
+void write_samples_csv(std::ostream& os, const std::vector<LaunchSample>& samples, const QuayEdge& edge) {
+  os << "t,phase,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,y_G,z_G,phi_G,N,W,"
+        "Fh_x,Fh_y,Fh_z,Mh_x,Mh_y,Mh_z,Fw_x,Fw_y,Fw_z,Mw_x,Mw_y,Mw_z,iterations,dt,"
+        "left_chine_y,left_chine_z,right_chine_y,right_chine_z\n";
+  char buf[64];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.10g", v);
+    os << buf;
+  };
+  for (const auto& s : samples) {
+    std::snprintf(buf, sizeof buf, "%.10g,%d", s.t, static_cast<int>(s.phase));
+    os << buf;
+    const RigidState& r = s.state;
+    for (int i = 0; i < 3; ++i) put(r.x[i]);
+    put(r.q.w()); put(r.q.x()); put(r.q.y()); put(r.q.z());
+    for (int i = 0; i < 3; ++i) put(r.v[i]);
+    for (int i = 0; i < 3; ++i) put(r.omega[i]);
+    put(s.y_G); put(s.z_G); put(s.phi_G); put(s.N); put(s.W);
+    for (int i = 0; i < 3; ++i) put(s.hydro.force[i]);
+    for (int i = 0; i < 3; ++i) put(s.hydro.torque[i]);
+    for (int i = 0; i < 3; ++i) put(s.wind.force[i]);
+    for (int i = 0; i < 3; ++i) put(s.wind.torque[i]);
+    os << ',' << s.iterations;
+    put(s.dt);
+    put(s.left_chine.y() - edge.y); put(edge.z - s.left_chine.z());
+    put(s.right_chine.y() - edge.y); put(edge.z - s.right_chine.z());
+    os << '\n';
+  }
+}
+
+void write_events_csv(std::ostream& os, const std::vector<LaunchEvent>& events) {
+  os << "t,kind,value,description\n";
+  char buf[64];
+  for (const auto& e : events) {
+    std::snprintf(buf, sizeof buf, "%.10g,%s,%.10g,", e.t, event_name(e.kind), e.value);
+    os << buf << '"' << e.description << "\"\n";
+  }
+}
+
+LaunchSummary summarise(const Launch& launch) {
+  LaunchSummary s;
+  const auto& smp = launch.samples();
+  if (!smp.empty()) s.t_end = smp.back().t;
+  for (const auto& e : launch.events()) {
+    if (e.kind == EventKind::slide_to_tilt && s.t_slide_to_tilt < 0) s.t_slide_to_tilt = e.t;
+    if (e.kind == EventKind::contact_lost && s.t_contact_lost < 0) s.t_contact_lost = e.t;
+    if (e.kind == EventKind::quay_contact || e.kind == EventKind::capsize) s.failed = true;
+  }
+  for (const auto& x : smp) {
+    s.max_heel = std::max(s.max_heel, x.phi_G);
+    s.min_heel = std::min(s.min_heel, x.phi_G);
+    s.max_y_G = std::max(s.max_y_G, x.y_G);
+    if (x.phase == LaunchPhase::free)
+      s.min_left_chine_y = std::min(s.min_left_chine_y, x.left_chine.y() - launch.params().edge.y);
+  }
+  return s;
+}
+
+std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent>& events) {
+  std::string out;
+  char buf[256];
+  for (const auto& e : events) {
+    std::snprintf(buf, sizeof buf, "  t = %9.5f s  %-15s %s\n", e.t, event_name(e.kind), e.description.c_str());
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "launch %s: t_end %.3f s, tilt at %.4f s, free at %.4f s, heel %.4f … %.4f rad, "
+                "max y_G %.4f m, closest quay-side chine y %.4f m\n",
+                s.failed ? "FAILED" : "ok", s.t_end, s.t_slide_to_tilt, s.t_contact_lost, s.min_heel,
+                s.max_heel, s.max_y_G, s.min_left_chine_y < 1e299 ? s.min_left_chine_y : 0.0);
+  out += buf;
+  return out;
+}
+
+}  // namespace sl::motion

@@ -1,0 +1,28 @@
+// Output helpers for a launch run (no dependency on io/): the body time series and the events as
+// CSV (internal frame and thesis frame, DESIGN.md "Input and output"), and a short end-of-run
+// summary (events, maximum heel, drift, clearances).
+#pragma once
+#include "motion/launch.hpp"
+#include <ostream>
+#include <string>
+
+namespace sl::motion {
+
+// One header line, then one line per sample. Columns (SI): t, phase, x, y, z, qw, qx, qy, qz,
+// vx, vy, vz, wx, wy, wz, y_G, z_G, phi_G (thesis frame), N, W, hydro F(3) M(3), wind F(3) M(3),
+// iterations, dt, left/right chine (y, z) in the thesis frame.
+void write_samples_csv(std::ostream& os, const std::vector<LaunchSample>& samples, const QuayEdge& edge);
+void write_events_csv(std::ostream& os, const std::vector<LaunchEvent>& events);
+
+struct LaunchSummary {
+  double t_end = 0.0;
+  double t_slide_to_tilt = -1.0, t_contact_lost = -1.0;  // s, −1 if not reached
+  double max_heel = 0.0, min_heel = 0.0;  // rad, thesis sign (toward the water positive)
+  double max_y_G = 0.0;                   // m, drift from the edge
+  double min_left_chine_y = 1e300;        // m, phase 3: closest approach of the quay-side chine
+  bool failed = false;                    // quay re-contact or capsize
+};
+LaunchSummary summarise(const Launch& launch);
+std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent>& events);
+
+}  // namespace sl::motion
