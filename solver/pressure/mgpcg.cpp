@@ -9,6 +9,8 @@
 // CHOLMOD; ν black-red sweeps after (the adjoint), so the cycle is a symmetric preconditioner.
 #include "solver/pressure/mgpcg.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -262,8 +264,8 @@ void MgPcg::setup_coarsest() {
   coarse_rhs_.assign(coarse_cell_.size(), 0.0);
 }
 
-// x = red half-sweep from x = 0: red cells b/diag, black cells 0.
-void MgPcg::smooth_init(const Level& L) {
+// x = half-sweep of `colour` from x = 0: its cells b/diag, the others 0.
+void MgPcg::smooth_init_colour(const Level& L, int colour) {
   const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
   const std::uint8_t* act = L.act;
   double* X = L.x;
@@ -276,7 +278,7 @@ void MgPcg::smooth_init(const Level& L) {
       for (int i = 0; i < L.n[0]; ++i) {
         const std::ptrdiff_t c = row + i;
         const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
-        X[c] = (((i + j + k) & 1) == 0 && act[c] && dg > 0.0) ? B[c] / dg : 0.0;
+        X[c] = (((i + j + k + colour) & 1) == 0 && act[c] && dg > 0.0) ? B[c] / dg : 0.0;
       }
     }
 }
@@ -301,6 +303,69 @@ void MgPcg::smooth_colour(const Level& L, int colour) {
                dg;
       }
     }
+}
+
+// One plane k of a colour (or of the zero-guess initialisation: colour cells b/diag, the others 0).
+void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+  const std::uint8_t* act = L.act;
+  double* X = L.x;
+  const std::ptrdiff_t sy = L.sy, sz = L.sz;
+  for (int j = 0; j < L.n[1]; ++j) {
+    const std::ptrdiff_t row = L.off + sy * j + sz * k;
+    if (init) {
+      for (int i = 0; i < L.n[0]; ++i) {
+        const std::ptrdiff_t c = row + i;
+        const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+        X[c] = (((i + j + k + colour) & 1) == 0 && act[c] && dg > 0.0) ? B[c] / dg : 0.0;
+      }
+      continue;
+    }
+    for (int i = (colour + j + k) & 1; i < L.n[0]; i += 2) {
+      const std::ptrdiff_t c = row + i;
+      const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+      if (!act[c] || dg <= 0.0) continue;
+      X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
+              CZ[c] * X[c + sz]) /
+             dg;
+    }
+  }
+}
+
+// One full red-black sweep (colour `first`, then the other) in a single pass over memory:
+// plane k gets the first colour, then plane k−1 the second, which then sees final first-colour
+// values on k−2, k−1, k and the first colour saw old second-colour values: bitwise the same as
+// two half-sweeps. Threads own slabs of planes; the second colour of each slab's two edge planes
+// (which need the neighbour slab's first colour) is done after a barrier.
+void MgPcg::smooth_sweep(const Level& L, int first, bool zero_guess) {
+  if (L.periodic[0] || L.periodic[1] || L.periodic[2]) {  // ghosts must wrap between colours
+    if (zero_guess)
+      smooth_init_colour(L, first);
+    else
+      smooth_colour(L, first);
+    smooth_colour(L, 1 - first);
+    return;
+  }
+  const int second = 1 - first, nz = L.n[2];
+  const bool par = cells_of(L.n) > kParallelCells;
+#pragma omp parallel if (par)
+  {
+#ifdef _OPENMP
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+#else
+    const int nt = 1, t = 0;
+#endif
+    const int k0 = static_cast<int>(static_cast<long>(nz) * t / nt), k1 = static_cast<int>(static_cast<long>(nz) * (t + 1) / nt);
+    for (int k = k0; k < k1; ++k) {
+      relax_plane(L, k, first, zero_guess);
+      if (k - 1 > k0) relax_plane(L, k - 1, second, false);
+    }
+#pragma omp barrier
+    if (k1 > k0) {
+      relax_plane(L, k0, second, false);
+      if (k1 - 1 > k0) relax_plane(L, k1 - 1, second, false);
+    }
+  }
 }
 
 // b_c = Pᵀ (b_f − A_f x_f): each coarse cell sums its children's residuals (computed on the fly).
@@ -361,15 +426,7 @@ void MgPcg::vcycle(std::size_t l, bool zero_guess) {
     for (std::size_t u = 0; u < n; ++u) L.x[coarse_cell_[u]] = coarse_rhs_[u];  // exact: guess irrelevant
     return;
   }
-  if (zero_guess)
-    smooth_init(L);
-  else
-    smooth_colour(L, 0);
-  smooth_colour(L, 1);
-  for (int s = 1; s < mo_.pre_sweeps; ++s) {
-    smooth_colour(L, 0);
-    smooth_colour(L, 1);
-  }
+  for (int s = 0; s < mo_.pre_sweeps; ++s) smooth_sweep(L, 0, zero_guess && s == 0);
   restrict_residual(L, lv_[l + 1]);
   // γ coarse cycles (γ = 2: W-cycle); the second starts from the first's result, so the coarse
   // approximate inverse is 2B − B A_c B, symmetric like B.
@@ -377,10 +434,7 @@ void MgPcg::vcycle(std::size_t l, bool zero_guess) {
   const int gamma = coarsest_next ? 1 : std::max(1, mo_.gamma);
   for (int c = 0; c < gamma; ++c) vcycle(l + 1, c == 0);
   prolong_add(lv_[l + 1], L);
-  for (int s = 0; s < mo_.post_sweeps; ++s) {
-    smooth_colour(L, 1);
-    smooth_colour(L, 0);
-  }
+  for (int s = 0; s < mo_.post_sweeps; ++s) smooth_sweep(L, 1, false);
 }
 
 void MgPcg::apply_preconditioner(const Field& r, Field& z) {
@@ -467,16 +521,16 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
 }
 
 double MgPcg::vcycle_bytes() const {
-  // Per cell of a level: init 4 coefficient arrays + act + b read, x written (8·4+1+8+8);
-  // each half-sweep touches every cache line of coefficients, act, b and x (read + write);
-  // restriction reads coefficients, act, b, x; prolongation reads act and x_c, updates x.
-  const double init = 49, half = 57, restr = 49, prol = 17;
+  // Per cell of a level: a (fused red-black) sweep streams 4 coefficient arrays, act, b and x
+  // once (read) and writes x (8·4 + 1 + 8 + 8 + 8); the restriction reads coefficients, act, b,
+  // x; the prolongation reads act and x_c and updates x. Non-periodic grids (periodic ones use
+  // two half-sweeps, twice the sweep traffic).
+  const double sweep = 57, restr = 49, prol = 17;
   double bytes = 0.0, visits = 1.0;
   for (std::size_t l = 0; l + 1 < lv_.size(); ++l) {
     const Level& L = lv_[l];
     const double cells = static_cast<double>(L.n[0]) * L.n[1] * L.n[2];
-    const int halves = 2 * mo_.pre_sweeps - 1 + 2 * mo_.post_sweeps;
-    bytes += visits * cells * (init + halves * half + restr + prol);
+    bytes += visits * cells * ((mo_.pre_sweeps + mo_.post_sweeps) * sweep + restr + prol);
     if (l + 2 < lv_.size()) visits *= std::max(1, mo_.gamma);
   }
   return bytes;

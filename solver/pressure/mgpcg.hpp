@@ -60,8 +60,10 @@ class MgPcg final : public PressureSolver {
   void setup_coarsest();
   void vcycle(std::size_t l, bool zero_guess);
   void exchange(const Level& L, double* a) const;
-  void smooth_init(const Level& L);
+  void smooth_init_colour(const Level& L, int colour);
   void smooth_colour(const Level& L, int colour);
+  void relax_plane(const Level& L, int k, int colour, bool init) const;
+  void smooth_sweep(const Level& L, int first, bool zero_guess);
   void restrict_residual(const Level& f, Level& c);
   void prolong_add(const Level& c, const Level& f);
 
