@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -383,12 +384,46 @@ struct CaseLoader {
     return "; the keys of [" + std::string(sec) + "] are listed by `sidelaunch keys`";
   }
 
+  // "section.key" of a `key = ...` line (1-based) of a TOML text, or "" if the line holds none;
+  // the section is that of the last [header] above it. Used to name the key of a syntax error.
+  static std::string key_on_line(std::string_view text, int line) {
+    std::string section;
+    int n = 1;
+    std::size_t pos = 0;
+    while (pos <= text.size() && n <= line) {
+      const std::size_t e = std::min(text.find('\n', pos), text.size());
+      std::string_view l = text.substr(pos, e - pos);
+      while (!l.empty() && (l.front() == ' ' || l.front() == '\t')) l.remove_prefix(1);
+      if (!l.empty() && l.front() == '[') {
+        const auto close = l.find(']');
+        if (close != std::string_view::npos) {
+          std::string_view h = l.substr(1, close - 1);
+          while (!h.empty() && (h.front() == '[' || h.front() == ' ')) h.remove_prefix(1);
+          while (!h.empty() && h.back() == ' ') h.remove_suffix(1);
+          section = std::string(h);
+        }
+      } else if (n == line) {
+        std::size_t k = 0;
+        while (k < l.size() && (std::isalnum(static_cast<unsigned char>(l[k])) || l[k] == '_' || l[k] == '-' || l[k] == '.')) ++k;
+        std::size_t q = k;
+        while (q < l.size() && (l[q] == ' ' || l[q] == '\t')) ++q;
+        if (k > 0 && q < l.size() && l[q] == '=')
+          return section.empty() ? std::string(l.substr(0, k)) : section + "." + std::string(l.substr(0, k));
+      }
+      if (e >= text.size()) break;
+      pos = e + 1;
+      ++n;
+    }
+    return std::string();
+  }
+
   void read_file(std::string_view text, const std::string& file) {
     toml::table root;
     try {
       root = toml::parse(text, file);
     } catch (const toml::parse_error& e) {
-      error(file, static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column), "",
+      const int line = static_cast<int>(e.source().begin.line);
+      error(file, line, static_cast<int>(e.source().begin.column), key_on_line(text, line),
             "malformed TOML: " + std::string(e.description()));
       return;
     }

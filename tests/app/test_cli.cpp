@@ -70,7 +70,7 @@ TEST(CliBadInput, ExitTwoNamesKeyFileLineAndWritesNothing) {
     std::vector<std::string> expect;  // substrings of stderr
   };
   const std::vector<Bad> cases = {
-      {"malformed.toml", "[vessel]\nl_v = 1.76\nb_v = = 0.47\n", "", {"malformed.toml:3:", "malformed TOML"}},
+      {"malformed.toml", "[vessel]\nl_v = 1.76\nb_v = = 0.47\n", "", {"malformed.toml:3:", "vessel.b_v", "malformed TOML"}},
       {"unknown.toml", "[vessel]\nm = 47.8\nlenght = 1.76\n", "",
        {"unknown.toml:3:1:", "vessel.lenght", "unknown key", "did you mean 'vessel.l_v'?"}},
       {"typo.toml", "[canal]\nh_ww = 0.24\n", "", {"typo.toml:2:1:", "canal.h_ww", "did you mean 'canal.h_w'?"}},

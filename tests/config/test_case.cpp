@@ -177,6 +177,7 @@ TEST(CaseErrors, MalformedToml) {
   EXPECT_GT(r.diagnostics[0].column, 0);
   EXPECT_NE(r.diagnostics[0].format().find("bad.toml:3:"), std::string::npos);
   EXPECT_NE(r.diagnostics[0].message.find("malformed TOML"), std::string::npos);
+  EXPECT_EQ(r.diagnostics[0].key, "vessel.b_v");  // the key of the offending line
 }
 
 // Duplicates are refused (TOML itself forbids them; toml++ reports the second's line).
