@@ -6,6 +6,7 @@
 #include "motion/hydrostatic.hpp"
 #include "motion/launch.hpp"
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <gtest/gtest.h>
@@ -172,35 +173,40 @@ TEST(Coupling, MultiSecantWithScaledEstimate) {
     }
 }
 
-// Per-step counts in the launch API: a floating case-2a box (phase 3) coupled step by step to a
-// synthetic fluid = hydrostatics − M_a (V − Vⁿ)/δt with M_a = 3 M (heavier than the body), the
-// estimate 0.6 M_a: every step converges in ≤ 5 iterations.
+// Per-step counts in the launch API: a floating case-2a box (phase 3, started heeled 0.1 rad and
+// 2 cm too deep, so it rolls and heaves) coupled step by step to a synthetic fluid =
+// hydrostatics − M_a (V − Vⁿ)/δt, M_a full 6×6 with m_a/m = 0.1, 1, 10, estimate 0.5 or 1.5 M_a,
+// δt = 1 ms, 100 steps: every step converges in ≤ 5 iterations (asserted; counts printed).
 TEST(Coupling, LaunchCoupledStepsReportIterations) {
   const geo::BoxHull hull(geo::BoxHullParams{});
   HydrostaticParams hp;
   hp.z_water = 0.0;
   HydrostaticWrench hydro(hull, hp);
-  LaunchParams p;
-  p.body = kBody;
-  p.y0 = 5.0;  // far beyond the edge: the first step goes straight to phase 3
-  p.V = 0.0;
-  p.z_water = 0.0;
-  p.coupling.method = CouplingMethod::quasi_simultaneous;
-  const Mat6 Ma = 3.0 * kBody.generalised_mass(Quat::Identity());
-  p.coupling.added_mass = 0.6 * Ma;
-  Launch L(p, hull, hydro);
-  // put it in the water, heeled, with some velocity (phase 3 entered on the first step)
-  std::vector<int> its;
-  for (int n = 0; n < 30; ++n) {
-    const Vec6 Vn = velocity6(L.state());
-    L.step_coupled(kDt, [&](const RigidState& s) {
-      return hydro(s) + wrench_from6(-Ma * (velocity6(s) - Vn) / kDt);
-    });
-    if (L.phase() == LaunchPhase::free) its.push_back(L.samples().back().iterations);
-  }
-  std::printf("[coupling launch QS] iterations per step:");
-  for (int i : its) std::printf(" %d", i);
-  std::printf("\n");
-  ASSERT_GT(its.size(), 20u);
-  for (int i : its) EXPECT_LE(i, 5);
+  for (double r : {0.1, 1.0, 10.0})
+    for (double c : {0.5, 1.5}) {
+      LaunchParams p;
+      p.body = kBody;
+      p.start_free = true;
+      p.free_start.x = Vec3(0.0, 0.5, 0.162 - 0.058 - 0.02);
+      p.free_start.q = Quat(Eigen::AngleAxisd(-0.1, Vec3::UnitX()));
+      p.free_start.v = Vec3(0.0, 0.3, 0.0);
+      p.z_water = 0.0;
+      p.coupling.method = CouplingMethod::quasi_simultaneous;
+      const Mat6 Ma = full_added_mass(r);
+      p.coupling.added_mass = c * Ma;
+      Launch L(p, hull, hydro);
+      std::vector<int> its;
+      for (int n = 0; n < 100; ++n) {
+        const Vec6 Vn = velocity6(L.state());
+        L.step_coupled(kDt, [&](const RigidState& s) {
+          return hydro(s) + wrench_from6(-Ma * (velocity6(s) - Vn) / kDt);
+        });
+        its.push_back(L.samples().back().iterations);
+      }
+      std::printf("[coupling launch QS] m_a/m=%4.1f estimate %.1f m_a, iterations per step:", r, c);
+      for (std::size_t i = 0; i < its.size(); i += 5) std::printf(" %d", its[i]);
+      std::printf(" (every 5th) max %d\n", *std::max_element(its.begin(), its.end()));
+      for (int i : its) EXPECT_LE(i, 5);
+      EXPECT_GT(std::abs(L.samples().back().phi_G - 0.1), 1e-3);  // it moved
+    }
 }

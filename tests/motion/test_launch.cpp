@@ -5,6 +5,7 @@
 #include "motion/hydrostatic.hpp"
 #include "motion/launch.hpp"
 #include "motion/launch_report.hpp"
+#include "motion/case_setup.hpp"
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,14 +15,9 @@ using namespace sl;
 using namespace sl::motion;
 
 namespace {
-LaunchParams case2a(const geo::Canal& canal) {
-  LaunchParams p;
-  p.body = BodyProperties::from_gyration(47.8, 0.170, 0.25 * 1.76, 0.25 * 1.76);
-  p.KG = 0.162;
-  p.alpha = std::atan(0.021 / 0.3);
-  p.V = 0.6;
-  p.mu_M = 0.0;
-  p.z_water = canal.water_level();
+LaunchParams case2a(const geo::Canal&) {
+  LaunchParams p = make_launch_params(geo::BoxHullParams{}, geo::CanalParams{}, VesselMass{},
+                                      SleighParams{}, 0.6);
   p.rk.tol_abs = 1e-9;
   p.rk.tol_rel = 1e-9;
   p.dt_max = 2e-3;
@@ -68,6 +64,11 @@ TEST(Launch, Case2aHydrostaticPhases123) {
   std::printf("[launch 2a] %zu samples, end t=%.3f: y_G=%.4f z_G=%.4f phi_G=%.4f, max|phi|=%.4f rad\n",
               L.samples().size(), end.t, end.y_G, end.z_G, end.phi_G, phimax);
   EXPECT_TRUE(seen[1] && seen[2] && seen[3]);
+  // Appendix A: Z0 = 0.194 m = KG + h_s with h_s = 0.032 m (the table's "0.32" is read as 0.032),
+  // α = atan(0.021/0.3), water at h_w − h_lc = −0.006 m
+  EXPECT_NEAR(L.samples()[0].z_G, -0.194, 1e-12);
+  EXPECT_NEAR(p.alpha, 0.069886, 1e-6);
+  EXPECT_NEAR(p.z_water, -0.006, 1e-12);
   ASSERT_GE(L.events().size(), 2u);
   EXPECT_EQ(L.events()[0].kind, EventKind::slide_to_tilt);
   EXPECT_DOUBLE_EQ(L.events()[0].t, 0.0);
@@ -252,5 +253,31 @@ TEST(Launch, UnstableBoxCapsizes) {
   std::printf("[capsize] GM=%.4f m, capsized=%d at t=%.3f s\n", 0.5 * T + 0.04 / (12 * T) - bp.KG,
               capsized, L.time());
   EXPECT_TRUE(capsized);
+  EXPECT_TRUE(L.finished());
+}
+
+// Keel on the canal bottom: the case 2a launch into a canal only 0.09 m deep (quay 0.10 m above the
+// bottom) must report bottom_contact (the heeled box reaches down ≈ 0.13 m) and stop.
+TEST(Launch, ShallowCanalKeelOnBottom) {
+  geo::CanalParams cp;
+  cp.h_lc = 0.10;
+  cp.h_w = 0.09;
+  const geo::Canal canal(cp);
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  HydrostaticParams hp;
+  hp.z_water = canal.water_level();
+  HydrostaticWrench hydro(hull, hp);
+  LaunchParams p = make_launch_params(geo::BoxHullParams{}, cp, VesselMass{}, SleighParams{}, 0.6);
+  Launch L(p, hull, hydro, &canal);
+  L.run(3.0);
+  bool bottom = false;
+  for (const auto& e : L.events()) {
+    if (e.kind == EventKind::bottom_contact) {
+      bottom = true;
+      std::printf("[shallow] t=%.4f %s\n", e.t, e.description.c_str());
+    }
+    EXPECT_NE(e.kind, EventKind::quay_contact);
+  }
+  EXPECT_TRUE(bottom);
   EXPECT_TRUE(L.finished());
 }
