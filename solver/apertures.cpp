@@ -162,38 +162,46 @@ void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<Con
   const Prepared P = prepare(g, pieces);
   const CellRange& r = region;
 
-  // F_b = 1 − |cell ∩ solid| / |cell|
-#pragma omp parallel for collapse(2) schedule(dynamic, 4)
-  for (int k = r.lo[2]; k <= r.hi[2]; ++k)
-    for (int j = r.lo[1]; j <= r.hi[1]; ++j)
-      for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
-        const Aabb box = cell_box(g, i, j, k);
-        const double v = box.volume();
-        ap.Fb(i, j, k) = std::clamp(1.0 - solid_measure(box, -1, {i, j, k}, P) / v, 0.0, 1.0);
-      }
-
-  // A_a = 1 − |face ∩ solid| / |face| for the faces attached to the region's cells. On a
-  // non-periodic axis the domain-edge faces (index −1 and n−1) are walls and stay 0; on a
-  // periodic one faces 0..n−1 are computed and face −1 is the wrapped copy of n−1.
-  Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
+  // Face ranges: A_a for the faces attached to the region's cells. On a non-periodic axis the
+  // domain-edge faces (index −1 and n−1) are walls and stay 0; on a periodic one faces 0..n−1
+  // are computed and face −1 is the wrapped copy of n−1.
+  std::array<CellRange, 3> fr;
   for (int a = 0; a < 3; ++a) {
-    CellRange fr = r;
+    fr[a] = r;
     const int n = g.n(a);
     const int fhi = g.axis(a).periodic() ? n - 1 : n - 2;
-    fr.lo[a] = std::max(r.lo[a] - 1, 0);
-    fr.hi[a] = std::min(r.hi[a], fhi);
-    if (fr.empty()) continue;
-    Field& Af = *A[a];
-#pragma omp parallel for collapse(2) schedule(dynamic, 4)
-    for (int k = fr.lo[2]; k <= fr.hi[2]; ++k)
-      for (int j = fr.lo[1]; j <= fr.hi[1]; ++j)
-        for (int i = fr.lo[0]; i <= fr.hi[0]; ++i) {
-          const std::array<int, 3> idx{i, j, k};
-          const Aabb f = face_box(g, a, idx);
-          const int b = (a + 1) % 3, c = (a + 2) % 3;
-          const double area = (f.hi[b] - f.lo[b]) * (f.hi[c] - f.lo[c]);
-          Af(i, j, k) = std::clamp(1.0 - solid_measure(f, a, idx, P) / area, 0.0, 1.0);
+    fr[a].lo[a] = std::max(r.lo[a] - 1, 0);
+    fr[a].hi[a] = std::min(r.hi[a], fhi);
+  }
+  Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
+  // One parallel region (one barrier) for the four independent loops.
+#pragma omp parallel
+  {
+    // F_b = 1 − |cell ∩ solid| / |cell|
+#pragma omp for collapse(2) schedule(dynamic, 4) nowait
+    for (int k = r.lo[2]; k <= r.hi[2]; ++k)
+      for (int j = r.lo[1]; j <= r.hi[1]; ++j)
+        for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
+          const Aabb box = cell_box(g, i, j, k);
+          const double v = box.volume();
+          ap.Fb(i, j, k) = std::clamp(1.0 - solid_measure(box, -1, {i, j, k}, P) / v, 0.0, 1.0);
         }
+    // A_a = 1 − |face ∩ solid| / |face|
+    for (int a = 0; a < 3; ++a) {
+      const CellRange& f = fr[static_cast<std::size_t>(a)];
+      if (f.empty()) continue;
+      Field& Af = *A[a];
+      const int b = (a + 1) % 3, c = (a + 2) % 3;
+#pragma omp for collapse(2) schedule(dynamic, 4) nowait
+      for (int k = f.lo[2]; k <= f.hi[2]; ++k)
+        for (int j = f.lo[1]; j <= f.hi[1]; ++j)
+          for (int i = f.lo[0]; i <= f.hi[0]; ++i) {
+            const std::array<int, 3> idx{i, j, k};
+            const Aabb fb = face_box(g, a, idx);
+            const double area = (fb.hi[b] - fb.lo[b]) * (fb.hi[c] - fb.lo[c]);
+            Af(i, j, k) = std::clamp(1.0 - solid_measure(fb, a, idx, P) / area, 0.0, 1.0);
+          }
+    }
   }
   comm.exchange_periodic(ap.Fb);
 
@@ -264,7 +272,7 @@ const Apertures& ApertureBuilder::update(const std::vector<ConvexPiece>& moving)
   CellRange r;
   bool first = true;
   for (const auto& p : moving) {
-    const CellRange c = cells_overlapping(*g_, p.bounds, 1);
+    const CellRange c = cells_overlapping(*g_, p.bounds);  // touching cells included; faces and labels widen it
     if (c.empty()) continue;
     if (first) {
       r = c;
