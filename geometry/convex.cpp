@@ -444,4 +444,20 @@ double clipped_area(int axis, const Aabb& face, const ConvexPiece& piece) {
   return std::clamp(polygon_area_axis(poly, axis), 0.0, full);
 }
 
+double intersection_volume(const ConvexPiece& a, const ConvexPiece& b) {
+  if (!a.bounds.overlaps(b.bounds)) return 0.0;
+  ConvexPiece both;
+  both.planes = a.planes;
+  both.planes.insert(both.planes.end(), b.planes.begin(), b.planes.end());
+  both.bounds = Aabb{a.bounds.lo.cwiseMax(b.bounds.lo), a.bounds.hi.cwiseMin(b.bounds.hi)};
+  return std::max(clip(both).volume(), 0.0);
+}
+
+double intersection_volume(const std::vector<ConvexPiece>& a, const std::vector<ConvexPiece>& b) {
+  double v = 0.0;
+  for (const auto& pa : a)
+    for (const auto& pb : b) v += intersection_volume(pa, pb);
+  return v;
+}
+
 }  // namespace sl::geo

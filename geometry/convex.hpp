@@ -65,4 +65,9 @@ Polyhedron clip(const ConvexPiece& piece, const std::vector<Plane>& extra_planes
 // The same starting from an axis-aligned box (e.g. a grid cell) instead of piece.bounds.
 Polyhedron clip_box(const Aabb& box, const ConvexPiece& piece);
 
+// |a ∩ b| (m³) of two convex pieces, and Σ over all pairs of two lists: the exact overlap, e.g.
+// of a hull with the quay (> 0 means the hull has hit it; continuous in the pose).
+double intersection_volume(const ConvexPiece& a, const ConvexPiece& b);
+double intersection_volume(const std::vector<ConvexPiece>& a, const std::vector<ConvexPiece>& b);
+
 }  // namespace sl::geo

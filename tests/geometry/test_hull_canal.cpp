@@ -134,3 +134,28 @@ TEST(Canal, PiecesAreDisjointAndSumToTheProfileArea) {
   const double water = (zw + p.h_lc) * p.b_c - 0.5 * p.b_lwt * p.h_lwt - 0.5 * p.b_rwt * p.h_rwt;
   EXPECT_NEAR(c.open_area(0.0, p.b_c, zw), water, 1e-15);
 }
+
+TEST(Canal, HullOverlapVolume) {
+  // Box y ∈ [-0.1, 0.3], z ∈ [-0.15, 0.05], 1 m long, pushed into the case 2a quay with a left
+  // talus (0.2 wide, 0.1 high). Overlap cross-section by hand: with the slipway block
+  // ∫_{-0.1}^{0} (−tanα y + 0.15) dy; with the talus (top z = −0.146 − 0.5 y) ½·0.008·0.004.
+  CanalParams p;
+  p.b_lwt = 0.2;
+  p.h_lwt = 0.1;
+  const Canal c(p);
+  BoxHullParams bp;
+  bp.l_v = 1.0;
+  bp.b_v = 0.4;
+  bp.h_v = 0.2;
+  bp.KG = 0.1;
+  const BoxHull box(bp);
+  std::vector<ConvexPiece> hp;
+  box.pieces_at(Vec3(0.0, 0.1, -0.05), Quat::Identity(), hp);
+  const double tana = 0.021 / 0.3;
+  const double ref = 0.015 + 0.5 * tana * 0.01 + 0.5 * 0.008 * 0.004;
+  EXPECT_NEAR(intersection_volume(hp, c.convex_pieces()), ref, 1e-15);
+  // Moved clear of the wall (y from 0.21, above the talus toe): no overlap.
+  hp.clear();
+  box.pieces_at(Vec3(0.0, 0.41, -0.05), Quat::Identity(), hp);
+  EXPECT_EQ(intersection_volume(hp, c.convex_pieces()), 0.0);
+}
