@@ -212,3 +212,46 @@ TEST(Polyhedron, TiltedBoxCutByWaterLevel) {
   EXPECT_NEAR(cap.x(), 0.0, 1e-14);
   EXPECT_NEAR(cap.y(), 0.0, 1e-14);
 }
+
+TEST(Polyhedron, RandomSplitsAreAdditiveAndClosed) {
+  // Random rotated boxes split by random planes, a third of them through a vertex, an edge
+  // direction or parallel to a face (degenerate caps): V(P ∩ H) + V(P ∩ ¬H) = V(P), centroids
+  // recombine, and each part's surface closes (Σ area vectors = 0).
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> g;
+  double worst_v = 0.0, worst_c = 0.0, worst_s = 0.0;
+  for (int t = 0; t < 3000; ++t) {
+    const Quat q = Quat(Eigen::Vector4d(g(rng), g(rng), g(rng), g(rng)).normalized());
+    const Vec3 c(u(rng), u(rng), u(rng)), h(0.2 + 0.5 * std::abs(u(rng)), 0.2 + 0.5 * std::abs(u(rng)), 0.2 + 0.5 * std::abs(u(rng)));
+    ConvexPiece box;
+    for (int a = 0; a < 3; ++a) {
+      const Vec3 e = q * Vec3::Unit(a);
+      box.planes.push_back({e, e.dot(c) + h[a]});
+      box.planes.push_back({-e, -e.dot(c) + h[a]});
+    }
+    box.bounds = Aabb{c - Vec3::Constant(2), c + Vec3::Constant(2)};
+    const Polyhedron P = clip(box);
+    const double V = P.volume();
+    Vec3 n = Vec3(g(rng), g(rng), g(rng)).normalized();
+    double d = n.dot(c) + 0.5 * u(rng);
+    const int kind = t % 6;
+    const Vec3 vtx = c + q * Vec3(h.x(), -h.y(), h.z());
+    if (kind == 1) d = n.dot(vtx);                                      // through a vertex
+    if (kind == 2) { n = q * Vec3(1, 1, 0).normalized(); d = n.dot(vtx); }  // through an edge
+    if (kind == 3) { n = q * Vec3::UnitZ(); d = n.dot(c) + 0.3 * h.z(); }    // parallel to faces
+    const Polyhedron A = clip(box, {{n, d}}), B = clip(box, {{-n, -d}});
+    const double va = A.volume(), vb = B.volume();
+    worst_v = std::max(worst_v, std::abs(va + vb - V) / V);
+    worst_c = std::max(worst_c, (va * A.centroid() + vb * B.centroid() - V * P.centroid()).norm() / V);
+    for (const Polyhedron* X : {&A, &B}) {
+      Vec3 s = Vec3::Zero();
+      for (std::size_t f = 0; f < X->faces.size(); ++f) s += X->area_vector(f);
+      worst_s = std::max(worst_s, s.norm() / std::max(X->surface_area(), 1e-300));
+    }
+  }
+  std::printf("random splits: volume %.2e, centroid %.2e, closure %.2e (relative)\n", worst_v, worst_c, worst_s);
+  EXPECT_LT(worst_v, 1e-13);  // round-off only: any misordered or missing cap gives O(1)
+  EXPECT_LT(worst_c, 1e-13);
+  EXPECT_LT(worst_s, 1e-13);
+}
