@@ -42,6 +42,10 @@ class FilledFlow {
   const PoissonOperator& pressure_operator() const { return op_; }
   const FluidProps& fluid() const { return fluid_; }
   const FlowOptions& options() const { return opt_; }
+  // Forward-Euler limit of the explicit diffusion on this geometry (momentum_diffusive_dt_limit).
+  double diffusive_dt_limit() const {
+    return momentum_diffusive_dt_limit(g_, comm_, ap_, fluid_, opt_.momentum, mask_);
+  }
   // Ghosts of the current velocity (call after setting an initial condition by hand).
   void apply_bc() { apply_velocity_bc(g_, comm_, bc_, s_); }
 

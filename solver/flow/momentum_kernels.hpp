@@ -36,8 +36,10 @@ inline double face_value(double m, double qa, double qb, double beta) {
 }
 
 // R_f without the body force: (−convection + ν·diffusion) / V_open at face index f of family d.
+// no_slip_cut: the closed part (1 − a) of each transverse control-volume face is a no-slip wall
+// on that face (shear ν q / (h_e/2) over the closed area); otherwise cut walls carry no shear.
 inline double momentum_rhs(const MomentumView& m, int d, std::ptrdiff_t f, const FaceGeom& G, double nu, double beta,
-                           bool convect) {
+                           bool convect, bool no_slip_cut) {
   const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
   const std::ptrdiff_t sd = m.s[d];
   const double* q = m.q[d];
@@ -73,11 +75,42 @@ inline double momentum_rhs(const MomentumView& m, int d, std::ptrdiff_t f, const
     const double ap = G.wall_p[e] ? Ad[f] : (G.h0 * Ae[f] + G.h1 * Ae[f + sd]) * wsum;
     const double am = G.wall_m[e] ? Ad[f] : (G.h0 * Ae[f - se] + G.h1 * Ae[f + sd - se]) * wsum;
     diff += area * (ap * (q[f + se] - qf) / G.dp[e] - am * (qf - q[f - se]) / G.dm[e]);
+    if (no_slip_cut) {
+      const double closed = (G.wall_p[e] ? 0.0 : 1.0 - ap) + (G.wall_m[e] ? 0.0 : 1.0 - am);
+      diff -= area * closed * qf / (0.5 * G.h[e]);
+    }
   }
   const double vfull = 0.5 * (G.h0 + G.h1) * G.h[e1] * G.h[e2];
   double V = 0.5 * (m.Fb[f] * G.h0 + m.Fb[f + sd] * G.h1) * G.h[e1] * G.h[e2];
   if (V < 1e-12 * vfull) V = 1e-12 * vfull;  // guard: an open face always joins open cells
   return (-conv + nu * diff) / V;
+}
+
+// The rate ν Σ_F a_F S_F / (Δ_F V) of the diffusion operator at face f (1/s), cut-wall shear
+// included at half weight (it has no off-diagonal): every Gershgorin disc of the operator lies
+// in [−2 rate, 0], so forward Euler is stable for δt ≤ 1/max_f rate. Small cut cells raise it.
+inline double diffusion_rate(const MomentumView& m, int d, std::ptrdiff_t f, const FaceGeom& G, double nu,
+                             bool no_slip_cut) {
+  const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
+  const std::ptrdiff_t sd = m.s[d];
+  const double* Ad = m.A[d];
+  double c = G.h[e1] * G.h[e2] * (m.Fb[f + sd] / G.h1 + m.Fb[f] / G.h0);
+  for (int t = 0; t < 2; ++t) {
+    const int e = t == 0 ? e1 : e2, o = t == 0 ? e2 : e1;
+    const std::ptrdiff_t se = m.s[e];
+    const double* Ae = m.A[e];
+    const double area = G.h[o] * 0.5 * (G.h0 + G.h1);
+    const double wsum = 1.0 / (G.h0 + G.h1);
+    const double ap = G.wall_p[e] ? Ad[f] : (G.h0 * Ae[f] + G.h1 * Ae[f + sd]) * wsum;
+    const double am = G.wall_m[e] ? Ad[f] : (G.h0 * Ae[f - se] + G.h1 * Ae[f + sd - se]) * wsum;
+    c += area * (ap / G.dp[e] + am / G.dm[e]);
+    // a wall term has no neighbour coupling: half weight, as a mirrored-ghost domain wall
+    if (no_slip_cut) c += area * ((G.wall_p[e] ? 0.0 : 1.0 - ap) + (G.wall_m[e] ? 0.0 : 1.0 - am)) / G.h[e];
+  }
+  const double vfull = 0.5 * (G.h0 + G.h1) * G.h[e1] * G.h[e2];
+  double V = 0.5 * (m.Fb[f] * G.h0 + m.Fb[f + sd] * G.h1) * G.h[e1] * G.h[e2];
+  if (V < 1e-12 * vfull) V = 1e-12 * vfull;
+  return nu * c / V;
 }
 
 // Net volume outflow of cell c through its open faces, Σ_d S_d (A_d q_d |_{c} − A_d q_d |_{c−e_d}) (m³/s):

@@ -4,6 +4,8 @@
 
 #include "solver/flow/momentum_kernels.hpp"
 
+#include <algorithm>
+
 namespace sl {
 
 namespace {
@@ -21,17 +23,13 @@ flow::MomentumView view_of(const Grid& g, const Apertures& ap, const FlowState& 
   return m;
 }
 
-// Visit the masked faces of family d: fn(i, j, k, flat index, R without gravity).
+// Visit the masked faces of family d: fn(flat index, view, control-volume geometry).
 template <class Fn>
-void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, const FluidProps& fluid,
-                      const MomentumOptions& opt, const FaceMask& mask, int d, Fn&& fn) {
+void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, const FaceMask& mask, int d, Fn&& fn) {
   const flow::MomentumView m = view_of(g, ap, s);
   const LabelField& md = mask.at(d);
   int hi[3] = {g.nx() - 1, g.ny() - 1, g.nz() - 1};
   hi[d] = last_face(g, d);
-  const double beta = opt.upwind_weight();
-  const double nu = fluid.nu;
-  const bool convect = opt.convect;
   const Axis* ax[3] = {&g.x(), &g.y(), &g.z()};
   bool per[3];
   int n[3];
@@ -57,8 +55,7 @@ void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, co
           G.wall_m[e] = !per[e] && id[e] == 0;
           G.wall_p[e] = !per[e] && id[e] == n[e] - 1;
         }
-        const double R = flow::momentum_rhs(m, d, static_cast<std::ptrdiff_t>(f), G, nu, beta, convect);
-        fn(f, R);
+        fn(f, m, G);
       }
 }
 
@@ -71,7 +68,11 @@ void momentum_rhs(const Grid& g, const Comm& comm, const Apertures& ap, const Fl
     R[d]->fill(0.0);
     const double gd = opt.gravity ? fluid.g[d] : 0.0;
     Field& Rd = *R[d];
-    for_masked_faces(g, ap, s, fluid, opt, mask, d, [&](std::size_t f, double r) { Rd[f] = r + gd; });
+    const double beta = opt.upwind_weight(), nu = fluid.nu;
+    for_masked_faces(g, ap, s, mask, d, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
+      Rd[f] = flow::momentum_rhs(m, d, fi, G, nu, beta, opt.convect, opt.no_slip_cut_walls) + gd;
+    });
     comm.exchange_periodic(Rd);
   }
 }
@@ -83,10 +84,29 @@ void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, cons
     const Field& qn = s.vel(d);
     qs = qn;  // held faces and ghosts
     const double gd = opt.gravity ? fluid.g[d] : 0.0;
-    for_masked_faces(g, ap, s, fluid, opt, mask, d, [&](std::size_t f, double r) { qs[f] = qn[f] + dt * (r + gd); });
+    const double beta = opt.upwind_weight(), nu = fluid.nu;
+    for_masked_faces(g, ap, s, mask, d, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
+      qs[f] = qn[f] + dt * (flow::momentum_rhs(m, d, fi, G, nu, beta, opt.convect, opt.no_slip_cut_walls) + gd);
+    });
     comm.exchange_periodic(qs);
   }
   star.t = s.t + dt;
+}
+
+double momentum_diffusive_dt_limit(const Grid& g, const Comm& comm, const Apertures& ap, const FluidProps& fluid,
+                                   const MomentumOptions& opt, const FaceMask& mask) {
+  if (!(fluid.nu > 0.0)) return 1e300;
+  const FlowState s(g);  // the rate does not depend on the velocity
+  double rmax = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    Field rate(g, mask.at(d).where(), "rate");
+    for_masked_faces(g, ap, s, mask, d, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      rate[f] = flow::diffusion_rate(m, d, static_cast<std::ptrdiff_t>(f), G, fluid.nu, opt.no_slip_cut_walls);
+    });
+    rmax = std::max(rmax, comm.max_cells([&](int i, int j, int k) { return rate(i, j, k); }));
+  }
+  return rmax > 0.0 ? 1.0 / rmax : 1e300;
 }
 
 }  // namespace sl

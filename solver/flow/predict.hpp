@@ -13,6 +13,10 @@ struct MomentumOptions {
   double beta = 0.5;     // Blend: weight of first-order upwind (0 = central, 1 = upwind)
   bool convect = true;   // false: Stokes flow (no convective term)
   bool gravity = true;   // add g as a face force (false when the hydrostatic part is split off)
+  // Shear on solid walls inside the domain (cut cells): the closed part of each transverse
+  // control-volume face acts as a no-slip wall there. Off: cut walls are free-slip (the thesis'
+  // high-Re launch flows do not resolve the wall layer). Domain walls follow FlowBoundary.
+  bool no_slip_cut_walls = false;
   double upwind_weight() const {
     return convection == Convection::Upwind ? 1.0 : (convection == Convection::Central ? 0.0 : beta);
   }
@@ -27,5 +31,11 @@ void momentum_rhs(const Grid& g, const Comm& comm, const Apertures& ap, const Fl
 // on the boundary"); `star`'s periodic ghosts are refreshed. star.p is not touched.
 void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, const FlowState& s, const FluidProps& fluid,
                       const MomentumOptions& opt, const FaceMask& mask, double dt, FlowState& star);
+
+// Forward-Euler stability limit of the explicit diffusion over the masked faces, apertures and
+// cut-wall shear included: δt ≤ 1 / max_f ν Σ a S/(Δ V) (s). On an open uniform grid it equals
+// diffusive_dt_limit; small cut cells lower it (∝ F_b h²/ν).
+double momentum_diffusive_dt_limit(const Grid& g, const Comm& comm, const Apertures& ap, const FluidProps& fluid,
+                                   const MomentumOptions& opt, const FaceMask& mask);
 
 }  // namespace sl

@@ -25,6 +25,29 @@ TEST(FlowCfl, UniformFlowNumber) {
   EXPECT_NEAR(diffusive_dt_limit(g, 1e-3), 1.0 / (1e-3 * 240.0), 1e-12);
 }
 
+// The aperture-aware limit equals the grid formula on an open box (walls included), and a cut
+// cell of F_b ≈ 0.4 with no-slip cut walls lowers it.
+TEST(FlowCfl, DiffusiveLimitWithApertures) {
+  Grid g(Axis::uniform(1, 0, 1.0), Axis::uniform(8, 0, 1.0), Axis::uniform(8, 0, 1.0));
+  Comm comm(g);
+  Apertures ap(g);
+  fill_open_box_apertures(g, comm, ap);
+  FluidProps fl;
+  fl.nu = 1e-2;
+  MomentumOptions mo;
+  mo.no_slip_cut_walls = true;
+  const double open = momentum_diffusive_dt_limit(g, comm, ap, fl, mo, open_face_mask(g, ap));
+  EXPECT_NEAR(open, diffusive_dt_limit(g, fl.nu), 1e-12 * open);
+  // cut the top row: F_b = 0.4, its top faces are walls already; side faces 0.4 open
+  for (int j = -2; j < 10; ++j) {
+    ap.Fb(0, j, 7) = j >= 0 && j < 8 ? 0.4 : 0.0;
+    if (j >= 0 && j < 7) ap.Ay(0, j, 7) = 0.4;
+  }
+  const double cut = momentum_diffusive_dt_limit(g, comm, ap, fl, mo, open_face_mask(g, ap));
+  std::printf("diffusive limit: open %.4e s, with a cut row %.4e s\n", open, cut);
+  EXPECT_LT(cut, 0.8 * open);
+}
+
 // The thesis rule: too large → halved (repeatedly until below cfl_max); ten consecutive small
 // steps → doubled; bounded by dt_max and the extra limit.
 TEST(FlowCfl, HalveAndDoubleRule) {
