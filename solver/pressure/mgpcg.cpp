@@ -338,7 +338,7 @@ void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
 // two half-sweeps. Threads own slabs of planes; the second colour of each slab's two edge planes
 // (which need the neighbour slab's first colour) is done after a barrier.
 void MgPcg::smooth_sweep(const Level& L, int first, bool zero_guess) {
-  if (L.periodic[0] || L.periodic[1] || L.periodic[2]) {  // ghosts must wrap between colours
+  if (!mo_.fused_sweeps || L.periodic[0] || L.periodic[1] || L.periodic[2]) {  // periodic: wrap between colours
     if (zero_guess)
       smooth_init_colour(L, first);
     else

@@ -17,6 +17,7 @@ struct MgOptions {
   int post_sweeps = 2;           // black-red sweeps after (the adjoint: the V-cycle is symmetric)
   std::size_t coarsest_cells = 3000;  // stop coarsening at or below this many cells
   int gamma = 2;                 // coarse cycles per level: 1 V-cycle, 2 W-cycle (default)
+  bool fused_sweeps = true;      // one pass per red-black sweep (else two half-sweeps; same result)
   double anisotropy_limit = 1.5;  // halve d only if limit · h_d ≤ max h (else all when none is)
 };
 

@@ -148,6 +148,29 @@ TEST(PressureMgpcg, SingularNeumannAgreesWithCholmod) {
   EXPECT_LT(rel_diff(pr->op, p, pref), 1e-9);
 }
 
+// The fused single-pass red-black sweep is a reordering of the two half-sweeps that keeps every
+// dependency: the preconditioner must be bitwise the same, for 1 and 2 threads.
+TEST(PressureMgpcg, FusedSweepBitwiseEqualsHalfSweeps) {
+  auto pr = ptest::make_tank_problem(40, 36, 40, 1.0, 0.5, 0.5);  // > 32768 cells: threaded level 0
+  Field z1(pr->grid, Where::Cell, "z1"), z2(pr->grid, Where::Cell, "z2");
+  MgOptions a, b;
+  b.fused_sweeps = false;
+  a.coarsest_cells = b.coarsest_cells = 64;
+  MgPcg ma(a), mb(b);
+  ma.setup(pr->op);
+  mb.setup(pr->op);
+  const int saved = omp_get_max_threads();
+  for (int t = 1; t <= 2; ++t) {
+    omp_set_num_threads(t);
+    ma.apply_preconditioner(pr->rhs, z1);
+    mb.apply_preconditioner(pr->rhs, z2);
+    double maxdiff = 0.0;
+    for (std::size_t c = 0; c < z1.size(); ++c) maxdiff = std::max(maxdiff, std::abs(z1[c] - z2[c]));
+    EXPECT_EQ(maxdiff, 0.0) << t << " threads";
+  }
+  omp_set_num_threads(saved);
+}
+
 int tank_iterations(int nx, int ny, int nz, double hx, double hy, double hz, int* levels = nullptr) {
   auto pr = ptest::make_tank_problem(nx, ny, nz, hx, hy, hz);
   auto mg = make_pressure_solver("mgpcg");
