@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -30,22 +31,44 @@ namespace {
 
 using sl::bench::wall_seconds;
 
+// CPU time of the process (all threads). On a shared, oversubscribed machine the wall clock of
+// a one-thread run includes time the process waited for a core; its CPU time does not.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+std::string load_average() {
+  std::FILE* f = std::fopen("/proc/loadavg", "r");
+  char buf[128] = "?";
+  if (f) {
+    if (!std::fgets(buf, sizeof buf, f)) buf[0] = 0;
+    std::fclose(f);
+  }
+  std::string s(buf);
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
 // Triad a = b + s c over three arrays of n doubles (24 bytes per element, STREAM's count, no
 // write-allocate); best of `reps`.
-double triad_bandwidth(int threads, std::size_t n = std::size_t{1} << 23, int reps = 6) {
+double triad_bandwidth(int threads, double* cpu_bw = nullptr, std::size_t n = std::size_t{1} << 23, int reps = 6) {
   std::vector<double> a(n), b(n, 1.0), c(n, 2.0);
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) a[i] = 0.0, b[i] = 1.0, c[i] = 2.0;  // first touch
-  double best = 1e300;
+  double best = 1e300, best_cpu = 1e300;
   for (int r = 0; r < reps; ++r) {
     const double s = 0.5 + r;
-    const double t0 = wall_seconds();
+    const double t0 = wall_seconds(), c0 = cpu_seconds();
 #pragma omp parallel for schedule(static)
     for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
     best = std::min(best, wall_seconds() - t0);
+    best_cpu = std::min(best_cpu, (cpu_seconds() - c0) / threads);
   }
+  if (cpu_bw) *cpu_bw = 24.0 * static_cast<double>(n) / best_cpu;
   omp_set_num_threads(saved);
   volatile double sink = a[n / 2];
   (void)sink;
@@ -149,9 +172,9 @@ Row run_hypre(sl::ptest::PoissonProblem& pr, double tol, const std::string& labe
   HYPRE_StructPCGSetPrecond(solver, HYPRE_StructPFMGSolve, HYPRE_StructPFMGSetup, pre);
   const double t1 = wall_seconds();
   HYPRE_StructPCGSetup(solver, M, b, x);
-  const double t2 = wall_seconds();
+  const double t2 = wall_seconds(), c2 = cpu_seconds();
   HYPRE_StructPCGSolve(solver, M, b, x);
-  const double t3 = wall_seconds();
+  const double t3 = wall_seconds(), c3 = cpu_seconds();
   int its = 0;
   HYPRE_StructPCGGetNumIterations(solver, &its);
   HYPRE_StructVectorGetBoxValues(x, lo, hi, xv.data());
@@ -165,7 +188,7 @@ Row run_hypre(sl::ptest::PoissonProblem& pr, double tol, const std::string& labe
   row.setup = t2 - t1;  // hypre's own setup (PFMG hierarchy); matrix assembly below in the note
   row.solve = t3 - t2;
   char buf[96];
-  std::snprintf(buf, sizeof buf, "(matrix assembly %.3f s)", t1 - t0);
+  std::snprintf(buf, sizeof buf, "cpu %.3f s; PFMG RAP, RB-GS 1/1 (matrix assembly %.3f s)", c3 - c2, t1 - t0);
   row.note = buf;
   HYPRE_StructPFMGDestroy(pre);
   HYPRE_StructPCGDestroy(solver);
@@ -205,10 +228,13 @@ int main(int argc, char** argv) {
   std::printf("bench_poisson: pressure Poisson (3.18) on free-surface tanks with a box hull\n");
   std::printf("machine: %s\n", sl::bench::machine_description().c_str());
   const int maxt = omp_get_max_threads();
-  const double bw1 = triad_bandwidth(1), bw2 = triad_bandwidth(std::max(2, maxt));
-  std::printf("triad bandwidth (3 x 64 MiB, 24 B/element): 1 thread %.2f GB/s, %d threads %.2f GB/s\n", bw1 * 1e-9,
-              std::max(2, maxt), bw2 * 1e-9);
+  std::printf("load average at start: %s (2 cores shared with other jobs: wall times are inflated)\n", load_average().c_str());
+  double bw1_cpu = 0, bw2_cpu = 0;
+  const double bw1 = triad_bandwidth(1, &bw1_cpu), bw2 = triad_bandwidth(std::max(2, maxt), &bw2_cpu);
+  std::printf("triad bandwidth (3 x 64 MiB, 24 B/element), best of 6: 1 thread %.2f GB/s (by CPU time %.2f), %d threads %.2f GB/s\n",
+              bw1 * 1e-9, bw1_cpu * 1e-9, std::max(2, maxt), bw2 * 1e-9);
   const double bw = maxt >= 2 ? bw2 : bw1;
+  const double bw_cpu = maxt >= 2 ? bw2 : bw1_cpu;
   const double tol = 1e-8;
   std::printf("relative residual tolerance %.0e; rhs uniform random in [-1,1]; threads %d\n\n", tol, maxt);
   std::vector<GridCase> grids = {{32, 32, 32, 1.0 / 32, 1.0 / 32, 1.0 / 32, "32^3"},
@@ -222,7 +248,7 @@ int main(int argc, char** argv) {
   struct CycleRow {
     std::string grid;
     int levels;
-    double bytes, time, cells;
+    double bytes, time, cpu, cells;
   };
   std::vector<CycleRow> cycles;
   double mg128[3] = {0, 0, 0};
@@ -238,13 +264,13 @@ int main(int argc, char** argv) {
       sl::Field p(pr->grid, sl::Where::Cell, "p");
       const double t0 = wall_seconds();
       mg.setup(pr->op);
-      const double t1 = wall_seconds();
+      const double t1 = wall_seconds(), c1 = cpu_seconds();
       sl::SolveStats s = mg.solve(pr->op, pr->rhs, p, opt);
-      const double t2 = wall_seconds();
+      const double t2 = wall_seconds(), c2 = cpu_seconds();
       Row r{gc.label, "mgpcg", s.iterations, t1 - t0, t2 - t1, s.residual, cells, ""};
       char buf[160];
-      std::snprintf(buf, sizeof buf, "%d levels, %zu unknowns, MG work arrays %.0f B/cell", mg.levels(), unknowns,
-                    mg.memory_bytes() / cells);
+      std::snprintf(buf, sizeof buf, "cpu %.3f s; %d levels, %zu unknowns, MG work arrays %.0f B/cell", c2 - c1, mg.levels(),
+                    unknowns, mg.memory_bytes() / cells);
       r.note = buf;
       print_row(r);
       // time one cycle (preconditioner application) on the final residual
@@ -253,13 +279,14 @@ int main(int argc, char** argv) {
       pr->op.residual(p, pr->rhs, res);
       mg.apply_preconditioner(pr->rhs, z);
       const int reps = cells > 1e6 ? 3 : 10;
-      double best = 1e300;
+      double best = 1e300, best_cpu = 1e300;
       for (int k = 0; k < reps; ++k) {
-        const double a = wall_seconds();
+        const double a = wall_seconds(), ac = cpu_seconds();
         mg.apply_preconditioner(pr->rhs, z);
         best = std::min(best, wall_seconds() - a);
+        best_cpu = std::min(best_cpu, cpu_seconds() - ac);
       }
-      cycles.push_back({gc.label, mg.levels(), mg.vcycle_bytes(), best, cells});
+      cycles.push_back({gc.label, mg.levels(), mg.vcycle_bytes(), best, best_cpu, cells});
       if (gc.nx == 128) {
         for (int t = 1; t <= 2; ++t) {
           omp_set_num_threads(t);
@@ -281,12 +308,13 @@ int main(int argc, char** argv) {
     if (do_sor) {
       sl::RedBlackSor sor;
       sl::Field p(pr->grid, sl::Where::Cell, "p");
-      const double t1 = wall_seconds();
+      const double t1 = wall_seconds(), c1 = cpu_seconds();
       sl::SolveStats s = sor.solve(pr->op, pr->rhs, p, {tol, sor_max});
-      const double t2 = wall_seconds();
+      const double t2 = wall_seconds(), c2 = cpu_seconds();
       Row r{gc.label, "sor", s.iterations, 0.0, t2 - t1, s.residual, cells, ""};
       char buf[96];
-      std::snprintf(buf, sizeof buf, "final omega %.4f%s", sor.omega(), s.converged ? "" : " NOT CONVERGED (--sor-max-sweeps)");
+      std::snprintf(buf, sizeof buf, "cpu %.3f s; final omega %.4f%s", c2 - c1, sor.omega(),
+                    s.converged ? "" : " NOT CONVERGED (--sor-max-sweeps)");
       r.note = buf;
       print_row(r);
     }
@@ -312,14 +340,20 @@ int main(int argc, char** argv) {
   }
   if (!do_hypre) std::printf("(hypre PFMG-PCG not run: built without libhypre-dev or --no-hypre)\n");
   std::printf("\nMG cycle (preconditioner application) vs the triad bandwidth bound (%.2f GB/s, %d threads):\n", bw * 1e-9, maxt);
-  std::printf("%-14s %6s %14s %12s %14s %12s %9s\n", "grid", "levels", "bytes/cycle", "time_s", "bound_time_s", "GB/s", "fraction");
-  for (const CycleRow& c : cycles)
-    std::printf("%-14s %6d %14.3e %12.4e %14.4e %12.2f %8.0f%%\n", c.grid.c_str(), c.levels, c.bytes, c.time, c.bytes / bw,
-                c.bytes / c.time * 1e-9, 100.0 * (c.bytes / bw) / c.time);
+  std::printf("(wall: fraction of the wall-clock triad bound; cpu: 1-thread runs only, cycle CPU time against the triad's\n"
+              " CPU-time bandwidth, both free of waiting for a core; grids <= 64^3 fit the last-level cache: > 100%%)\n");
+  std::printf("%-14s %6s %12s %11s %11s %11s %9s %11s %9s\n", "grid", "levels", "bytes/cycle", "bound_s", "wall_s", "wall_GB/s",
+              "fraction", "cpu_s", "fraction");
+  for (const CycleRow& c : cycles) {
+    const double per_thread_cpu = c.cpu / std::max(1, maxt);
+    std::printf("%-14s %6d %12.3e %11.4e %11.4e %11.2f %8.0f%% %11.4e %8.0f%%\n", c.grid.c_str(), c.levels, c.bytes, c.bytes / bw,
+                c.time, c.bytes / c.time * 1e-9, 100.0 * (c.bytes / bw) / c.time, per_thread_cpu,
+                maxt == 1 ? 100.0 * (c.bytes / bw_cpu) / per_thread_cpu : 0.0);
+  }
   if (mg128[1] > 0)
     std::printf("\nMG-PCG 128^3 setup+solve: 1 thread %.3f s, 2 threads %.3f s, speed-up %.2fx (goal >= 1.6x)\n", mg128[1],
                 mg128[2], mg128[1] / mg128[2]);
-  std::printf("peak RSS %.0f MB\n", sl::bench::peak_rss_bytes() / 1048576.0);
+  std::printf("peak RSS %.0f MB; load average at end: %s\n", sl::bench::peak_rss_bytes() / 1048576.0, load_average().c_str());
 #ifdef SIDELAUNCH_HAVE_HYPRE
   HYPRE_Finalize();
   MPI_Finalize();
