@@ -4,6 +4,7 @@
 // the momentum predictor. Usage: bench_flow_core [pressure_solver] [steps].
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -63,7 +64,12 @@ Result run(int nx, int n, const std::string& solver, int steps, int threads) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string solver = argc > 1 ? argv[1] : "mgpcg";
+  std::string solver = argc > 1 ? argv[1] : "mgpcg";
+  const auto names = pressure_solver_names();
+  if (std::find(names.begin(), names.end(), solver) == names.end()) {
+    std::fprintf(stderr, "pressure solver '%s' not available, using pcg-jacobi\n", solver.c_str());
+    solver = "pcg-jacobi";
+  }
   const int steps = argc > 2 ? std::atoi(argv[2]) : 50;
   std::printf("# flow core benchmark: lid-driven cavity Re = 100, central convection, forward Euler, pressure "
               "solver '%s' (rel_tol 1e-8, warm start), %d timed steps after 20\n# %s\n",
