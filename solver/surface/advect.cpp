@@ -114,7 +114,14 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
 
   equivalent_fraction(g, ap, vof);
   // c₀ = [c > 1/2] at the start of the step (WY 2010, eq. (9))
-  Field c0(g, Where::Cell, "c0");
+  auto ensure = [&](Field& f, const char* name) {
+    if (f.size() != g.size()) f = Field(g, Where::Cell, name);
+  };
+  ensure(vof.scratch_c0, "c0");
+  ensure(vof.scratch_flux, "vof_flux");
+  ensure(vof.scratch_q, "vol_flux");
+  ensure(vof.scratch_corr, "corr_sum");
+  Field& c0 = vof.scratch_c0;
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
@@ -125,9 +132,10 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   if (vof.step_parity) std::reverse(order.begin(), order.end());
   vof.step_parity ^= 1;
 
-  Field flux(g, Where::Cell, "vof_flux");  // Φ at the high face of each cell (m³)
-  Field qflux(g, Where::Cell, "vol_flux");  // A S u δt at the high face (m³)
-  Field corr_sum(g, Where::Cell, "corr_sum", 0.0);
+  Field& flux = vof.scratch_flux;   // Φ at the high face of each cell (m³)
+  Field& qflux = vof.scratch_q;     // A S u δt at the high face (m³)
+  Field& corr_sum = vof.scratch_corr;
+  corr_sum.fill(0.0);
 
   for (std::size_t s = 0; s < order.size(); ++s) {
     const int d = order[s];

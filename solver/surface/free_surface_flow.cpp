@@ -4,6 +4,8 @@
 // 2002), correction (3.17), conservative VOF advection (2.52), relabelling, extrapolation.
 #include "solver/surface/free_surface_flow.hpp"
 
+#include "solver/flow/momentum_kernels.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -172,8 +174,14 @@ void FreeSurfaceFlow::extrapolate() {
   for (int d = 0; d < 3; ++d) {
     Field& q = s_.vel(d);
     const LabelField& md = mask_.at(d);
-    LabelField known(g_, where_of(d), "known", 0);
-    Field next = q;
+    if (known_.size() != g_.size()) {
+      known_ = LabelField(g_, where_of(d), "known", 0);
+      newly_ = LabelField(g_, where_of(d), "newly", 0);
+      next_ = Field(g_, where_of(d), "next");
+    }
+    LabelField& known = known_;
+    Field& next = next_;
+    known.fill(0);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(g_, d);
 #pragma omp parallel for collapse(2)
@@ -181,7 +189,8 @@ void FreeSurfaceFlow::extrapolate() {
       for (int j = 0; j <= hi[1]; ++j)
         for (int i = 0; i <= hi[0]; ++i) known(i, j, k) = md(i, j, k);
     for (int layer = 0; layer < opt_.extrapolation_layers; ++layer) {
-      LabelField newly(g_, where_of(d), "newly", 0);
+      LabelField& newly = newly_;
+      newly.fill(0);
 #pragma omp parallel for collapse(2)
       for (int k = 0; k <= hi[2]; ++k)
         for (int j = 0; j <= hi[1]; ++j)
@@ -236,6 +245,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
   // 2. momentum: ũ = uⁿ + δt Rⁿ on the wet faces (3.11)
   apply_bc();
   predict_velocity(g_, comm_, ap_, s_, fluid_, opt_.momentum, mask_, dt, star_);
+  if (opt_.advective_form && opt_.momentum.convect) to_advective_form(dt);
   // 3. D_h^F G_h p = D_h ũ/δt with p = p0 at the interface: c_f/θ on the diagonal, c_f/θ·p0 in b
   assemble_pressure_operator(g_, comm_, ap_, op_);
   op_.dirichlet.fill(0.0);
@@ -327,6 +337,49 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
   st.max_excess = max_excess(g_, comm_, ap_, vof_);
   record_probes();
   return st;
+}
+
+// ũ_f += δt q_f ½(D_c0 + D_c1)/V_f: the flow core's control-volume fluxes sum to ½(D_c0 + D_c1)
+// (momentum_kernels.hpp), so this turns −∇·(uu) into −u·∇u on every wet face.
+void FreeSurfaceFlow::to_advective_form(double dt) {
+  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
+  if (div_.size() != g_.size()) div_ = Field(g_, Where::Cell, "net_outflow");
+  const double* q[3] = {s_.u.data(), s_.v.data(), s_.w.data()};
+  const double* Af[3] = {ap_.Ax.data(), ap_.Ay.data(), ap_.Az.data()};
+  const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
+  div_.fill(0.0);
+#pragma omp parallel for collapse(2)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t c = g_.idx(i, j, k);
+        const double hx = g_.x().h(i), hy = g_.y().h(j), hz = g_.z().h(k);
+        div_[c] = flow::net_outflow(q, Af, st, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
+      }
+  comm_.exchange_periodic(div_);
+  for (int d = 0; d < 3; ++d) {
+    Field& qs = star_.vel(d);
+    const Field& qn = s_.vel(d);
+    const LabelField& md = mask_.at(d);
+    const Axis& axd = g_.axis(d);
+    const std::size_t sd = g_.stride(d);
+    int hi[3] = {nx - 1, ny - 1, nz - 1};
+    hi[d] = last_face(g_, d);
+#pragma omp parallel for collapse(2)
+    for (int k = 0; k <= hi[2]; ++k)
+      for (int j = 0; j <= hi[1]; ++j)
+        for (int i = 0; i <= hi[0]; ++i) {
+          const std::size_t f = g_.idx(i, j, k);
+          if (!md[f]) continue;
+          const int id[3] = {i, j, k};
+          const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
+          const double S = g_.axis(e1).h(id[e1]) * g_.axis(e2).h(id[e2]);
+          const double V = 0.5 * (ap_.Fb[f] * axd.h(id[d]) + ap_.Fb[f + sd] * axd.h(id[d] + 1)) * S;
+          if (!(V > 1e-12 * axd.h(id[d]) * S)) continue;
+          qs[f] += dt * qn[f] * 0.5 * (div_[f] + div_[f + sd]) / V;
+        }
+    comm_.exchange_periodic(qs);
+  }
 }
 
 double FreeSurfaceFlow::pressure_at(const Vec3& x) const {

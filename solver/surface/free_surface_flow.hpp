@@ -24,6 +24,10 @@ struct FreeSurfaceOptions {
   double p0 = 0.0;            // atmospheric pressure at the interface (Pa)
   double theta_min = 1e-3;    // lower clamp of the ghost-fluid fraction θ (coefficients <= c_f/θ_min)
   int extrapolation_layers = 2;  // dry faces next to wet ones receive extrapolated velocities
+  // Convection in advective form, u·∇u: the flow core's conservative form ∇·(uu) minus u(∇·u).
+  // The extrapolated velocities around the water are not divergence-free, and in conservative
+  // form that divergence acts as a spurious momentum source at the surface (a runaway surge tip).
+  bool advective_form = true;
   VofOptions vof;
 };
 
@@ -80,6 +84,7 @@ class FreeSurfaceFlow {
   void classify();      // pressure cells, θ of every Dirichlet face, momentum mask
   void extrapolate();   // velocities of dry open faces from their wet neighbours
   void record_probes();
+  void to_advective_form(double dt);
   double theta(int d, int i, int j, int k, bool low_is_water) const;
 
   const Grid& g_;
@@ -96,6 +101,9 @@ class FreeSurfaceFlow {
   PoissonOperator op_;
   std::unique_ptr<PressureSolver> solver_;
   Field rhs_, src_;
+  LabelField known_, newly_;  // extrapolation scratch (face-located, reused for every family)
+  Field next_;
+  Field div_;  // net outflow of uⁿ per cell (m³/s)
   std::vector<Probe> probes_;
   std::vector<double> probe_t_;
   std::vector<std::vector<double>> probe_p_;

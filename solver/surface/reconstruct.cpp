@@ -53,7 +53,7 @@ void fill_water_boxes(const Grid& g, const Apertures& ap, const std::vector<geo:
                       const std::vector<geo::ConvexPiece>& pieces, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   vof.Fs.fill(0.0);
-#pragma omp parallel for collapse(2) schedule(dynamic)
+#pragma omp parallel for collapse(2) schedule(dynamic, 64)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -80,7 +80,7 @@ void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
   const std::vector<geo::ConvexPiece>* pieces = vof.pieces;
-#pragma omp parallel for collapse(2) schedule(dynamic)
+#pragma omp parallel for collapse(2) schedule(dynamic, 64)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -125,7 +125,7 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
     for (std::size_t d = 0; d < 3; ++d) q[d] = wrap_clamp(q[d], n[d], per[d]);
     return q;
   };
-#pragma omp parallel for collapse(2) schedule(dynamic) reduction(+ : hf_count, y_count)
+#pragma omp parallel for collapse(2) schedule(dynamic, 64) reduction(+ : hf_count, y_count)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {

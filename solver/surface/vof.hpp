@@ -60,6 +60,8 @@ struct Vof {
   int step_parity = 0;  // alternates the sweep order
   // Solid pieces (optional): when set, c of cut interface cells is computed solid-aware.
   const std::vector<geo::ConvexPiece>* pieces = nullptr;
+  // Scratch of advect (kept to avoid reallocation every step).
+  Field scratch_c0, scratch_flux, scratch_q, scratch_corr;
 
   Vof() = default;
   explicit Vof(const Grid& g)

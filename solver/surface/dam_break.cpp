@@ -1,0 +1,74 @@
+// The Martin & Moyce (1952) dam break on the free-surface solver: setup (tank, column, free-slip
+// walls, CFL time step) and the surge-front measurement.
+#include "solver/surface/dam_break.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sl {
+
+DamBreak::DamBreak(const DamBreakOptions& opt) : opt_(opt) {
+  const double a = opt.a, h = a / opt.cells_per_a;
+  const int ny = 12 * opt.cells_per_a, nz = static_cast<int>(std::lround(4.4 * opt.cells_per_a));
+  g_ = std::make_unique<Grid>(Axis::uniform(opt.nx, 0.0, opt.nx * h), Axis::uniform(ny, 0.0, 12.0 * a),
+                              Axis::uniform(nz, 0.0, nz * h));
+  comm_ = std::make_unique<Comm>(*g_);
+  ap_ = std::make_unique<Apertures>(*g_);
+  fill_open_box_apertures(*g_, *comm_, *ap_);
+  FlowBoundary bc = FlowBoundary::walls(*g_);
+  for (auto& s : bc.side) s.kind = SideKind::FreeSlip;
+  FluidProps fluid;
+  FreeSurfaceOptions fo;
+  fo.pressure_solver = opt.pressure_solver;
+  fo.pressure.rel_tol = opt.rel_tol;
+  fo.momentum.convection = opt.convection;
+  fo.theta_min = opt.theta_min;
+  flow_ = std::make_unique<FreeSurfaceFlow>(*g_, *comm_, *ap_, bc, fluid, fo);
+  geo::Aabb col;
+  col.lo = Vec3(-1.0, -1.0, -1.0);
+  col.hi = Vec3(opt.nx * h + 1.0, a, 2.0 * a);
+  fill_water_boxes(*g_, *ap_, {col}, {}, flow_->vof());
+  flow_->initialise();
+  V0_ = water_volume(*g_, *comm_, flow_->vof());
+  dt_max_ = opt.dt_max_factor * h / std::sqrt(9.81 * a);
+}
+
+double DamBreak::front(int i) const {
+  const Grid& g = *g_;
+  double s = 0.0;
+  for (int j = 0; j < g.ny(); ++j) s += flow_->vof().Fs(i, j, 0) * g.y().h(j);
+  return s;
+}
+
+DamBreakSample DamBreak::sample() const {
+  DamBreakSample s;
+  s.t = flow_->time();
+  s.T = s.t * std::sqrt(2.0 * 9.81 / opt_.a);
+  s.Z = front(0) / opt_.a;
+  s.volume = water_volume(*g_, *comm_, flow_->vof());
+  s.min_Fs = min_fraction(*g_, *comm_, flow_->vof());
+  s.max_excess = max_excess(*g_, *comm_, *ap_, flow_->vof());
+  s.iterations = last_iterations_;
+  s.dt = last_dt_;
+  return s;
+}
+
+DamBreakSample DamBreak::step() {
+  const double dt = std::min(flow_->cfl_dt(opt_.cfl), dt_max_);
+  const FreeSurfaceStats st = flow_->step(dt);
+  ++steps_;
+  last_iterations_ = st.pressure.iterations;
+  last_dt_ = dt;
+  DamBreakSample s;
+  s.t = flow_->time();
+  s.T = s.t * std::sqrt(2.0 * 9.81 / opt_.a);
+  s.Z = front(0) / opt_.a;
+  s.volume = st.volume;
+  s.min_Fs = st.min_Fs;
+  s.max_excess = st.max_excess;
+  s.iterations = st.pressure.iterations;
+  s.dt = dt;
+  return s;
+}
+
+}  // namespace sl

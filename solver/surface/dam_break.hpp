@@ -1,0 +1,62 @@
+// The dam-break case of Martin & Moyce (1952) for the free-surface solver: a column a wide and
+// 2a high at the left wall of a 12a × 4.4a tank (y across, z up; 1 cell in x for 2D or nx cells
+// with free-slip x walls), released at t = 0; surge front Z = x/a against T = t·sqrt(2g/a).
+// Shared by tests/solver/test_surface_dam_break.cpp, validation/dam_break and benchmarks.
+#pragma once
+#include "solver/flow/open_apertures.hpp"
+#include "solver/surface/free_surface_flow.hpp"
+
+#include <memory>
+#include <string>
+
+namespace sl {
+
+struct DamBreakOptions {
+  double a = 0.05715;      // column width (m), Martin & Moyce's 2.25 in
+  int cells_per_a = 20;    // grid: h = a / cells_per_a, tank 12a × 4.4a
+  int nx = 1;              // cells in x (1: 2D); the x extent is nx·h, walls free-slip
+  double cfl = 0.5;        // δt = min(cfl/CFL₁, δt_max), CFL₁ the (3.20) number at δt = 1
+  double dt_max_factor = 0.25;  // δt_max = factor · h / sqrt(g a)
+  std::string pressure_solver = "mgpcg";
+  double rel_tol = 1e-10;
+  Convection convection = Convection::Upwind;
+  double theta_min = 1e-3;  // FreeSurfaceOptions::theta_min
+};
+
+struct DamBreakSample {
+  double t = 0.0, T = 0.0;  // s; T = t sqrt(2 g / a)
+  double Z = 1.0;           // front position x/a (bottom-row water length from the wall)
+  double volume = 0.0;      // Σ F_s V (m³)
+  double min_Fs = 0.0, max_excess = 0.0;
+  int iterations = 0;       // pressure iterations of the step
+  double dt = 0.0;
+};
+
+class DamBreak {
+ public:
+  explicit DamBreak(const DamBreakOptions& opt);
+  // Advance one step (δt from the CFL rule); returns the sample after it.
+  DamBreakSample step();
+  DamBreakSample sample() const;
+  // Front position (m from the wall) of the x-column i: Σ_j F_s(i, j, 0) h_y along the bottom row.
+  double front(int i = 0) const;
+  double initial_volume() const { return V0_; }
+  const Grid& grid() const { return *g_; }
+  FreeSurfaceFlow& flow() { return *flow_; }
+  const FreeSurfaceFlow& flow() const { return *flow_; }
+  const DamBreakOptions& options() const { return opt_; }
+  double time() const { return flow_->time(); }
+  int steps() const { return steps_; }
+
+ private:
+  DamBreakOptions opt_;
+  std::unique_ptr<Grid> g_;
+  std::unique_ptr<Comm> comm_;
+  std::unique_ptr<Apertures> ap_;
+  std::unique_ptr<FreeSurfaceFlow> flow_;
+  double V0_ = 0.0, dt_max_ = 0.0;
+  int steps_ = 0, last_iterations_ = 0;
+  double last_dt_ = 0.0;
+};
+
+}  // namespace sl
