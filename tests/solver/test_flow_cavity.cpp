@@ -152,13 +152,15 @@ TEST(FlowCavity, HeavyRe100Grid128) {
   EXPECT_LE(r.dev_v, 0.02);
 }
 
-// Re = 1000 at 128²: thin wall layers; bound 0.05 U (the brief's suggestion: central
-// differences at 128² resolve the layers to a few per cent of U). Minutes: manual runs only.
+// Re = 1000 at 128²: thin wall layers; measured 0.0032 / 0.0118 U (t = 47, 26 200 steps,
+// ~2 min on one core). Bound 0.03 U: below the brief's 0.05, with margin for the slower decay of
+// the last transient at Re = 1000 (|∂v/∂t| < 1e-4 with λ ≈ 0.1 leaves ≈ 1e-3 U); first-order
+// upwind at this grid misses by ≈ 0.1 U. Minutes: manual runs only (Slow).
 TEST(FlowCavity, SlowRe1000Grid128) {
   const CavityResult r = run_cavity(128, 1000.0, 200.0, "cholmod", 1e-4);
   EXPECT_LT(r.rate, 1e-4);
-  EXPECT_LE(r.dev_u, 0.05);
-  EXPECT_LE(r.dev_v, 0.05);
+  EXPECT_LE(r.dev_u, 0.03);
+  EXPECT_LE(r.dev_v, 0.03);
 }
 
 // Re = 100 on a stretched grid (cells growing by 1.05 from both walls to the middle, 48
