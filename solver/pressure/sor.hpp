@@ -15,7 +15,11 @@ void sor_sweep(const PoissonOperator& A, const Field& b, Field& p, double omega,
 class RedBlackSor final : public PressureSolver {
  public:
   std::string name() const override { return "sor"; }
-  void setup(const PoissonOperator&) override {}
+  // Keeps ω for the same grid (the operator changes little per step); a new grid restarts at ω = 1.
+  void setup(const PoissonOperator& A) override {
+    if (A.grid != grid_) omega_ = 1.0;
+    grid_ = A.grid;
+  }
   SolveStats solve(const PoissonOperator& A, const Field& b, Field& p, const SolverOptions& opt) override;
   // Current relaxation factor estimate (kept between solves: the operator changes little per step).
   double omega() const { return omega_; }
@@ -24,6 +28,7 @@ class RedBlackSor final : public PressureSolver {
 
  private:
   double omega_ = 1.0;
+  const Grid* grid_ = nullptr;
 };
 
 }  // namespace sl
