@@ -48,7 +48,8 @@ struct CavityResult {
   double mean_iterations = 0;
 };
 
-CavityResult run_cavity(int n, double Re, double t_max, const std::string& solver, double steady_rate, double stretch = 1.0) {
+CavityResult run_cavity(int n, double Re, double t_max, const std::string& solver, double steady_rate, double stretch = 1.0,
+                        Convection conv = Convection::Central) {
   const double U = 1.0, L = 1.0;
   auto axis = [&](void) {
     // symmetric stretching toward both walls: cells grow by `stretch` to the middle
@@ -74,13 +75,16 @@ CavityResult run_cavity(int n, double Re, double t_max, const std::string& solve
   fl.nu = U * L / Re;
   fl.g = Vec3::Zero();
   FlowOptions opt;
-  opt.momentum.convection = Convection::Central;
+  opt.momentum.convection = conv;
   opt.pressure_solver = solver;
   opt.pressure.rel_tol = 1e-10;
   FilledFlow flow(g, comm, ap, bc, fl, opt);
   flow.apply_bc();
   // forward Euler + central: diffusive limit and the cell-Péclet limit δt ≤ 2ν/U² (von Neumann)
-  const double dt = 0.9 * std::min({diffusive_dt_limit(g, fl.nu), 2.0 * fl.nu / (U * U), 0.5 * g.y().min_h() / U});
+  // (upwind: the convective and diffusive rates add, δt ≤ 1/(1/δt_diff + 2U/h))
+  const double dt_diff = diffusive_dt_limit(g, fl.nu), h = g.y().min_h();
+  const double dt = conv == Convection::Central ? 0.9 * std::min({dt_diff, 2.0 * fl.nu / (U * U), 0.5 * h / U})
+                                                : 0.9 / (1.0 / dt_diff + 2.0 * U / h);
   CavityResult r;
   FlowState& s = flow.state();
   Field v_old = s.v;
@@ -94,13 +98,17 @@ CavityResult run_cavity(int n, double Re, double t_max, const std::string& solve
     if (r.steps % check == 0) {
       double m = 0;
       for (int k = 0; k < n; ++k)
-        for (int j = 0; j < n; ++j) m = std::max(m, std::abs(s.v(0, j, k) - v_old(0, j, k)));
+        for (int j = 0; j < n; ++j) {
+          const double dv = std::abs(s.v(0, j, k) - v_old(0, j, k));
+          m = std::isfinite(dv) ? std::max(m, dv) : 1e300;  // a blow-up is never "steady"
+        }
       r.rate = m / (check * dt);
       v_old = s.v;
       if (r.rate < steady_rate) break;  // steady: |∂v/∂t| < steady_rate U²/L
     }
   }
   r.mean_iterations = static_cast<double>(iters) / r.steps;
+  EXPECT_TRUE(std::isfinite(r.rate) && r.rate < 1e299) << "cavity run blew up";
   // v on the vertical centreline y = ½ (a y-face for even n) at cell centres z_k, walls added
   const int jm = n / 2 - 1;
   std::vector<double> zs{0.0}, vs{0.0};
@@ -120,8 +128,9 @@ CavityResult run_cavity(int n, double Re, double t_max, const std::string& solve
   const double* gu = Re < 500 ? kGhiaU100 : kGhiaU1000;
   const double* gv = Re < 500 ? kGhiaV100 : kGhiaV1000;
   for (int m = 0; m < 17; ++m) {
-    r.dev_u = std::max(r.dev_u, std::abs(interp(zs, vs, kGhiaZ[m]) - gu[m]));
-    r.dev_v = std::max(r.dev_v, std::abs(interp(ys, ws, kGhiaY[m]) - gv[m]));
+    const double du = std::abs(interp(zs, vs, kGhiaZ[m]) - gu[m]), dw = std::abs(interp(ys, ws, kGhiaY[m]) - gv[m]);
+    r.dev_u = std::isfinite(du) ? std::max(r.dev_u, du) : 1e300;
+    r.dev_v = std::isfinite(dw) ? std::max(r.dev_v, dw) : 1e300;
   }
   std::printf("cavity Re=%g n=%d stretch=%g: t=%.2f steps=%d dt=%.2e |dv/dt|=%.1e mean p-iterations %.1f (%s)\n"
               "  max |u - Ghia| = %.4f U on x=1/2,  max |v - Ghia| = %.4f U on y=1/2\n",
@@ -135,8 +144,10 @@ CavityResult run_cavity(int n, double Re, double t_max, const std::string& solve
 // at Re = 100, so the profile is within ~2e-4 U of its limit, far below the bounds).
 // 64² in CI: measured 0.0038 / 0.0086 U here and 0.0049 / 0.0091 U at 128², i.e. the grid
 // converged result differs from Ghia's 129² values by ≈ 0.01 U (Ghia's own accuracy: their
-// scheme is formally first order upwind with defect correction); 0.015 U is asserted, which a
-// first-order upwind convection (≈ 0.05 U at 64²) or a lid ghost half a cell off fails.
+// scheme is formally first order upwind with defect correction); 0.015 U is asserted. At
+// Re = 100 the profile is diffusion-dominated: first-order upwind convection still gives
+// 0.0109 / 0.0073 U at 64² (measured; the scheme orders are asserted by the Taylor–Green
+// tests), while a lid ghost half a cell off or an unconverged state fails the bound.
 TEST(FlowCavity, Re100Grid64) {
   const CavityResult r = run_cavity(64, 100.0, 40.0, "cholmod", 1e-4);
   EXPECT_LT(r.rate, 1e-4);
@@ -154,8 +165,8 @@ TEST(FlowCavity, HeavyRe100Grid128) {
 
 // Re = 1000 at 128²: thin wall layers; measured 0.0032 / 0.0118 U (t = 47, 26 200 steps,
 // ~2 min on one core). Bound 0.03 U: below the brief's 0.05, with margin for the slower decay of
-// the last transient at Re = 1000 (|∂v/∂t| < 1e-4 with λ ≈ 0.1 leaves ≈ 1e-3 U); first-order
-// upwind at this grid misses by ≈ 0.1 U. Minutes: manual runs only (Slow).
+// the last transient at Re = 1000 (|∂v/∂t| < 1e-4 with λ ≈ 0.1 leaves ≈ 1e-3 U). Minutes:
+// manual runs only (Slow).
 TEST(FlowCavity, SlowRe1000Grid128) {
   const CavityResult r = run_cavity(128, 1000.0, 200.0, "cholmod", 1e-4);
   EXPECT_LT(r.rate, 1e-4);
