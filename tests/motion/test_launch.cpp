@@ -281,3 +281,31 @@ TEST(Launch, ShallowCanalKeelOnBottom) {
   EXPECT_TRUE(bottom);
   EXPECT_TRUE(L.finished());
 }
+
+// Wind on the slipway (thesis 5.4 A, `wind.on_quay`): in phase 1 the normal force includes the
+// wind's loads, N = P cos α + B_z cos α − B_y sin α (thesis frame), to round-off; without the
+// option the wind is ignored until phase 3 (thesis).
+TEST(Launch, WindOnTheSlipwayChangesNormalForce) {
+  const geo::Canal canal(geo::CanalParams{});
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  for (bool on_quay : {true, false}) {
+    LaunchParams p = case2a(canal);
+    p.y0 = -0.5;
+    p.wind.speed = 26.0;
+    p.wind.gamma_a = 1.0;
+    p.wind.gamma_b = -0.4;
+    p.wind.on_quay = on_quay;
+    Launch L(p, hull, [](const RigidState&) { return Wrench{}; }, &canal);
+    L.run(0.1);
+    const LaunchSample& s = L.samples().back();
+    ASSERT_EQ(s.phase, LaunchPhase::slide);
+    const PlanarLoads B = to_thesis(s.wind);
+    const double P = p.body.mass * p.gravity;
+    const double N = P * std::cos(p.alpha) + B.R_z * std::cos(p.alpha) - B.R_y * std::sin(p.alpha);
+    std::printf("[wind on slipway %d] B_y=%.3f B_z=%.3f N=%.4f (formula %.4f, P cos a %.4f)\n", on_quay,
+                B.R_y, B.R_z, s.N, N, P * std::cos(p.alpha));
+    EXPECT_NEAR(s.N, N, 1e-10 * P);
+    if (on_quay) EXPECT_GT(std::abs(B.R_z), 1.0);
+    else EXPECT_EQ(s.wind.force.norm(), 0.0);
+  }
+}
