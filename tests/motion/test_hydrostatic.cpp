@@ -93,3 +93,30 @@ TEST(Hydrostatic, Case2aBoxRollPeriod) {
               GM, measured, period, measured / period - 1.0);
   EXPECT_NEAR(measured / period, 1.0, 0.01);
 }
+
+// The righting moment of the provider at finite heel equals the wall-sided formula (exact for a
+// box while the waterline stays on the two sides, tan φ < 2T/b = 0.246):
+// M = −ρ g ∇ GZ, GZ = sin φ (GM + ½ BM tan² φ), with the box heeled about the waterline's
+// centre so that ∇ is unchanged. Tolerance 1e-9 relative (exact clipping, round-off only).
+TEST(Hydrostatic, WallSidedRightingMomentOfHeeledBox) {
+  geo::BoxHull hull(geo::BoxHullParams{});
+  HydrostaticParams hp;
+  hp.rho = kRho;
+  hp.gravity = kG;
+  HydrostaticWrench h(hull, hp);
+  const double T = kM / (kRho * kL * kB), vol = kM / kRho;
+  const double BM = kB * kB / (12.0 * T), GM = 0.5 * T + BM - kKG;
+  for (double phi : {0.05, 0.1, 0.2, 0.24}) {
+    RigidState s;
+    s.q = Quat(Eigen::AngleAxisd(phi, Vec3::UnitX()));
+    s.x = s.q * Vec3(0.0, 0.0, kKG - T);  // rotate about the waterline centre (0, 0, 0)
+    const Wrench w = h(s);
+    const double GZ = std::sin(phi) * (GM + 0.5 * BM * std::tan(phi) * std::tan(phi));
+    const double M_exact = -kRho * kG * vol * GZ;
+    std::printf("[wall-sided] phi=%.2f volume %.9f (%.9f) M_x=%.6f N m (formula %.6f)\n", phi,
+                h.submerged(s).volume, vol, w.torque.x(), M_exact);
+    EXPECT_NEAR(h.submerged(s).volume, vol, 1e-12);
+    EXPECT_NEAR(w.torque.x(), M_exact, 1e-9 * std::abs(M_exact));
+    EXPECT_NEAR(w.force.z(), kRho * kG * vol, 1e-9 * kM * kG);
+  }
+}
