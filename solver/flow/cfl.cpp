@@ -11,7 +11,8 @@ double cfl_number(const Grid& g, const Comm& comm, const FlowState& s, double dt
     const double cu = std::max(std::abs(s.u(i - 1, j, k)), std::abs(s.u(i, j, k))) / g.x().h(i);
     const double cv = std::max(std::abs(s.v(i, j - 1, k)), std::abs(s.v(i, j, k))) / g.y().h(j);
     const double cw = std::max(std::abs(s.w(i, j, k - 1)), std::abs(s.w(i, j, k))) / g.z().h(k);
-    return (cu + cv + cw) * dt;
+    const double c = (cu + cv + cw) * dt;
+    return std::isfinite(c) ? c : 1e300;  // non-finite velocities: "too large", never 0
   });
 }
 

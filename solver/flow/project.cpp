@@ -109,7 +109,8 @@ double max_divergence(const PoissonOperator& A, const Apertures& ap, const FlowS
     if (!A.active[c]) return 0.0;
     const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
     const double out = flow::net_outflow(q, Af, s, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
-    return std::abs(out) / (ap.Fb[c] * hx * hy * hz);
+    const double div = std::abs(out) / (ap.Fb[c] * hx * hy * hz);
+    return std::isfinite(div) ? div : 1e300;  // a blow-up shows as 1e300, never as 0
   });
 }
 

@@ -67,10 +67,11 @@ Err run_abc(int n, double nu, double T) {
       for (int i = 0; i < n; ++i) {
         for (int d = 0; d < 3; ++d) {
           const double e = s.vel(d)(i, j, k) - abc(face_point(d, i, j, k))[d] * F;
-          ev = std::max(ev, std::abs(e));
+          ev = std::isfinite(e) ? std::max(ev, std::abs(e)) : 1e300;
         }
         const double pe = -0.5 * abc(Vec3(g.x().centre(i), g.y().centre(j), g.z().centre(k))).squaredNorm() * F * F;
-        ep = std::max(ep, std::abs((s.p(i, j, k) - pm) - (pe - pem)));
+        const double dp = std::abs((s.p(i, j, k) - pm) - (pe - pem));
+        ep = std::isfinite(dp) ? std::max(ep, dp) : 1e300;
       }
   std::printf("ABC n=%d steps=%d: max velocity error %.3e, max pressure error %.3e\n", n, steps, ev, ep);
   return {ev, ep};

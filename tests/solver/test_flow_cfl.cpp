@@ -125,7 +125,10 @@ TEST(FlowConservation, PeriodicMomentumRoundOff) {
     for (int n = 0; n < 10; ++n) flow.step(1e-3);
     double change = 0;  // the flow must actually evolve (projection + 10 steps of transport)
     for (int d = 0; d < 3; ++d)
-      for (std::size_t f = 0; f < g.size(); ++f) change = std::max(change, std::abs(s.vel(d)[f] - s0.vel(d)[f]));
+      for (std::size_t f = 0; f < g.size(); ++f) {
+        ASSERT_TRUE(std::isfinite(s.vel(d)[f]));
+        change = std::max(change, std::abs(s.vel(d)[f] - s0.vel(d)[f]));
+      }
     EXPECT_GT(change, 0.1);
     for (int d = 0; d < 3; ++d) {
       const double dP = total_momentum(g, s, d) - P0[d];

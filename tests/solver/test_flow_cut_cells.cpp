@@ -138,7 +138,8 @@ double still_tank_speed(bool split, const std::string& solver, double tol, int s
   }
   const FlowState& s = flow.state();
   for (int d = 0; d < 3; ++d)
-    for (std::size_t f = 0; f < D.g.size(); ++f) umax = std::max(umax, std::abs(s.vel(d)[f]));
+    for (std::size_t f = 0; f < D.g.size(); ++f)
+      umax = std::isfinite(s.vel(d)[f]) ? std::max(umax, std::abs(s.vel(d)[f])) : 1e300;
   // the pressure must be hydrostatic: p(bottom cell) − p(top cell) = ρ g Δz in an open column
   const int i = D.g.nx() / 2, j = D.g.ny() - 1;
   const double dp = s.p(i, j, 0) - s.p(i, j, D.g.nz() - 1);

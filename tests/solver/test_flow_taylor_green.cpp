@@ -78,8 +78,9 @@ TgvErrors run_tgv(int n, double nu, double T, double dt_coef, Convection conv) {
       const double ep = (s.p(0, j, k) - pm) - (0.25 * (std::cos(2 * yc) + std::cos(2 * zc)) * F * F - pem);
       sv += ev * ev + ew * ew;
       sp += ep * ep;
-      e.vel_linf = std::max({e.vel_linf, std::abs(ev), std::abs(ew)});
-      e.p_linf = std::max(e.p_linf, std::abs(ep));
+      const bool finite = std::isfinite(ev) && std::isfinite(ew) && std::isfinite(ep);  // NaN never passes
+      e.vel_linf = finite ? std::max({e.vel_linf, std::abs(ev), std::abs(ew)}) : 1e300;
+      e.p_linf = finite ? std::max(e.p_linf, std::abs(ep)) : 1e300;
     }
   e.vel_l2 = std::sqrt(sv / (2.0 * n * n));
   e.p_l2 = std::sqrt(sp / (n * n));
