@@ -25,13 +25,15 @@ int front_series(int n, double T_end, const std::string& path, const std::string
   o.pressure_solver = solver;
   o.nx = nx;
   if (const char* e = std::getenv("SL_THETA_MIN")) o.theta_min = std::atof(e);
+  if (const char* e = std::getenv("SL_FREE_SLIP")) o.no_slip = std::atoi(e) == 0;
+  if (const char* e = std::getenv("SL_REL_TOL")) o.rel_tol = std::atof(e);
   DamBreak db(o);
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) {
     std::perror(path.c_str());
     return 1;
   }
-  std::fprintf(f, "# dam break a/%d, %s, nx=%d: T = t sqrt(2g/a), Z = front/a\nt,T,Z,volume_rel_err,min_Fs,max_excess,iterations\n",
+  std::fprintf(f, "# dam break a/%d, %s, nx=%d: T = t sqrt(2g/a), Z = front/a\nt,T,Z,Z_volume,volume_rel_err,min_Fs,max_excess,iterations\n",
                n, solver.c_str(), nx);
   const double V0 = db.initial_volume();
   DamBreakSample s = db.sample();
@@ -43,7 +45,8 @@ int front_series(int n, double T_end, const std::string& path, const std::string
     worst_vol = std::max(worst_vol, ve);
     worst_min = std::min(worst_min, s.min_Fs);
     worst_exc = std::max(worst_exc, s.max_excess);
-    std::fprintf(f, "%.9e,%.9e,%.12e,%.3e,%.3e,%.3e,%d\n", s.t, s.T, s.Z, ve, s.min_Fs, s.max_excess, s.iterations);
+    std::fprintf(f, "%.9e,%.9e,%.12e,%.12e,%.3e,%.3e,%.3e,%d\n", s.t, s.T, s.Z, s.Z_volume, ve, s.min_Fs, s.max_excess,
+                 s.iterations);
   }
   std::fclose(f);
   if (std::getenv("SL_DEBUG_UMAX")) {

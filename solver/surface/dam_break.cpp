@@ -16,7 +16,8 @@ DamBreak::DamBreak(const DamBreakOptions& opt) : opt_(opt) {
   ap_ = std::make_unique<Apertures>(*g_);
   fill_open_box_apertures(*g_, *comm_, *ap_);
   FlowBoundary bc = FlowBoundary::walls(*g_);
-  for (auto& s : bc.side) s.kind = SideKind::FreeSlip;
+  for (auto& s : bc.side) s.kind = opt.no_slip ? SideKind::NoSlip : SideKind::FreeSlip;
+  bc.at(0, 0).kind = bc.at(0, 1).kind = SideKind::FreeSlip;  // no x-dependence
   FluidProps fluid;
   FreeSurfaceOptions fo;
   fo.pressure_solver = opt.pressure_solver;
@@ -33,11 +34,21 @@ DamBreak::DamBreak(const DamBreakOptions& opt) : opt_(opt) {
   dt_max_ = opt.dt_max_factor * h / std::sqrt(9.81 * a);
 }
 
-double DamBreak::front(int i) const {
+double DamBreak::front(int i, bool volume_measure) const {
   const Grid& g = *g_;
-  double s = 0.0;
-  for (int j = 0; j < g.ny(); ++j) s += flow_->vof().Fs(i, j, 0) * g.y().h(j);
-  return s;
+  const Field& F = flow_->vof().Fs;
+  if (volume_measure) {
+    double s = 0.0;
+    for (int j = 0; j < g.ny(); ++j) s += F(i, j, 0) * g.y().h(j);
+    return s;
+  }
+  if (F(i, 0, 0) < 0.5) return 0.0;
+  for (int j = 1; j < g.ny(); ++j)
+    if (F(i, j, 0) < 0.5) {
+      const double w = (F(i, j - 1, 0) - 0.5) / (F(i, j - 1, 0) - F(i, j, 0));
+      return g.y().centre(j - 1) + w * g.y().dc(j - 1);
+    }
+  return g.y().hi();
 }
 
 DamBreakSample DamBreak::sample() const {
@@ -45,6 +56,7 @@ DamBreakSample DamBreak::sample() const {
   s.t = flow_->time();
   s.T = s.t * std::sqrt(2.0 * 9.81 / opt_.a);
   s.Z = front(0) / opt_.a;
+  s.Z_volume = front(0, true) / opt_.a;
   s.volume = water_volume(*g_, *comm_, flow_->vof());
   s.min_Fs = min_fraction(*g_, *comm_, flow_->vof());
   s.max_excess = max_excess(*g_, *comm_, *ap_, flow_->vof());
@@ -63,6 +75,7 @@ DamBreakSample DamBreak::step() {
   s.t = flow_->time();
   s.T = s.t * std::sqrt(2.0 * 9.81 / opt_.a);
   s.Z = front(0) / opt_.a;
+  s.Z_volume = front(0, true) / opt_.a;
   s.volume = st.volume;
   s.min_Fs = st.min_Fs;
   s.max_excess = st.max_excess;

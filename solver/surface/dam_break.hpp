@@ -21,11 +21,13 @@ struct DamBreakOptions {
   double rel_tol = 1e-10;
   Convection convection = Convection::Upwind;
   double theta_min = 1e-3;  // FreeSurfaceOptions::theta_min
+  bool no_slip = true;      // tank walls and bottom no-slip (ν = 1e-6 m²/s); the x sides are always free-slip
 };
 
 struct DamBreakSample {
   double t = 0.0, T = 0.0;  // s; T = t sqrt(2 g / a)
-  double Z = 1.0;           // front position x/a (bottom-row water length from the wall)
+  double Z = 1.0;           // front position x/a (F = 1/2 contour in the bottom row)
+  double Z_volume = 1.0;    // bottom-row water length / a
   double volume = 0.0;      // Σ F_s V (m³)
   double min_Fs = 0.0, max_excess = 0.0;
   int iterations = 0;       // pressure iterations of the step
@@ -38,8 +40,10 @@ class DamBreak {
   // Advance one step (δt from the CFL rule); returns the sample after it.
   DamBreakSample step();
   DamBreakSample sample() const;
-  // Front position (m from the wall) of the x-column i: Σ_j F_s(i, j, 0) h_y along the bottom row.
-  double front(int i = 0) const;
+  // Front position (m from the wall) of the x-column i: where the bottom row's F_s crosses 1/2
+  // (linear between cell centres: the F = 1/2 contour at z = h/2, the usual VOF front), or with
+  // volume_measure the water length Σ_j F_s(i, j, 0) h_y of the bottom row (counts thin films).
+  double front(int i = 0, bool volume_measure = false) const;
   double initial_volume() const { return V0_; }
   const Grid& grid() const { return *g_; }
   FreeSurfaceFlow& flow() { return *flow_; }
