@@ -32,7 +32,7 @@ struct CouplingOptions {
 };
 
 struct CouplingReport {
-  int iterations = 0;         // wrench evaluations after the first (one per update)
+  int iterations = 0;         // velocity updates = fluid-wrench evaluations of this step
   bool converged = false;
   double omega = 1.0;         // last relaxation factor
   int halvings = 0;

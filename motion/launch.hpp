@@ -100,7 +100,7 @@ struct LaunchEvent {
 class Launch {
  public:
   // hydro: the hydrodynamic wrench (e.g. HydrostaticWrench) evaluated at any state (explicit mode).
-  // canal (optional): used for the quay/bottom contact events.
+  // canal (optional): used for the quay/bottom contact events. hull and canal must outlive this.
   Launch(const LaunchParams& p, const geo::Hull& hull, WrenchFn hydro,
          const geo::Canal* canal = nullptr);
 

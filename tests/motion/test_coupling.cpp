@@ -88,22 +88,24 @@ TEST(Coupling, PlainIterationDivergesOnceAddedMassExceedsMass) {
 }
 
 // Must show 7b: ω-halving (thesis) and Aitken Δ² converge for m_a/m in [0.1, 10] to the 1e-10
-// velocity tolerance; error vs the exact solution < 1e-8 relative.
+// velocity tolerance, with M_a = r M and with the full 6×6 M_a; error vs the exact solution
+// < 1e-8 relative.
 TEST(Coupling, OmegaHalvingAndAitkenConverge) {
   const Mat6 M = kBody.generalised_mass(Quat::Identity());
-  for (double r : {0.1, 0.5, 1.0, 2.0, 5.0, 10.0}) {
-    for (CouplingMethod m : {CouplingMethod::relaxed, CouplingMethod::aitken}) {
-      CouplingOptions o;
-      o.method = m;
-      o.max_iter = 500;
-      const Result res = run(r * M, o);
-      std::printf("[coupling %s] m_a/m=%5.1f iterations=%d halvings=%d omega=%.4f rel err=%.2e\n",
-                  m == CouplingMethod::relaxed ? "halving" : "aitken ", r, res.rep.iterations,
-                  res.rep.halvings, res.rep.omega, res.err);
-      EXPECT_TRUE(res.rep.converged);
-      EXPECT_LT(res.err, 1e-8);
+  for (bool full : {false, true})
+    for (double r : {0.1, 0.5, 1.0, 2.0, 5.0, 10.0}) {
+      for (CouplingMethod m : {CouplingMethod::relaxed, CouplingMethod::aitken}) {
+        CouplingOptions o;
+        o.method = m;
+        o.max_iter = 2000;
+        const Result res = run(full ? full_added_mass(r) : Mat6(r * M), o);
+        std::printf("[coupling %s %s] m_a/m=%5.1f iterations=%d halvings=%d omega=%.4f rel err=%.2e\n",
+                    m == CouplingMethod::relaxed ? "halving" : "aitken ", full ? "full6x6" : "diag   ", r,
+                    res.rep.iterations, res.rep.halvings, res.rep.omega, res.err);
+        EXPECT_TRUE(res.rep.converged);
+        EXPECT_LT(res.err, 1e-8);
+      }
     }
-  }
 }
 
 // Must show 7c: quasi-simultaneous (M + M̃ on the left, Aitken on the remainder, M̃ rescaled by

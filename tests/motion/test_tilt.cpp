@@ -2,6 +2,7 @@
 // tilt of case 2a, and N agrees with an independent DAE formulation (Lagrange multiplier, z up,
 // constraint n(κ)·(G − O) + H cos ω = 0 differentiated by hand in this file).
 #include "geometry/box_hull.hpp"
+#include "motion/hydrostatic.hpp"
 #include "motion/launch.hpp"
 #include "motion/phase2_tilt.hpp"
 #include <Eigen/Dense>
@@ -59,11 +60,24 @@ LaunchParams case2a() {
 // |(2.38)| < 1e-8 m without projection (Cash–Karp, step doubling, tol 1e-12), and N from (2.43)
 // equals the DAE's multiplier at the same states to 1e-8 relative (floor 1e-3 P as N → 0 when
 // contact is lost). The DAE trajectory, integrated
-// separately by RK4 (h = 2e-6 s), gives N within 1e-6 relative at the sample times.
+// separately by RK4 (h = 2e-6 s dry, 1e-5 s wet), gives N within 1e-6 relative at the sample
+// times. Once without water, once with the hydrostatic provider (the hull enters the water during
+// the tilt, so R_y, R_z, M_x of (2.43) are exercised).
 TEST(Tilt, ConstraintHoldsAndNormalForceMatchesDae) {
-  const LaunchParams p = case2a();
+ for (bool wet : {false, true}) {
+  LaunchParams p = case2a();
   geo::BoxHull hull(geo::BoxHullParams{});
-  Launch L(p, hull, [](const RigidState&) { return Wrench{}; });
+  HydrostaticParams hp;
+  hp.z_water = -0.006;  // case 2a water level: the hull enters the water while tilting
+  const HydrostaticWrench hs(hull, hp);
+  const WrenchFn hydro = [&](const RigidState& st) { return wet ? hs(st) : Wrench{}; };
+  // loads in the DAE's frame (z up, φ toward the water) at a DAE state
+  auto loads = [&](double y, double zu, double phi, double yd, double zud, double phid) {
+    const RigidState st = from_thesis(PlanarState{y, -zu, phi, yd, -zud, phid}, p.edge, 0.0);
+    const Wrench w = hydro(st);
+    return Eigen::Vector3d(w.force.y(), w.force.z(), -w.torque.x());
+  };
+  Launch L(p, hull, hydro);
   L.run(1.0);
   const TiltGeometry g = L.tilt_geometry();
   const double I_x = p.body.inertia_body(0, 0);
@@ -76,7 +90,8 @@ TEST(Tilt, ConstraintHoldsAndNormalForceMatchesDae) {
   bool started = false;
   double t_dae = 0.0;
   auto F = [&](const Eigen::Matrix<double, 6, 1>& X) {
-    const Eigen::Vector4d s = dae.solve(X[0], X[1], X[2], X[3], X[4], X[5], 0, 0, 0);
+    const Eigen::Vector3d R = loads(X[0], X[1], X[2], X[3], X[4], X[5]);
+    const Eigen::Vector4d s = dae.solve(X[0], X[1], X[2], X[3], X[4], X[5], R[0], R[1], R[2]);
     Eigen::Matrix<double, 6, 1> d;
     d << X[3], X[4], X[5], s[0], s[1], s[2];
     return d;
@@ -91,7 +106,7 @@ TEST(Tilt, ConstraintHoldsAndNormalForceMatchesDae) {
       t_dae = smp.t;
       started = true;
     }
-    const double h = 2e-6;
+    const double h = wet ? 1e-5 : 2e-6;
     while (t_dae < smp.t - 1e-15) {
       const double hh = std::min(h, smp.t - t_dae);
       const auto k1 = F(Y), k2 = F(Y + 0.5 * hh * k1), k3 = F(Y + 0.5 * hh * k2), k4 = F(Y + hh * k3);
@@ -100,27 +115,31 @@ TEST(Tilt, ConstraintHoldsAndNormalForceMatchesDae) {
     }
     ++n_tilt;
     if (std::getenv("SL_TILT_DEBUG")) {
-      const Eigen::Vector4d dd = dae.solve(Y[0], Y[1], Y[2], Y[3], Y[4], Y[5], 0, 0, 0);
+      const Eigen::Vector3d Rd = loads(Y[0], Y[1], Y[2], Y[3], Y[4], Y[5]);
+      const Eigen::Vector4d dd = dae.solve(Y[0], Y[1], Y[2], Y[3], Y[4], Y[5], Rd[0], Rd[1], Rd[2]);
       std::printf("t=%.6f N=%.9f N_dae_traj=%.9f y=%.9f ydae=%.9f phi=%.9f phidae=%.9f\n", smp.t, smp.N, dd[3], ps.y, Y[0], ps.phi, Y[2]);
     }
     worst_c = std::max(worst_c, std::abs(tilt_constraint(g, ps)));
-    const TiltSolution ts = solve_tilt(g, p.body.mass, I_x, p.gravity, ps, PlanarLoads{});
-    const Eigen::Vector4d d = dae.solve(ps.y, -ps.z, ps.phi, ps.yd, -ps.zd, ps.phid, 0, 0, 0);
+    const TiltSolution ts = solve_tilt(g, p.body.mass, I_x, p.gravity, ps, to_thesis(hydro(smp.state)));
+    const Eigen::Vector3d R = loads(ps.y, -ps.z, ps.phi, ps.yd, -ps.zd, ps.phid);
+    const Eigen::Vector4d d = dae.solve(ps.y, -ps.z, ps.phi, ps.yd, -ps.zd, ps.phid, R[0], R[1], R[2]);
     // relative, with a floor of 1e-3 P where N passes through zero at the end of the tilt
     const double floor = 1e-3 * p.body.mass * p.gravity;
     worst_n = std::max(worst_n, std::abs(ts.N - d[3]) / std::max(std::abs(d[3]), floor));
-    const Eigen::Vector4d dt = dae.solve(Y[0], Y[1], Y[2], Y[3], Y[4], Y[5], 0, 0, 0);
+    const Eigen::Vector3d Ry = loads(Y[0], Y[1], Y[2], Y[3], Y[4], Y[5]);
+    const Eigen::Vector4d dt = dae.solve(Y[0], Y[1], Y[2], Y[3], Y[4], Y[5], Ry[0], Ry[1], Ry[2]);
     worst_traj = std::max(worst_traj, std::abs(ts.N - dt[3]) / std::max(std::abs(dt[3]), floor));
     EXPECT_NEAR(ts.N, smp.N, 1e-12 * std::abs(ts.N));
   }
-  std::printf("[tilt] samples=%d  t_contact_lost=%.6f s  max|(2.38)|=%.3e m  max rel|N-N_dae|=%.3e"
+  std::printf("[tilt %s] samples=%d  t_contact_lost=%.6f s  max|(2.38)|=%.3e m  max rel|N-N_dae|=%.3e"
               "  (separate DAE trajectory: %.3e)\n",
-              n_tilt, t_lost, worst_c, worst_n, worst_traj);
+              wet ? "in water (hydrostatic)" : "dry", n_tilt, t_lost, worst_c, worst_n, worst_traj);
   ASSERT_GT(n_tilt, 20);
   ASSERT_GT(t_lost, 0.0);
   EXPECT_LT(worst_c, 1e-8);
   EXPECT_LT(worst_n, 1e-8);
   EXPECT_LT(worst_traj, 1e-6);
+ }
 }
 
 // (2.43) with nonzero hydrodynamic loads and arbitrary states (incl. friction, initial heel β):
