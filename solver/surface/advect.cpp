@@ -112,7 +112,9 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
   (void)comm;
 
-  equivalent_fraction(g, ap, vof);
+  const bool fresh = vof.planes_current;
+  if (!fresh) equivalent_fraction(g, ap, vof);
+  vof.planes_current = false;
   // c₀ = [c > 1/2] at the start of the step (WY 2010, eq. (9))
   auto ensure = [&](Field& f, const char* name) {
     if (f.size() != g.size()) f = Field(g, Where::Cell, name);
@@ -142,7 +144,7 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     const std::size_t ds = static_cast<std::size_t>(d);
     const bool last = s + 1 == order.size();
     if (s > 0) equivalent_fraction(g, ap, vof);
-    reconstruct(g, ap, vof);
+    if (s > 0 || !fresh) reconstruct(g, ap, vof);
     const Field& U = d == 0 ? u : (d == 1 ? v : w);
     const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
     const Axis& ax = g.axis(d);
@@ -212,6 +214,7 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   redistribute(g, ap, vof);
   equivalent_fraction(g, ap, vof);
   reconstruct(g, ap, vof);
+  vof.planes_current = true;
 }
 
 }  // namespace sl

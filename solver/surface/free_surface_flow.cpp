@@ -35,6 +35,7 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, const Aperture
 void FreeSurfaceFlow::initialise() {
   equivalent_fraction(g_, ap_, vof_);
   reconstruct(g_, ap_, vof_);
+  vof_.planes_current = true;
   relabel(g_, ap_, vof_);
   s_.p.fill(opt_.p0);
   apply_bc();

@@ -53,6 +53,7 @@ void fill_water_boxes(const Grid& g, const Apertures& ap, const std::vector<geo:
                       const std::vector<geo::ConvexPiece>& pieces, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   vof.Fs.fill(0.0);
+  vof.planes_current = false;
 #pragma omp parallel for collapse(2) schedule(dynamic, 64)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)

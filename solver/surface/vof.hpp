@@ -60,6 +60,10 @@ struct Vof {
   int step_parity = 0;  // alternates the sweep order
   // Solid pieces (optional): when set, c of cut interface cells is computed solid-aware.
   const std::vector<geo::ConvexPiece>* pieces = nullptr;
+  // True when c and the planes match F_s (set by advect and by FreeSurfaceFlow::initialise,
+  // cleared by fill_water_*); advect then skips its first reconstruction. Clear it after
+  // changing F_s by hand.
+  bool planes_current = false;
   // Scratch of advect (kept to avoid reallocation every step).
   Field scratch_c0, scratch_flux, scratch_q, scratch_corr;
 

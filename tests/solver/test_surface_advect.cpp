@@ -74,7 +74,7 @@ Result run(const Grid& g, Vof& vof, const Velocity& vel, double dt, int nsteps) 
   return r;
 }
 
-TEST(SurfaceAdvect, DiagonalTranslation2DConservesAndConverges) {
+TEST(SurfaceAdvect, DiagonalTranslation2DConservesAndConvergesHeavy) {
   // Disc of radius 0.15 in the periodic unit square, velocity (1, 1) for one period (t = 1),
   // CFL 0.25 per direction. Volume must stay to 1e-12 relative (round-off accumulates over
   // ≤ 1024 steps of ~1e-16 each), bounds [−1e-12, 1 + 1e-12], and the L1 shape error must
@@ -104,7 +104,7 @@ TEST(SurfaceAdvect, DiagonalTranslation2DConservesAndConverges) {
   EXPECT_LT(err[2], 0.02);
 }
 
-TEST(SurfaceAdvect, Rotation2DConservesAndConverges) {
+TEST(SurfaceAdvect, Rotation2DConservesAndConvergesHeavy) {
   // Disc radius 0.15 centred at (0.5, 0.75) in the walled unit square rotated once about the
   // centre (ψ = −π((y−½)² + (z−½)²), ω = 2π), CFL ≤ 0.5 at the disc's outer edge.
   double err[3];
@@ -131,7 +131,7 @@ TEST(SurfaceAdvect, Rotation2DConservesAndConverges) {
   EXPECT_GT(order, 1.0);
 }
 
-TEST(SurfaceAdvect, ZalesakSlottedDisc) {
+TEST(SurfaceAdvect, ZalesakSlottedDiscHeavy) {
   // Zalesak (1979) on 100 × 100 cells: slotted disc radius 0.15 at (0.5, 0.75), slot width 0.05,
   // depth 0.25, one revolution. Published PLIC/WY-type results on this grid give L1 errors of
   // about 1e-2 relative to the disc area (e.g. Weymouth & Yue 2010, Table 2, ~9e-3 at 100²
@@ -159,7 +159,7 @@ TEST(SurfaceAdvect, ZalesakSlottedDisc) {
   EXPECT_LT(r.shape_L1, 3e-2);
 }
 
-TEST(SurfaceAdvect, SphereDiagonalTranslation3D) {
+TEST(SurfaceAdvect, SphereDiagonalTranslation3DHeavy) {
   // Sphere radius 0.2 in the periodic unit cube, velocity (1, 1, 1) for one period, 32³ and 48³:
   // conservation to 1e-12, bounds, and a decreasing shape error (ratio > 1.5 for a 1.5× finer
   // grid, i.e. order > 1).
@@ -185,6 +185,28 @@ TEST(SurfaceAdvect, SphereDiagonalTranslation3D) {
   }
   std::printf("translation 3D error ratio 32→48: %.2f (order %.2f)\n", err[0] / err[1], std::log(err[0] / err[1]) / std::log(1.5));
   EXPECT_GT(err[0] / err[1], 1.5);
+}
+
+TEST(SurfaceAdvect, QuickRotationConservesAndStaysBounded) {
+  // The sanitizer-sized check: half a revolution of the disc at 32², volume to 1e-13 relative
+  // (64 steps of round-off), bounds [−1e-12, 1 + 1e-12], and the disc actually moved (its
+  // centroid rotated by π about the centre: from z = 0.75 to z ≈ 0.25 within a cell).
+  const int n = 32;
+  Grid g(Axis::uniform(1, 0.0, 1.0 / n), Axis::uniform(n, 0.0, 1.0), Axis::uniform(n, 0.0, 1.0));
+  Vof vof(g);
+  fill_indicator(g, vof, [](double, double y, double z) { return std::hypot(y - 0.5, z - 0.75) < 0.15; }, 8);
+  Velocity vel(g);
+  const double pi = std::acos(-1.0);
+  stream_velocity(g, vel, [&](double y, double z) { return -pi * ((y - 0.5) * (y - 0.5) + (z - 0.5) * (z - 0.5)); });
+  const Result r = run(g, vof, vel, 0.5 / 128, 128);
+  Comm comm(g);
+  const double V = water_volume(g, comm, vof);
+  const double zc = comm.sum_cells([&](int i, int j, int k) { return vof.Fs(i, j, k) * g.cell_volume(i, j, k) * g.z().centre(k); }) / V;
+  std::printf("quick rotation 32^2: volume %.3e, min %.3e, excess %.3e, centroid z %.4f\n", r.vol_err, r.min_F, r.max_excess, zc);
+  EXPECT_LT(r.vol_err, 1e-13);
+  EXPECT_GT(r.min_F, -1e-12);
+  EXPECT_LT(r.max_excess, 1e-12);
+  EXPECT_NEAR(zc, 0.25, 1.0 / n);
 }
 
 }  // namespace

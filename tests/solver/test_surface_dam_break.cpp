@@ -111,7 +111,7 @@ TEST(SurfaceDamBreak, FastGridConservesAndFollowsData) {
   EXPECT_LE(d.rms, 0.30);
 }
 
-TEST(SurfaceDamBreak, ThreeDimensionalRunEqualsTwoDimensional) {
+TEST(SurfaceDamBreak, ThreeDimensionalRunEqualsTwoDimensionalHeavy) {
   // Must-show 4: 3 cells in x (free-slip x walls), no x-dependence: the front equals the 2D one
   // to 1e-6 a at every data time (the x sweep moves nothing and the 3D Youngs stencil reduces to
   // the 2D one; only the pressure solver's round-off differs, so the solver tolerance is 1e-12).
