@@ -43,13 +43,15 @@ FaceMask open_face_mask(const Grid& g, const Apertures& ap) {
 namespace {
 
 // Reference to f at position a along axis d and (b, c) along the two other axes (in x, y, z order).
-inline double& at(Field& f, int d, int a, int b, int c) {
-  if (d == 0) return f(a, b, c);
-  if (d == 1) return f(b, a, c);
-  return f(b, c, a);
+template <int d>
+inline double& at(Field& f, int a, int b, int c) {
+  if constexpr (d == 0) return f(a, b, c);
+  else if constexpr (d == 1) return f(b, a, c);
+  else return f(b, c, a);
 }
 
-void wall_ghosts(const Grid& g, const SideBc& bc, int d, int hi, int q, Field& f) {
+template <int d>
+void wall_ghosts_along(const Grid& g, const SideBc& bc, int hi, int q, Field& f) {
   const int ng = Grid::ng;
   const int n = g.n(d);
   const int o1 = (d == 0) ? 1 : 0, o2 = (d == 2) ? 1 : 2;  // the two other axes
@@ -63,26 +65,32 @@ void wall_ghosts(const Grid& g, const SideBc& bc, int d, int hi, int q, Field& f
       if (normal) {
         // wall face: index -1 (lo) or n-1 (hi); ghosts mirrored with opposite sign
         if (!hi) {
-          at(f, d, -1, b, c) = 0.0;
-          at(f, d, -2, b, c) = -at(f, d, std::min(0, n - 2), b, c);
+          at<d>(f, -1, b, c) = 0.0;
+          at<d>(f, -2, b, c) = -at<d>(f, std::min(0, n - 2), b, c);
         } else {
-          at(f, d, n - 1, b, c) = 0.0;
-          at(f, d, n, b, c) = -at(f, d, std::max(n - 2, -1), b, c);
-          at(f, d, n + 1, b, c) = -at(f, d, std::max(n - 3, -1), b, c);
+          at<d>(f, n - 1, b, c) = 0.0;
+          at<d>(f, n, b, c) = -at<d>(f, std::max(n - 2, -1), b, c);
+          at<d>(f, n + 1, b, c) = -at<d>(f, std::max(n - 3, -1), b, c);
         }
       } else {
         for (int gi = 1; gi <= ng; ++gi) {
           const int in = std::min(gi - 1, n - 1);  // interior image of ghost -gi (lo side)
           if (!hi) {
-            const double ui = at(f, d, in, b, c);
-            at(f, d, -gi, b, c) = slip ? ui : 2.0 * U - ui;
+            const double ui = at<d>(f, in, b, c);
+            at<d>(f, -gi, b, c) = slip ? ui : 2.0 * U - ui;
           } else {
-            const double ui = at(f, d, n - 1 - in, b, c);
-            at(f, d, n - 1 + gi, b, c) = slip ? ui : 2.0 * U - ui;
+            const double ui = at<d>(f, n - 1 - in, b, c);
+            at<d>(f, n - 1 + gi, b, c) = slip ? ui : 2.0 * U - ui;
           }
         }
       }
     }
+}
+
+void wall_ghosts(const Grid& g, const SideBc& bc, int d, int hi, int q, Field& f) {
+  if (d == 0) wall_ghosts_along<0>(g, bc, hi, q, f);
+  else if (d == 1) wall_ghosts_along<1>(g, bc, hi, q, f);
+  else wall_ghosts_along<2>(g, bc, hi, q, f);
 }
 
 }  // namespace

@@ -38,9 +38,10 @@ inline double face_value(double m, double qa, double qb, double beta) {
 // R_f without the body force: (−convection + ν·diffusion) / V_open at face index f of family d.
 // no_slip_cut: the closed part (1 − a) of each transverse control-volume face is a no-slip wall
 // on that face (shear ν q / (h_e/2) over the closed area); otherwise cut walls carry no shear.
-inline double momentum_rhs(const MomentumView& m, int d, std::ptrdiff_t f, const FaceGeom& G, double nu, double beta,
-                           bool convect, bool no_slip_cut) {
-  const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
+template <int d>
+inline double momentum_rhs_d(const MomentumView& m, std::ptrdiff_t f, const FaceGeom& G, double nu, double beta,
+                             bool convect, bool no_slip_cut) {
+  constexpr int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
   const std::ptrdiff_t sd = m.s[d];
   const double* q = m.q[d];
   const double* Ad = m.A[d];
@@ -84,6 +85,13 @@ inline double momentum_rhs(const MomentumView& m, int d, std::ptrdiff_t f, const
   double V = 0.5 * (m.Fb[f] * G.h0 + m.Fb[f + sd] * G.h1) * G.h[e1] * G.h[e2];
   if (V < 1e-12 * vfull) V = 1e-12 * vfull;  // guard: an open face always joins open cells
   return (-conv + nu * diff) / V;
+}
+
+inline double momentum_rhs(const MomentumView& m, int d, std::ptrdiff_t f, const FaceGeom& G, double nu, double beta,
+                           bool convect, bool no_slip_cut) {
+  if (d == 0) return momentum_rhs_d<0>(m, f, G, nu, beta, convect, no_slip_cut);
+  if (d == 1) return momentum_rhs_d<1>(m, f, G, nu, beta, convect, no_slip_cut);
+  return momentum_rhs_d<2>(m, f, G, nu, beta, convect, no_slip_cut);
 }
 
 // The rate ν Σ_F a_F S_F / (Δ_F V) of the diffusion operator at face f (1/s), cut-wall shear

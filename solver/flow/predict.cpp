@@ -5,6 +5,7 @@
 #include "solver/flow/momentum_kernels.hpp"
 
 #include <algorithm>
+#include <type_traits>
 
 namespace sl {
 
@@ -23,9 +24,17 @@ flow::MomentumView view_of(const Grid& g, const Apertures& ap, const FlowState& 
   return m;
 }
 
-// Visit the masked faces of family d: fn(flat index, view, control-volume geometry).
+// Call fn(std::integral_constant<int, d>) so that loops over a face family are compiled per family.
 template <class Fn>
-void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, const FaceMask& mask, int d, Fn&& fn) {
+void with_family(int d, Fn&& fn) {
+  if (d == 0) fn(std::integral_constant<int, 0>{});
+  else if (d == 1) fn(std::integral_constant<int, 1>{});
+  else fn(std::integral_constant<int, 2>{});
+}
+
+// Visit the masked faces of family d: fn(flat index, view, control-volume geometry).
+template <int d, class Fn>
+void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, const FaceMask& mask, Fn&& fn) {
   const flow::MomentumView m = view_of(g, ap, s);
   const LabelField& md = mask.at(d);
   int hi[3] = {g.nx() - 1, g.ny() - 1, g.nz() - 1};
@@ -69,9 +78,12 @@ void momentum_rhs(const Grid& g, const Comm& comm, const Apertures& ap, const Fl
     const double gd = opt.gravity ? fluid.g[d] : 0.0;
     Field& Rd = *R[d];
     const double beta = opt.upwind_weight(), nu = fluid.nu;
-    for_masked_faces(g, ap, s, mask, d, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
-      const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
-      Rd[f] = flow::momentum_rhs(m, d, fi, G, nu, beta, opt.convect, opt.no_slip_cut_walls) + gd;
+    with_family(d, [&](auto D) {
+      constexpr int dd = decltype(D)::value;
+      for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+        const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
+        Rd[f] = flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, opt.no_slip_cut_walls) + gd;
+      });
     });
     comm.exchange_periodic(Rd);
   }
@@ -85,9 +97,12 @@ void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, cons
     qs = qn;  // held faces and ghosts
     const double gd = opt.gravity ? fluid.g[d] : 0.0;
     const double beta = opt.upwind_weight(), nu = fluid.nu;
-    for_masked_faces(g, ap, s, mask, d, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
-      const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
-      qs[f] = qn[f] + dt * (flow::momentum_rhs(m, d, fi, G, nu, beta, opt.convect, opt.no_slip_cut_walls) + gd);
+    with_family(d, [&](auto D) {
+      constexpr int dd = decltype(D)::value;
+      for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+        const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
+        qs[f] = qn[f] + dt * (flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, opt.no_slip_cut_walls) + gd);
+      });
     });
     comm.exchange_periodic(qs);
   }
@@ -101,8 +116,11 @@ double momentum_diffusive_dt_limit(const Grid& g, const Comm& comm, const Apertu
   double rmax = 0.0;
   for (int d = 0; d < 3; ++d) {
     Field rate(g, mask.at(d).where(), "rate");
-    for_masked_faces(g, ap, s, mask, d, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
-      rate[f] = flow::diffusion_rate(m, d, static_cast<std::ptrdiff_t>(f), G, fluid.nu, opt.no_slip_cut_walls);
+    with_family(d, [&](auto D) {
+      constexpr int dd = decltype(D)::value;
+      for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+        rate[f] = flow::diffusion_rate(m, dd, static_cast<std::ptrdiff_t>(f), G, fluid.nu, opt.no_slip_cut_walls);
+      });
     });
     rmax = std::max(rmax, comm.max_cells([&](int i, int j, int k) { return rate(i, j, k); }));
   }
