@@ -17,19 +17,19 @@ Axis Axis::from_faces(std::vector<double> faces, bool periodic) {
   a.periodic_ = periodic;
   a.f_.assign(faces.size() + 2 * ng, 0.0);
   for (std::size_t i = 0; i < faces.size(); ++i) a.f_[i + ng] = faces[i];
-  const double L = faces.back() - faces.front();
+  // Ghost widths: wrap the cells at the other end (periodic) or mirror the boundary cells,
+  // with indices taken modulo / clamped to n so that a single-cell axis (2D runs) works.
+  const int n = a.n_;
+  auto width = [&](int i) {
+    const auto u = static_cast<std::size_t>(i);
+    return faces[u + 1] - faces[u];
+  };
   for (int g = 1; g <= ng; ++g) {
-    const std::size_t lo = static_cast<std::size_t>(ng - g), hi = static_cast<std::size_t>(ng + a.n_ + g);
-    if (periodic) {
-      // wrap: ghost widths repeat the cells at the other end
-      a.f_[lo] = a.f_[lo + 1] - (faces[static_cast<std::size_t>(a.n_ - g + 1)] - faces[static_cast<std::size_t>(a.n_ - g)]);
-      a.f_[hi] = a.f_[hi - 1] + (faces[static_cast<std::size_t>(g)] - faces[static_cast<std::size_t>(g - 1)]);
-      (void)L;
-    } else {
-      // mirror the boundary cells
-      a.f_[lo] = a.f_[lo + 1] - (faces[static_cast<std::size_t>(g)] - faces[static_cast<std::size_t>(g - 1)]);
-      a.f_[hi] = a.f_[hi - 1] + (faces[static_cast<std::size_t>(a.n_ - g + 1)] - faces[static_cast<std::size_t>(a.n_ - g)]);
-    }
+    const std::size_t lo = static_cast<std::size_t>(ng - g), hi = static_cast<std::size_t>(ng + n + g);
+    const double w_lo = periodic ? width(((n - g) % n + n) % n) : width(std::min(g - 1, n - 1));
+    const double w_hi = periodic ? width((g - 1) % n) : width(std::max(n - g, 0));
+    a.f_[lo] = a.f_[lo + 1] - w_lo;
+    a.f_[hi] = a.f_[hi - 1] + w_hi;
   }
   return a;
 }
