@@ -74,7 +74,7 @@ CouplingReport couple_velocity(const Mat6& M, const Vec6& V_n, double dt,
   // multi_secant, the fluid Jacobian model J = −s M̃/δt is corrected on the span of all (ΔV, ΔW)
   // pairs, J ← J + (ΔW − J ΔV) ΔV⁺, and V_{k+1} = Vⁿ + (M − δt J)⁻¹ δt [W_k + W_b − J (V_k − Vⁿ)].
   CouplingReport rep;
-  double s = 1.0, omega = 1.0;
+  double s = o.initial_scale, omega = 1.0;
   Vec6 Wf = W_fluid(V);
   Vec6 V_prev = V, Wf_prev = Wf, r_prev = Vec6::Zero();
   bool have_prev = false;
@@ -127,12 +127,14 @@ CouplingReport couple_velocity(const Mat6& M, const Vec6& V_n, double dt,
         dWs.erase(dWs.begin());
       }
     }
-    if (o.fit_scale) {
+    // Refit only from a step well above the convergence tolerance (a real fluid's wrench carries
+    // solver noise), and keep the scale within [0.1, 10] of the given estimate.
+    if (o.fit_scale && step.norm() > 1e3 * o.tol * (V.norm() + o.v_floor)) {
       const Vec6 mdv = o.added_mass * (V - V_prev);
       const double den = mdv.squaredNorm();
       if (den > 0.0) {
         const double s_new = -dt * (Wf - Wf_prev).dot(mdv) / den;
-        if (std::isfinite(s_new) && s_new > 0.0 && std::abs(s_new - s) > 1e-12 * s) {
+        if (std::isfinite(s_new) && s_new >= 0.1 * o.initial_scale && s_new <= 10.0 * o.initial_scale && std::abs(s_new - s) > 1e-12 * s) {
           s = s_new;
           omega = 1.0;       // the map changed: restart the Δ² sequence
           have_prev = false;

@@ -25,6 +25,7 @@ struct CouplingOptions {
   // quasi-simultaneous
   Mat6 added_mass = Mat6::Zero();  // estimate M̃ (kg, kg·m, kg·m²), internal frame
   bool fit_scale = true;     // rescale M̃ by the secant fit ΔW δt ≈ −s M̃ ΔV after each evaluation
+  double initial_scale = 1.0;  // s at the first iteration (Launch carries the last fit over steps)
   bool aitken_remainder = true;
   // Instead of Aitken: a least-squares multi-secant correction of the estimate from all pairs
   // (ΔV_j, ΔW_j) of this step (IQN-ILS-like; exact on their span for a linear fluid response).

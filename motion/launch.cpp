@@ -360,7 +360,10 @@ bool Launch::step_coupled(double dt, const WrenchFn& fluid) {
       w.torque -= st.omega.cross(p_.body.inertia_world(st.q) * st.omega);
       return wrench6(w);
     };
-    rep = couple_velocity(M, Vn, dt, Wf, Wb, V, p_.coupling);
+    CouplingOptions o = p_.coupling;
+    o.initial_scale = qs_scale_;
+    rep = couple_velocity(M, Vn, dt, Wf, Wb, V, o);
+    if (rep.converged) qs_scale_ = rep.scale;
   } else {
     CouplingOptions o = p_.coupling;
     if (o.method == CouplingMethod::quasi_simultaneous) o.method = CouplingMethod::aitken;

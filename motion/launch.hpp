@@ -145,6 +145,7 @@ class Launch {
   RigidState s_;
   LaunchPhase phase_ = LaunchPhase::slide;
   double t_ = 0.0, dt_next_;
+  double qs_scale_ = 1.0;  // last fitted added-mass scale (quasi-simultaneous coupling)
   bool finished_ = false, wet_ = false;
   bool quay_contact_ = false, bottom_contact_ = false, far_contact_ = false;
   std::vector<LaunchSample> samples_;
