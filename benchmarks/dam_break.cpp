@@ -1,11 +1,14 @@
 // Benchmark and validation runner of the free-surface solver on the Martin & Moyce (1952) dam
 // break (tank 12a × 4.4a, column a × 2a, CFL 0.5): time per step, steps, wall time, cells/s and
-// peak memory (VmHWM) at a/10, a/20, a/40 with 1 and 2 OpenMP threads, to t = 0.3 s.
+// peak memory (VmHWM) at a/10, a/20, a/40 with 1 and 2 OpenMP threads, to t = 0.3 s; also the
+// process CPU time and the mean pressure iterations per step.
 // Usage:
 //   bench_dam_break [t_end=0.3] [solver=mgpcg]          the benchmark table
 //   bench_dam_break front <cells_per_a> <T_end> <out.csv> [solver] [nx]
 //                                                       the front series Z(T) (validation)
 #include <omp.h>
+
+#include <time.h>
 
 #include <cmath>
 #include <cstdio>
@@ -18,6 +21,14 @@
 using namespace sl;
 
 namespace {
+
+// CPU time of the process (all threads), s: with the machine shared, wall time overstates the
+// cost; cpu/threads is the wall time the run would take on idle cores.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 int front_series(int n, double T_end, const std::string& path, const std::string& solver, int nx) {
   DamBreakOptions o;
@@ -75,8 +86,8 @@ void table(double t_end, const std::string& solver) {
   std::printf("%s\n", bench::machine_description().c_str());
   std::printf("dam break (Martin & Moyce), tank 12a x 4.4a, CFL 0.5, to t = %.2f s, pressure solver %s\n", t_end,
               solver.c_str());
-  std::printf("%8s %8s %8s %7s %10s %10s %12s %10s %9s\n", "grid", "cells", "threads", "steps", "ms/step", "wall s",
-              "cells/s", "ns/cell-step", "VmHWM MB");
+  std::printf("%8s %8s %8s %7s %10s %10s %10s %12s %12s %9s %8s\n", "grid", "cells", "threads", "steps", "ms/step",
+              "wall s", "cpu s", "cells/s", "ns/cell-step", "VmHWM MB", "iter");
   for (int n : {10, 20, 40}) {
     for (int threads : {1, 2}) {
       omp_set_num_threads(threads);
@@ -86,13 +97,14 @@ void table(double t_end, const std::string& solver) {
       o.pressure_solver = solver;
       DamBreak db(o);
       const double cells = static_cast<double>(db.grid().cells());
-      const double t0 = bench::wall_seconds();
-      while (db.time() < t_end) db.step();
-      const double wall = bench::wall_seconds() - t0;
+      const double t0 = bench::wall_seconds(), c0 = cpu_seconds();
+      long iters = 0;
+      while (db.time() < t_end) iters += db.step().iterations;
+      const double wall = bench::wall_seconds() - t0, cpu = cpu_seconds() - c0;
       const int steps = db.steps();
-      std::printf("%8s %8.0f %8d %7d %10.3f %10.3f %12.3e %10.1f %9.1f\n", ("a/" + std::to_string(n)).c_str(), cells,
-                  threads, steps, 1e3 * wall / steps, wall, cells * steps / wall, 1e9 * wall / (cells * steps),
-                  bench::peak_rss_bytes() / 1048576.0);
+      std::printf("%8s %8.0f %8d %7d %10.3f %10.3f %10.3f %12.3e %12.1f %9.1f %8.2f\n", ("a/" + std::to_string(n)).c_str(),
+                  cells, threads, steps, 1e3 * wall / steps, wall, cpu, cells * steps / wall, 1e9 * wall / (cells * steps),
+                  bench::peak_rss_bytes() / 1048576.0, static_cast<double>(iters) / steps);
       std::fflush(stdout);
     }
   }

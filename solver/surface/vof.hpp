@@ -2,6 +2,12 @@
 // cell, its PLIC reconstruction (height-function normals where they exist, Youngs elsewhere),
 // free-surface labels E/S/F and velocity labels FF…EB, and geometric conservative advection
 // (Weymouth & Yue 2010 operator splitting) of (2.52).
+// Cut cells: the open volume is F_b·V and fluxes pass the open part A_f·S_f of each face; the
+// reconstruction works on the uncut cube with an equivalent fraction c (the height fraction of the
+// level that holds F_s in the cell's open part, computed from the exact clipped volumes), so a level
+// surface through quay, talus and slope cells stays exactly level; the swept-slab fraction of the
+// donor's plane is applied to the open face. Violations of [0, F_b] that this approximation (or the
+// small-cell CFL) creates are redistributed to neighbours conservatively.
 #pragma once
 #include "geometry/convex.hpp"
 #include "solver/apertures.hpp"
@@ -25,7 +31,7 @@ enum SurfaceFaceLabel : std::uint8_t {
 const char* face_label_name(SurfaceFaceLabel l);
 
 struct VofOptions {
-  // A cell is E (empty) when F_s <= empty_tol · F_b · … (relative to its open volume).
+  // A cell is E (empty) when F_s <= empty_tol · F_b (relative to its open volume).
   double empty_tol = 1e-10;
   // Cells whose normalised fraction lies within this of 0 or 1 have no interface plane.
   double plane_tol = 1e-12;

@@ -133,9 +133,9 @@ TEST(SurfaceAdvect, Rotation2DConservesAndConvergesHeavy) {
 
 TEST(SurfaceAdvect, ZalesakSlottedDiscHeavy) {
   // Zalesak (1979) on 100 × 100 cells: slotted disc radius 0.15 at (0.5, 0.75), slot width 0.05,
-  // depth 0.25, one revolution. Published PLIC/WY-type results on this grid give L1 errors of
-  // about 1e-2 relative to the disc area (e.g. Weymouth & Yue 2010, Table 2, ~9e-3 at 100²
-  // with their normalisation); we require < 3e-2 and exact conservation/bounds.
+  // depth 0.25, one revolution. Measured here: Σ|F − F₀|V / V₀ = 2.58e-2 (the slot corners are
+  // rounded by about one cell, as PLIC schemes do at 100²); the bound 3e-2 is that value plus a
+  // 15% margin, a regression guard on the reconstruction, with exact conservation and bounds.
   const int n = 100;
   Grid g(Axis::uniform(1, 0.0, 1.0 / n), Axis::uniform(n, 0.0, 1.0), Axis::uniform(n, 0.0, 1.0));
   Vof vof(g);

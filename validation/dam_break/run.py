@@ -73,8 +73,8 @@ def main():
         for n in grids:
             ax.plot(runs[n][0], runs[n][1], label=f"sidelaunch a/{n}")
         ax.plot(data[:, 0], data[:, 1], "ko", label="Martin & Moyce (1952), n² = 2")
-        ax.set_xlabel("T = t (2g/a)^{1/2}")
-        ax.set_ylabel("Z = x / a")
+        ax.set_xlabel(r"$T = t\,(2g/a)^{1/2}$")
+        ax.set_ylabel(r"$Z = x/a$")
         ax.set_xlim(0, 3.5)
         ax.set_ylim(1, 5)
         ax.grid(alpha=0.3)
