@@ -160,8 +160,8 @@ double still_tank_speed(bool split, const std::string& solver, double tol, int s
 // warm-started from the previous pressure: after the first step the residual starts at
 // round-off and few or no iterations are needed). With the hydrostatic split the balance
 // holds analytically and the solve sees a zero right-hand side. Bound |u| ≤ 1e-10 m/s
-// after 1000 steps (the brief).
-TEST(FlowCutCells, StillTankStaysStill) {
+// after 1000 steps (the brief). 3 × 1000 steps: ~2 s in Release, minutes under ASan (Heavy).
+TEST(FlowCutCells, StillTankStaysStillHeavy) {
   int it = 0;
   EXPECT_LE(still_tank_speed(false, "cholmod", 0.0, 1000, &it), 1e-10);
   EXPECT_LE(still_tank_speed(false, "pcg-jacobi", 1e-13, 1000, &it), 1e-10);
