@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace sl {
@@ -41,6 +42,7 @@ TEST(SurfacePlic, VolumeMatchesPolyhedronClipping) {
   // Both exact; the clipping's own round-off is ~1e-15. Normals with a component below
   // kDegenerate = 1e-7 (relative) are treated as 2D, an error <= 5e-8 that random normals do
   // not reach; 1e-12 leaves room for the division by m1 m2 m3 in near-degenerate cases.
+  std::printf("plane_volume vs polyhedron clipping: max |diff| %.3e\n", worst);
   EXPECT_LT(worst, 1e-12);
 }
 
@@ -57,6 +59,7 @@ TEST(SurfacePlic, InverseIsExact) {
     worst = std::max(worst, std::abs(vof::plane_volume(n, a) - c));
   }
   // closed forms in the quadratic regions, Newton to 1e-15 in the cubic ones
+  std::printf("plane_volume(plane_alpha(c)) - c: max %.3e\n", worst);
   EXPECT_LT(worst, 1e-13);
 }
 
@@ -113,6 +116,7 @@ TEST(SurfacePlic, HeightFunctionNormalExactForStraightLine) {
       ++checked;
     }
   EXPECT_GT(checked, 15);
+  std::printf("height-function normal of a straight line: %d cells, max error %.3e\n", checked, worst);
   EXPECT_LT(worst, 1e-12);  // exact up to round-off
   EXPECT_GT(vof.stats.hf_normals, 15);
 }
