@@ -567,6 +567,15 @@ struct CaseLoader {
       std::snprintf(b, sizeof b, "%.6g", x);
       return std::string(b);
     };
+    // Models this version runs.
+    if (c.s("run.model") == "coupled")
+      at(E, file, "run.model",
+         "\"coupled\" (the Navier-Stokes fluid driving the hull) is not available in this version; use \"hydrostatic\" "
+         "(the launch model with hydrostatic water forces) or \"fluid\" (the flow solver with the hull fixed)");
+    if (F("initial.Z0") < F("vessel.KG"))
+      at2(E, file, "initial.Z0", "vessel.KG",
+          "G starts Z0 = " + v(F("initial.Z0")) + " m above the slope, less than its height above the keel (vessel.KG = " +
+              v(F("vessel.KG")) + " m): the keel would be below the slope");
     // Vessel: G inside the hull.
     if (F("vessel.KG") >= F("vessel.h_v"))
       at2(E, file, "vessel.KG", "vessel.h_v",

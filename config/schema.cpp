@@ -76,8 +76,12 @@ std::vector<KeyDecl> build() {
   };
   // clang-format off
   // [run]
-  add("run.model", T::Enum, "", std::string("coupled"), any(), {"hydrostatic", "fluid", "coupled"},
-       "hydrostatic: launch model with hydrostatic water forces only; fluid: flow solver only; coupled: both");
+  add("run.model", T::Enum, "", std::string("hydrostatic"), any(), {"hydrostatic", "fluid", "coupled"},
+       "hydrostatic: launch model with hydrostatic water forces only; fluid: flow solver only (canal water, "
+       "hull fixed at its start pose); coupled: both (not available yet)");
+  add("run.damping", T::FloatList, "N s/m, N m s", std::vector<double>{0.0, 20.0, 20.0, 2.0, 0.0, 2.0}, nonneg(), {},
+       "hydrostatic model: linear damping of (v_x, v_y, v_z, omega_x, omega_y, omega_z), a stand-in for wave radiation",
+       nullptr, {}, 6);
   add("run.t_end", T::Float, "s", 3.0, positive(), {}, "simulated time at which the run stops");
   add("run.title", T::String, "", std::string(""), any(), {}, "free text describing the case");
   // [vessel] (Figure A.1, Table A.1)

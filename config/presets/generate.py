@@ -46,7 +46,7 @@ for letter, table in cases.items():
             L.append("# Cases 14b-16b: m = 58.8 kg, KG = 0.156 m and i_x = 0.18 m.")
         L.append("")
         L.append("[run]")
-        L.append('model = "coupled"')
+        L.append('model = "hydrostatic"')
         L.append("t_end = 3.0")
         L.append(f'title = "Van Hooren {name}"')
         L.append("")

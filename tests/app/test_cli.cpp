@@ -165,7 +165,7 @@ TEST(Cli, PresetsListPrintRoundTrip) {
 TEST(Cli, RunWritesCheckedOutput) {
   const fs::path out = scratch_root() / "run_out";
   const Result r = run("run 2a --set grid.ny=40 --set grid.nz=20 --threads 1 --out '" + out.string() + "'");
-  EXPECT_NE(r.rc, 2) << r.err;
+  EXPECT_EQ(r.rc, 0) << r.err;
   const fs::path h5 = out / "2a.h5", xmf = out / "2a.xmf", csv = out / "2a.csv";
   ASSERT_TRUE(fs::exists(h5)) << r.err;
   ASSERT_TRUE(fs::exists(xmf));
@@ -178,5 +178,54 @@ TEST(Cli, RunWritesCheckedOutput) {
                          "and f['metadata'].attrs['threads']==b'1' else 1)\" '" + h5.string() + "'";
   const int st2 = std::system(py.c_str());
   EXPECT_TRUE(WIFEXITED(st2) && WEXITSTATUS(st2) == 0);
+  fs::remove_all(scratch_root());
+}
+
+// The default model of the presets: the hydrostatic launch (phases 1 -> 2 -> 3 recorded in the
+// time series' phase column, events written), and the summary on stdout.
+TEST(Cli, HydrostaticLaunchRunsThroughThreePhases) {
+  const fs::path out = scratch_root() / "launch_out";
+  const Result r = run("run 2a --set run.t_end=1.0 --set grid.ny=40 --set grid.nz=20 --out '" + out.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("contact_lost"), std::string::npos) << r.out;
+  const std::string py = "/usr/bin/python3 -c \"import h5py,sys,numpy as np; f=h5py.File(sys.argv[1]); "
+                         "ph=f['timeseries/phase'][()]; t=f['timeseries/t'][()]; "
+                         "ok=np.all(np.diff(ph)>=0) and set(ph.astype(int))=={1,2,3} and abs(t[-1]-1.0)<1e-9; "
+                         "sys.exit(0 if ok else 1)\" '" + (out / "2a.h5").string() + "'";
+  const int st = std::system(py.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  EXPECT_TRUE(fs::exists(out / "2a.events.csv"));
+  fs::remove_all(scratch_root());
+}
+
+// The fluid model: still water in the case's canal stays still and keeps its volume; fields,
+// XDMF and time series pass the h5py checker.
+TEST(Cli, FluidRunKeepsStillWaterStill) {
+  const fs::path out = scratch_root() / "fluid_out";
+  const Result r = run("run 2a --set run.model=fluid --set run.t_end=0.02 --set grid.ny=40 --set grid.nz=20 "
+                       "--set output.interval=0.01 --out '" + out.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const fs::path h5 = out / "2a.h5";
+  const std::string cmd = "/usr/bin/python3 " SIDELAUNCH_SOURCE_DIR "/tests/io/check_h5.py '" + h5.string() + "' '" +
+                          (out / "2a.xmf").string() + "' '" + (out / "2a.csv").string() + "'";
+  const int st = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  // |u| <= 1e-8 m/s (issue 4's still-water bound) and volume to 1e-12 relative
+  const std::string py = "/usr/bin/python3 -c \"import h5py,sys,numpy as np; f=h5py.File(sys.argv[1]); "
+                         "u=f['timeseries/max_velocity'][()]; e=f['timeseries/volume_error_rel'][()]; "
+                         "print('max|u|', u.max(), 'volume', abs(e).max()); "
+                         "sys.exit(0 if u.max()<=1e-8 and abs(e).max()<=1e-12 else 1)\" '" + h5.string() + "'";
+  const int st2 = std::system(py.c_str());
+  EXPECT_TRUE(WIFEXITED(st2) && WEXITSTATUS(st2) == 0);
+  fs::remove_all(scratch_root());
+}
+
+// A model this version does not run is an input error: exit 2, the key named, nothing written.
+TEST(Cli, CoupledModelRefusedBeforeOutput) {
+  const fs::path out = scratch_root() / "coupled_out";
+  const Result r = run("run 2a --set run.model=coupled --out '" + out.string() + "'");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("run.model"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
   fs::remove_all(scratch_root());
 }

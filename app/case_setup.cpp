@@ -1,0 +1,138 @@
+// Case file → grid, canal (Figure A.2), box hull (Figure A.1), launch parameters (chapter 2,
+// Appendix A) and free-surface flow options (chapter 3).
+#include "app/case_setup.hpp"
+
+#include "motion/case_setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sl {
+
+Grid make_grid(const config::Case& c) {
+  auto axis = [&](const char* n, const char* lo, const char* hi, const char* r) {
+    return Axis::stretched(static_cast<int>(c.i(n)), c.f(lo), c.f(hi), c.f(r));
+  };
+  return Grid(axis("grid.nx", "grid.x_lo", "grid.x_hi", "grid.stretch_x"),
+              axis("grid.ny", "grid.y_lo", "grid.y_hi", "grid.stretch_y"),
+              axis("grid.nz", "grid.z_lo", "grid.z_hi", "grid.stretch_z"));
+}
+
+namespace {
+geo::CanalParams canal_params(const config::Case& c) {
+  geo::CanalParams p;
+  p.l_c = c.f("canal.l_c");
+  p.b_c = c.f("canal.b_c");
+  p.h_lc = c.f("canal.h_lc");
+  p.h_rc = c.f("canal.h_rc");
+  p.b_lwt = c.f("canal.b_lwt");
+  p.h_lwt = c.f("canal.h_lwt");
+  p.b_rwt = c.f("canal.b_rwt");
+  p.h_rwt = c.f("canal.h_rwt");
+  p.h_w = c.f("canal.h_w");
+  p.b_lk = c.f("canal.b_lk");
+  p.h_lk = c.f("canal.h_lk");
+  p.b_rk = c.f("canal.b_rk");
+  p.h_rk = c.f("canal.h_rk");
+  p.b_rkt = c.f("canal.b_rkt");
+  p.h_rkt = c.f("canal.h_rkt");
+  return p;
+}
+
+geo::BoxHullParams hull_params(const config::Case& c) {
+  geo::BoxHullParams h;
+  h.l_v = c.f("vessel.l_v");
+  h.b_v = c.f("vessel.b_v");
+  h.h_v = c.f("vessel.h_v");
+  h.KG = c.f("vessel.KG");
+  h.IG = c.f("vessel.IG");
+  h.JG = c.f("vessel.JG");
+  return h;
+}
+}  // namespace
+
+geo::Canal make_canal(const config::Case& c, const Grid& g) {
+  geo::CanalParams p = canal_params(c);
+  const double pad = 1.0;  // m beyond the grid's outer ghost faces
+  p.x_lo = g.x().face(-Grid::ng) - pad;
+  p.x_hi = g.x().face(g.nx() + Grid::ng) + pad;
+  p.y_lo = std::min(g.y().face(-Grid::ng), -p.b_lk) - pad;
+  p.y_hi = std::max(g.y().face(g.ny() + Grid::ng), p.b_c + p.b_rkt + p.b_rk) + pad;
+  p.z_floor = g.z().face(-Grid::ng) - pad;
+  return geo::Canal(p);
+}
+
+std::unique_ptr<geo::Hull> make_hull(const config::Case& c) {
+  // vessel.hull has the single choice "box" (the schema refuses anything else).
+  return std::make_unique<geo::BoxHull>(hull_params(c));
+}
+
+motion::LaunchParams make_launch_params(const config::Case& c, const geo::Canal& canal) {
+  motion::VesselMass vm;
+  vm.mass = c.f("vessel.m");
+  vm.i_x = c.f("vessel.i_x");
+  vm.i_y = c.f("vessel.i_y");
+  vm.i_z = c.f("vessel.i_z");
+  motion::SleighParams sl_p;
+  sl_p.b_s = c.f("sleigh.b_s");
+  // G starts Z0 above the slope: the sleigh height under the keel is Z0 − KG (Appendix A; the
+  // derived default of initial.Z0 is KG + h_s, config/ refuses Z0 < KG).
+  sl_p.h_s = c.f("initial.Z0") - c.f("vessel.KG");
+  (void)canal;
+  motion::LaunchParams p = motion::make_launch_params(hull_params(c), canal_params(c), vm, sl_p, c.f("sleigh.V"),
+                                                      c.f("initial.beta"), c.f("initial.Y0"));
+  p.alpha = c.f("sleigh.alpha");
+  p.constant_slide_velocity = c.s("sleigh.mode") == "constant-speed";
+  p.mu_M = c.f("sleigh.mu_M");
+  p.wind.speed = c.f("wind.speed");
+  p.wind.gamma_a = c.f("wind.gamma_a");
+  p.wind.gamma_b = c.f("wind.gamma_b");
+  p.wind.c_D = c.f("wind.c_D");
+  p.wind.rho_air = c.f("wind.rho_air");
+  p.wind.on_quay = c.b("wind.on_slope");
+  p.gravity = c.f("fluid.g");
+  p.rk.tol_abs = c.f("numerics.rk_tol");
+  p.rk.tol_rel = c.f("numerics.rk_tol");
+  p.dt0 = c.f("numerics.dt_initial");
+  p.dt_max = std::min(c.f("numerics.dt_max"), 2e-3);  // event resolution of the explicit launch model
+  const std::string& m = c.s("numerics.coupling");
+  p.coupling.method = m == "relaxed" ? motion::CouplingMethod::relaxed
+                                     : (m == "aitken" ? motion::CouplingMethod::aitken : motion::CouplingMethod::quasi_simultaneous);
+  p.coupling.omega0 = c.f("numerics.omega");
+  p.coupling.tol = c.f("numerics.coupling_tol");  // with v_floor = 1 m/s: an absolute test near rest
+  p.coupling.v_floor = 1.0;
+  p.coupling.max_iter = static_cast<int>(c.i("numerics.coupling_max_iter"));
+  return p;
+}
+
+motion::HydrostaticParams make_hydrostatic_params(const config::Case& c, const geo::Canal& canal) {
+  motion::HydrostaticParams hp;
+  hp.rho = c.f("fluid.rho");
+  hp.gravity = c.f("fluid.g");
+  hp.z_water = canal.water_level();
+  const std::vector<double>& d = c.list("run.damping");
+  for (int i = 0; i < 6; ++i) hp.damping(i, i) = d[static_cast<std::size_t>(i)];
+  return hp;
+}
+
+FluidProps make_fluid(const config::Case& c) {
+  FluidProps f;
+  f.rho = c.f("fluid.rho");
+  f.nu = c.f("fluid.nu");
+  f.g = Vec3(0.0, 0.0, -c.f("fluid.g"));
+  return f;
+}
+
+FreeSurfaceOptions make_free_surface_options(const config::Case& c) {
+  FreeSurfaceOptions o;
+  const std::string& conv = c.s("numerics.convection");
+  o.momentum.convection = conv == "upwind" ? Convection::Upwind : (conv == "central" ? Convection::Central : Convection::Blend);
+  o.momentum.beta = c.f("numerics.blend");
+  o.pressure_solver = c.s("numerics.pressure_solver");
+  o.pressure.rel_tol = c.f("numerics.pressure_tol");
+  o.pressure.max_iterations = static_cast<int>(c.i("numerics.pressure_max_iter"));
+  o.p0 = c.f("fluid.p0");
+  return o;
+}
+
+}  // namespace sl

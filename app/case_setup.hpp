@@ -1,0 +1,26 @@
+// The case file's values turned into the modules' own types: the grid (MAC, stretched), the
+// canal of Appendix A (Figure A.2), the hull (Figure A.1), the launch parameters of chapter 2
+// and the free-surface flow options. The one place where config/ meets solver/ and motion/.
+#pragma once
+#include "config/case.hpp"
+#include "geometry/box_hull.hpp"
+#include "geometry/canal.hpp"
+#include "motion/hydrostatic.hpp"
+#include "motion/launch.hpp"
+#include "solver/grid.hpp"
+#include "solver/surface/free_surface_flow.hpp"
+
+#include <memory>
+
+namespace sl {
+
+Grid make_grid(const config::Case& c);
+// The canal, its pieces reaching beyond the grid and its ghost cells.
+geo::Canal make_canal(const config::Case& c, const Grid& g);
+std::unique_ptr<geo::Hull> make_hull(const config::Case& c);
+motion::LaunchParams make_launch_params(const config::Case& c, const geo::Canal& canal);
+motion::HydrostaticParams make_hydrostatic_params(const config::Case& c, const geo::Canal& canal);
+FreeSurfaceOptions make_free_surface_options(const config::Case& c);
+FluidProps make_fluid(const config::Case& c);
+
+}  // namespace sl
