@@ -142,7 +142,7 @@ CavityResult run_cavity(int n, double Re, double t_max, const std::string& solve
 
 // Steady state: |∂v/∂t| < 1e-4 U²/L (the remaining transient decays like e^{−λt} with λ ≈ 0.5 L/U
 // at Re = 100, so the profile is within ~2e-4 U of its limit, far below the bounds).
-// 64² in CI: measured 0.0038 / 0.0086 U here and 0.0049 / 0.0091 U at 128², i.e. the grid
+// 64² in CI: measured 0.0037 / 0.0085 U here and 0.0048 / 0.0089 U at 128², i.e. the grid
 // converged result differs from Ghia's 129² values by ≈ 0.01 U (Ghia's own accuracy: their
 // scheme is formally first order upwind with defect correction); 0.015 U is asserted. At
 // Re = 100 the profile is diffusion-dominated: first-order upwind convection still gives
@@ -155,7 +155,7 @@ TEST(FlowCavity, Re100Grid64) {
   EXPECT_LE(r.dev_v, 0.015);
 }
 
-// The brief's bound: max deviation ≤ 0.02 U at 128² for Re = 100 (~40 s in Release on one core).
+// The brief's bound: max deviation ≤ 0.02 U at 128² for Re = 100 (10 000 steps, ~50 s CPU in Release).
 TEST(FlowCavity, HeavyRe100Grid128) {
   const CavityResult r = run_cavity(128, 100.0, 40.0, "cholmod", 1e-4);
   EXPECT_LT(r.rate, 1e-4);
