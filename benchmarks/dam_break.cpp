@@ -6,6 +6,12 @@
 //   bench_dam_break [t_end=0.3] [solver=mgpcg]          the benchmark table
 //   bench_dam_break front <cells_per_a> <T_end> <out.csv> [solver] [nx]
 //                                                       the front series Z(T) (validation)
+// Measured 2026-12-13 (AMD EPYC, 2 cores shared with ~6 other jobs, load ≈ 8, so wall times are
+// 2–5× the CPU times; OMP_WAIT_POLICY=PASSIVE), mgpcg, to t = 0.3 s:
+//   grid  cells  steps  cpu s (1 thr / 2 thr)  wall s (1 / 2)  cpu ns/cell-step (1 thr)  iter  VmHWM
+//   a/10   5280    175   0.73 / 0.82            3.9 / 0.8       791                      7.9   15 MB
+//   a/20  21120    349   6.8  / 8.8             33  / 18        925                      8.5   41 MB
+//   a/40  84480    694   65.7 / 56.6            264 / 99        1121                     8.9   142 MB
 #include <omp.h>
 
 #include <time.h>
