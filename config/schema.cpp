@@ -174,7 +174,8 @@ std::vector<KeyDecl> build() {
   add("numerics.blend", T::Float, "1", 0.5, closed(0.0, 1.0), {}, "upwind weight beta of the blend beta*upwind + (1-beta)*central");
   add("numerics.pressure_solver", T::Enum, "", std::string("mgpcg"), any(), {"sor", "mgpcg", "cholmod", "pcg-jacobi"},
        "pressure Poisson solver (3.18)");
-  add("numerics.pressure_tol", T::Float, "1", 1.0e-8, open(0.0, 1.0), {}, "relative residual tolerance of the pressure solver");
+  add("numerics.pressure_tol", T::Float, "1", 1.0e-10, open(0.0, 1.0), {},
+       "relative residual tolerance of the pressure solver (1e-10 keeps F_s within [0, F_b] to 1e-12)");
   add("numerics.pressure_max_iter", T::Int, "1", std::int64_t{2000}, closed(1, 1e9), {}, "iteration limit of the pressure solver");
   add("numerics.pressure_filter", T::Bool, "", true, any(), {}, "median-of-three filter of the hull pressure (3.2.3)");
   add("numerics.coupling", T::Enum, "", std::string("relaxed"), any(), {"relaxed", "aitken", "quasi-simultaneous"},
