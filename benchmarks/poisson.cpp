@@ -204,17 +204,22 @@ Row run_hypre(sl::ptest::PoissonProblem& pr, double tol, const std::string& labe
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, do_sor = true, do_hypre = true;
+  bool quick = false, do_sor = true, do_hypre = true, scaling_only = false;
+  int scaling_reps = 3;
   double cholmod_max = 120000;
   int sor_max = 4000;
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--quick")) quick = true;
     else if (!std::strcmp(argv[a], "--no-sor")) do_sor = false;
     else if (!std::strcmp(argv[a], "--no-hypre")) do_hypre = false;
+    else if (!std::strcmp(argv[a], "--scaling-only")) scaling_only = true, do_sor = false, do_hypre = false, cholmod_max = 0;
+    else if (!std::strcmp(argv[a], "--scaling-reps") && a + 1 < argc) scaling_reps = std::max(1, std::atoi(argv[++a]));
     else if (!std::strcmp(argv[a], "--cholmod-max") && a + 1 < argc) cholmod_max = std::atof(argv[++a]);
     else if (!std::strcmp(argv[a], "--sor-max-sweeps") && a + 1 < argc) sor_max = std::atoi(argv[++a]);
     else {
       std::printf("usage: bench_poisson [--quick] [--no-sor] [--no-hypre] [--cholmod-max UNKNOWNS] [--sor-max-sweeps N]\n"
+                  "                     [--scaling-only] [--scaling-reps N]\n"
+                  "  --scaling-only: only the 128^3 MG-PCG thread scaling (best of --scaling-reps, default 3)\n"
                   "  --quick: only 32^3, 64^3, 40x100x40 (default also 128^3 and 80x200x80)\n");
       return 2;
     }
@@ -243,6 +248,7 @@ int main(int argc, char** argv) {
                                  {40, 100, 40, 12.0 / 100, 1.0 / 100, 1.0 / 100, "40x100x40"},
                                  {80, 200, 80, 6.0 / 100, 0.5 / 100, 0.5 / 100, "80x200x80"}};
   if (quick) grids = {grids[0], grids[1], grids[3]};
+  if (scaling_only) grids = {grids[2]};
   std::printf("%-14s %-14s %6s %9s %9s %10s %10s  %s\n", "grid", "solver", "iters", "setup_s", "solve_s", "cells/s",
               "rel_resid", "note");
   struct CycleRow {
@@ -292,7 +298,7 @@ int main(int argc, char** argv) {
           omp_set_num_threads(t);
           sl::Field q(pr->grid, sl::Where::Cell, "q");
           double bt = 1e300;
-          for (int k = 0; k < 2; ++k) {
+          for (int k = 0; k < scaling_reps; ++k) {
             q.fill(0.0);
             const double a = wall_seconds();
             mg.setup(pr->op);

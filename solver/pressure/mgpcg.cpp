@@ -21,7 +21,7 @@ namespace {
 
 // Levels smaller than this run their loops on one thread: a fork/join costs more than the
 // work, and on a loaded machine each barrier can cost a scheduler time slice.
-constexpr double kParallelCells = 32768.0;
+constexpr double kParallelCells = 4096.0;
 double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) * n[1] * n[2]; }
 
 // Deterministic reduction over the interior of a level-0 field: per-(k) partials summed in
@@ -29,7 +29,7 @@ double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) 
 template <class RowFn>
 double slab_sum(int nz, RowFn&& row) {
   std::vector<double> part(static_cast<std::size_t>(nz), 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static, 1)  // planes round-robin: balanced under a free surface
   for (int k = 0; k < nz; ++k) part[static_cast<std::size_t>(k)] = row(k);
   double s = 0.0;
   for (double v : part) s += v;
@@ -74,6 +74,9 @@ void MgPcg::exchange(const Level& L, double* a) const {
 void MgPcg::setup(const PoissonOperator& A) {
   op_ = &A;
   const Grid& g = *A.grid;
+  // Keep the previous hierarchy's buffers: a setup per time step then reuses them (no page
+  // faults and kernel zeroing of fresh mmap'd memory each step).
+  spare_ = std::move(lv_);
   lv_.clear();
   lv_.reserve(32);
   Level L0;
@@ -87,6 +90,7 @@ void MgPcg::setup(const PoissonOperator& A) {
   L0.off = static_cast<std::ptrdiff_t>(g.idx(0, 0, 0));
   L0.size = g.size();
   L0.cx = A.cx.data(), L0.cy = A.cy.data(), L0.cz = A.cz.data(), L0.dd = A.dirichlet.data(), L0.act = A.active.data();
+  if (!spare_.empty()) L0.s_idg = std::move(spare_[0].s_idg);
   lv_.push_back(std::move(L0));
   for (;;) {
     Level& F = lv_.back();
@@ -111,6 +115,8 @@ void MgPcg::setup(const PoissonOperator& A) {
     if (!any) break;
     build_coarse(lv_.size() - 1);
   }
+  for (Level& L : lv_) compute_inverse_diagonal(L);
+  spare_.clear();
   setup_coarsest();
   if (r_.size() != g.size() || &r_.grid() != &g) {
     r_ = Field(g, Where::Cell, "mg_r");
@@ -120,8 +126,47 @@ void MgPcg::setup(const PoissonOperator& A) {
   }
 }
 
+// The smoother multiplies by the stored inverse diagonal (no division per cell and sweep).
+void MgPcg::compute_inverse_diagonal(Level& L) {
+  L.s_idg.resize(L.size);
+  double* IDG = L.s_idg.data();
+  const std::ptrdiff_t n_all = static_cast<std::ptrdiff_t>(L.size);
+#pragma omp parallel for schedule(static) if (cells_of(L.n) > kParallelCells)
+  for (std::ptrdiff_t c = 0; c < n_all; ++c) IDG[c] = 0.0;  // ghosts stay 0
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd;
+  const std::uint8_t* act = L.act;
+  const std::ptrdiff_t sy = L.sy, sz = L.sz;
+  const bool par = cells_of(L.n) > kParallelCells;
+#pragma omp parallel for collapse(2) schedule(static) if (par)
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j) {
+      const std::ptrdiff_t row = L.off + sy * j + sz * k;
+      for (int i = 0; i < L.n[0]; ++i) {
+        const std::ptrdiff_t c = row + i;
+        const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+        IDG[c] = (act[c] && dg > 0.0) ? 1.0 / dg : 0.0;
+      }
+    }
+  // Work per plane: the free surface leaves the upper planes mostly inactive, so equal plane
+  // counts per thread would be badly unbalanced; inactive cells still cost a little (streamed).
+  L.kw.assign(static_cast<std::size_t>(L.n[2]) + 1, 0.0);
+#pragma omp parallel for schedule(static) if (par)
+  for (int k = 0; k < L.n[2]; ++k) {
+    double w = 0.0;
+    for (int j = 0; j < L.n[1]; ++j)
+      for (int i = 0; i < L.n[0]; ++i) w += IDG[L.idx(i, j, k)] != 0.0 ? 1.0 : 0.2;
+    L.kw[static_cast<std::size_t>(k) + 1] = w;
+  }
+  for (std::size_t k = 1; k < L.kw.size(); ++k) L.kw[k] += L.kw[k - 1];
+}
+
 void MgPcg::build_coarse(std::size_t l) {
   Level C;
+  if (l + 1 < spare_.size()) {  // reuse the previous setup's buffers (assign keeps capacity)
+    Level& S = spare_[l + 1];
+    C.s_cx = std::move(S.s_cx), C.s_cy = std::move(S.s_cy), C.s_cz = std::move(S.s_cz), C.s_dd = std::move(S.s_dd);
+    C.s_x = std::move(S.s_x), C.s_b = std::move(S.s_b), C.s_act = std::move(S.s_act), C.s_idg = std::move(S.s_idg);
+  }
   {
     const Level& F = lv_[l];
     for (std::size_t d = 0; d < 3; ++d) {
@@ -266,8 +311,7 @@ void MgPcg::setup_coarsest() {
 
 // x = half-sweep of `colour` from x = 0: its cells b/diag, the others 0.
 void MgPcg::smooth_init_colour(const Level& L, int colour) {
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
-  const std::uint8_t* act = L.act;
+  const double *B = L.b, *IDG = L.s_idg.data();
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool par = cells_of(L.n) > kParallelCells;
@@ -277,16 +321,14 @@ void MgPcg::smooth_init_colour(const Level& L, int colour) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
       for (int i = 0; i < L.n[0]; ++i) {
         const std::ptrdiff_t c = row + i;
-        const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
-        X[c] = (((i + j + k + colour) & 1) == 0 && act[c] && dg > 0.0) ? B[c] / dg : 0.0;
+        X[c] = (((i + j + k + colour) & 1) == 0) ? B[c] * IDG[c] : 0.0;
       }
     }
 }
 
 void MgPcg::smooth_colour(const Level& L, int colour) {
   exchange(L, L.x);
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
-  const std::uint8_t* act = L.act;
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *IDG = L.s_idg.data(), *B = L.b;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool par = cells_of(L.n) > kParallelCells;
@@ -296,19 +338,18 @@ void MgPcg::smooth_colour(const Level& L, int colour) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
       for (int i = (colour + j + k) & 1; i < L.n[0]; i += 2) {
         const std::ptrdiff_t c = row + i;
-        const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
-        if (!act[c] || dg <= 0.0) continue;
+        const double id = IDG[c];
+        if (id == 0.0) continue;
         X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
-                CZ[c] * X[c + sz]) /
-               dg;
+                CZ[c] * X[c + sz]) *
+               id;
       }
     }
 }
 
 // One plane k of a colour (or of the zero-guess initialisation: colour cells b/diag, the others 0).
 void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
-  const std::uint8_t* act = L.act;
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *IDG = L.s_idg.data(), *B = L.b;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   for (int j = 0; j < L.n[1]; ++j) {
@@ -316,18 +357,17 @@ void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
     if (init) {
       for (int i = 0; i < L.n[0]; ++i) {
         const std::ptrdiff_t c = row + i;
-        const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
-        X[c] = (((i + j + k + colour) & 1) == 0 && act[c] && dg > 0.0) ? B[c] / dg : 0.0;
+        X[c] = (((i + j + k + colour) & 1) == 0) ? B[c] * IDG[c] : 0.0;
       }
       continue;
     }
     for (int i = (colour + j + k) & 1; i < L.n[0]; i += 2) {
       const std::ptrdiff_t c = row + i;
-      const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
-      if (!act[c] || dg <= 0.0) continue;
+      const double id = IDG[c];
+      if (id == 0.0) continue;
       X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
-              CZ[c] * X[c + sz]) /
-             dg;
+              CZ[c] * X[c + sz]) *
+             id;
     }
   }
 }
@@ -355,7 +395,14 @@ void MgPcg::smooth_sweep(const Level& L, int first, bool zero_guess) {
 #else
     const int nt = 1, t = 0;
 #endif
-    const int k0 = static_cast<int>(static_cast<long>(nz) * t / nt), k1 = static_cast<int>(static_cast<long>(nz) * (t + 1) / nt);
+    // slab [k0, k1) of about 1/nt of the work (any split gives the same result)
+    auto split = [&](int q) {
+      if (q <= 0) return 0;
+      if (q >= nt) return nz;
+      const double target = L.kw.back() * q / nt;
+      return static_cast<int>(std::lower_bound(L.kw.begin(), L.kw.end(), target) - L.kw.begin());
+    };
+    const int k0 = std::min(split(t), nz), k1 = std::min(split(t + 1), nz);
     for (int k = k0; k < k1; ++k) {
       relax_plane(L, k, first, zero_guess);
       if (k - 1 > k0) relax_plane(L, k - 1, second, false);
@@ -377,7 +424,7 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
   const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
   double* BC = C.b;
   const bool par = cells_of(F.n) > kParallelCells;
-#pragma omp parallel for collapse(2) schedule(static) if (par)
+#pragma omp parallel for schedule(static, 1) if (par)  // planes round-robin: balanced under a free surface
   for (int K = 0; K < C.n[2]; ++K)
     for (int J = 0; J < C.n[1]; ++J)
       for (int I = 0; I < C.n[0]; ++I) {
@@ -405,7 +452,7 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   double* X = F.x;
   const std::uint8_t* act = F.act;
   const bool par = cells_of(F.n) > kParallelCells;
-#pragma omp parallel for collapse(2) schedule(static) if (par)
+#pragma omp parallel for schedule(static, 1) if (par)
   for (int k = 0; k < F.n[2]; ++k)
     for (int j = 0; j < F.n[1]; ++j) {
       const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
@@ -469,6 +516,8 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   double* P = p.data();
   double *R = r_.data(), *Z = z_.data(), *D = d_.data(), *Q = q_.data();
   const std::uint8_t* act = A.active.data();
+  const double *CX = A.cx.data(), *CY = A.cy.data(), *CZ = A.cz.data(), *DD = A.dirichlet.data();
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
   auto row0 = [&](int j, int k) { return static_cast<std::ptrdiff_t>(g.idx(0, j, k)); };
   double rnorm = A.residual(p, b, r_);
   auto precondition = [&] {
@@ -478,11 +527,31 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   int it = 0;
   if (rnorm / bnorm > opt.rel_tol) {
     precondition();
-    d_ = z_;
+    {
+      const std::ptrdiff_t n_all = static_cast<std::ptrdiff_t>(z_.size());
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t c = 0; c < n_all; ++c) D[c] = Z[c];  // d = z
+    }
     double rz = A.dot(r_, z_);
     while (it < opt.max_iterations) {
-      A.apply(d_, q_);
-      const double dq = A.dot(d_, q_);
+      // q = A d and d·q in one pass (per-slab partials in slab order, as A.dot)
+      op_->comm->exchange_periodic(d_);
+      const double dq = slab_sum(nz, [&](int k) {
+        double s = 0.0;
+        for (int j = 0; j < ny; ++j) {
+          const std::ptrdiff_t row = row0(j, k);
+          for (int i = 0; i < nx; ++i) {
+            const std::ptrdiff_t c = row + i;
+            const double dc = D[c];
+            const double v = CX[c - 1] * (dc - D[c - 1]) + CX[c] * (dc - D[c + 1]) + CY[c - sy] * (dc - D[c - sy]) +
+                             CY[c] * (dc - D[c + sy]) + CZ[c - sz] * (dc - D[c - sz]) + CZ[c] * (dc - D[c + sz]) + DD[c] * dc;
+            const double qc = act[c] ? v : 0.0;
+            Q[c] = qc;
+            s += act[c] ? dc * qc : 0.0;
+          }
+        }
+        return s;
+      });
       const double alpha = rz / dq;
       const double rr = slab_sum(nz, [&](int k) {
         double s = 0.0;
@@ -505,7 +574,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       const double rz_new = A.dot(r_, z_);
       const double beta = rz_new / rz;
       rz = rz_new;
-#pragma omp parallel for collapse(2) schedule(static)
+#pragma omp parallel for schedule(static, 1)
       for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j) {
           const std::ptrdiff_t row = row0(j, k);

@@ -52,12 +52,15 @@ class MgPcg final : public PressureSolver {
     double* b = nullptr;               // right-hand side (level 0: r)
     Field* fx = nullptr;               // level 0: the Field behind x (periodic exchange)
     std::vector<double> s_cx, s_cy, s_cz, s_dd, s_x, s_b;  // coarse-level storage
+    std::vector<double> kw;            // prefix sums of per-plane work (active cells) for balanced slabs
+    std::vector<double> s_idg;         // 1/diagonal on active cells with a positive diagonal, else 0 (all levels)
     std::vector<std::uint8_t> s_act;
     std::size_t idx(int i, int j, int k) const {
       return static_cast<std::size_t>(off + i + sy * j + sz * k);
     }
   };
   void build_coarse(std::size_t l);
+  static void compute_inverse_diagonal(Level& L);
   void setup_coarsest();
   void vcycle(std::size_t l, bool zero_guess);
   void exchange(const Level& L, double* a) const;
@@ -71,6 +74,7 @@ class MgPcg final : public PressureSolver {
   MgOptions mo_;
   const PoissonOperator* op_ = nullptr;
   std::vector<Level> lv_;
+  std::vector<Level> spare_;  // the previous hierarchy during setup (buffer reuse)
   SparseCholesky coarse_;
   std::vector<std::int32_t> coarse_index_;  // coarsest storage index -> unknown, -1 if none
   std::vector<std::size_t> coarse_cell_;

@@ -2,6 +2,7 @@
 #include "solver/pressure/poisson_operator.hpp"
 
 #include <cmath>
+#include <vector>
 
 namespace sl {
 
@@ -64,15 +65,46 @@ void PoissonOperator::apply(Field& x, Field& y) const {
 }
 
 double PoissonOperator::residual(Field& x, const Field& b, Field& r) const {
-  apply(x, r);
+  // One pass: r = b − A x and the per-slab partial sums of r² (summed in slab order as dot()).
   const Grid& g = *grid;
-  const std::size_t n = g.size();
-  double* R = r.data();
+  comm->exchange_periodic(x);
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
+  const double* X = x.data();
   const double* B = b.data();
+  double* R = r.data();
+  const double *CX = cx.data(), *CY = cy.data(), *CZ = cz.data(), *D = dirichlet.data();
   const std::uint8_t* act = active.data();
-#pragma omp parallel for schedule(static)
-  for (std::size_t c = 0; c < n; ++c) R[c] = act[c] ? B[c] - R[c] : 0.0;
-  return std::sqrt(dot(r, r));
+  // ghost layers of r are 0 (as before: r was b − A x on active cells, 0 elsewhere)
+  const std::size_t n = g.size();
+  std::vector<double> slab(static_cast<std::size_t>(nz), 0.0);
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < n; ++c)
+      if (!act[c]) R[c] = 0.0;
+#pragma omp for schedule(static)
+    for (int k = 0; k < nz; ++k) {
+      double s = 0.0;
+      for (int j = 0; j < ny; ++j) {
+        const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
+        for (int i = 0; i < nx; ++i) {
+          const std::ptrdiff_t c = row + i;
+          if (!act[c]) continue;
+          const double xc = X[c];
+          const double v = CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
+                           CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc;
+          const double rc = B[c] - v;
+          R[c] = rc;
+          s += rc * rc;
+        }
+      }
+      slab[static_cast<std::size_t>(k)] = s;
+    }
+  }
+  double s = 0.0;
+  for (double v : slab) s += v;
+  return std::sqrt(comm->sum(s));
 }
 
 bool PoissonOperator::singular() const {
@@ -85,7 +117,27 @@ std::size_t PoissonOperator::unknowns() const {
 }
 
 double PoissonOperator::dot(const Field& a, const Field& b) const {
-  return comm->sum_cells([&](int i, int j, int k) { return active(i, j, k) ? a(i, j, k) * b(i, j, k) : 0.0; });
+  // Same order as comm->sum_cells (per-z-slab partials, i fastest), with raw row pointers.
+  const Grid& g = *grid;
+  const int ny = g.ny(), nz = g.nz(), i0 = comm->x_begin(), i1 = comm->x_end();
+  const double *A = a.data(), *B = b.data();
+  const std::uint8_t* act = active.data();
+  std::vector<double> slab(static_cast<std::size_t>(nz), 0.0);
+#pragma omp parallel for schedule(static)
+  for (int k = 0; k < nz; ++k) {
+    double s = 0.0;
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t row = g.idx(0, j, k);
+      for (int i = i0; i < i1; ++i) {
+        const std::size_t c = row + static_cast<std::size_t>(i);
+        s += act[c] ? A[c] * B[c] : 0.0;
+      }
+    }
+    slab[static_cast<std::size_t>(k)] = s;
+  }
+  double s = 0.0;
+  for (double v : slab) s += v;
+  return comm->sum(s);
 }
 
 }  // namespace sl
