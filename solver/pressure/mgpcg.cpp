@@ -608,6 +608,7 @@ double MgPcg::vcycle_bytes() const {
 double MgPcg::memory_bytes() const {
   double b = 4.0 * static_cast<double>(r_.size()) * sizeof(double);
   for (std::size_t l = 1; l < lv_.size(); ++l) b += static_cast<double>(lv_[l].size) * (6 * sizeof(double) + 1);
+  for (const Level& L : lv_) b += static_cast<double>(L.s_idg.size()) * sizeof(double);  // inverse diagonals
   return b;
 }
 
