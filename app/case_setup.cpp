@@ -67,7 +67,7 @@ std::unique_ptr<geo::Hull> make_hull(const config::Case& c) {
   return std::make_unique<geo::BoxHull>(hull_params(c));
 }
 
-motion::LaunchParams make_launch_params(const config::Case& c, const geo::Canal& canal) {
+motion::LaunchParams make_launch_params(const config::Case& c) {
   motion::VesselMass vm;
   vm.mass = c.f("vessel.m");
   vm.i_x = c.f("vessel.i_x");
@@ -78,7 +78,6 @@ motion::LaunchParams make_launch_params(const config::Case& c, const geo::Canal&
   // G starts Z0 above the slope: the sleigh height under the keel is Z0 − KG (Appendix A; the
   // derived default of initial.Z0 is KG + h_s, config/ refuses Z0 < KG).
   sl_p.h_s = c.f("initial.Z0") - c.f("vessel.KG");
-  (void)canal;
   motion::LaunchParams p = motion::make_launch_params(hull_params(c), canal_params(c), vm, sl_p, c.f("sleigh.V"),
                                                       c.f("initial.beta"), c.f("initial.Y0"));
   p.alpha = c.f("sleigh.alpha");

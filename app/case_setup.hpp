@@ -18,7 +18,7 @@ Grid make_grid(const config::Case& c);
 // The canal, its pieces reaching beyond the grid and its ghost cells.
 geo::Canal make_canal(const config::Case& c, const Grid& g);
 std::unique_ptr<geo::Hull> make_hull(const config::Case& c);
-motion::LaunchParams make_launch_params(const config::Case& c, const geo::Canal& canal);
+motion::LaunchParams make_launch_params(const config::Case& c);
 motion::HydrostaticParams make_hydrostatic_params(const config::Case& c, const geo::Canal& canal);
 FreeSurfaceOptions make_free_surface_options(const config::Case& c);
 FluidProps make_fluid(const config::Case& c);

@@ -22,7 +22,7 @@ int run_fluid(const config::Case& c, const RunOptions& opt, io::RunOutput& out) 
   const Comm comm(g);
   const geo::Canal canal = make_canal(c, g);
   const std::unique_ptr<geo::Hull> hull = make_hull(c);
-  const motion::LaunchParams lp = make_launch_params(c, canal);
+  const motion::LaunchParams lp = make_launch_params(c);
   const RigidState start = motion::Launch::initial_state(lp);
 
   std::vector<geo::ConvexPiece> pieces = canal.convex_pieces();
@@ -87,6 +87,7 @@ int run_fluid(const config::Case& c, const RunOptions& opt, io::RunOutput& out) 
   const double dt_floor = 1e-9 * std::max(control.dt_max, 1e-12);
   const double dt_diff = diffusive_dt_limit(g, c.f("fluid.nu"));
   double dt = std::min({c.f("numerics.dt_initial"), control.dt_max, dt_diff});
+  double dt_cfl = flow.cfl_dt(cfl);  // largest δt with CFL (3.20) <= cfl for the current velocity
   double next_out = interval, next_ts = 0.0;
   io::Progress progress(t_end, opt.progress);
   auto fail = [&](const std::string& cause) {
@@ -99,7 +100,7 @@ int run_fluid(const config::Case& c, const RunOptions& opt, io::RunOutput& out) 
   while (flow.time() < t_end - 1e-12) {
     // δt: the thesis' rule on the CFL number (3.20), bounded by the diffusive limit, the CFL
     // bound of the current velocity, and the next output time
-    dt = std::min({dt, 0.999 * flow.cfl_dt(cfl), dt_diff});
+    dt = std::min({dt, 0.999 * dt_cfl, dt_diff});
     dt = std::min(dt, t_end - flow.time());
     if (dt < dt_floor) return fail("the time step collapsed (δt = " + std::to_string(dt) + " s): the flow is diverging");
     const FreeSurfaceStats st = flow.step(dt);
@@ -113,7 +114,9 @@ int run_fluid(const config::Case& c, const RunOptions& opt, io::RunOutput& out) 
         << st.pressure.residual << " after " << st.pressure.iterations << " iterations";
       return fail(m.str());
     }
-    const double cfl_now = cfl_number(g, comm, s, dt);
+    const double cfl_unit = cfl_number(g, comm, s, 1.0);  // CFL (3.20) is linear in δt
+    const double cfl_now = cfl_unit * dt;
+    dt_cfl = cfl_unit > 0.0 ? cfl / cfl_unit : 1e300;
     if (cfl_now > 2.0) return fail("CFL number " + std::to_string(cfl_now) + " > 2: the velocity is blowing up");
     if (flow.time() >= next_ts - 1e-12 || flow.time() >= t_end - 1e-12) {
       std::vector<double> row = {flow.time(), dt, static_cast<double>(st.pressure.iterations), st.pressure.residual,

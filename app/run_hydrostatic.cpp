@@ -7,7 +7,7 @@
 #include "app/run_models.hpp"
 #include "io/progress.hpp"
 #include "motion/launch_report.hpp"
-#include "solver/apertures.hpp"
+#include "solver/apertures_builder.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -46,19 +46,19 @@ int run_hydrostatic_launch(const config::Case& c, const RunOptions& opt, io::Run
   const geo::Canal canal = make_canal(c, g);
   const std::unique_ptr<geo::Hull> hull = make_hull(c);
   const motion::HydrostaticWrench hydro(*hull, make_hydrostatic_params(c, canal));
-  const motion::LaunchParams params = make_launch_params(c, canal);
+  const motion::LaunchParams params = make_launch_params(c);
   motion::Launch launch(params, *hull, hydro, &canal);
 
   out.set_timeseries_columns(kColumns);
   const double t_end = c.f("run.t_end"), interval = c.f("output.interval");
   const double ts_interval = c.f("output.timeseries_interval");
-  Apertures ap(g);
-  std::vector<geo::ConvexPiece> pieces;
+  ApertureBuilder apertures(g, comm, canal.convex_pieces());  // canal cached, hull re-clipped
+  std::vector<geo::ConvexPiece> hull_pieces;
   long snap = 0;
   auto write_geometry = [&](double t) {
-    pieces = canal.convex_pieces();
-    hull->pieces_at(launch.state().x, launch.state().q, pieces);
-    compute_apertures(g, comm, pieces, ap);
+    hull_pieces.clear();
+    hull->pieces_at(launch.state().x, launch.state().q, hull_pieces);
+    const Apertures& ap = apertures.update(hull_pieces);
     out.write_snapshot({snap++, t, {{"F_b", &ap.Fb}}, {{"labels", &ap.label}}});
   };
   write_geometry(0.0);

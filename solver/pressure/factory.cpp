@@ -19,6 +19,13 @@ std::unique_ptr<PressureSolver> make_pressure_solver(const std::string& name) {
 
 std::vector<std::string> pressure_solver_names() { return {"pcg-jacobi", "sor", "cholmod", "mgpcg"}; }
 
+const Field& compatible_rhs(const PoissonOperator& A, const Field& b, Field& storage) {
+  if (!A.singular()) return b;
+  storage = b;
+  make_compatible(A, storage);
+  return storage;
+}
+
 void make_compatible(const PoissonOperator& A, Field& b) {
   const double n = static_cast<double>(A.unknowns());
   if (n == 0) return;

@@ -497,14 +497,8 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   if (op_ != &A || lv_.empty()) setup(A);
   const Grid& g = *A.grid;
   const bool sing = A.singular();
-  Field bc;
-  const Field* bp = &b_in;
-  if (sing) {
-    bc = b_in;
-    make_compatible(A, bc);
-    bp = &bc;
-  }
-  const Field& b = *bp;
+  Field b_storage;
+  const Field& b = compatible_rhs(A, b_in, b_storage);
   SolveStats st;
   const double bnorm = std::sqrt(A.dot(b, b));
   if (bnorm == 0.0) {

@@ -8,8 +8,8 @@ namespace sl {
 
 SolveStats PcgJacobi::solve(const PoissonOperator& A, const Field& b_in, Field& p, const SolverOptions& opt) {
   const Grid& g = *A.grid;
-  Field b = b_in;
-  if (A.singular()) make_compatible(A, b);
+  Field b_storage;
+  const Field& b = compatible_rhs(A, b_in, b_storage);
   Field r(g, Where::Cell, "r"), z(g, Where::Cell, "z"), d(g, Where::Cell, "d"), q(g, Where::Cell, "q");
   const double bnorm = std::sqrt(A.dot(b, b));
   SolveStats st;

@@ -38,5 +38,8 @@ std::vector<std::string> pressure_solver_names();
 
 // Remove the mean of b over the active cells (compatibility for singular Neumann problems).
 void make_compatible(const PoissonOperator& A, Field& b);
+// The right-hand side a solver works on: `b` itself, or, when A is singular, a copy of it in
+// `storage` with its mean removed (so a regular system costs no copy of b).
+const Field& compatible_rhs(const PoissonOperator& A, const Field& b, Field& storage);
 
 }  // namespace sl

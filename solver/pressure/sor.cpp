@@ -39,8 +39,8 @@ void sor_sweep(const PoissonOperator& A, const Field& b, Field& p, double omega,
 
 SolveStats RedBlackSor::solve(const PoissonOperator& A, const Field& b_in, Field& p, const SolverOptions& opt) {
   const Grid& g = *A.grid;
-  Field b = b_in;
-  if (A.singular()) make_compatible(A, b);
+  Field b_storage;
+  const Field& b = compatible_rhs(A, b_in, b_storage);
   Field r(g, Where::Cell, "r");
   SolveStats st;
   const double bnorm = std::sqrt(A.dot(b, b));
