@@ -205,7 +205,7 @@ Row run_hypre(sl::ptest::PoissonProblem& pr, double tol, const std::string& labe
 
 int main(int argc, char** argv) {
   bool quick = false, do_sor = true, do_hypre = true, scaling_only = false;
-  int scaling_reps = 3;
+  int scaling_reps = 7;
   double cholmod_max = 120000;
   int sor_max = 4000;
   for (int a = 1; a < argc; ++a) {
@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
     else {
       std::printf("usage: bench_poisson [--quick] [--no-sor] [--no-hypre] [--cholmod-max UNKNOWNS] [--sor-max-sweeps N]\n"
                   "                     [--scaling-only] [--scaling-reps N]\n"
-                  "  --scaling-only: only the 128^3 MG-PCG thread scaling (best of --scaling-reps, default 3)\n"
+                  "  --scaling-only: only the 128^3 MG-PCG thread scaling (1 and 2 threads alternating, best of --scaling-reps each, default 7)\n"
                   "  --quick: only 32^3, 64^3, 40x100x40 (default also 128^3 and 80x200x80)\n");
       return 2;
     }
@@ -294,19 +294,20 @@ int main(int argc, char** argv) {
       }
       cycles.push_back({gc.label, mg.levels(), mg.vcycle_bytes(), best, best_cpu, cells});
       if (gc.nx == 128) {
-        for (int t = 1; t <= 2; ++t) {
-          omp_set_num_threads(t);
-          sl::Field q(pr->grid, sl::Where::Cell, "q");
-          double bt = 1e300;
-          for (int k = 0; k < scaling_reps; ++k) {
+        // 1 and 2 threads alternate, best of each: a slow phase of the (virtual) machine then
+        // hits both counts alike instead of one of them
+        sl::Field q(pr->grid, sl::Where::Cell, "q");
+        mg128[1] = mg128[2] = 1e300;
+        for (int k = 0; k < scaling_reps; ++k)
+          for (int t = 1; t <= 2; ++t) {
+            omp_set_num_threads(t);
             q.fill(0.0);
             const double a = wall_seconds();
             mg.setup(pr->op);
             mg.solve(pr->op, pr->rhs, q, opt);
-            bt = std::min(bt, wall_seconds() - a);
+            mg128[t] = std::min(mg128[t], wall_seconds() - a);
+            if (std::getenv("SL_SCALING_TRACE")) std::printf("  rep %d threads %d: %.3f s\n", k, t, wall_seconds() - a);
           }
-          mg128[t] = bt;
-        }
         omp_set_num_threads(maxt);
       }
     }

@@ -3,6 +3,7 @@
 // field carries so boundary and output code know where the values live.
 #pragma once
 #include "solver/grid.hpp"
+#include "solver/huge_pages.hpp"
 
 #include <cstdint>
 #include <string>
@@ -34,7 +35,7 @@ class BasicField {
   const Grid* g_ = nullptr;
   Where where_ = Where::Cell;
   std::string name_;
-  std::vector<T> a_;
+  BigVector<T> a_;
 };
 
 using Field = BasicField<double>;

@@ -422,27 +422,48 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
   const std::uint8_t* act = F.act;
   const std::ptrdiff_t sy = F.sy, sz = F.sz;
   const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
+  const int n0 = F.n[0], N0 = C.n[0];
   double* BC = C.b;
   const bool par = cells_of(F.n) > kParallelCells;
-#pragma omp parallel for schedule(static, 1) if (par)  // planes round-robin: balanced under a free surface
-  for (int K = 0; K < C.n[2]; ++K)
-    for (int J = 0; J < C.n[1]; ++J)
-      for (int I = 0; I < C.n[0]; ++I) {
-        const int i0 = I << c0, i1 = std::min(i0 + c0, F.n[0] - 1);
+  // Row by row: the fine residual of a whole row (a streaming, vectorisable pass) goes into a
+  // scratch row, which is then folded into the coarse row. The sums run over the children in the
+  // same (k, j, i) order as cell by cell, so the result does not depend on the thread count.
+#pragma omp parallel if (par)
+  {
+    thread_local std::vector<double> scratch;
+    if (scratch.size() < static_cast<std::size_t>(n0)) scratch.resize(static_cast<std::size_t>(n0));
+    double* r = scratch.data();
+#pragma omp for schedule(static, 1)  // planes round-robin: balanced under a free surface
+    for (int K = 0; K < C.n[2]; ++K) {
+      const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
+      for (int J = 0; J < C.n[1]; ++J) {
         const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
-        const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
-        double s = 0.0;
+        double* bc = BC + C.idx(0, J, K);
+        for (int I = 0; I < N0; ++I) bc[I] = 0.0;
         for (int k = k0; k <= k1; ++k)
-          for (int j = j0; j <= j1; ++j)
-            for (int i = i0; i <= i1; ++i) {
-              const std::ptrdiff_t c = F.off + i + sy * j + sz * k;
-              if (!act[c]) continue;
+          for (int j = j0; j <= j1; ++j) {
+            const std::ptrdiff_t row = F.off + sy * j + sz * k;
+#pragma omp simd
+            for (int i = 0; i < n0; ++i) {
+              const std::ptrdiff_t c = row + i;
               const double xc = X[c];
-              s += B[c] - (CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
-                           CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc);
+              const double res = B[c] - (CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
+                                         CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) +
+                                         D[c] * xc);
+              r[i] = act[c] ? res : 0.0;
             }
-        BC[C.idx(I, J, K)] = s;
+            if (c0) {
+              for (int I = 0; I < N0; ++I) {
+                bc[I] += r[2 * I];
+                if (2 * I + 1 < n0) bc[I] += r[2 * I + 1];
+              }
+            } else {
+              for (int I = 0; I < N0; ++I) bc[I] += r[I];
+            }
+          }
       }
+    }
+  }
 }
 
 // x_f += P x_c on active fine cells.

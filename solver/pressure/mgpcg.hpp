@@ -51,10 +51,10 @@ class MgPcg final : public PressureSolver {
     double* x = nullptr;               // correction (level 0: z)
     double* b = nullptr;               // right-hand side (level 0: r)
     Field* fx = nullptr;               // level 0: the Field behind x (periodic exchange)
-    std::vector<double> s_cx, s_cy, s_cz, s_dd, s_x, s_b;  // coarse-level storage
+    BigVector<double> s_cx, s_cy, s_cz, s_dd, s_x, s_b;  // coarse-level storage
     std::vector<double> kw;            // prefix sums of per-plane work (active cells) for balanced slabs
-    std::vector<double> s_idg;         // 1/diagonal on active cells with a positive diagonal, else 0 (all levels)
-    std::vector<std::uint8_t> s_act;
+    BigVector<double> s_idg;         // 1/diagonal on active cells with a positive diagonal, else 0 (all levels)
+    BigVector<std::uint8_t> s_act;
     std::size_t idx(int i, int j, int k) const {
       return static_cast<std::size_t>(off + i + sy * j + sz * k);
     }
