@@ -11,8 +11,16 @@ namespace sl {
 
 void assemble_pressure_operator(const Grid& g, const Comm& comm, const Apertures& ap, PoissonOperator& A) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  Field Fb = ap.Fb;  // periodic images of F_b for the neighbour test
-  comm.exchange_periodic(Fb);
+  // F_b with its periodic images for the neighbour test: a copy only when an axis wraps (this
+  // runs every step; copying F_b then cost an allocation and page faults per step)
+  Field Fb_wrapped;
+  const Field* Fbp = &ap.Fb;
+  if (g.x().periodic() || g.y().periodic() || g.z().periodic()) {
+    Fb_wrapped = ap.Fb;
+    comm.exchange_periodic(Fb_wrapped);
+    Fbp = &Fb_wrapped;
+  }
+  const Field& Fb = *Fbp;
   Field* C[3] = {&A.cx, &A.cy, &A.cz};
   const Field* Ap[3] = {&ap.Ax, &ap.Ay, &ap.Az};
   for (int d = 0; d < 3; ++d) {

@@ -352,6 +352,25 @@ void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
   const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *IDG = L.s_idg.data(), *B = L.b;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
+  if (L.n[0] == 1) {  // 2D (one cell in x): walk the plane's column in y, not rows of one cell
+    const std::ptrdiff_t base = L.off + sz * k;
+    if (init) {
+      for (int j = 0; j < L.n[1]; ++j) {
+        const std::ptrdiff_t c = base + sy * j;
+        X[c] = (((j + k + colour) & 1) == 0) ? B[c] * IDG[c] : 0.0;
+      }
+      return;
+    }
+    for (int j = (colour + k) & 1; j < L.n[1]; j += 2) {
+      const std::ptrdiff_t c = base + sy * j;
+      const double id = IDG[c];
+      if (id == 0.0) continue;
+      X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
+              CZ[c] * X[c + sz]) *
+             id;
+    }
+    return;
+  }
   for (int j = 0; j < L.n[1]; ++j) {
     const std::ptrdiff_t row = L.off + sy * j + sz * k;
     if (init) {
@@ -425,6 +444,28 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
   const int n0 = F.n[0], N0 = C.n[0];
   double* BC = C.b;
   const bool par = cells_of(F.n) > kParallelCells;
+  auto residual_at = [&](std::ptrdiff_t c) {
+    const double xc = X[c];
+    return B[c] - (CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
+                   CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc);
+  };
+  if (n0 == 1) {  // 2D: coarse cell by coarse cell (rows of one cell would cost more than the work)
+#pragma omp parallel for schedule(static, 1) if (par)
+    for (int K = 0; K < C.n[2]; ++K) {
+      const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
+      for (int J = 0; J < C.n[1]; ++J) {
+        const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
+        double s = 0.0;
+        for (int k = k0; k <= k1; ++k)
+          for (int j = j0; j <= j1; ++j) {
+            const std::ptrdiff_t c = F.off + sy * j + sz * k;
+            s += act[c] ? residual_at(c) : 0.0;
+          }
+        BC[C.idx(0, J, K)] = s;
+      }
+    }
+    return;
+  }
   // Row by row: the fine residual of a whole row (a streaming, vectorisable pass) goes into a
   // scratch row, which is then folded into the coarse row. The sums run over the children in the
   // same (k, j, i) order as cell by cell, so the result does not depend on the thread count.

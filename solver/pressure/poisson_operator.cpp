@@ -15,16 +15,21 @@ void PoissonOperator::finalize() {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz(), ng = Grid::ng;
   // Inactive ghosts unless periodic (exchange wraps active flags and coefficients).
   comm->exchange_periodic(active);
+  const bool px = g.x().periodic(), py = g.y().periodic(), pz = g.z().periodic();
+#pragma omp parallel for collapse(2)
   for (int k = -ng; k < nz + ng; ++k)
-    for (int j = -ng; j < ny + ng; ++j)
+    for (int j = -ng; j < ny + ng; ++j) {
+      const bool row_inside = j >= 0 && j < ny && k >= 0 && k < nz;
+      const bool row_wraps = (j < 0 || j >= ny ? py : true) && (k < 0 || k >= nz ? pz : true);
       for (int i = -ng; i < nx + ng; ++i) {
-        const bool inside = i >= 0 && i < nx && j >= 0 && j < ny && k >= 0 && k < nz;
-        if (!inside) {
-          const bool wrap = (i < 0 || i >= nx ? g.x().periodic() : true) && (j < 0 || j >= ny ? g.y().periodic() : true) &&
-                            (k < 0 || k >= nz ? g.z().periodic() : true);
-          if (!wrap) active(i, j, k) = 0;
+        const bool i_inside = i >= 0 && i < nx;
+        if (row_inside && i_inside) {
+          i = nx - 1;  // the row's interior is left as assembled
+          continue;
         }
+        if (!((i_inside || px) && row_wraps)) active(i, j, k) = 0;
       }
+    }
 #pragma omp parallel for collapse(2)
   for (int k = -ng; k < nz + ng - 1; ++k)
     for (int j = -ng; j < ny + ng - 1; ++j)
