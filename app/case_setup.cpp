@@ -131,6 +131,7 @@ FreeSurfaceOptions make_free_surface_options(const config::Case& c) {
   o.pressure.rel_tol = c.f("numerics.pressure_tol");
   o.pressure.max_iterations = static_cast<int>(c.i("numerics.pressure_max_iter"));
   o.p0 = c.f("fluid.p0");
+  o.sigma = c.f("fluid.sigma");
   return o;
 }
 

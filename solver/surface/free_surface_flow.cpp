@@ -43,7 +43,13 @@ void FreeSurfaceFlow::initialise() {
 
 double FreeSurfaceFlow::cfl_dt(double cfl) const {
   const double c1 = cfl_number(g_, comm_, s_, 1.0);
-  return c1 > 0.0 ? cfl / c1 : 1e300;
+  double dt = c1 > 0.0 ? cfl / c1 : 1e300;
+  if (opt_.sigma > 0.0) {  // capillary waves (Brackbill, Kothe & Zemach 1992): δt ≤ √(ρ h³/(2πσ))
+    double h = std::min(g_.y().min_h(), g_.z().min_h());
+    if (!g_.is_2d()) h = std::min(h, g_.x().min_h());
+    dt = std::min(dt, std::sqrt(fluid_.rho * h * h * h / (2.0 * M_PI * opt_.sigma)));
+  }
+  return dt;
 }
 
 double FreeSurfaceFlow::max_wet_velocity() const {
@@ -241,8 +247,19 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
   st.dt = dt;
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
   const double rho = fluid_.rho, p0 = opt_.p0;
-  // 1. pressure cells, wet faces (FF, FS, SS and the ghost-fluid SE faces), θ
+  // 1. pressure cells, wet faces (FF, FS, SS and the ghost-fluid SE faces), θ; the interface
+  // pressure p0 + σκ
   classify();
+  const bool tension = opt_.sigma > 0.0;
+  if (tension) {
+    if (kappa_.size() != g_.size()) {
+      kappa_ = Field(g_, Where::Cell, "curvature");
+      kappa_scratch_ = Field(g_, Where::Cell, "curvature_hf");
+    }
+    st.curvature = interface_curvature(g_, ap_, vof_, kappa_, kappa_scratch_);
+  }
+  const double sigma = opt_.sigma;
+  auto p_interface = [&](std::size_t c) { return tension ? p0 + sigma * kappa_[c] : p0; };
   // 2. momentum: ũ = uⁿ + δt Rⁿ on the wet faces (3.11)
   apply_bc();
   predict_velocity(g_, comm_, ap_, s_, fluid_, opt_.momentum, mask_, dt, star_);
@@ -274,7 +291,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
           }
         }
         op_.dirichlet(i, j, k) = dsum;
-        src_(i, j, k) = dsum * p0;
+        src_(i, j, k) = dsum * p_interface(g_.idx(i, j, k));
       }
   std::size_t unknowns = 0;
 #pragma omp parallel for collapse(2) reduction(+ : unknowns)
@@ -313,7 +330,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
           std::size_t r = f + sd;
           if (per && id[d] == nd_ - 1) r = f + sd - static_cast<std::size_t>(nd_) * sd;
           const bool wl = pcell_[f] != 0;
-          const double dp = wl ? (p0 - s_.p[f]) / th[f] : (s_.p[r] - p0) / th[f];  // p_R − p_L
+          const double dp = wl ? (p_interface(f) - s_.p[f]) / th[f] : (s_.p[r] - p_interface(r)) / th[f];  // p_R − p_L
           q[f] = qs[f] - dt / rho * dp / axd.dc(id[d]);
         }
     comm_.exchange_periodic(q);

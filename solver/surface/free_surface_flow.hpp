@@ -9,6 +9,7 @@
 #include "solver/flow/predict.hpp"
 #include "solver/flow/project.hpp"
 #include "solver/pressure/pressure_solver.hpp"
+#include "solver/surface/curvature.hpp"
 #include "solver/surface/vof.hpp"
 
 #include <memory>
@@ -22,6 +23,9 @@ struct FreeSurfaceOptions {
   std::string pressure_solver = "mgpcg";
   SolverOptions pressure{1e-10, 2000};
   double p0 = 0.0;            // atmospheric pressure at the interface (Pa)
+  // Surface tension σ (N/m): the interface pressure is p0 + σκ with the height-function
+  // curvature κ (curvature.hpp), and δt obeys the capillary limit √(ρ h³/(2πσ)). 0: off.
+  double sigma = 0.0;
   double theta_min = 1e-3;    // lower clamp of the ghost-fluid fraction θ (coefficients <= c_f/θ_min)
   int extrapolation_layers = 2;  // dry faces next to wet ones receive extrapolated velocities
   // Convection in advective form, u·∇u: the flow core's conservative form ∇·(uu) minus u(∇·u).
@@ -47,6 +51,7 @@ struct FreeSurfaceStats {
   std::size_t unknowns = 0;    // pressure cells
   std::size_t dirichlet_faces = 0;
   VofStats vof;
+  CurvatureStats curvature;  // when σ > 0
 };
 
 class FreeSurfaceFlow {
@@ -73,6 +78,8 @@ class FreeSurfaceFlow {
   FlowState& state() { return s_; }
   const FlowState& state() const { return s_; }
   const LabelField& pressure_cells() const { return pcell_; }
+  // Curvature of the last step (empty unless σ > 0).
+  const Field& curvature() const { return kappa_; }
   const FaceMask& wet_faces() const { return mask_; }
   const PoissonOperator& pressure_operator() const { return op_; }
   double time() const { return s_.t; }
@@ -104,6 +111,7 @@ class FreeSurfaceFlow {
   LabelField known_, newly_;  // extrapolation scratch (face-located, reused for every family)
   Field next_;
   Field div_;  // net outflow of uⁿ per cell (m³/s)
+  Field kappa_, kappa_scratch_;  // interface curvature (1/m), only when σ > 0
   std::vector<Probe> probes_;
   std::vector<double> probe_t_;
   std::vector<std::vector<double>> probe_p_;
