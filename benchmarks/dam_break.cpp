@@ -85,6 +85,10 @@ int front_series(int n, double T_end, const std::string& path, const std::string
   }
   std::printf("a/%d: %d steps to T = %.3f in %.2f s; max volume error %.3e, min F_s %.3e, max F_s - F_b %.3e\n", n,
               db.steps(), s.T, bench::wall_seconds() - t0, worst_vol, worst_min, worst_exc);
+  std::printf("phases (wall s):");
+  for (int q = 0; q < static_cast<int>(FreeSurfacePhase::Count); ++q)
+    std::printf(" %s %.2f", free_surface_phase_name(static_cast<FreeSurfacePhase>(q)), db.phase_seconds()[static_cast<std::size_t>(q)]);
+  std::printf("\n");
   return 0;
 }
 
@@ -111,6 +115,14 @@ void table(double t_end, const std::string& solver) {
       std::printf("%8s %8.0f %8d %7d %10.3f %10.3f %10.3f %12.3e %12.1f %9.1f %8.2f\n", ("a/" + std::to_string(n)).c_str(),
                   cells, threads, steps, 1e3 * wall / steps, wall, cpu, cells * steps / wall, 1e9 * wall / (cells * steps),
                   bench::peak_rss_bytes() / 1048576.0, static_cast<double>(iters) / steps);
+      std::string br;
+      for (int q = 0; q < static_cast<int>(FreeSurfacePhase::Count); ++q) {
+        char b[64];
+        std::snprintf(b, sizeof b, " %s %.2f", free_surface_phase_name(static_cast<FreeSurfacePhase>(q)),
+                      db.phase_seconds()[static_cast<std::size_t>(q)]);
+        br += b;
+      }
+      std::printf("%8s phases (wall s):%s\n", "", br.c_str());
       std::fflush(stdout);
     }
   }

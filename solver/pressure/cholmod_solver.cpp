@@ -9,21 +9,35 @@
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 namespace sl {
 
-// CHOLMOD's C interface directly (supernodal LLᵀ, AMD/METIS ordering chosen by CHOLMOD).
+// CHOLMOD's C interface directly (supernodal LLᵀ, AMD/METIS ordering chosen by CHOLMOD). The
+// symbolic analysis is kept while the matrix pattern stays the same (a multigrid coarsest level
+// changes only when the free surface crosses a coarse cell), and the solve reuses its dense
+// work arrays (cholmod_solve2): the multigrid cycle solves the coarsest level many times per
+// factorisation.
 struct SparseCholesky::Impl {
   cholmod_common cc{};
   cholmod_factor* L = nullptr;
+  cholmod_dense *X = nullptr, *Y = nullptr, *E = nullptr;
+  std::vector<int> rows, cols;  // pattern of the current analysis
+  int n = -1;
   Impl() {
     cholmod_start(&cc);
     cc.supernodal = CHOLMOD_SUPERNODAL;
     cc.print = 0;
   }
   ~Impl() {
-    if (L) cholmod_free_factor(&L, &cc);
+    release();
     cholmod_finish(&cc);
+  }
+  void release() {
+    if (L) cholmod_free_factor(&L, &cc);
+    if (X) cholmod_free_dense(&X, &cc);
+    if (Y) cholmod_free_dense(&Y, &cc);
+    if (E) cholmod_free_dense(&E, &cc);
   }
 };
 
@@ -35,7 +49,11 @@ bool SparseCholesky::ok() const { return impl_->L != nullptr && impl_->cc.status
 void SparseCholesky::factor(int n, const std::vector<int>& rows, const std::vector<int>& cols, const std::vector<double>& vals) {
   n_ = n;
   cholmod_common* cc = &impl_->cc;
-  if (impl_->L) cholmod_free_factor(&impl_->L, cc);
+  const bool same_pattern = impl_->L != nullptr && impl_->n == n && impl_->rows == rows && impl_->cols == cols;
+  if (!same_pattern) {
+    impl_->release();
+    impl_->n = -1;
+  }
   if (n == 0) return;
   const std::size_t nnz = vals.size();
   cholmod_triplet* T = cholmod_allocate_triplet(static_cast<std::size_t>(n), static_cast<std::size_t>(n), nnz, -1, CHOLMOD_REAL, cc);
@@ -47,10 +65,19 @@ void SparseCholesky::factor(int n, const std::vector<int>& rows, const std::vect
   cholmod_sparse* M = cholmod_triplet_to_sparse(T, nnz, cc);
   cholmod_free_triplet(&T, cc);
   if (!M) throw std::runtime_error("CHOLMOD: out of memory (matrix)");
-  impl_->L = cholmod_analyze(M, cc);
+  if (!same_pattern) {
+    impl_->L = cholmod_analyze(M, cc);
+    impl_->rows = rows;
+    impl_->cols = cols;
+    impl_->n = n;
+  }
   const bool ok = impl_->L && cholmod_factorize(M, impl_->L, cc) && cc->status == CHOLMOD_OK;
   cholmod_free_sparse(&M, cc);
-  if (!ok) throw std::runtime_error("CHOLMOD: factorisation failed (matrix not SPD?)");
+  if (!ok) {
+    impl_->release();
+    impl_->n = -1;
+    throw std::runtime_error("CHOLMOD: factorisation failed (matrix not SPD?)");
+  }
 }
 
 void SparseCholesky::solve(const double* b, double* x) const {
@@ -64,10 +91,9 @@ void SparseCholesky::solve(const double* b, double* x) const {
   B.x = const_cast<double*>(b);
   B.xtype = CHOLMOD_REAL;
   B.dtype = CHOLMOD_DOUBLE;
-  cholmod_dense* X = cholmod_solve(CHOLMOD_A, impl_->L, &B, cc);
-  if (!X) throw std::runtime_error("CHOLMOD: solve failed");
-  std::memcpy(x, X->x, static_cast<std::size_t>(n_) * sizeof(double));
-  cholmod_free_dense(&X, cc);
+  if (!cholmod_solve2(CHOLMOD_A, impl_->L, &B, nullptr, &impl_->X, nullptr, &impl_->Y, &impl_->E, cc) || !impl_->X)
+    throw std::runtime_error("CHOLMOD: solve failed");
+  std::memcpy(x, impl_->X->x, static_cast<std::size_t>(n_) * sizeof(double));
 }
 
 void CholmodSolver::setup(const PoissonOperator& A) {

@@ -62,6 +62,18 @@ void wrap_level(const std::array<int, 3>& n, const std::array<bool, 3>& per, std
 
 }  // namespace
 
+// The 2D layout without x ghosts applies to grids of one x cell with no periodic direction
+// whose x coefficients all vanish (walls on both x sides).
+bool MgPcg::compact_layout_possible(const PoissonOperator& A) const {
+  if (!mo_.compact_2d) return false;
+  const Grid& g = *A.grid;
+  if (g.nx() != 1 || g.x().periodic() || g.y().periodic() || g.z().periodic()) return false;
+  const double* CX = A.cx.data();
+  for (std::size_t c = 0; c < g.size(); ++c)
+    if (CX[c] != 0.0) return false;
+  return true;
+}
+
 void MgPcg::exchange(const Level& L, double* a) const {
   if (!(L.periodic[0] || L.periodic[1] || L.periodic[2])) return;
   if (L.fx) {
@@ -85,13 +97,51 @@ void MgPcg::setup(const PoissonOperator& A) {
     L0.periodic[static_cast<std::size_t>(d)] = g.axis(d).periodic();
     L0.h[static_cast<std::size_t>(d)] = (g.axis(d).hi() - g.axis(d).lo()) / g.n(d);
   }
-  L0.sy = static_cast<std::ptrdiff_t>(g.stride(1));
-  L0.sz = static_cast<std::ptrdiff_t>(g.stride(2));
-  L0.off = static_cast<std::ptrdiff_t>(g.idx(0, 0, 0));
-  L0.size = g.size();
-  L0.cx = A.cx.data(), L0.cy = A.cy.data(), L0.cz = A.cz.data(), L0.dd = A.dirichlet.data(), L0.act = A.active.data();
-  if (!spare_.empty()) L0.s_idg = std::move(spare_[0].s_idg);
+  if (!spare_.empty()) {
+    Level& S = spare_[0];
+    L0.s_idg = std::move(S.s_idg);
+    L0.s_cx = std::move(S.s_cx), L0.s_cy = std::move(S.s_cy), L0.s_cz = std::move(S.s_cz), L0.s_dd = std::move(S.s_dd);
+    L0.s_x = std::move(S.s_x), L0.s_b = std::move(S.s_b), L0.s_act = std::move(S.s_act);
+  }
+  compact_ = compact_layout_possible(A);
+  if (compact_) {
+    // 2D: the grid stores 2 ghost cells on either side of the single x cell (5 values a row of
+    // 1); the hierarchy keeps its own copy without x ghosts (row stride 1 in y), a fifth of the
+    // memory traffic per sweep. The x coefficients are 0 (walls), so the kernels' x terms read
+    // y neighbours times 0.
+    const int n1 = g.ny(), n2 = g.nz();
+    L0.sy = 1;
+    L0.sz = n1 + 2;
+    L0.off = L0.sy + L0.sz;
+    L0.size = static_cast<std::size_t>(L0.sz) * static_cast<std::size_t>(n2 + 2);
+    L0.s_cx.assign(L0.size, 0.0), L0.s_cy.assign(L0.size, 0.0), L0.s_cz.assign(L0.size, 0.0), L0.s_dd.assign(L0.size, 0.0);
+    L0.s_x.assign(L0.size, 0.0), L0.s_b.assign(L0.size, 0.0);
+    L0.s_act.assign(L0.size, 0);
+    const double *CY = A.cy.data(), *CZ = A.cz.data(), *DD = A.dirichlet.data();
+    const std::uint8_t* ACT = A.active.data();
+    const bool par = static_cast<double>(n1) * n2 > kParallelCells;
+#pragma omp parallel for schedule(static) if (par)
+    for (int k = -1; k <= n2; ++k)
+      for (int j = -1; j <= n1; ++j) {
+        const std::size_t c = L0.idx(0, j, k);
+        const std::size_t f = g.idx(0, j, k);
+        L0.s_cy[c] = CY[f], L0.s_cz[c] = CZ[f], L0.s_dd[c] = DD[f], L0.s_act[c] = ACT[f];
+      }
+    L0.cx = L0.s_cx.data(), L0.cy = L0.s_cy.data(), L0.cz = L0.s_cz.data(), L0.dd = L0.s_dd.data(), L0.act = L0.s_act.data();
+    L0.x = L0.s_x.data(), L0.b = L0.s_b.data();
+  } else {
+    L0.sy = static_cast<std::ptrdiff_t>(g.stride(1));
+    L0.sz = static_cast<std::ptrdiff_t>(g.stride(2));
+    L0.off = static_cast<std::ptrdiff_t>(g.idx(0, 0, 0));
+    L0.size = g.size();
+    L0.cx = A.cx.data(), L0.cy = A.cy.data(), L0.cz = A.cz.data(), L0.dd = A.dirichlet.data(), L0.act = A.active.data();
+  }
   lv_.push_back(std::move(L0));
+  if (compact_) {  // vector moves keep their buffers, but re-point to be safe
+    Level& B = lv_.back();
+    B.cx = B.s_cx.data(), B.cy = B.s_cy.data(), B.cz = B.s_cz.data(), B.dd = B.s_dd.data(), B.act = B.s_act.data();
+    B.x = B.s_x.data(), B.b = B.s_b.data();
+  }
   for (;;) {
     Level& F = lv_.back();
     const std::size_t cells = static_cast<std::size_t>(F.n[0]) * static_cast<std::size_t>(F.n[1]) * static_cast<std::size_t>(F.n[2]);
@@ -174,9 +224,15 @@ void MgPcg::build_coarse(std::size_t l) {
       C.h[d] = F.h[d] * (F.coarsen[d] ? 2.0 : 1.0);
       C.periodic[d] = F.periodic[d];
     }
-    C.sy = C.n[0] + 2;
-    C.sz = C.sy * (C.n[1] + 2);
-    C.off = 1 + C.sy + C.sz;
+    if (compact_) {  // no x ghosts (see setup)
+      C.sy = 1;
+      C.sz = C.n[1] + 2;
+      C.off = C.sy + C.sz;
+    } else {
+      C.sy = C.n[0] + 2;
+      C.sz = C.sy * (C.n[1] + 2);
+      C.off = 1 + C.sy + C.sz;
+    }
     C.size = static_cast<std::size_t>(C.sz) * static_cast<std::size_t>(C.n[2] + 2);
     C.s_cx.assign(C.size, 0.0), C.s_cy.assign(C.size, 0.0), C.s_cz.assign(C.size, 0.0), C.s_dd.assign(C.size, 0.0);
     C.s_x.assign(C.size, 0.0), C.s_b.assign(C.size, 0.0);
@@ -549,6 +605,21 @@ void MgPcg::vcycle(std::size_t l, bool zero_guess) {
 void MgPcg::apply_preconditioner(const Field& r, Field& z) {
   if (lv_.empty()) throw std::logic_error("MgPcg: setup() first");
   Level& L0 = lv_[0];
+  if (compact_) {
+    const Grid& g = *op_->grid;
+    const int n1 = g.ny(), n2 = g.nz();
+    const bool par = static_cast<double>(n1) * n2 > kParallelCells;
+    const double* R = r.data();
+#pragma omp parallel for schedule(static) if (par)
+    for (int k = 0; k < n2; ++k)
+      for (int j = 0; j < n1; ++j) L0.b[L0.idx(0, j, k)] = R[g.idx(0, j, k)];
+    vcycle(0, true);
+    double* Z = z.data();
+#pragma omp parallel for schedule(static) if (par)
+    for (int k = 0; k < n2; ++k)
+      for (int j = 0; j < n1; ++j) Z[g.idx(0, j, k)] = L0.x[L0.idx(0, j, k)];
+    return;
+  }
   L0.b = const_cast<double*>(r.data());  // only read
   L0.x = z.data();
   L0.fx = &z;
@@ -665,6 +736,7 @@ double MgPcg::memory_bytes() const {
   double b = 4.0 * static_cast<double>(r_.size()) * sizeof(double);
   for (std::size_t l = 1; l < lv_.size(); ++l) b += static_cast<double>(lv_[l].size) * (6 * sizeof(double) + 1);
   for (const Level& L : lv_) b += static_cast<double>(L.s_idg.size()) * sizeof(double);  // inverse diagonals
+  if (compact_ && !lv_.empty()) b += static_cast<double>(lv_[0].size) * (6 * sizeof(double) + 1);  // 2D copy of level 0
   return b;
 }
 

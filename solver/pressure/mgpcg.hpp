@@ -18,6 +18,7 @@ struct MgOptions {
   std::size_t coarsest_cells = 3000;  // stop coarsening at or below this many cells
   int gamma = 2;                 // coarse cycles per level: 1 V-cycle, 2 W-cycle (default)
   bool fused_sweeps = true;      // one pass per red-black sweep (else two half-sweeps; same result)
+  bool compact_2d = true;        // 2D grids: the hierarchy without x ghost cells (same result)
   double anisotropy_limit = 1.5;  // halve d only if limit · h_d ≤ max h (else all when none is)
 };
 
@@ -59,6 +60,7 @@ class MgPcg final : public PressureSolver {
       return static_cast<std::size_t>(off + i + sy * j + sz * k);
     }
   };
+  bool compact_layout_possible(const PoissonOperator& A) const;
   void build_coarse(std::size_t l);
   static void compute_inverse_diagonal(Level& L);
   void setup_coarsest();
@@ -73,6 +75,7 @@ class MgPcg final : public PressureSolver {
 
   MgOptions mo_;
   const PoissonOperator* op_ = nullptr;
+  bool compact_ = false;  // level 0 is a copy without x ghosts (2D)
   std::vector<Level> lv_;
   std::vector<Level> spare_;  // the previous hierarchy during setup (buffer reuse)
   SparseCholesky coarse_;

@@ -69,6 +69,7 @@ DamBreakSample DamBreak::step() {
   const double dt = std::min(flow_->cfl_dt(opt_.cfl), dt_max_);
   const FreeSurfaceStats st = flow_->step(dt);
   ++steps_;
+  for (std::size_t q = 0; q < phase_total_.size(); ++q) phase_total_[q] += st.phase_seconds[q];
   last_iterations_ = st.pressure.iterations;
   last_dt_ = dt;
   DamBreakSample s;

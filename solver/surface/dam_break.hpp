@@ -51,6 +51,8 @@ class DamBreak {
   const DamBreakOptions& options() const { return opt_; }
   double time() const { return flow_->time(); }
   int steps() const { return steps_; }
+  // Wall time per step phase summed over the steps so far (s).
+  const std::array<double, static_cast<std::size_t>(FreeSurfacePhase::Count)>& phase_seconds() const { return phase_total_; }
 
  private:
   DamBreakOptions opt_;
@@ -60,6 +62,7 @@ class DamBreak {
   std::unique_ptr<FreeSurfaceFlow> flow_;
   double V0_ = 0.0, dt_max_ = 0.0;
   int steps_ = 0, last_iterations_ = 0;
+  std::array<double, static_cast<std::size_t>(FreeSurfacePhase::Count)> phase_total_{};
   double last_dt_ = 0.0;
 };
 

@@ -6,10 +6,18 @@
 
 #include "solver/flow/momentum_kernels.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
 namespace sl {
+
+const char* free_surface_phase_name(FreeSurfacePhase p) {
+  static const char* names[] = {"labels", "momentum", "operator", "setup", "solve", "correct", "extrapolate", "advect", "diagnostics"};
+  const int i = static_cast<int>(p);
+  return i >= 0 && i < static_cast<int>(FreeSurfacePhase::Count) ? names[i] : "?";
+}
 
 namespace {
 
@@ -245,10 +253,20 @@ void FreeSurfaceFlow::extrapolate() {
 FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
   FreeSurfaceStats st;
   st.dt = dt;
+  // wall time per phase (FreeSurfaceStats::phase_seconds)
+  int cur = -1;
+  double t_mark = omp_get_wtime();
+  auto phase = [&](FreeSurfacePhase next) {
+    const double now = omp_get_wtime();
+    if (cur >= 0) st.phase_seconds[static_cast<std::size_t>(cur)] += now - t_mark;
+    cur = static_cast<int>(next);
+    t_mark = now;
+  };
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
   const double rho = fluid_.rho, p0 = opt_.p0;
   // 1. pressure cells, wet faces (FF, FS, SS and the ghost-fluid SE faces), θ; the interface
   // pressure p0 + σκ
+  phase(FreeSurfacePhase::Labels);
   classify();
   const bool tension = opt_.sigma > 0.0;
   if (tension) {
@@ -261,10 +279,12 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
   const double sigma = opt_.sigma;
   auto p_interface = [&](std::size_t c) { return tension ? p0 + sigma * kappa_[c] : p0; };
   // 2. momentum: ũ = uⁿ + δt Rⁿ on the wet faces (3.11)
+  phase(FreeSurfacePhase::Momentum);
   apply_bc();
   predict_velocity(g_, comm_, ap_, s_, fluid_, opt_.momentum, mask_, dt, star_);
   if (opt_.advective_form && opt_.momentum.convect) to_advective_form(dt);
   // 3. D_h^F G_h p = D_h ũ/δt with p = p0 at the interface: c_f/θ on the diagonal, c_f/θ·p0 in b
+  phase(FreeSurfacePhase::Operator);
   assemble_pressure_operator(g_, comm_, ap_, op_);
   op_.dirichlet.fill(0.0);
   src_.fill(0.0);
@@ -304,11 +324,14 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
       }
   op_.finalize();
   build_pressure_rhs(op_, ap_, star_, dt, rho, rhs_, &src_);
+  phase(FreeSurfacePhase::Setup);
   solver_->setup(op_);
+  phase(FreeSurfacePhase::Solve);
   st.pressure = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
   st.unknowns = unknowns;
   st.dirichlet_faces = nd;
   // 4. uⁿ⁺¹ = ũ − (δt/ρ) G p (3.17); across a Dirichlet face p_ghost − p_W = (p0 − p_W)/θ
+  phase(FreeSurfacePhase::Correct);
   correct_velocity(op_, mask_, s_.p, dt, rho, star_, s_);
   for (int d = 0; d < 3; ++d) {
     Field& q = s_.vel(d);
@@ -344,16 +367,20 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
       for (int i = 0; i < nx; ++i)
         if (!op_.active(i, j, k)) s_.p(i, j, k) = p0;
   // 5. velocities of the dry faces next to the water
+  phase(FreeSurfacePhase::Extrapolate);
   extrapolate();
   apply_bc();
   // 6. F_s by conservative geometric advection with uⁿ⁺¹, then labels
+  phase(FreeSurfacePhase::Advect);
   advect(g_, comm_, ap_, s_.u, s_.v, s_.w, dt, vof_);
   relabel(g_, ap_, vof_);
   st.vof = vof_.stats;
+  phase(FreeSurfacePhase::Diagnostics);
   st.volume = water_volume(g_, comm_, vof_);
   st.min_Fs = min_fraction(g_, comm_, vof_);
   st.max_excess = max_excess(g_, comm_, ap_, vof_);
   record_probes();
+  phase(FreeSurfacePhase::Count);
   return st;
 }
 

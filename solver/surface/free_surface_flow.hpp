@@ -12,6 +12,7 @@
 #include "solver/surface/curvature.hpp"
 #include "solver/surface/vof.hpp"
 
+#include <array>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,7 +42,23 @@ struct Probe {
   Vec3 x = Vec3::Zero();
 };
 
+// The phases of a step, in order (Figure 3.5), for the timing breakdown.
+enum class FreeSurfacePhase : int {
+  Labels,       // pressure cells, wet faces, θ, curvature
+  Momentum,     // boundary values, predictor ũ (3.11), advective form
+  Operator,     // pressure operator with the free-surface Dirichlet terms, right-hand side
+  Setup,        // pressure solver setup (multigrid hierarchy, factorisation)
+  Solve,        // pressure solve (3.18)
+  Correct,      // velocity correction (3.17), divergence check
+  Extrapolate,  // velocities of dry faces next to the water, boundary values
+  Advect,       // VOF advection and labels
+  Diagnostics,  // volume, bounds, probes
+  Count
+};
+const char* free_surface_phase_name(FreeSurfacePhase p);
+
 struct FreeSurfaceStats {
+  std::array<double, static_cast<std::size_t>(FreeSurfacePhase::Count)> phase_seconds{};  // wall time per phase
   SolveStats pressure;
   double dt = 0.0;
   double volume = 0.0;         // Σ F_s V after the step (m³)

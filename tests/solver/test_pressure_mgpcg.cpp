@@ -171,6 +171,40 @@ TEST(PressureMgpcg, FusedSweepBitwiseEqualsHalfSweeps) {
   omp_set_num_threads(saved);
 }
 
+// 2D grids: the hierarchy's copy without x ghosts (MgOptions::compact_2d) is a change of
+// storage only: the preconditioner and the solution are bitwise those of the grid layout.
+TEST(PressureMgpcg, Compact2dLayoutBitwiseEqualsGridLayout) {
+  auto pr = ptest::make_tank_problem(1, 240, 88, 0.01, 0.01, 0.01);  // the a/20 dam-break size
+  Field z1(pr->grid, Where::Cell, "z1"), z2(pr->grid, Where::Cell, "z2");
+  MgOptions a, b;
+  b.compact_2d = false;
+  a.coarsest_cells = b.coarsest_cells = 64;
+  MgPcg ma(a), mb(b);
+  ma.setup(pr->op);
+  mb.setup(pr->op);
+  const int saved = omp_get_max_threads();
+  for (int t = 1; t <= 2; ++t) {
+    omp_set_num_threads(t);
+    ma.apply_preconditioner(pr->rhs, z1);
+    mb.apply_preconditioner(pr->rhs, z2);
+    double maxdiff = 0.0, zmax = 0.0;
+    for (std::size_t c = 0; c < z1.size(); ++c) {
+      maxdiff = std::max(maxdiff, std::abs(z1[c] - z2[c]));
+      zmax = std::max(zmax, std::abs(z1[c]));
+    }
+    EXPECT_GT(zmax, 0.0);
+    EXPECT_EQ(maxdiff, 0.0) << t << " threads";
+    Field p1(pr->grid, Where::Cell, "p1"), p2(pr->grid, Where::Cell, "p2");
+    const SolveStats s1 = ma.solve(pr->op, pr->rhs, p1, {1e-10, 200}), s2 = mb.solve(pr->op, pr->rhs, p2, {1e-10, 200});
+    EXPECT_TRUE(s1.converged);
+    EXPECT_EQ(s1.iterations, s2.iterations);
+    double pd = 0.0;
+    for (std::size_t c = 0; c < p1.size(); ++c) pd = std::max(pd, std::abs(p1[c] - p2[c]));
+    EXPECT_EQ(pd, 0.0) << t << " threads";
+  }
+  omp_set_num_threads(saved);
+}
+
 int tank_iterations(int nx, int ny, int nz, double hx, double hy, double hz, int* levels = nullptr) {
   auto pr = ptest::make_tank_problem(nx, ny, nz, hx, hy, hz);
   auto mg = make_pressure_solver("mgpcg");
