@@ -186,9 +186,18 @@ void FreeSurfaceFlow::extrapolate() {
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
   const double minFb = vof_.opt.min_Fb;
   const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
+  // 2D with x walls: u is 0 on both x faces of every cell (no wet x face to extrapolate from)
+  const bool skip_x = g_.is_2d() && !g_.x().periodic();
   for (int d = 0; d < 3; ++d) {
     Field& q = s_.vel(d);
     const LabelField& md = mask_.at(d);
+    if (d == 0 && skip_x) {
+#pragma omp parallel for collapse(2)
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i <= last_face(g_, 0); ++i) q(i, j, k) = 0.0;
+      continue;
+    }
     if (known_.size() != g_.size()) {
       known_ = LabelField(g_, where_of(d), "known", 0);
       newly_ = LabelField(g_, where_of(d), "newly", 0);
