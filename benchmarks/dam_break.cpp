@@ -6,12 +6,16 @@
 //   bench_dam_break [t_end=0.3] [solver=mgpcg]          the benchmark table
 //   bench_dam_break front <cells_per_a> <T_end> <out.csv> [solver] [nx]
 //                                                       the front series Z(T) (validation)
-// Measured 2026-12-13 (AMD EPYC, 2 cores shared with ~6 other jobs, load ≈ 8, so wall times are
-// 2–5× the CPU times; OMP_WAIT_POLICY=PASSIVE), mgpcg, to t = 0.3 s:
-//   grid  cells  steps  cpu s (1 thr / 2 thr)  wall s (1 / 2)  cpu ns/cell-step (1 thr)  iter  VmHWM
-//   a/10   5280    175   0.73 / 0.82            3.9 / 0.8       791                      7.9   15 MB
-//   a/20  21120    349   6.8  / 8.8             33  / 18        925                      8.5   41 MB
-//   a/40  84480    694   65.7 / 56.6            264 / 99        1121                     8.9   142 MB
+//   front mode, for studies: SL_THETA_MIN (ghost-fluid θ clamp), SL_FREE_SLIP=1 (free-slip
+//   walls), SL_REL_TOL (pressure tolerance) override the DamBreakOptions defaults.
+// Measured 2026-12-13 evening (AMD EPYC VM, 2 vCPUs, idle; mgpcg 1e-10; to t = 0.3 s); the
+// same commands vary by up to ±25 % between runs on this VM, so quote ranges:
+//   grid  cells  steps  wall s 1 thr / 2 thr   ns/cell-step 1 / 2   iter  VmHWM
+//   a/10   5280    175   0.48 / 0.57            520 / 622            7.9   15 MB
+//   a/20  21120    349   3.8  / 3.9 (3.3–4.5)   519 / 523            8.5   41 MB
+//   a/40  84480    694   33.0 / 24.1            562 / 411            8.9   140 MB
+// Per phase (a/20, 1 thread, s): solve 1.35, advect 0.73, operator 0.50, extrapolate 0.40,
+// momentum 0.32, setup 0.17, labels 0.15, correct 0.12.
 #include <omp.h>
 
 #include <time.h>
@@ -66,23 +70,6 @@ int front_series(int n, double T_end, const std::string& path, const std::string
                  s.iterations);
   }
   std::fclose(f);
-  if (std::getenv("SL_DEBUG_UMAX")) {
-    const Grid& g = db.grid();
-    const FreeSurfaceFlow& fl = db.flow();
-    for (int d = 1; d < 3; ++d) {
-      double m = 0; int jm = 0, km = 0;
-      for (int k = 0; k < g.nz(); ++k) for (int j = 0; j < g.ny(); ++j) {
-        const double q = std::abs(fl.state().vel(d)(0, j, k));
-        if (q > m) { m = q; jm = j; km = k; }
-      }
-      std::printf("max |q_%d| = %.3f at j=%d k=%d mask=%d\n", d, m, jm, km, fl.wet_faces().at(d)(0, jm, km));
-      for (int k = std::min(g.nz() - 1, km + 3); k >= std::max(0, km - 3); --k) {
-        for (int j = std::max(0, jm - 4); j <= std::min(g.ny() - 1, jm + 4); ++j)
-          std::printf(" %5.2f/%d/%6.2f", fl.vof().Fs(0, j, k), fl.pressure_cells()(0, j, k), fl.state().vel(d)(0, j, k));
-        std::printf("\n");
-      }
-    }
-  }
   std::printf("a/%d: %d steps to T = %.3f in %.2f s; max volume error %.3e, min F_s %.3e, max F_s - F_b %.3e\n", n,
               db.steps(), s.T, bench::wall_seconds() - t0, worst_vol, worst_min, worst_exc);
   std::printf("phases (wall s):");
