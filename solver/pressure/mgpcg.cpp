@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace sl {
 
@@ -24,13 +25,61 @@ namespace {
 constexpr double kParallelCells = 4096.0;
 double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) * n[1] * n[2]; }
 
+// The planes [k0, k1) of thread t of nt: contiguous slabs of about equal work (kw: prefix sums of
+// the per-plane work). Every kernel of a level uses the same slabs, so each thread keeps working
+// on the planes it touched last (in its own cache): with round-robin planes for some kernels and
+// slabs for others, small levels spent more time moving cache lines between the cores than
+// computing (2D, 21k cells: the 2-thread solve was slower than the 1-thread one).
+std::pair<int, int> slab_bounds(const std::vector<double>& kw, int nz, int t, int nt) {
+  auto split = [&](int q) {
+    if (q <= 0) return 0;
+    if (q >= nt) return nz;
+    const double target = kw.back() * q / nt;
+    return std::min(nz, static_cast<int>(std::lower_bound(kw.begin(), kw.end(), target) - kw.begin()));
+  };
+  return {split(t), split(t + 1)};
+}
+
+// Levels whose arrays are bigger than this stream from memory: there the planes go round-robin
+// (equal plane counts: every plane costs the same to stream, active or not), while smaller,
+// cache-resident levels use the work slabs (see slab_bounds).
+constexpr std::size_t kStreamingCells = std::size_t{1} << 18;
+
+inline int thread_count() {
+#ifdef _OPENMP
+  return omp_get_num_threads();
+#else
+  return 1;
+#endif
+}
+inline int thread_id() {
+#ifdef _OPENMP
+  return omp_get_thread_num();
+#else
+  return 0;
+#endif
+}
+
+// Inside a parallel region: f(k) for this thread's planes of a level with nz planes and work
+// prefix kw: round-robin when the level streams from memory, its work slab otherwise.
+template <class Fn>
+void for_my_planes(const std::vector<double>& kw, int nz, bool streaming, Fn&& f) {
+  const int t = thread_id(), nt = thread_count();
+  if (streaming) {
+    for (int k = t; k < nz; k += nt) f(k);
+  } else {
+    const auto [k0, k1] = slab_bounds(kw, nz, t, nt);
+    for (int k = k0; k < k1; ++k) f(k);
+  }
+}
+
 // Deterministic reduction over the interior of a level-0 field: per-(k) partials summed in
 // order, independent of the thread count.
 template <class RowFn>
-double slab_sum(int nz, RowFn&& row) {
+double slab_sum(const std::vector<double>& kw, int nz, bool streaming, RowFn&& row) {
   std::vector<double> part(static_cast<std::size_t>(nz), 0.0);
-#pragma omp parallel for schedule(static, 1)  // planes round-robin: balanced under a free surface
-  for (int k = 0; k < nz; ++k) part[static_cast<std::size_t>(k)] = row(k);
+#pragma omp parallel
+  for_my_planes(kw, nz, streaming, [&](int k) { part[static_cast<std::size_t>(k)] = row(k); });
   double s = 0.0;
   for (double v : part) s += v;
   return s;
@@ -465,19 +514,8 @@ void MgPcg::smooth_sweep(const Level& L, int first, bool zero_guess) {
   const bool par = cells_of(L.n) > kParallelCells;
 #pragma omp parallel if (par)
   {
-#ifdef _OPENMP
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-#else
-    const int nt = 1, t = 0;
-#endif
     // slab [k0, k1) of about 1/nt of the work (any split gives the same result)
-    auto split = [&](int q) {
-      if (q <= 0) return 0;
-      if (q >= nt) return nz;
-      const double target = L.kw.back() * q / nt;
-      return static_cast<int>(std::lower_bound(L.kw.begin(), L.kw.end(), target) - L.kw.begin());
-    };
-    const int k0 = std::min(split(t), nz), k1 = std::min(split(t + 1), nz);
+    const auto [k0, k1] = slab_bounds(L.kw, nz, thread_id(), thread_count());
     for (int k = k0; k < k1; ++k) {
       relax_plane(L, k, first, zero_guess);
       if (k - 1 > k0) relax_plane(L, k - 1, second, false);
@@ -505,9 +543,20 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
     return B[c] - (CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
                    CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc);
   };
+  // this thread's coarse planes: round-robin for a streaming level, else those whose first child
+  // plane is in its fine slab
+  const bool streaming = F.size > kStreamingCells;
+  auto for_coarse_planes = [&](auto&& f) {
+    if (streaming) {
+      for (int K = thread_id(); K < C.n[2]; K += thread_count()) f(K);
+      return;
+    }
+    const auto [k0, k1] = slab_bounds(F.kw, F.n[2], thread_id(), thread_count());
+    for (int K = (k0 + c2) >> c2; K < ((k1 + c2) >> c2); ++K) f(K);
+  };
   if (n0 == 1) {  // 2D: coarse cell by coarse cell (rows of one cell would cost more than the work)
-#pragma omp parallel for schedule(static, 1) if (par)
-    for (int K = 0; K < C.n[2]; ++K) {
+#pragma omp parallel if (par)
+    for_coarse_planes([&](int K) {
       const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
       for (int J = 0; J < C.n[1]; ++J) {
         const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
@@ -519,7 +568,7 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
           }
         BC[C.idx(0, J, K)] = s;
       }
-    }
+    });
     return;
   }
   // Row by row: the fine residual of a whole row (a streaming, vectorisable pass) goes into a
@@ -530,8 +579,7 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
     thread_local std::vector<double> scratch;
     if (scratch.size() < static_cast<std::size_t>(n0)) scratch.resize(static_cast<std::size_t>(n0));
     double* r = scratch.data();
-#pragma omp for schedule(static, 1)  // planes round-robin: balanced under a free surface
-    for (int K = 0; K < C.n[2]; ++K) {
+    for_coarse_planes([&](int K) {
       const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
       for (int J = 0; J < C.n[1]; ++J) {
         const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
@@ -559,7 +607,7 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
             }
           }
       }
-    }
+    });
   }
 }
 
@@ -570,14 +618,15 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   double* X = F.x;
   const std::uint8_t* act = F.act;
   const bool par = cells_of(F.n) > kParallelCells;
-#pragma omp parallel for schedule(static, 1) if (par)
-  for (int k = 0; k < F.n[2]; ++k)
+#pragma omp parallel if (par)
+  for_my_planes(F.kw, F.n[2], F.size > kStreamingCells, [&](int k) {
     for (int j = 0; j < F.n[1]; ++j) {
       const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
       const std::ptrdiff_t crow = C.off + C.sy * (j >> c1) + C.sz * (k >> c2);
       for (int i = 0; i < F.n[0]; ++i)
         if (act[row + i]) X[row + i] += XC[crow + (i >> c0)];
     }
+  });
 }
 
 void MgPcg::vcycle(std::size_t l, bool zero_guess) {
@@ -610,14 +659,17 @@ void MgPcg::apply_preconditioner(const Field& r, Field& z) {
     const int n1 = g.ny(), n2 = g.nz();
     const bool par = static_cast<double>(n1) * n2 > kParallelCells;
     const double* R = r.data();
-#pragma omp parallel for schedule(static) if (par)
-    for (int k = 0; k < n2; ++k)
+    const bool streaming = L0.size > kStreamingCells;
+#pragma omp parallel if (par)
+    for_my_planes(L0.kw, n2, streaming, [&](int k) {
       for (int j = 0; j < n1; ++j) L0.b[L0.idx(0, j, k)] = R[g.idx(0, j, k)];
+    });
     vcycle(0, true);
     double* Z = z.data();
-#pragma omp parallel for schedule(static) if (par)
-    for (int k = 0; k < n2; ++k)
+#pragma omp parallel if (par)
+    for_my_planes(L0.kw, n2, streaming, [&](int k) {
       for (int j = 0; j < n1; ++j) Z[g.idx(0, j, k)] = L0.x[L0.idx(0, j, k)];
+    });
     return;
   }
   L0.b = const_cast<double*>(r.data());  // only read
@@ -646,6 +698,8 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   const double *CX = A.cx.data(), *CY = A.cy.data(), *CZ = A.cz.data(), *DD = A.dirichlet.data();
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
   auto row0 = [&](int j, int k) { return static_cast<std::ptrdiff_t>(g.idx(0, j, k)); };
+  // the CG vectors live on the grid (with its ghosts): they stream unless the grid is small
+  const bool cg_streaming = g.size() > kStreamingCells;
   double rnorm = A.residual(p, b, r_);
   auto precondition = [&] {
     apply_preconditioner(r_, z_);
@@ -663,7 +717,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     while (it < opt.max_iterations) {
       // q = A d and d·q in one pass (per-slab partials in slab order, as A.dot)
       op_->comm->exchange_periodic(d_);
-      const double dq = slab_sum(nz, [&](int k) {
+      const double dq = slab_sum(lv_[0].kw, nz, cg_streaming, [&](int k) {
         double s = 0.0;
         for (int j = 0; j < ny; ++j) {
           const std::ptrdiff_t row = row0(j, k);
@@ -680,7 +734,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
         return s;
       });
       const double alpha = rz / dq;
-      const double rr = slab_sum(nz, [&](int k) {
+      const double rr = slab_sum(lv_[0].kw, nz, cg_streaming, [&](int k) {
         double s = 0.0;
         for (int j = 0; j < ny; ++j) {
           const std::ptrdiff_t row = row0(j, k);
@@ -701,12 +755,13 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       const double rz_new = A.dot(r_, z_);
       const double beta = rz_new / rz;
       rz = rz_new;
-#pragma omp parallel for schedule(static, 1)
-      for (int k = 0; k < nz; ++k)
+#pragma omp parallel
+      for_my_planes(lv_[0].kw, nz, cg_streaming, [&](int k) {
         for (int j = 0; j < ny; ++j) {
           const std::ptrdiff_t row = row0(j, k);
           for (int i = 0; i < nx; ++i) D[row + i] = Z[row + i] + beta * D[row + i];
         }
+      });
     }
   }
   rnorm = A.residual(p, b, q_);  // true residual
