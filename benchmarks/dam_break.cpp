@@ -3,7 +3,7 @@
 // peak memory (VmHWM) at a/10, a/20, a/40 with 1 and 2 OpenMP threads, to t = 0.3 s; also the
 // process CPU time and the mean pressure iterations per step.
 // Usage:
-//   bench_dam_break [t_end=0.3] [solver=mgpcg]          the benchmark table
+//   bench_dam_break [t_end=0.3] [solver=mgpcg] [reps=3]  the benchmark table (best of reps)
 //   bench_dam_break front <cells_per_a> <T_end> <out.csv> [solver] [nx]
 //                                                       the front series Z(T) (validation)
 //   front mode, for studies: SL_THETA_MIN (ghost-fluid θ clamp), SL_FREE_SLIP=1 (free-slip
@@ -20,6 +20,9 @@
 
 #include <time.h>
 
+#include <algorithm>
+#include <array>
+#include <vector>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -79,34 +82,62 @@ int front_series(int n, double T_end, const std::string& path, const std::string
   return 0;
 }
 
-void table(double t_end, const std::string& solver) {
+struct RunResult {
+  double wall = 0, cpu = 0, cells = 0, rss = 0, iters = 0;
+  int steps = 0;
+  std::array<double, static_cast<std::size_t>(FreeSurfacePhase::Count)> phases{};
+};
+
+RunResult run_once(int n, int threads, double t_end, const std::string& solver) {
+  omp_set_num_threads(threads);
+  bench::reset_peak_rss();
+  DamBreakOptions o;
+  o.cells_per_a = n;
+  o.pressure_solver = solver;
+  DamBreak db(o);
+  RunResult r;
+  r.cells = static_cast<double>(db.grid().cells());
+  const double t0 = bench::wall_seconds(), c0 = cpu_seconds();
+  long iters = 0;
+  while (db.time() < t_end) iters += db.step().iterations;
+  r.wall = bench::wall_seconds() - t0;
+  r.cpu = cpu_seconds() - c0;
+  r.steps = db.steps();
+  r.iters = static_cast<double>(iters) / r.steps;
+  r.rss = bench::peak_rss_bytes() / 1048576.0;
+  r.phases = db.phase_seconds();
+  return r;
+}
+
+// Each grid runs `reps` times with 1 and 2 threads alternating (a slow phase of the shared
+// virtual machine then hits both); the row shows the fastest run, "all" lists every wall time.
+void table(double t_end, const std::string& solver, int reps) {
   std::printf("%s\n", bench::machine_description().c_str());
-  std::printf("dam break (Martin & Moyce), tank 12a x 4.4a, CFL 0.5, to t = %.2f s, pressure solver %s\n", t_end,
-              solver.c_str());
-  std::printf("%8s %8s %8s %7s %10s %10s %10s %12s %12s %9s %8s\n", "grid", "cells", "threads", "steps", "ms/step",
-              "wall s", "cpu s", "cells/s", "ns/cell-step", "VmHWM MB", "iter");
+  std::printf("dam break (Martin & Moyce), tank 12a x 4.4a, CFL 0.5, to t = %.2f s, pressure solver %s, best of %d\n", t_end,
+              solver.c_str(), reps);
+  std::printf("%8s %8s %8s %7s %10s %10s %10s %12s %12s %9s %8s  %s\n", "grid", "cells", "threads", "steps", "ms/step",
+              "wall s", "cpu s", "cells/s", "ns/cell-step", "VmHWM MB", "iter", "all wall s");
   for (int n : {10, 20, 40}) {
+    std::vector<RunResult> res[3];
+    for (int k = 0; k < reps; ++k)
+      for (int threads : {1, 2}) res[threads].push_back(run_once(n, threads, t_end, solver));
     for (int threads : {1, 2}) {
-      omp_set_num_threads(threads);
-      bench::reset_peak_rss();
-      DamBreakOptions o;
-      o.cells_per_a = n;
-      o.pressure_solver = solver;
-      DamBreak db(o);
-      const double cells = static_cast<double>(db.grid().cells());
-      const double t0 = bench::wall_seconds(), c0 = cpu_seconds();
-      long iters = 0;
-      while (db.time() < t_end) iters += db.step().iterations;
-      const double wall = bench::wall_seconds() - t0, cpu = cpu_seconds() - c0;
-      const int steps = db.steps();
-      std::printf("%8s %8.0f %8d %7d %10.3f %10.3f %10.3f %12.3e %12.1f %9.1f %8.2f\n", ("a/" + std::to_string(n)).c_str(),
-                  cells, threads, steps, 1e3 * wall / steps, wall, cpu, cells * steps / wall, 1e9 * wall / (cells * steps),
-                  bench::peak_rss_bytes() / 1048576.0, static_cast<double>(iters) / steps);
+      const auto& v = res[threads];
+      const RunResult& r = *std::min_element(v.begin(), v.end(), [](const RunResult& a, const RunResult& b) { return a.wall < b.wall; });
+      std::string all;
+      for (const RunResult& x : v) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%s%.2f", all.empty() ? "" : " ", x.wall);
+        all += b;
+      }
+      std::printf("%8s %8.0f %8d %7d %10.3f %10.3f %10.3f %12.3e %12.1f %9.1f %8.2f  %s\n", ("a/" + std::to_string(n)).c_str(),
+                  r.cells, threads, r.steps, 1e3 * r.wall / r.steps, r.wall, r.cpu, r.cells * r.steps / r.wall,
+                  1e9 * r.wall / (r.cells * r.steps), r.rss, r.iters, all.c_str());
       std::string br;
       for (int q = 0; q < static_cast<int>(FreeSurfacePhase::Count); ++q) {
         char b[64];
         std::snprintf(b, sizeof b, " %s %.2f", free_surface_phase_name(static_cast<FreeSurfacePhase>(q)),
-                      db.phase_seconds()[static_cast<std::size_t>(q)]);
+                      r.phases[static_cast<std::size_t>(q)]);
         br += b;
       }
       std::printf("%8s phases (wall s):%s\n", "", br.c_str());
@@ -126,6 +157,6 @@ int main(int argc, char** argv) {
     return front_series(std::atoi(argv[2]), std::atof(argv[3]), argv[4], argc > 5 ? argv[5] : "mgpcg",
                         argc > 6 ? std::atoi(argv[6]) : 1);
   }
-  table(argc > 1 ? std::atof(argv[1]) : 0.3, argc > 2 ? argv[2] : "mgpcg");
+  table(argc > 1 ? std::atof(argv[1]) : 0.3, argc > 2 ? argv[2] : "mgpcg", argc > 3 ? std::max(1, std::atoi(argv[3])) : 3);
   return 0;
 }

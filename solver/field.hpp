@@ -29,6 +29,14 @@ class BasicField {
   const Grid& grid() const { return *g_; }
   Where where() const { return where_; }
   const std::string& name() const { return name_; }
+  // Copy of another field's values (same grid and location), by all threads for big arrays.
+  void copy_values(const BasicField& o) {
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(a_.size());
+    T* p = a_.data();
+    const T* q = o.a_.data();
+#pragma omp parallel for schedule(static) if (n > 32768)
+    for (std::ptrdiff_t c = 0; c < n; ++c) p[c] = q[c];
+  }
   // Big arrays are filled by all threads (the per-step resets of labels and scratch).
   void fill(T v) {
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(a_.size());

@@ -94,7 +94,10 @@ void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, cons
   for (int d = 0; d < 3; ++d) {
     Field& qs = star.vel(d);
     const Field& qn = s.vel(d);
-    qs = qn;  // held faces and ghosts
+    if (qs.size() == qn.size())
+      qs.copy_values(qn);  // held faces and ghosts
+    else
+      qs = qn;
     const double gd = opt.gravity ? fluid.g[d] : 0.0;
     const double beta = opt.upwind_weight(), nu = fluid.nu;
     with_family(d, [&](auto D) {

@@ -117,6 +117,7 @@ bool MgPcg::compact_layout_possible(const PoissonOperator& A) const {
   if (!mo_.compact_2d) return false;
   const Grid& g = *A.grid;
   if (g.nx() != 1 || g.x().periodic() || g.y().periodic() || g.z().periodic()) return false;
+  if (A.singular()) return false;  // make_compatible works on grid fields
   const double* CX = A.cx.data();
   for (std::size_t c = 0; c < g.size(); ++c)
     if (CX[c] != 0.0) return false;
@@ -692,32 +693,103 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     return st;
   }
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  double* P = p.data();
-  double *R = r_.data(), *Z = z_.data(), *D = d_.data(), *Q = q_.data();
-  const std::uint8_t* act = A.active.data();
-  const double *CX = A.cx.data(), *CY = A.cy.data(), *CZ = A.cz.data(), *DD = A.dirichlet.data();
-  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
-  auto row0 = [&](int j, int k) { return static_cast<std::ptrdiff_t>(g.idx(0, j, k)); };
-  // the CG vectors live on the grid (with its ghosts): they stream unless the grid is small
-  const bool cg_streaming = g.size() > kStreamingCells;
-  double rnorm = A.residual(p, b, r_);
-  auto precondition = [&] {
-    apply_preconditioner(r_, z_);
-    if (sing) make_compatible(A, z_);
+  Level& L0 = lv_[0];
+  // The CG vectors and operator: on the grid, or (2D, compact_) in level 0's layout without x
+  // ghosts, where r and z are the cycle's own b and x (no copies per cycle). Same arithmetic in
+  // the same order either way.
+  const bool cmp = compact_;
+  double *P, *R, *Z, *D, *Q;
+  const double* B;
+  const std::uint8_t* act;
+  const double *CX, *CY, *CZ, *DD;
+  std::ptrdiff_t off, sy, sz;
+  std::size_t n_all;
+  const bool small_grid = static_cast<double>(ny) * nz <= kParallelCells;
+  if (cmp) {
+    n_all = L0.size;
+    c_p_.assign(n_all, 0.0), c_b_.assign(n_all, 0.0), c_d_.assign(n_all, 0.0), c_q_.assign(n_all, 0.0);
+    const double *Pg = p.data(), *Bg = b.data();
+#pragma omp parallel if (!small_grid)
+    for_my_planes(L0.kw, nz, false, [&](int k) {
+      for (int j = 0; j < ny; ++j) {
+        c_p_[L0.idx(0, j, k)] = Pg[g.idx(0, j, k)];
+        c_b_[L0.idx(0, j, k)] = Bg[g.idx(0, j, k)];
+      }
+    });
+    P = c_p_.data(), B = c_b_.data(), R = L0.b, Z = L0.x, D = c_d_.data(), Q = c_q_.data();
+    act = L0.act, CX = L0.cx, CY = L0.cy, CZ = L0.cz, DD = L0.dd;
+    off = L0.off, sy = L0.sy, sz = L0.sz;
+  } else {
+    n_all = g.size();
+    P = p.data(), B = b.data(), R = r_.data(), Z = z_.data(), D = d_.data(), Q = q_.data();
+    act = A.active.data(), CX = A.cx.data(), CY = A.cy.data(), CZ = A.cz.data(), DD = A.dirichlet.data();
+    off = static_cast<std::ptrdiff_t>(g.idx(0, 0, 0));
+    sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
+  }
+  auto row0 = [&](int j, int k) { return off + sy * j + sz * k; };
+  // the vectors stream from memory unless the grid is small
+  const bool cg_streaming = n_all > kStreamingCells;
+  // u·v over the active cells: per-plane partials summed in plane order (as PoissonOperator::dot)
+  auto dot = [&](const double* U, const double* V) {
+    return slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
+      double s = 0.0;
+      for (int j = 0; j < ny; ++j) {
+        const std::ptrdiff_t row = row0(j, k);
+        for (int i = 0; i < nx; ++i) s += act[row + i] ? U[row + i] * V[row + i] : 0.0;
+      }
+      return s;
+    });
   };
+  // out = b − A p on the active cells, 0 elsewhere; returns |out| (as PoissonOperator::residual)
+  auto residual = [&](double* out) {
+    if (!cmp) op_->comm->exchange_periodic(p);
+    {
+      const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(n_all);
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t c = 0; c < n; ++c)
+        if (!act[c]) out[c] = 0.0;
+    }
+    const double s = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
+      double acc = 0.0;
+      for (int j = 0; j < ny; ++j) {
+        const std::ptrdiff_t row = row0(j, k);
+        for (int i = 0; i < nx; ++i) {
+          const std::ptrdiff_t c = row + i;
+          if (!act[c]) continue;
+          const double xc = P[c];
+          const double v = CX[c - 1] * (xc - P[c - 1]) + CX[c] * (xc - P[c + 1]) + CY[c - sy] * (xc - P[c - sy]) +
+                           CY[c] * (xc - P[c + sy]) + CZ[c - sz] * (xc - P[c - sz]) + CZ[c] * (xc - P[c + sz]) + DD[c] * xc;
+          const double rc = B[c] - v;
+          out[c] = rc;
+          acc += rc * rc;
+        }
+      }
+      return acc;
+    });
+    return std::sqrt(s);
+  };
+  auto precondition = [&] {
+    if (cmp) {
+      vcycle(0, true);  // b of level 0 is R, its x is Z
+    } else {
+      apply_preconditioner(r_, z_);
+      if (sing) make_compatible(A, z_);
+    }
+  };
+  double rnorm = residual(R);
   int it = 0;
   if (rnorm / bnorm > opt.rel_tol) {
     precondition();
     {
-      const std::ptrdiff_t n_all = static_cast<std::ptrdiff_t>(z_.size());
+      const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(n_all);
 #pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t c = 0; c < n_all; ++c) D[c] = Z[c];  // d = z
+      for (std::ptrdiff_t c = 0; c < n; ++c) D[c] = Z[c];  // d = z
     }
-    double rz = A.dot(r_, z_);
+    double rz = dot(R, Z);
     while (it < opt.max_iterations) {
-      // q = A d and d·q in one pass (per-slab partials in slab order, as A.dot)
-      op_->comm->exchange_periodic(d_);
-      const double dq = slab_sum(lv_[0].kw, nz, cg_streaming, [&](int k) {
+      // q = A d and d·q in one pass (per-plane partials in plane order, as dot)
+      if (!cmp) op_->comm->exchange_periodic(d_);
+      const double dq = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
         double s = 0.0;
         for (int j = 0; j < ny; ++j) {
           const std::ptrdiff_t row = row0(j, k);
@@ -734,7 +806,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
         return s;
       });
       const double alpha = rz / dq;
-      const double rr = slab_sum(lv_[0].kw, nz, cg_streaming, [&](int k) {
+      const double rr = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
         double s = 0.0;
         for (int j = 0; j < ny; ++j) {
           const std::ptrdiff_t row = row0(j, k);
@@ -752,11 +824,11 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       rnorm = std::sqrt(rr);
       if (rnorm / bnorm <= opt.rel_tol) break;
       precondition();
-      const double rz_new = A.dot(r_, z_);
+      const double rz_new = dot(R, Z);
       const double beta = rz_new / rz;
       rz = rz_new;
 #pragma omp parallel
-      for_my_planes(lv_[0].kw, nz, cg_streaming, [&](int k) {
+      for_my_planes(L0.kw, nz, cg_streaming, [&](int k) {
         for (int j = 0; j < ny; ++j) {
           const std::ptrdiff_t row = row0(j, k);
           for (int i = 0; i < nx; ++i) D[row + i] = Z[row + i] + beta * D[row + i];
@@ -764,7 +836,14 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       });
     }
   }
-  rnorm = A.residual(p, b, q_);  // true residual
+  rnorm = residual(Q);  // true residual
+  if (cmp) {
+    double* Pg = p.data();
+#pragma omp parallel if (!small_grid)
+    for_my_planes(L0.kw, nz, false, [&](int k) {
+      for (int j = 0; j < ny; ++j) Pg[g.idx(0, j, k)] = c_p_[L0.idx(0, j, k)];
+    });
+  }
   st.iterations = it;
   st.residual = rnorm / bnorm;
   st.converged = st.residual <= opt.rel_tol * 1.01;
@@ -791,7 +870,7 @@ double MgPcg::memory_bytes() const {
   double b = 4.0 * static_cast<double>(r_.size()) * sizeof(double);
   for (std::size_t l = 1; l < lv_.size(); ++l) b += static_cast<double>(lv_[l].size) * (6 * sizeof(double) + 1);
   for (const Level& L : lv_) b += static_cast<double>(L.s_idg.size()) * sizeof(double);  // inverse diagonals
-  if (compact_ && !lv_.empty()) b += static_cast<double>(lv_[0].size) * (6 * sizeof(double) + 1);  // 2D copy of level 0
+  if (compact_ && !lv_.empty()) b += static_cast<double>(lv_[0].size) * (10 * sizeof(double) + 1);  // 2D copy of level 0, CG vectors
   return b;
 }
 

@@ -76,6 +76,7 @@ class MgPcg final : public PressureSolver {
   MgOptions mo_;
   const PoissonOperator* op_ = nullptr;
   bool compact_ = false;  // level 0 is a copy without x ghosts (2D)
+  BigVector<double> c_p_, c_b_, c_d_, c_q_;  // CG vectors in that layout (r, z: level 0's b, x)
   std::vector<Level> lv_;
   std::vector<Level> spare_;  // the previous hierarchy during setup (buffer reuse)
   SparseCholesky coarse_;
