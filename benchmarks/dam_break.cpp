@@ -3,7 +3,8 @@
 // peak memory (VmHWM) at a/10, a/20, a/40 with 1 and 2 OpenMP threads, to t = 0.3 s; also the
 // process CPU time and the mean pressure iterations per step.
 // Usage:
-//   bench_dam_break [t_end=0.3] [solver=mgpcg] [reps=3]  the benchmark table (best of reps)
+//   bench_dam_break [t_end=0.3] [solver=mgpcg] [reps=3] [cells_per_a ...=10 20 40]
+//                                                       the benchmark table (best of reps)
 //   bench_dam_break front <cells_per_a> <T_end> <out.csv> [solver] [nx]
 //                                                       the front series Z(T) (validation)
 //   front mode, for studies: SL_THETA_MIN (ghost-fluid θ clamp), SL_FREE_SLIP=1 (free-slip
@@ -111,13 +112,13 @@ RunResult run_once(int n, int threads, double t_end, const std::string& solver) 
 
 // Each grid runs `reps` times with 1 and 2 threads alternating (a slow phase of the shared
 // virtual machine then hits both); the row shows the fastest run, "all" lists every wall time.
-void table(double t_end, const std::string& solver, int reps) {
+void table(double t_end, const std::string& solver, int reps, const std::vector<int>& grids) {
   std::printf("%s\n", bench::machine_description().c_str());
   std::printf("dam break (Martin & Moyce), tank 12a x 4.4a, CFL 0.5, to t = %.2f s, pressure solver %s, best of %d\n", t_end,
               solver.c_str(), reps);
   std::printf("%8s %8s %8s %7s %10s %10s %10s %12s %12s %9s %8s  %s\n", "grid", "cells", "threads", "steps", "ms/step",
               "wall s", "cpu s", "cells/s", "ns/cell-step", "VmHWM MB", "iter", "all wall s");
-  for (int n : {10, 20, 40}) {
+  for (int n : grids) {
     std::vector<RunResult> res[3];
     for (int k = 0; k < reps; ++k)
       for (int threads : {1, 2}) res[threads].push_back(run_once(n, threads, t_end, solver));
@@ -157,6 +158,9 @@ int main(int argc, char** argv) {
     return front_series(std::atoi(argv[2]), std::atof(argv[3]), argv[4], argc > 5 ? argv[5] : "mgpcg",
                         argc > 6 ? std::atoi(argv[6]) : 1);
   }
-  table(argc > 1 ? std::atof(argv[1]) : 0.3, argc > 2 ? argv[2] : "mgpcg", argc > 3 ? std::max(1, std::atoi(argv[3])) : 3);
+  std::vector<int> grids;
+  for (int a = 4; a < argc; ++a) grids.push_back(std::atoi(argv[a]));
+  if (grids.empty()) grids = {10, 20, 40};
+  table(argc > 1 ? std::atof(argv[1]) : 0.3, argc > 2 ? argv[2] : "mgpcg", argc > 3 ? std::max(1, std::atoi(argv[3])) : 3, grids);
   return 0;
 }
