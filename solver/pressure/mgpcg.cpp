@@ -40,10 +40,13 @@ std::pair<int, int> slab_bounds(const std::vector<double>& kw, int nz, int t, in
   return {split(t), split(t + 1)};
 }
 
-// Levels whose arrays are bigger than this stream from memory: there the planes go round-robin
-// (equal plane counts: every plane costs the same to stream, active or not), while smaller,
-// cache-resident levels use the work slabs (see slab_bounds).
-constexpr std::size_t kStreamingCells = std::size_t{1} << 18;
+// Which planes a thread takes in the kernels whose cost does not depend on the cells being
+// active (restriction, prolongation, the CG passes): in 3D round-robin planes (equal plane
+// counts: the work slabs of kw, weighted for the smoother's skipping of inactive cells, would
+// give the thread above the free surface twice the streaming work); in 2D (one x cell) the
+// smoother's work slabs, so that every kernel of a cache-resident level keeps a plane on the
+// thread that touched it last (measured: the a/20 dam-break solve with 2 threads 1.7 -> 1.1 s).
+inline bool round_robin_planes(int nx) { return nx > 1; }
 
 inline int thread_count() {
 #ifdef _OPENMP
@@ -546,7 +549,7 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
   };
   // this thread's coarse planes: round-robin for a streaming level, else those whose first child
   // plane is in its fine slab
-  const bool streaming = F.size > kStreamingCells;
+  const bool streaming = round_robin_planes(F.n[0]);
   auto for_coarse_planes = [&](auto&& f) {
     if (streaming) {
       for (int K = thread_id(); K < C.n[2]; K += thread_count()) f(K);
@@ -620,7 +623,7 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   const std::uint8_t* act = F.act;
   const bool par = cells_of(F.n) > kParallelCells;
 #pragma omp parallel if (par)
-  for_my_planes(F.kw, F.n[2], F.size > kStreamingCells, [&](int k) {
+  for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
     for (int j = 0; j < F.n[1]; ++j) {
       const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
       const std::ptrdiff_t crow = C.off + C.sy * (j >> c1) + C.sz * (k >> c2);
@@ -660,7 +663,7 @@ void MgPcg::apply_preconditioner(const Field& r, Field& z) {
     const int n1 = g.ny(), n2 = g.nz();
     const bool par = static_cast<double>(n1) * n2 > kParallelCells;
     const double* R = r.data();
-    const bool streaming = L0.size > kStreamingCells;
+    const bool streaming = round_robin_planes(L0.n[0]);
 #pragma omp parallel if (par)
     for_my_planes(L0.kw, n2, streaming, [&](int k) {
       for (int j = 0; j < n1; ++j) L0.b[L0.idx(0, j, k)] = R[g.idx(0, j, k)];
@@ -727,8 +730,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
   }
   auto row0 = [&](int j, int k) { return off + sy * j + sz * k; };
-  // the vectors stream from memory unless the grid is small
-  const bool cg_streaming = n_all > kStreamingCells;
+  const bool cg_streaming = round_robin_planes(nx);
   // u·v over the active cells: per-plane partials summed in plane order (as PoissonOperator::dot)
   auto dot = [&](const double* U, const double* V) {
     return slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
