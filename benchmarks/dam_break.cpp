@@ -9,14 +9,15 @@
 //                                                       the front series Z(T) (validation)
 //   front mode, for studies: SL_THETA_MIN (ghost-fluid θ clamp), SL_FREE_SLIP=1 (free-slip
 //   walls), SL_REL_TOL (pressure tolerance) override the DamBreakOptions defaults.
-// Measured 2026-12-13 evening (AMD EPYC VM, 2 vCPUs, idle; mgpcg 1e-10; to t = 0.3 s); the
-// same commands vary by up to ±25 % between runs on this VM, so quote ranges:
-//   grid  cells  steps  wall s 1 thr / 2 thr   ns/cell-step 1 / 2   iter  VmHWM
-//   a/10   5280    175   0.48 / 0.57            520 / 622            7.9   15 MB
-//   a/20  21120    349   3.8  / 3.9 (3.3–4.5)   519 / 523            8.5   41 MB
-//   a/40  84480    694   33.0 / 24.1            562 / 411            8.9   140 MB
-// Per phase (a/20, 1 thread, s): solve 1.35, advect 0.73, operator 0.50, extrapolate 0.40,
-// momentum 0.32, setup 0.17, labels 0.15, correct 0.12.
+// Measured 2026-12-13 evening on the final code (AMD EPYC VM, 2 vCPUs, nothing else running;
+// mgpcg 1e-10; to t = 0.3 s; best of 3 per run). The VM has fast and slow phases (the host's
+// memory contention: the 1-thread triad then drops from ~39 to ~30 GB/s), so two runs:
+//   grid  cells  steps  wall s 1 thr / 2 thr (fast phase)  (slow phase)     iter  VmHWM
+//   a/10   5280    175   0.51 / 0.54                          0.71 / 0.59     7.9   16 MB
+//   a/20  21120    349   3.92 / 2.89 (2.89 2.93 3.02)         5.78 / 3.61     8.5   41 MB
+//   a/40  84480    694   35.0 / 26.7                          33.2 / 24.6     8.9   143 MB
+// Per phase (a/20, 2 threads, fast phase, s): solve 1.03, advect 0.57, operator 0.35,
+// extrapolate 0.29, momentum 0.23, setup 0.16, labels 0.10, correct 0.10.
 #include <omp.h>
 
 #include <time.h>
