@@ -89,6 +89,7 @@ struct Row {
 };
 
 std::vector<Row> rows;
+constexpr int kReps = 3;  // MG-PCG and hypre rows: best of kReps (setup + solve)
 
 void print_row(const Row& r) {
   if (r.iterations < 0) {
@@ -266,16 +267,24 @@ int main(int argc, char** argv) {
     // MG-PCG
     {
       sl::MgPcg mg;
-      mg.setup(pr->op);  // first setup allocates; time the second (the per-step cost)
+      mg.setup(pr->op);  // first setup allocates; time the later ones (the per-step cost)
       sl::Field p(pr->grid, sl::Where::Cell, "p");
-      const double t0 = wall_seconds();
-      mg.setup(pr->op);
-      const double t1 = wall_seconds(), c1 = cpu_seconds();
-      sl::SolveStats s = mg.solve(pr->op, pr->rhs, p, opt);
-      const double t2 = wall_seconds(), c2 = cpu_seconds();
-      Row r{gc.label, "mgpcg", s.iterations, t1 - t0, t2 - t1, s.residual, cells, ""};
+      // best of kReps (setup + solve from p = 0), as for hypre below: a single run on this VM
+      // can take a 10–20 ms stall
+      double best_t = 1e300, setup_t = 0, solve_t = 0, cpu_t = 0;
+      sl::SolveStats s;
+      for (int rep = 0; rep < kReps; ++rep) {
+        p.fill(0.0);
+        const double t0 = wall_seconds();
+        mg.setup(pr->op);
+        const double t1 = wall_seconds(), c1 = cpu_seconds();
+        s = mg.solve(pr->op, pr->rhs, p, opt);
+        const double t2 = wall_seconds(), c2 = cpu_seconds();
+        if (t2 - t0 < best_t) best_t = t2 - t0, setup_t = t1 - t0, solve_t = t2 - t1, cpu_t = c2 - c1;
+      }
+      Row r{gc.label, "mgpcg", s.iterations, setup_t, solve_t, s.residual, cells, ""};
       char buf[160];
-      std::snprintf(buf, sizeof buf, "cpu %.3f s; %d levels, %zu unknowns, MG work arrays %.0f B/cell", c2 - c1, mg.levels(),
+      std::snprintf(buf, sizeof buf, "cpu %.3f s; %d levels, %zu unknowns, MG work arrays %.0f B/cell", cpu_t, mg.levels(),
                     unknowns, mg.memory_bytes() / cells);
       r.note = buf;
       print_row(r);
@@ -342,7 +351,14 @@ int main(int argc, char** argv) {
       print_row({gc.label, "cholmod", -1, 0, 0, 0, cells, buf});
     }
 #ifdef SIDELAUNCH_HAVE_HYPRE
-    if (do_hypre) print_row(run_hypre(*pr, tol, gc.label));
+    if (do_hypre) {
+      Row best = run_hypre(*pr, tol, gc.label);
+      for (int rep = 1; rep < kReps; ++rep) {
+        Row h = run_hypre(*pr, tol, gc.label);
+        if (h.setup + h.solve < best.setup + best.solve) best = h;
+      }
+      print_row(best);
+    }
 #endif
   }
   if (!do_hypre) std::printf("(hypre PFMG-PCG not run: built without libhypre-dev or --no-hypre)\n");
