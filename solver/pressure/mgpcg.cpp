@@ -457,40 +457,26 @@ void MgPcg::smooth_colour(const Level& L, int colour) {
 }
 
 // One plane k of a colour (or of the zero-guess initialisation: colour cells b/diag, the others 0).
+// The plane is walked in lines along x, or in 2D (one x cell) as one line along y: lines of one
+// cell would cost more than their work.
 void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
   const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *IDG = L.s_idg.data(), *B = L.b;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
-  if (L.n[0] == 1) {  // 2D (one cell in x): walk the plane's column in y, not rows of one cell
-    const std::ptrdiff_t base = L.off + sz * k;
-    if (init) {
-      for (int j = 0; j < L.n[1]; ++j) {
-        const std::ptrdiff_t c = base + sy * j;
-        X[c] = (((j + k + colour) & 1) == 0) ? B[c] * IDG[c] : 0.0;
-      }
-      return;
-    }
-    for (int j = (colour + k) & 1; j < L.n[1]; j += 2) {
-      const std::ptrdiff_t c = base + sy * j;
-      const double id = IDG[c];
-      if (id == 0.0) continue;
-      X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
-              CZ[c] * X[c + sz]) *
-             id;
-    }
-    return;
-  }
-  for (int j = 0; j < L.n[1]; ++j) {
+  const bool y_line = L.n[0] == 1;
+  const int lines = y_line ? 1 : L.n[1], len = y_line ? L.n[1] : L.n[0];
+  const std::ptrdiff_t step = y_line ? sy : 1;
+  for (int j = 0; j < lines; ++j) {  // in 2D the position t along the line is the y index
     const std::ptrdiff_t row = L.off + sy * j + sz * k;
     if (init) {
-      for (int i = 0; i < L.n[0]; ++i) {
-        const std::ptrdiff_t c = row + i;
-        X[c] = (((i + j + k + colour) & 1) == 0) ? B[c] * IDG[c] : 0.0;
+      for (int t = 0; t < len; ++t) {
+        const std::ptrdiff_t c = row + step * t;
+        X[c] = (((t + j + k + colour) & 1) == 0) ? B[c] * IDG[c] : 0.0;
       }
       continue;
     }
-    for (int i = (colour + j + k) & 1; i < L.n[0]; i += 2) {
-      const std::ptrdiff_t c = row + i;
+    for (int t = (colour + j + k) & 1; t < len; t += 2) {
+      const std::ptrdiff_t c = row + step * t;
       const double id = IDG[c];
       if (id == 0.0) continue;
       X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
@@ -542,11 +528,7 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
   const int n0 = F.n[0], N0 = C.n[0];
   double* BC = C.b;
   const bool par = cells_of(F.n) > kParallelCells;
-  auto residual_at = [&](std::ptrdiff_t c) {
-    const double xc = X[c];
-    return B[c] - (CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
-                   CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc);
-  };
+  auto residual_at = [&](std::ptrdiff_t c) { return B[c] - stencil_apply(CX, CY, CZ, D, X, c, sy, sz); };
   // this thread's coarse planes: round-robin for a streaming level, else those whose first child
   // plane is in its fine slab
   const bool streaming = round_robin_planes(F.n[0]);
@@ -594,12 +576,8 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
             const std::ptrdiff_t row = F.off + sy * j + sz * k;
 #pragma omp simd
             for (int i = 0; i < n0; ++i) {
-              const std::ptrdiff_t c = row + i;
-              const double xc = X[c];
-              const double res = B[c] - (CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
-                                         CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) +
-                                         D[c] * xc);
-              r[i] = act[c] ? res : 0.0;
+              const double res = residual_at(row + i);
+              r[i] = act[row + i] ? res : 0.0;
             }
             if (c0) {
               for (int I = 0; I < N0; ++I) {
@@ -655,25 +633,30 @@ void MgPcg::vcycle(std::size_t l, bool zero_guess) {
   for (int s = 0; s < mo_.post_sweeps; ++s) smooth_sweep(L, 1, false);
 }
 
+// 2D layout of level 0 (compact_): copy the interior of a grid array in (to_level0) or out.
+void MgPcg::copy_level0(const double* from, double* to, bool to_level0) const {
+  const Level& L0 = lv_[0];
+  const Grid& g = *op_->grid;
+  const int n1 = g.ny(), n2 = g.nz();
+#pragma omp parallel if (static_cast<double>(n1) * n2 > kParallelCells)
+  for_my_planes(L0.kw, n2, round_robin_planes(L0.n[0]), [&](int k) {
+    for (int j = 0; j < n1; ++j) {
+      const std::size_t c = L0.idx(0, j, k), f = g.idx(0, j, k);
+      if (to_level0)
+        to[c] = from[f];
+      else
+        to[f] = from[c];
+    }
+  });
+}
+
 void MgPcg::apply_preconditioner(const Field& r, Field& z) {
   if (lv_.empty()) throw std::logic_error("MgPcg: setup() first");
   Level& L0 = lv_[0];
   if (compact_) {
-    const Grid& g = *op_->grid;
-    const int n1 = g.ny(), n2 = g.nz();
-    const bool par = static_cast<double>(n1) * n2 > kParallelCells;
-    const double* R = r.data();
-    const bool streaming = round_robin_planes(L0.n[0]);
-#pragma omp parallel if (par)
-    for_my_planes(L0.kw, n2, streaming, [&](int k) {
-      for (int j = 0; j < n1; ++j) L0.b[L0.idx(0, j, k)] = R[g.idx(0, j, k)];
-    });
+    copy_level0(r.data(), L0.b, true);
     vcycle(0, true);
-    double* Z = z.data();
-#pragma omp parallel if (par)
-    for_my_planes(L0.kw, n2, streaming, [&](int k) {
-      for (int j = 0; j < n1; ++j) Z[g.idx(0, j, k)] = L0.x[L0.idx(0, j, k)];
-    });
+    copy_level0(L0.x, z.data(), false);
     return;
   }
   L0.b = const_cast<double*>(r.data());  // only read
@@ -707,18 +690,11 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   const double *CX, *CY, *CZ, *DD;
   std::ptrdiff_t off, sy, sz;
   std::size_t n_all;
-  const bool small_grid = static_cast<double>(ny) * nz <= kParallelCells;
   if (cmp) {
     n_all = L0.size;
     c_p_.assign(n_all, 0.0), c_b_.assign(n_all, 0.0), c_d_.assign(n_all, 0.0), c_q_.assign(n_all, 0.0);
-    const double *Pg = p.data(), *Bg = b.data();
-#pragma omp parallel if (!small_grid)
-    for_my_planes(L0.kw, nz, false, [&](int k) {
-      for (int j = 0; j < ny; ++j) {
-        c_p_[L0.idx(0, j, k)] = Pg[g.idx(0, j, k)];
-        c_b_[L0.idx(0, j, k)] = Bg[g.idx(0, j, k)];
-      }
-    });
+    copy_level0(p.data(), c_p_.data(), true);
+    copy_level0(b.data(), c_b_.data(), true);
     P = c_p_.data(), B = c_b_.data(), R = L0.b, Z = L0.x, D = c_d_.data(), Q = c_q_.data();
     act = L0.act, CX = L0.cx, CY = L0.cy, CZ = L0.cz, DD = L0.dd;
     off = L0.off, sy = L0.sy, sz = L0.sz;
@@ -758,10 +734,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
         for (int i = 0; i < nx; ++i) {
           const std::ptrdiff_t c = row + i;
           if (!act[c]) continue;
-          const double xc = P[c];
-          const double v = CX[c - 1] * (xc - P[c - 1]) + CX[c] * (xc - P[c + 1]) + CY[c - sy] * (xc - P[c - sy]) +
-                           CY[c] * (xc - P[c + sy]) + CZ[c - sz] * (xc - P[c - sz]) + CZ[c] * (xc - P[c + sz]) + DD[c] * xc;
-          const double rc = B[c] - v;
+          const double rc = B[c] - stencil_apply(CX, CY, CZ, DD, P, c, sy, sz);
           out[c] = rc;
           acc += rc * rc;
         }
@@ -797,12 +770,10 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
           const std::ptrdiff_t row = row0(j, k);
           for (int i = 0; i < nx; ++i) {
             const std::ptrdiff_t c = row + i;
-            const double dc = D[c];
-            const double v = CX[c - 1] * (dc - D[c - 1]) + CX[c] * (dc - D[c + 1]) + CY[c - sy] * (dc - D[c - sy]) +
-                             CY[c] * (dc - D[c + sy]) + CZ[c - sz] * (dc - D[c - sz]) + CZ[c] * (dc - D[c + sz]) + DD[c] * dc;
+            const double v = stencil_apply(CX, CY, CZ, DD, D, c, sy, sz);
             const double qc = act[c] ? v : 0.0;
             Q[c] = qc;
-            s += act[c] ? dc * qc : 0.0;
+            s += act[c] ? D[c] * qc : 0.0;
           }
         }
         return s;
@@ -839,13 +810,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     }
   }
   rnorm = residual(Q);  // true residual
-  if (cmp) {
-    double* Pg = p.data();
-#pragma omp parallel if (!small_grid)
-    for_my_planes(L0.kw, nz, false, [&](int k) {
-      for (int j = 0; j < ny; ++j) Pg[g.idx(0, j, k)] = c_p_[L0.idx(0, j, k)];
-    });
-  }
+  if (cmp) copy_level0(c_p_.data(), p.data(), false);
   st.iterations = it;
   st.residual = rnorm / bnorm;
   st.converged = st.residual <= opt.rel_tol * 1.01;

@@ -61,6 +61,7 @@ class MgPcg final : public PressureSolver {
     }
   };
   bool compact_layout_possible(const PoissonOperator& A) const;
+  void copy_level0(const double* from, double* to, bool to_level0) const;
   void build_coarse(std::size_t l);
   static void compute_inverse_diagonal(Level& L);
   void setup_coarsest();

@@ -61,9 +61,7 @@ void PoissonOperator::apply(Field& x, Field& y) const {
 #pragma omp simd
       for (int i = 0; i < nx; ++i) {
         const std::ptrdiff_t c = row + i;
-        const double xc = X[c];
-        const double v = CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
-                         CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc;
+        const double v = stencil_apply(CX, CY, CZ, D, X, c, sy, sz);
         Y[c] = act[c] ? v : 0.0;
       }
     }
@@ -96,10 +94,7 @@ double PoissonOperator::residual(Field& x, const Field& b, Field& r) const {
         for (int i = 0; i < nx; ++i) {
           const std::ptrdiff_t c = row + i;
           if (!act[c]) continue;
-          const double xc = X[c];
-          const double v = CX[c - 1] * (xc - X[c - 1]) + CX[c] * (xc - X[c + 1]) + CY[c - sy] * (xc - X[c - sy]) +
-                           CY[c] * (xc - X[c + sy]) + CZ[c - sz] * (xc - X[c - sz]) + CZ[c] * (xc - X[c + sz]) + D[c] * xc;
-          const double rc = B[c] - v;
+          const double rc = B[c] - stencil_apply(CX, CY, CZ, D, X, c, sy, sz);
           R[c] = rc;
           s += rc * rc;
         }

@@ -13,6 +13,16 @@
 
 namespace sl {
 
+// (A x)_c from raw arrays: face coefficients cx, cy, cz, Dirichlet coefficient dd, storage
+// index c and strides sy, sz (x stride 1). The one expression every solver kernel uses, so that
+// all of them give bitwise the same A x.
+inline double stencil_apply(const double* cx, const double* cy, const double* cz, const double* dd, const double* x,
+                            std::ptrdiff_t c, std::ptrdiff_t sy, std::ptrdiff_t sz) {
+  const double xc = x[c];
+  return cx[c - 1] * (xc - x[c - 1]) + cx[c] * (xc - x[c + 1]) + cy[c - sy] * (xc - x[c - sy]) + cy[c] * (xc - x[c + sy]) +
+         cz[c - sz] * (xc - x[c - sz]) + cz[c] * (xc - x[c + sz]) + dd[c] * xc;
+}
+
 struct PoissonOperator {
   const Grid* grid = nullptr;
   const Comm* comm = nullptr;

@@ -32,6 +32,16 @@ CurvatureStats interface_curvature(const Grid& g, const Apertures& ap, const Vof
     const double c = vof.c(i, j, k);
     return ap.Fb(i, j, k) >= minFb && c > tol && c < 1.0 - tol;
   };
+  // fn(q) for the cells of the 3×3(×3) block around (i, j, k) inside the domain
+  auto for_block = [&](int i, int j, int k, auto&& fn) {
+    for (int c = -1; c <= 1; ++c)
+      for (int b = -1; b <= 1; ++b)
+        for (int a = two_d ? 0 : -1; a <= (two_d ? 0 : 1); ++a) {
+          const int q0 = i + a, q1 = j + b, q2 = k + c;
+          if (q0 < 0 || q0 >= nx || q1 < 0 || q1 >= ny || q2 < 0 || q2 >= nz) continue;
+          fn(q0, q1, q2);
+        }
+  };
   // Pass 1: height-function curvature where the columns are complete (NaN elsewhere).
 #pragma omp parallel for collapse(2) schedule(dynamic, 64) reduction(+ : n_hf)
   for (int k = 0; k < nz; ++k)
@@ -40,13 +50,7 @@ CurvatureStats interface_curvature(const Grid& g, const Apertures& ap, const Vof
         hf(i, j, k) = nan;
         if (!interface(i, j, k)) continue;
         const std::array<double, 3> nrm{vof.nx(i, j, k), vof.ny(i, j, k), vof.nz(i, j, k)};
-        int dd = 2;
-        double best = -1.0;
-        for (int d = two_d ? 1 : 0; d < 3; ++d)
-          if (std::abs(nrm[static_cast<std::size_t>(d)]) > best) {
-            best = std::abs(nrm[static_cast<std::size_t>(d)]);
-            dd = d;
-          }
+        const int dd = vof::dominant_axis(nrm, two_d);
         const std::size_t ds = static_cast<std::size_t>(dd);
         const bool water_low = nrm[ds] > 0.0;  // n points out of the water
         const std::array<int, 3> base{i, j, k};
@@ -157,18 +161,14 @@ CurvatureStats interface_curvature(const Grid& g, const Apertures& ap, const Vof
         double s = 0.0;
         int m = 0;
         bool near_interface = self_interface;
-        for (int c = -1; c <= 1; ++c)
-          for (int b = -1; b <= 1; ++b)
-            for (int a = two_d ? 0 : -1; a <= (two_d ? 0 : 1); ++a) {
-              const int q0 = i + a, q1 = j + b, q2 = k + c;
-              if (q0 < 0 || q0 >= nx || q1 < 0 || q1 >= ny || q2 < 0 || q2 >= nz) continue;
-              const double v = hf(q0, q1, q2);
-              if (std::isfinite(v)) {
-                s += v;
-                ++m;
-              }
-              if (!near_interface && interface(q0, q1, q2)) near_interface = true;
-            }
+        for_block(i, j, k, [&](int q0, int q1, int q2) {
+          const double v = hf(q0, q1, q2);
+          if (std::isfinite(v)) {
+            s += v;
+            ++m;
+          }
+          if (!near_interface && interface(q0, q1, q2)) near_interface = true;
+        });
         if (near_interface && m > 0) {
           kappa(i, j, k) = s / m;
           ++n_avg;
@@ -182,21 +182,16 @@ CurvatureStats interface_curvature(const Grid& g, const Apertures& ap, const Vof
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        hf(i, j, k) = 0.0;
-        if (!std::isnan(kappa(i, j, k))) continue;
+        if (!std::isnan(kappa(i, j, k))) continue;  // hf is read below only where κ is NaN
         double s = 0.0;
         int m = 0;
-        for (int c = -1; c <= 1; ++c)
-          for (int b = -1; b <= 1; ++b)
-            for (int a = two_d ? 0 : -1; a <= (two_d ? 0 : 1); ++a) {
-              const int q0 = i + a, q1 = j + b, q2 = k + c;
-              if (q0 < 0 || q0 >= nx || q1 < 0 || q1 >= ny || q2 < 0 || q2 >= nz) continue;
-              const double v = kappa(q0, q1, q2);
-              if (!std::isnan(v) && interface(q0, q1, q2)) {
-                s += v;
-                ++m;
-              }
-            }
+        for_block(i, j, k, [&](int q0, int q1, int q2) {
+          const double v = kappa(q0, q1, q2);
+          if (!std::isnan(v) && interface(q0, q1, q2)) {
+            s += v;
+            ++m;
+          }
+        });
         hf(i, j, k) = m > 0 ? s / m : 0.0;
         if (m > 0) ++n_avg; else ++n_none;
       }

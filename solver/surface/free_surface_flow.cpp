@@ -184,7 +184,6 @@ void FreeSurfaceFlow::classify() {
 
 void FreeSurfaceFlow::extrapolate() {
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
-  const double minFb = vof_.opt.min_Fb;
   const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
   // 2D with x walls: u is 0 on both x faces of every cell (no wet x face to extrapolate from)
   const bool skip_x = g_.is_2d() && !g_.x().periodic();
@@ -222,7 +221,6 @@ void FreeSurfaceFlow::extrapolate() {
             if (known(i, j, k)) continue;
             double s = 0.0;
             int m = 0;
-            const int id[3] = {i, j, k};
             for (int e = 0; e < 3; ++e)
               for (int o = -1; o <= 1; o += 2) {
                 int jd[3] = {i, j, k};
@@ -234,7 +232,6 @@ void FreeSurfaceFlow::extrapolate() {
                   ++m;
                 }
               }
-            (void)id;
             if (m > 0) {
               next(i, j, k) = s / m;
               newly(i, j, k) = 1;
@@ -255,7 +252,6 @@ void FreeSurfaceFlow::extrapolate() {
       for (int j = 0; j <= hi[1]; ++j)
         for (int i = 0; i <= hi[0]; ++i)
           if (!known(i, j, k) || !((*A[d])(i, j, k) > 0.0)) q(i, j, k) = 0.0;
-    (void)minFb;
   }
 }
 

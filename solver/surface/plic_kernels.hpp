@@ -117,6 +117,19 @@ struct PlicPlane {
   double alpha = 0.0;
 };
 
+// Axis of the largest |n_d| (the height-function column direction); x is skipped in 2D, ties
+// go to the lower axis.
+inline int dominant_axis(const std::array<double, 3>& n, bool two_d) {
+  int dd = 2;
+  double best = -1.0;
+  for (int d = two_d ? 1 : 0; d < 3; ++d)
+    if (std::abs(n[static_cast<std::size_t>(d)]) > best) {
+      best = std::abs(n[static_cast<std::size_t>(d)]);
+      dd = d;
+    }
+  return dd;
+}
+
 namespace detail {
 // Reduce (n, alpha) to sorted positive components summing to 1 and a in [0,1]-scale.
 inline bool normalise(const std::array<double, 3>& n, double alpha, double& m1, double& m2, double& m3, double& a,

@@ -170,13 +170,7 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
         bool hf_ok = false;
         if (use_hf) {
           // dominant direction of the Youngs normal
-          int dd = 2;
-          double best = -1.0;
-          for (int d = two_d ? 1 : 0; d < 3; ++d)
-            if (std::abs(nrm[static_cast<std::size_t>(d)]) > best) {
-              best = std::abs(nrm[static_cast<std::size_t>(d)]);
-              dd = d;
-            }
+          const int dd = vof::dominant_axis(nrm, two_d);
           const bool fluid_low = nrm[static_cast<std::size_t>(dd)] > 0.0;  // n points out of the fluid
           const std::array<int, 3> base{i, j, k};
           // column height (m) at transverse offset (t1 along d1, t2 along d2)

@@ -41,6 +41,13 @@ struct Case {
 const Case kCases[] = {{16, 16, 16, 1.0, 1.0, 1.0, 31}, {12, 40, 36, 1.2, 0.1, 0.1, 32}, {1, 64, 48, 1.0, 1.0, 1.0, 33},
                        {1, 60, 40, 1.0, 0.25, 1.0, 34}, {18, 14, 20, 0.3, 1.0, 2.0, 35}};
 
+// max |a − b| over the whole storage
+double max_abs_diff(const Field& a, const Field& b) {
+  double m = 0.0;
+  for (std::size_t c = 0; c < a.size(); ++c) m = std::max(m, std::abs(a[c] - b[c]));
+  return m;
+}
+
 MgOptions small_coarsest() {
   MgOptions m;
   m.coarsest_cells = 64;  // force 3-6 levels on these small grids
@@ -164,9 +171,7 @@ TEST(PressureMgpcg, FusedSweepBitwiseEqualsHalfSweeps) {
     omp_set_num_threads(t);
     ma.apply_preconditioner(pr->rhs, z1);
     mb.apply_preconditioner(pr->rhs, z2);
-    double maxdiff = 0.0;
-    for (std::size_t c = 0; c < z1.size(); ++c) maxdiff = std::max(maxdiff, std::abs(z1[c] - z2[c]));
-    EXPECT_EQ(maxdiff, 0.0) << t << " threads";
+    EXPECT_EQ(max_abs_diff(z1, z2), 0.0) << t << " threads";
   }
   omp_set_num_threads(saved);
 }
@@ -187,20 +192,14 @@ TEST(PressureMgpcg, Compact2dLayoutBitwiseEqualsGridLayout) {
     omp_set_num_threads(t);
     ma.apply_preconditioner(pr->rhs, z1);
     mb.apply_preconditioner(pr->rhs, z2);
-    double maxdiff = 0.0, zmax = 0.0;
-    for (std::size_t c = 0; c < z1.size(); ++c) {
-      maxdiff = std::max(maxdiff, std::abs(z1[c] - z2[c]));
-      zmax = std::max(zmax, std::abs(z1[c]));
-    }
-    EXPECT_GT(zmax, 0.0);
-    EXPECT_EQ(maxdiff, 0.0) << t << " threads";
+    Field zero(pr->grid, Where::Cell, "zero");
+    EXPECT_GT(max_abs_diff(z1, zero), 0.0);
+    EXPECT_EQ(max_abs_diff(z1, z2), 0.0) << t << " threads";
     Field p1(pr->grid, Where::Cell, "p1"), p2(pr->grid, Where::Cell, "p2");
     const SolveStats s1 = ma.solve(pr->op, pr->rhs, p1, {1e-10, 200}), s2 = mb.solve(pr->op, pr->rhs, p2, {1e-10, 200});
     EXPECT_TRUE(s1.converged);
     EXPECT_EQ(s1.iterations, s2.iterations);
-    double pd = 0.0;
-    for (std::size_t c = 0; c < p1.size(); ++c) pd = std::max(pd, std::abs(p1[c] - p2[c]));
-    EXPECT_EQ(pd, 0.0) << t << " threads";
+    EXPECT_EQ(max_abs_diff(p1, p2), 0.0) << t << " threads";
   }
   omp_set_num_threads(saved);
 }
@@ -262,9 +261,7 @@ TEST(PressureMgpcg, ThreadCountIndependent) {
   omp_set_num_threads(saved);
   EXPECT_EQ(s1.iterations, s2.iterations);
   EXPECT_EQ(s1.residual, s2.residual);
-  double maxdiff = 0.0;
-  for (std::size_t c = 0; c < p1.size(); ++c) maxdiff = std::max(maxdiff, std::abs(p1[c] - p2[c]));
-  EXPECT_EQ(maxdiff, 0.0);
+  EXPECT_EQ(max_abs_diff(p1, p2), 0.0);
 }
 
 // Warm start: re-solving from the converged pressure takes no iteration; from a pressure
