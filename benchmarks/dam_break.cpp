@@ -7,6 +7,7 @@
 //                                                       the benchmark table (best of reps)
 //   bench_dam_break front <cells_per_a> <T_end> <out.csv> [solver] [nx]
 //                                                       the front series Z(T) (validation)
+//   bench_dam_break memory <cells_per_a> <nx> <steps>   peak memory per cell (nx > 1: 3D)
 //   front mode, for studies: SL_THETA_MIN (ghost-fluid θ clamp), SL_FREE_SLIP=1 (free-slip
 //   walls), SL_REL_TOL (pressure tolerance) override the DamBreakOptions defaults.
 // Measured 2026-12-13 evening on the final code (AMD EPYC VM, 2 vCPUs, nothing else running;
@@ -84,6 +85,29 @@ int front_series(int n, double T_end, const std::string& path, const std::string
   return 0;
 }
 
+// Peak memory per cell of a dam break with nx cells in x (3D when nx > 1): the process's VmHWM
+// after `steps` steps minus its resident size before the case was built, over the cells.
+int memory_per_cell(int n, int nx, int steps) {
+  bench::reset_peak_rss();
+  const double base = bench::peak_rss_bytes();
+  DamBreakOptions o;
+  o.cells_per_a = n;
+  o.nx = nx;
+  DamBreak db(o);
+  const double built = bench::peak_rss_bytes();
+  for (int s = 0; s < steps; ++s) db.step();
+  const double peak = bench::peak_rss_bytes();
+  const Grid& g = db.grid();
+  const double cells = static_cast<double>(g.cells());
+  std::printf("%s\n", bench::machine_description().c_str());
+  std::printf("dam break a/%d, %d x %d x %d = %.0f cells (%.0f stored with ghosts), %d steps: VmHWM %.1f MB, "
+              "before the case %.1f MB, after construction %.1f MB\n",
+              n, g.nx(), g.ny(), g.nz(), cells, static_cast<double>(g.size()), steps, peak / 1048576.0, base / 1048576.0,
+              built / 1048576.0);
+  std::printf("peak memory per cell: %.0f B (whole process %.0f B)\n", (peak - base) / cells, peak / cells);
+  return 0;
+}
+
 struct RunResult {
   double wall = 0, cpu = 0, cells = 0, rss = 0, iters = 0;
   int steps = 0;
@@ -158,6 +182,13 @@ int main(int argc, char** argv) {
     }
     return front_series(std::atoi(argv[2]), std::atof(argv[3]), argv[4], argc > 5 ? argv[5] : "mgpcg",
                         argc > 6 ? std::atoi(argv[6]) : 1);
+  }
+  if (argc >= 2 && std::string(argv[1]) == "memory") {
+    if (argc < 5) {
+      std::fprintf(stderr, "usage: %s memory <cells_per_a> <nx> <steps>\n", argv[0]);
+      return 2;
+    }
+    return memory_per_cell(std::atoi(argv[2]), std::atoi(argv[3]), std::atoi(argv[4]));
   }
   std::vector<int> grids;
   for (int a = 4; a < argc; ++a) grids.push_back(std::atoi(argv[a]));

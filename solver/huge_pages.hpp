@@ -30,10 +30,13 @@ struct HugePageAllocator {
     if (n > static_cast<std::size_t>(-1) / sizeof(T)) throw std::bad_array_new_length();
     const std::size_t bytes = n * sizeof(T);
     if (bytes < kThreshold) return std::allocator<T>().allocate(n);
-    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    void* p = std::aligned_alloc(kHugePage, rounded);
-    if (p == nullptr) throw std::bad_alloc();
-    madvise(p, rounded, MADV_HUGEPAGE);  // a hint; failure (THP unavailable) is harmless
+    // The size is not rounded up to whole huge pages: a partly used last huge page would be
+    // resident in full (up to 2 MiB per array, 20 % of a 6.5 MB field); the tail beyond the last
+    // whole huge page gets small pages instead.
+    void* p = nullptr;
+    if (posix_memalign(&p, kHugePage, bytes) != 0 || p == nullptr) throw std::bad_alloc();
+    const std::size_t whole = bytes / kHugePage * kHugePage;
+    if (whole > 0) madvise(p, whole, MADV_HUGEPAGE);  // a hint; failure (THP unavailable) is harmless
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t n) noexcept {

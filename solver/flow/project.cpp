@@ -63,13 +63,17 @@ void build_pressure_rhs(const PoissonOperator& A, const Apertures& ap, const Flo
   const double* Af[3] = {ap.Ax.data(), ap.Ay.data(), ap.Az.data()};
   const std::ptrdiff_t s[3] = {1, static_cast<std::ptrdiff_t>(g.stride(1)), static_cast<std::ptrdiff_t>(g.stride(2))};
   const double scale = -rho / dt;
-  b.fill(0.0);
+  const bool in_place = source == &b;  // the source is b's own content: no reset
+  if (!in_place) b.fill(0.0);
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < g.nz(); ++k)
     for (int j = 0; j < g.ny(); ++j)
       for (int i = 0; i < g.nx(); ++i) {
         const std::size_t c = g.idx(i, j, k);
-        if (!A.active[c]) continue;
+        if (!A.active[c]) {
+          if (in_place) b[c] = 0.0;
+          continue;
+        }
         const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
         double v = scale * flow::net_outflow(q, Af, s, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
         if (source) v += (*source)[c];
@@ -86,7 +90,7 @@ void correct_velocity(const PoissonOperator& A, const FaceMask& mask, Field& p, 
   for (int d = 0; d < 3; ++d) {
     Field& q = s.vel(d);
     const Field& qs = star.vel(d);
-    q = qs;
+    q.copy_values(qs);
     const Field& Cd = *C[d];
     const LabelField& md = mask.at(d);
     const Axis& axd = g.axis(d);

@@ -16,12 +16,13 @@ namespace sl {
 void assemble_pressure_operator(const Grid& g, const Comm& comm, const Apertures& ap, PoissonOperator& A);
 
 // b_c = −(ρ/δt) Σ_f ±A_f S_f ũ_f (the net outflow of ũ through the open faces of active cell c)
-// + source_c (optional, e.g. the moving-body term); 0 in inactive cells.
+// + source_c (optional, e.g. the moving-body term; it may be b itself, whose interior is then
+// added to, ghosts kept); 0 in inactive cells.
 void build_pressure_rhs(const PoissonOperator& A, const Apertures& ap, const FlowState& star, double dt, double rho,
                         Field& b, const Field* source = nullptr);
 
 // uⁿ⁺¹_f = ũ_f − (δt/ρ)(p_nb − p_c)/Δc_f on masked faces whose coefficient is non-zero;
-// uⁿ⁺¹_f = ũ_f elsewhere. Periodic ghosts of the result are refreshed; wall ghosts are not
+// uⁿ⁺¹_f = ũ_f elsewhere (every stored value of s.u, s.v, s.w is rewritten, ghosts included). Periodic ghosts of the result are refreshed; wall ghosts are not
 // (apply_velocity_bc).
 void correct_velocity(const PoissonOperator& A, const FaceMask& mask, Field& p, double dt, double rho,
                       const FlowState& star, FlowState& s);

@@ -221,11 +221,37 @@ void MgPcg::setup(const PoissonOperator& A) {
   for (Level& L : lv_) compute_inverse_diagonal(L);
   spare_.clear();
   setup_coarsest();
-  if (r_.size() != g.size() || &r_.grid() != &g) {
-    r_ = Field(g, Where::Cell, "mg_r");
-    z_ = Field(g, Where::Cell, "mg_z");
-    d_ = Field(g, Where::Cell, "mg_d");
-    q_ = Field(g, Where::Cell, "mg_q");
+  bind_work_vectors(g);
+}
+
+void MgPcg::lend_workspace(const std::vector<Field*>& fields) {
+  lent_ = fields;
+  if (op_ != nullptr && !lv_.empty()) bind_work_vectors(*op_->grid);  // after setup: rebind now
+}
+
+// The grid CG vectors: lent fields of this grid first, own storage for the rest; none in the
+// 2D layout (its CG vectors live in level 0's layout).
+void MgPcg::bind_work_vectors(const Grid& g) {
+  static const char* names[4] = {"mg_r", "mg_z", "mg_d", "mg_q"};
+  Field** use[4] = {&r_, &z_, &d_, &q_};
+  std::size_t next_lent = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    Field*& w = *use[i];
+    w = nullptr;
+    if (compact_) {
+      own_[i] = Field();
+      continue;
+    }
+    while (next_lent < lent_.size() && w == nullptr) {
+      Field* f = lent_[next_lent++];
+      if (f != nullptr && f->size() == g.size() && &f->grid() == &g) w = f;
+    }
+    if (w == nullptr) {
+      if (own_[i].size() != g.size() || &own_[i].grid() != &g) own_[i] = Field(g, Where::Cell, names[i]);
+      w = &own_[i];
+    } else {
+      own_[i] = Field();
+    }
   }
 }
 
@@ -700,7 +726,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     off = L0.off, sy = L0.sy, sz = L0.sz;
   } else {
     n_all = g.size();
-    P = p.data(), B = b.data(), R = r_.data(), Z = z_.data(), D = d_.data(), Q = q_.data();
+    P = p.data(), B = b.data(), R = r_->data(), Z = z_->data(), D = d_->data(), Q = q_->data();
     act = A.active.data(), CX = A.cx.data(), CY = A.cy.data(), CZ = A.cz.data(), DD = A.dirichlet.data();
     off = static_cast<std::ptrdiff_t>(g.idx(0, 0, 0));
     sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
@@ -747,8 +773,8 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     if (cmp) {
       vcycle(0, true);  // b of level 0 is R, its x is Z
     } else {
-      apply_preconditioner(r_, z_);
-      if (sing) make_compatible(A, z_);
+      apply_preconditioner(*r_, *z_);
+      if (sing) make_compatible(A, *z_);
     }
   };
   double rnorm = residual(R);
@@ -763,7 +789,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     double rz = dot(R, Z);
     while (it < opt.max_iterations) {
       // q = A d and d·q in one pass (per-plane partials in plane order, as dot)
-      if (!cmp) op_->comm->exchange_periodic(d_);
+      if (!cmp) op_->comm->exchange_periodic(*d_);
       const double dq = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
         double s = 0.0;
         for (int j = 0; j < ny; ++j) {
@@ -834,7 +860,8 @@ double MgPcg::vcycle_bytes() const {
 }
 
 double MgPcg::memory_bytes() const {
-  double b = 4.0 * static_cast<double>(r_.size()) * sizeof(double);
+  double b = 0.0;
+  for (const Field& f : own_) b += static_cast<double>(f.size()) * sizeof(double);  // CG vectors not lent
   for (std::size_t l = 1; l < lv_.size(); ++l) b += static_cast<double>(lv_[l].size) * (6 * sizeof(double) + 1);
   for (const Level& L : lv_) b += static_cast<double>(L.s_idg.size()) * sizeof(double);  // inverse diagonals
   if (compact_ && !lv_.empty()) b += static_cast<double>(lv_[0].size) * (10 * sizeof(double) + 1);  // 2D copy of level 0, CG vectors

@@ -29,6 +29,8 @@ class MgPcg final : public PressureSolver {
   std::string name() const override { return "mgpcg"; }
   void setup(const PoissonOperator& A) override;
   SolveStats solve(const PoissonOperator& A, const Field& b, Field& p, const SolverOptions& opt) override;
+  // The CG vectors r, z, d, q on the grid (3D; the 2D layout has its own) use up to 4 lent fields.
+  void lend_workspace(const std::vector<Field*>& fields) override;
 
   // z = M⁻¹ r: one cycle from a zero guess (the preconditioner; symmetric positive definite).
   void apply_preconditioner(const Field& r, Field& z);
@@ -65,6 +67,7 @@ class MgPcg final : public PressureSolver {
   void build_coarse(std::size_t l);
   static void compute_inverse_diagonal(Level& L);
   void setup_coarsest();
+  void bind_work_vectors(const Grid& g);
   void vcycle(std::size_t l, bool zero_guess);
   void exchange(const Level& L, double* a) const;
   void smooth_init_colour(const Level& L, int colour);
@@ -85,7 +88,9 @@ class MgPcg final : public PressureSolver {
   std::vector<std::size_t> coarse_cell_;
   std::vector<std::size_t> coarse_pins_;
   std::vector<double> coarse_rhs_;
-  Field r_, z_, d_, q_;
+  std::vector<Field*> lent_;                     // lend_workspace
+  std::array<Field, 4> own_;                     // r, z, d, q where nothing (valid) is lent
+  Field *r_ = nullptr, *z_ = nullptr, *d_ = nullptr, *q_ = nullptr;  // the grid CG vectors in use
 };
 
 }  // namespace sl

@@ -30,6 +30,11 @@ class PressureSolver {
   // Solve A p = b on the active cells, p holding the initial guess (warm start). If A is
   // singular (no Dirichlet cells) the solver removes b's mean on the active cells first.
   virtual SolveStats solve(const PoissonOperator& A, const Field& b, Field& p, const SolverOptions& opt) = 0;
+  // Fields of the operator's grid whose values the caller does not need between setup() and
+  // the end of solve() (their values are overwritten then); a solver that keeps grid-sized work
+  // vectors uses them instead of its own storage (the free-surface step lends the velocity
+  // fields that its correction recomputes). The pointers must stay valid; empty: no loan.
+  virtual void lend_workspace(const std::vector<Field*>& fields) { (void)fields; }
 };
 
 // Names: "pcg-jacobi", and whatever solver/pressure/ registers ("sor", "mgpcg", "cholmod").

@@ -116,14 +116,17 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   if (!fresh) equivalent_fraction(g, ap, vof);
   vof.planes_current = false;
   // c₀ = [c > 1/2] at the start of the step (WY 2010, eq. (9))
-  auto ensure = [&](Field& f, const char* name) {
-    if (f.size() != g.size()) f = Field(g, Where::Cell, name);
-  };
-  ensure(vof.scratch_c0, "c0");
-  ensure(vof.scratch_flux, "vof_flux");
-  ensure(vof.scratch_q, "vol_flux");
-  ensure(vof.scratch_corr, "corr_sum");
-  Field& c0 = vof.scratch_c0;
+  static const char* names[4] = {"c0", "vof_flux", "vol_flux", "corr_sum"};
+  std::array<Field*, 4> scratch{};
+  for (std::size_t a = 0; a < 4; ++a) {
+    Field* f = vof.lent_scratch[a];
+    if (f == nullptr || f->size() != g.size() || &f->grid() != &g) {
+      f = &vof.own_scratch[a];
+      if (f->size() != g.size() || &f->grid() != &g) *f = Field(g, Where::Cell, names[a]);
+    }
+    scratch[a] = f;
+  }
+  Field& c0 = *scratch[0];
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
@@ -134,9 +137,9 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   if (vof.step_parity) std::reverse(order.begin(), order.end());
   vof.step_parity ^= 1;
 
-  Field& flux = vof.scratch_flux;   // Φ at the high face of each cell (m³)
-  Field& qflux = vof.scratch_q;     // A S u δt at the high face (m³)
-  Field& corr_sum = vof.scratch_corr;
+  Field& flux = *scratch[1];   // Φ at the high face of each cell (m³)
+  Field& qflux = *scratch[2];  // A S u δt at the high face (m³)
+  Field& corr_sum = *scratch[3];
   corr_sum.fill(0.0);
 
   for (std::size_t s = 0; s < order.size(); ++s) {

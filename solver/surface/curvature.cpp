@@ -49,7 +49,7 @@ CurvatureStats interface_curvature(const Grid& g, const Apertures& ap, const Vof
       for (int i = 0; i < nx; ++i) {
         hf(i, j, k) = nan;
         if (!interface(i, j, k)) continue;
-        const std::array<double, 3> nrm{vof.nx(i, j, k), vof.ny(i, j, k), vof.nz(i, j, k)};
+        const std::array<double, 3> nrm = vof.plane(i, j, k).n;
         const int dd = vof::dominant_axis(nrm, two_d);
         const std::size_t ds = static_cast<std::size_t>(dd);
         const bool water_low = nrm[ds] > 0.0;  // n points out of the water

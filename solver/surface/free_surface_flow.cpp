@@ -34,10 +34,11 @@ inline Where where_of(int d) { return d == 0 ? Where::FaceX : (d == 1 ? Where::F
 FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, const Apertures& ap, const FlowBoundary& bc,
                                  const FluidProps& fluid, const FreeSurfaceOptions& opt)
     : g_(g), comm_(comm), ap_(ap), bc_(bc), fluid_(fluid), opt_(opt), vof_(g), s_(g), star_(g), mask_(g),
-      pcell_(g, Where::Cell, "pressure_cell", 0), theta_x_(g, Where::FaceX, "theta_x"),
-      theta_y_(g, Where::FaceY, "theta_y"), theta_z_(g, Where::FaceZ, "theta_z"), op_(g, comm),
-      solver_(make_pressure_solver(opt.pressure_solver)), rhs_(g, Where::Cell, "rhs"), src_(g, Where::Cell, "src") {
+      pcell_(g, Where::Cell, "pressure_cell", 0), op_(g, comm), solver_(make_pressure_solver(opt.pressure_solver)),
+      rhs_(g, Where::Cell, "rhs") {
   vof_.opt = opt.vof;
+  vof_.lent_scratch = {&star_.u, &star_.v, &star_.w, &star_.p};
+  solver_->lend_workspace({&s_.u, &s_.v, &s_.w, &star_.p});
 }
 
 void FreeSurfaceFlow::initialise() {
@@ -130,6 +131,19 @@ double FreeSurfaceFlow::theta(int d, int i, int j, int k, bool low_is_water) con
   return std::clamp(th, opt_.theta_min, 1.0);
 }
 
+double FreeSurfaceFlow::dirichlet_theta(int d, int i, int j, int k) const {
+  const std::size_t ds = static_cast<std::size_t>(d);
+  const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
+  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  std::array<int, 3> L{i, j, k};
+  for (std::size_t e = 0; e < 3; ++e) L[e] = wrap(L[e], n[e], per[e]);
+  if (!mask_.at(d)(L[0], L[1], L[2])) return 0.0;
+  std::array<int, 3> R = L;
+  R[ds] = wrap(R[ds] + 1, n[ds], per[ds]);
+  const bool wl = pcell_(L[0], L[1], L[2]) != 0, wr = pcell_(R[0], R[1], R[2]) != 0;
+  return wl != wr ? theta(d, L[0], L[1], L[2], wl) : 0.0;
+}
+
 void FreeSurfaceFlow::classify() {
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
   const double tol = vof_.opt.plane_tol, minFb = vof_.opt.min_Fb;
@@ -151,16 +165,13 @@ void FreeSurfaceFlow::classify() {
         pcell_(i, j, k) = wet;
       }
   comm_.exchange_periodic(pcell_);
-  // momentum mask and Dirichlet faces
-  Field* TH[3] = {&theta_x_, &theta_y_, &theta_z_};
+  // momentum mask: every open face next to a pressure cell
   const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
   for (int d = 0; d < 3; ++d) {
     LabelField& md = mask_.at(d);
-    Field& th = *TH[d];
     md.fill(0);
-    th.fill(0.0);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(g_, d);
     const std::size_t ds = static_cast<std::size_t>(d);
@@ -173,12 +184,9 @@ void FreeSurfaceFlow::classify() {
           R[ds] = wrap(R[ds] + 1, n[ds], per[ds]);
           if (ap_.Fb(i, j, k) < minFb || ap_.Fb(R[0], R[1], R[2]) < minFb) continue;
           const bool wl = pcell_(i, j, k) != 0, wr = pcell_(R[0], R[1], R[2]) != 0;
-          if (!wl && !wr) continue;
-          md(i, j, k) = 1;
-          if (wl != wr) th(i, j, k) = theta(d, i, j, k, wl);
+          if (wl || wr) md(i, j, k) = 1;
         }
     comm_.exchange_periodic(md);
-    comm_.exchange_periodic(th);
   }
 }
 
@@ -200,10 +208,9 @@ void FreeSurfaceFlow::extrapolate() {
     if (known_.size() != g_.size()) {
       known_ = LabelField(g_, where_of(d), "known", 0);
       newly_ = LabelField(g_, where_of(d), "newly", 0);
-      next_ = Field(g_, where_of(d), "next");
     }
     LabelField& known = known_;
-    Field& next = next_;
+    Field& next = star_.p;  // dead after the correction
     known.fill(0);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(g_, d);
@@ -292,8 +299,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
   phase(FreeSurfacePhase::Operator);
   assemble_pressure_operator(g_, comm_, ap_, op_);
   op_.dirichlet.fill(0.0);
-  src_.fill(0.0);
-  const Field* TH[3] = {&theta_x_, &theta_y_, &theta_z_};
+  rhs_.fill(0.0);  // holds the Dirichlet source c_f/θ·p_interface until build_pressure_rhs adds the rest
   const Field* C[3] = {&op_.cx, &op_.cy, &op_.cz};
   std::size_t nd = 0;
 #pragma omp parallel for collapse(2) reduction(+ : nd)
@@ -305,7 +311,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
         for (int d = 0; d < 3; ++d) {
           int lo[3] = {i, j, k};
           lo[d] -= 1;
-          const double tl = (*TH[d])(lo[0], lo[1], lo[2]), th = (*TH[d])(i, j, k);
+          const double tl = dirichlet_theta(d, lo[0], lo[1], lo[2]), th = dirichlet_theta(d, i, j, k);
           if (tl > 0.0) {
             dsum += (*C[d])(lo[0], lo[1], lo[2]) / tl;
             ++nd;
@@ -316,7 +322,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
           }
         }
         op_.dirichlet(i, j, k) = dsum;
-        src_(i, j, k) = dsum * p_interface(g_.idx(i, j, k));
+        rhs_(i, j, k) = dsum * p_interface(g_.idx(i, j, k));
       }
   std::size_t unknowns = 0;
 #pragma omp parallel for collapse(2) reduction(+ : unknowns)
@@ -328,7 +334,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
         unknowns += a ? 1 : 0;
       }
   op_.finalize();
-  build_pressure_rhs(op_, ap_, star_, dt, rho, rhs_, &src_);
+  build_pressure_rhs(op_, ap_, star_, dt, rho, rhs_, &rhs_);
   phase(FreeSurfacePhase::Setup);
   solver_->setup(op_);
   phase(FreeSurfacePhase::Solve);
@@ -341,7 +347,6 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
   for (int d = 0; d < 3; ++d) {
     Field& q = s_.vel(d);
     const Field& qs = star_.vel(d);
-    const Field& th = *TH[d];
     const Axis& axd = g_.axis(d);
     const std::size_t sd = g_.stride(d);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
@@ -352,13 +357,14 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
     for (int k = 0; k <= hi[2]; ++k)
       for (int j = 0; j <= hi[1]; ++j)
         for (int i = 0; i <= hi[0]; ++i) {
+          const double th = dirichlet_theta(d, i, j, k);
+          if (!(th > 0.0)) continue;
           const std::size_t f = g_.idx(i, j, k);
-          if (!(th[f] > 0.0)) continue;
           const int id[3] = {i, j, k};
           std::size_t r = f + sd;
           if (per && id[d] == nd_ - 1) r = f + sd - static_cast<std::size_t>(nd_) * sd;
           const bool wl = pcell_[f] != 0;
-          const double dp = wl ? (p_interface(f) - s_.p[f]) / th[f] : (s_.p[r] - p_interface(r)) / th[f];  // p_R − p_L
+          const double dp = wl ? (p_interface(f) - s_.p[f]) / th : (s_.p[r] - p_interface(r)) / th;  // p_R − p_L
           q[f] = qs[f] - dt / rho * dp / axd.dc(id[d]);
         }
     comm_.exchange_periodic(q);
@@ -393,20 +399,20 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
 // (momentum_kernels.hpp), so this turns −∇·(uu) into −u·∇u on every wet face.
 void FreeSurfaceFlow::to_advective_form(double dt) {
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
-  if (div_.size() != g_.size()) div_ = Field(g_, Where::Cell, "net_outflow");
+  Field& div = rhs_;  // net outflow of uⁿ per cell (m³/s); the right-hand side is built later
   const double* q[3] = {s_.u.data(), s_.v.data(), s_.w.data()};
   const double* Af[3] = {ap_.Ax.data(), ap_.Ay.data(), ap_.Az.data()};
   const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
-  div_.fill(0.0);
+  div.fill(0.0);
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = g_.idx(i, j, k);
         const double hx = g_.x().h(i), hy = g_.y().h(j), hz = g_.z().h(k);
-        div_[c] = flow::net_outflow(q, Af, st, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
+        div[c] = flow::net_outflow(q, Af, st, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
       }
-  comm_.exchange_periodic(div_);
+  comm_.exchange_periodic(div);
   for (int d = 0; d < 3; ++d) {
     Field& qs = star_.vel(d);
     const Field& qn = s_.vel(d);
@@ -426,7 +432,7 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
           const double S = g_.axis(e1).h(id[e1]) * g_.axis(e2).h(id[e2]);
           const double V = 0.5 * (ap_.Fb[f] * axd.h(id[d]) + ap_.Fb[f + sd] * axd.h(id[d] + 1)) * S;
           if (!(V > 1e-12 * axd.h(id[d]) * S)) continue;
-          qs[f] += dt * qn[f] * 0.5 * (div_[f] + div_[f + sd]) / V;
+          qs[f] += dt * qn[f] * 0.5 * (div[f] + div[f + sd]) / V;
         }
     comm_.exchange_periodic(qs);
   }

@@ -75,6 +75,9 @@ class FreeSurfaceFlow {
  public:
   FreeSurfaceFlow(const Grid& g, const Comm& comm, const Apertures& ap, const FlowBoundary& bc, const FluidProps& fluid,
                   const FreeSurfaceOptions& opt);
+  // Work storage is lent between members (see the constructor): not copyable.
+  FreeSurfaceFlow(const FreeSurfaceFlow&) = delete;
+  FreeSurfaceFlow& operator=(const FreeSurfaceFlow&) = delete;
 
   // After setting vof().Fs (fill_water_*) and optionally the velocity: reconstruct, label, and
   // set the pressure to p0 + hydrostatic below the interface as a warm start.
@@ -105,11 +108,15 @@ class FreeSurfaceFlow {
   double max_wet_velocity() const;
 
  private:
-  void classify();      // pressure cells, θ of every Dirichlet face, momentum mask
+  void classify();      // pressure cells and momentum mask
   void extrapolate();   // velocities of dry open faces from their wet neighbours
   void record_probes();
   void to_advective_form(double dt);
   double theta(int d, int i, int j, int k, bool low_is_water) const;
+  // θ of face (d; i,j,k) if it carries the ghost-fluid Dirichlet condition (a wet face between a
+  // pressure cell and a cell that is not), else 0. Face indices of a periodic axis wrap, so the
+  // image of a face gives bitwise its θ.
+  double dirichlet_theta(int d, int i, int j, int k) const;
 
   const Grid& g_;
   const Comm& comm_;
@@ -118,16 +125,19 @@ class FreeSurfaceFlow {
   FluidProps fluid_;
   FreeSurfaceOptions opt_;
   Vof vof_;
+  // Memory: work arrays are borrowed from fields whose values are dead at the time instead of
+  // being held apart (the budget is 250 B per cell): star_.p (never a pressure) is the
+  // extrapolation's scratch; star_ (dead after the correction) the advection's scratch; s_'s
+  // velocities (dead from the right-hand side to the correction, which rewrites them) and
+  // star_.p the pressure solver's CG vectors; rhs_ holds the net outflow of uⁿ before it holds
+  // the right-hand side.
   FlowState s_, star_;
   FaceMask mask_;
   LabelField pcell_;
-  Field theta_x_, theta_y_, theta_z_;  // θ on faces with a ghost-fluid Dirichlet condition (0: none)
   PoissonOperator op_;
   std::unique_ptr<PressureSolver> solver_;
-  Field rhs_, src_;
+  Field rhs_;
   LabelField known_, newly_;  // extrapolation scratch (face-located, reused for every family)
-  Field next_;
-  Field div_;  // net outflow of uⁿ per cell (m³/s)
   Field kappa_, kappa_scratch_;  // interface curvature (1/m), only when σ > 0
   std::vector<Probe> probes_;
   std::vector<double> probe_t_;

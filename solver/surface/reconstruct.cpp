@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
 
 namespace sl {
 
@@ -126,18 +129,33 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
     for (std::size_t d = 0; d < 3; ++d) q[d] = wrap_clamp(q[d], n[d], per[d]);
     return q;
   };
+  auto has_plane = [&](int i, int j, int k) {
+    const double cc = vof.c(i, j, k);
+    return ap.Fb(i, j, k) >= minFb && cc > tol && cc < 1.0 - tol;
+  };
+  // The planes are stored row by row in index order: count each row's interface cells, then
+  // each row writes its planes from its offset.
+  std::vector<std::int64_t> offset(static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz) + 1, 0);
+  auto row = [&](int j, int k) { return static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j); };
+#pragma omp parallel for collapse(2) schedule(static)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      std::int64_t m = 0;
+      for (int i = 0; i < nx; ++i) m += has_plane(i, j, k) ? 1 : 0;
+      offset[row(j, k) + 1] = m;
+    }
+  for (std::size_t r = 1; r < offset.size(); ++r) offset[r] += offset[r - 1];
+  if (offset.back() > std::numeric_limits<std::int32_t>::max())
+    throw std::runtime_error("reconstruct: more interface cells than a 32-bit plane index holds");
+  vof.planes.resize(static_cast<std::size_t>(offset.back()));
 #pragma omp parallel for collapse(2) schedule(dynamic, 64) reduction(+ : hf_count, y_count)
   for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
+    for (int j = 0; j < ny; ++j) {
+      std::int64_t next = offset[row(j, k)];
       for (int i = 0; i < nx; ++i) {
+        vof.plane_id(i, j, k) = -1;
+        if (!has_plane(i, j, k)) continue;
         const double cc = vof.c(i, j, k);
-        if (ap.Fb(i, j, k) < minFb || cc <= tol || cc >= 1.0 - tol) {
-          vof.nx(i, j, k) = 0.0;
-          vof.ny(i, j, k) = 0.0;
-          vof.nz(i, j, k) = 1.0;
-          vof.alpha(i, j, k) = cc >= 0.5 ? 1.0 : 0.0;
-          continue;
-        }
         // c of a neighbour; a closed neighbour takes the value of the centre column at its
         // height (offset (0, 0, dk)), else the centre's: a level interface against a wall or a
         // slope keeps a vertical normal.
@@ -219,11 +237,10 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
         if (two_d) nrm[0] = 0.0;
         const double s = std::abs(nrm[0]) + std::abs(nrm[1]) + std::abs(nrm[2]);
         for (double& x : nrm) x /= s;
-        vof.nx(i, j, k) = nrm[0];
-        vof.ny(i, j, k) = nrm[1];
-        vof.nz(i, j, k) = nrm[2];
-        vof.alpha(i, j, k) = vof::plane_alpha(nrm, cc);
+        vof.plane_id(i, j, k) = static_cast<std::int32_t>(next);
+        vof.planes[static_cast<std::size_t>(next++)] = vof::PlicPlane{nrm, vof::plane_alpha(nrm, cc)};
       }
+    }
   vof.stats.hf_normals = hf_count;
   vof.stats.youngs_normals = y_count;
 }

@@ -58,7 +58,11 @@ struct VofStats {
 struct Vof {
   Field Fs;
   Field c;
-  Field nx, ny, nz, alpha;  // PLIC plane n·ξ <= alpha (valid where 0 < c < 1)
+  // PLIC planes n·ξ <= alpha of the interface cells (open, plane_tol < c < 1 − plane_tol), stored
+  // only for them (the interface is a surface: 4 B per cell instead of 32): plane_id is the
+  // index into planes, −1 for the other cells. Read them through plane().
+  BasicField<std::int32_t> plane_id;
+  std::vector<vof::PlicPlane> planes;
   LabelField cell_label;
   LabelField face_label_x, face_label_y, face_label_z;
   VofOptions opt;
@@ -70,20 +74,25 @@ struct Vof {
   // cleared by fill_water_*); advect then skips its first reconstruction. Clear it after
   // changing F_s by hand.
   bool planes_current = false;
-  // Scratch of advect (kept to avoid reallocation every step).
-  Field scratch_c0, scratch_flux, scratch_q, scratch_corr;
+  // Scratch of advect: four cell-sized fields of the grid whose values the owner does not need
+  // during advect (FreeSurfaceFlow lends its predicted velocity and pressure), else the Vof's
+  // own (allocated at the first advect, kept).
+  std::array<Field*, 4> lent_scratch{};
+  std::array<Field, 4> own_scratch;
 
   Vof() = default;
   explicit Vof(const Grid& g)
-      : Fs(g, Where::Cell, "F_s"), c(g, Where::Cell, "c"), nx(g, Where::Cell, "plic_nx"), ny(g, Where::Cell, "plic_ny"),
-        nz(g, Where::Cell, "plic_nz", 1.0), alpha(g, Where::Cell, "plic_alpha"),
+      : Fs(g, Where::Cell, "F_s"), c(g, Where::Cell, "c"), plane_id(g, Where::Cell, "plic_plane", -1),
         cell_label(g, Where::Cell, "surface_label", kCellE), face_label_x(g, Where::FaceX, "face_label_x", kFaceBB),
         face_label_y(g, Where::FaceY, "face_label_y", kFaceBB), face_label_z(g, Where::FaceZ, "face_label_z", kFaceBB) {}
 
+  // The cell's plane; a cell without one (full, empty or closed) gets the horizontal plane that
+  // holds all (c >= 1/2) or nothing.
   vof::PlicPlane plane(int i, int j, int k) const {
-    return vof::PlicPlane{{nx(i, j, k), ny(i, j, k), nz(i, j, k)}, alpha(i, j, k)};
+    const std::int32_t p = plane_id(i, j, k);
+    if (p >= 0) return planes[static_cast<std::size_t>(p)];
+    return vof::PlicPlane{{0.0, 0.0, 1.0}, c(i, j, k) >= 0.5 ? 1.0 : 0.0};
   }
-  Field& normal(int d) { return d == 0 ? nx : (d == 1 ? ny : nz); }
 };
 
 // Initial water: F_s = |cell ∩ water ∩ open| / |cell| for the union of axis-aligned `boxes`

@@ -110,7 +110,7 @@ TEST(SurfacePlic, HeightFunctionNormalExactForStraightLine) {
     for (int j = 1; j < n - 1; ++j) {
       const double c = vof.c(0, j, k);
       if (c <= 1e-12 || c >= 1 - 1e-12) continue;
-      const double ny = vof.ny(0, j, k), nz = vof.nz(0, j, k);
+      const double ny = vof.plane(0, j, k).n[1], nz = vof.plane(0, j, k).n[2];
       // exact normal (−0.3, 1) normalised to |ny| + |nz| = 1
       worst = std::max(worst, std::abs(ny - (-0.3 / 1.3)) + std::abs(nz - 1.0 / 1.3));
       ++checked;
@@ -136,8 +136,8 @@ TEST(SurfacePlic, SmallDropNormalAndLabels) {
   relabel(g, ap, vof);
   EXPECT_EQ(vof.stats.hf_normals + vof.stats.youngs_normals, 1);
   // the partial cell's normal points out of the fluid (+y), symmetric in z
-  EXPECT_GT(vof.ny(0, 7, 5), 0.99);
-  EXPECT_NEAR(vof.nz(0, 7, 5), 0.0, 1e-15);
+  EXPECT_GT(vof.plane(0, 7, 5).n[1], 0.99);
+  EXPECT_NEAR(vof.plane(0, 7, 5).n[2], 0.0, 1e-15);
   EXPECT_EQ(vof.cell_label(0, 5, 5), kCellF);  // interior
   EXPECT_EQ(vof.cell_label(0, 4, 4), kCellS);  // corner next to empty cells
   EXPECT_EQ(vof.cell_label(0, 7, 5), kCellS);
