@@ -109,6 +109,10 @@ class FreeSurfaceFlow {
 
  private:
   void classify();      // pressure cells and momentum mask
+  // Pressure operator (3.18) with the ghost-fluid Dirichlet terms and its right-hand side for
+  // the step (op_, rhs_); returns the unknowns, n_dirichlet the Dirichlet faces.
+  std::size_t assemble_system(double dt, std::size_t& n_dirichlet);
+  double interface_pressure(std::size_t c) const;  // p0 + σκ in cell c
   void extrapolate();   // velocities of dry open faces from their wet neighbours
   void record_probes();
   void to_advective_form(double dt);
