@@ -51,46 +51,50 @@ inline double& at(Field& f, int a, int b, int c) {
 }
 
 template <int d>
-void wall_ghosts_along(const Grid& g, const SideBc& bc, int hi, int q, Field& f) {
+void wall_ghosts_along(const Grid& g, const SideBc& bc_lo, const SideBc& bc_hi, int q, Field& f) {
   const int ng = Grid::ng;
   const int n = g.n(d);
   const int o1 = (d == 0) ? 1 : 0, o2 = (d == 2) ? 1 : 2;  // the two other axes
   const int n1 = g.n(o1), n2 = g.n(o2);
   const bool normal = (q == d);
-  const bool slip = bc.kind == SideKind::FreeSlip;
-  const double U = (bc.kind == SideKind::MovingLid && !normal) ? bc.wall_velocity[q] : 0.0;
+  const SideBc* sides[2] = {&bc_lo, &bc_hi};
+  bool slip[2];
+  double U[2];
+  for (int hi = 0; hi < 2; ++hi) {
+    slip[hi] = sides[hi]->kind == SideKind::FreeSlip;
+    U[hi] = (sides[hi]->kind == SideKind::MovingLid && !normal) ? sides[hi]->wall_velocity[q] : 0.0;
+  }
+  // both sides in one pass over the rows (each row's ghosts depend only on that row; the low
+  // side first, as the high side may read a low ghost when n < 3)
 #pragma omp parallel for collapse(2)
   for (int c = -ng; c < n2 + ng; ++c)
     for (int b = -ng; b < n1 + ng; ++b) {
       if (normal) {
         // wall face: index -1 (lo) or n-1 (hi); ghosts mirrored with opposite sign
-        if (!hi) {
-          at<d>(f, -1, b, c) = 0.0;
-          at<d>(f, -2, b, c) = -at<d>(f, std::min(0, n - 2), b, c);
-        } else {
-          at<d>(f, n - 1, b, c) = 0.0;
-          at<d>(f, n, b, c) = -at<d>(f, std::max(n - 2, -1), b, c);
-          at<d>(f, n + 1, b, c) = -at<d>(f, std::max(n - 3, -1), b, c);
-        }
+        at<d>(f, -1, b, c) = 0.0;
+        at<d>(f, -2, b, c) = -at<d>(f, std::min(0, n - 2), b, c);
+        at<d>(f, n - 1, b, c) = 0.0;
+        at<d>(f, n, b, c) = -at<d>(f, std::max(n - 2, -1), b, c);
+        at<d>(f, n + 1, b, c) = -at<d>(f, std::max(n - 3, -1), b, c);
       } else {
         for (int gi = 1; gi <= ng; ++gi) {
           const int in = std::min(gi - 1, n - 1);  // interior image of ghost -gi (lo side)
-          if (!hi) {
-            const double ui = at<d>(f, in, b, c);
-            at<d>(f, -gi, b, c) = slip ? ui : 2.0 * U - ui;
-          } else {
-            const double ui = at<d>(f, n - 1 - in, b, c);
-            at<d>(f, n - 1 + gi, b, c) = slip ? ui : 2.0 * U - ui;
-          }
+          const double ui = at<d>(f, in, b, c);
+          at<d>(f, -gi, b, c) = slip[0] ? ui : 2.0 * U[0] - ui;
+        }
+        for (int gi = 1; gi <= ng; ++gi) {
+          const int in = std::min(gi - 1, n - 1);
+          const double ui = at<d>(f, n - 1 - in, b, c);
+          at<d>(f, n - 1 + gi, b, c) = slip[1] ? ui : 2.0 * U[1] - ui;
         }
       }
     }
 }
 
-void wall_ghosts(const Grid& g, const SideBc& bc, int d, int hi, int q, Field& f) {
-  if (d == 0) wall_ghosts_along<0>(g, bc, hi, q, f);
-  else if (d == 1) wall_ghosts_along<1>(g, bc, hi, q, f);
-  else wall_ghosts_along<2>(g, bc, hi, q, f);
+void wall_ghosts(const Grid& g, const SideBc& lo, const SideBc& hi, int d, int q, Field& f) {
+  if (d == 0) wall_ghosts_along<0>(g, lo, hi, q, f);
+  else if (d == 1) wall_ghosts_along<1>(g, lo, hi, q, f);
+  else wall_ghosts_along<2>(g, lo, hi, q, f);
 }
 
 }  // namespace
@@ -100,8 +104,7 @@ void apply_velocity_bc(const Grid& g, const Comm& comm, const FlowBoundary& bc, 
   for (int q = 0; q < 3; ++q) comm.exchange_periodic(*vel[q]);
   for (int d = 0; d < 3; ++d) {
     if (g.axis(d).periodic()) continue;
-    for (int hi = 0; hi < 2; ++hi)
-      for (int q = 0; q < 3; ++q) wall_ghosts(g, bc.at(d, hi), d, hi, q, *vel[q]);
+    for (int q = 0; q < 3; ++q) wall_ghosts(g, bc.at(d, 0), bc.at(d, 1), d, q, *vel[q]);
   }
 }
 

@@ -205,60 +205,71 @@ void FreeSurfaceFlow::extrapolate() {
           for (int i = 0; i <= last_face(g_, 0); ++i) q(i, j, k) = 0.0;
       continue;
     }
-    if (known_.size() != g_.size()) {
-      known_ = LabelField(g_, where_of(d), "known", 0);
-      newly_ = LabelField(g_, where_of(d), "newly", 0);
+    if (known_.size() != g_.size()) known_ = LabelField(g_, where_of(d), "known", 0);
+    // known: 1 wet or extrapolated in an earlier layer, 2 reached in this layer (its value in
+    // next until the layer ends: each layer sees only the earlier ones), 0 not reached
+    std::uint8_t* known = known_.data();
+    double* next = star_.p.data();  // dead after the correction
+    {
+      const std::uint8_t* m = md.data();
+      const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(known_.size());
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t c = 0; c < n; ++c) known[c] = m[c];
     }
-    LabelField& known = known_;
-    Field& next = star_.p;  // dead after the correction
-    known.fill(0);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(g_, d);
-#pragma omp parallel for collapse(2)
-    for (int k = 0; k <= hi[2]; ++k)
-      for (int j = 0; j <= hi[1]; ++j)
-        for (int i = 0; i <= hi[0]; ++i) known(i, j, k) = md(i, j, k);
-    for (int layer = 0; layer < opt_.extrapolation_layers; ++layer) {
-      LabelField& newly = newly_;
-      newly.fill(0);
+    const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
+    const Field& Ad = *A[d];
+    const int layers = opt_.extrapolation_layers;
+    for (int layer = 0; layer < layers; ++layer) {
 #pragma omp parallel for collapse(2)
       for (int k = 0; k <= hi[2]; ++k)
         for (int j = 0; j <= hi[1]; ++j)
           for (int i = 0; i <= hi[0]; ++i) {
-            if (known(i, j, k)) continue;
+            const std::size_t f = g_.idx(i, j, k);
+            if (known[f]) continue;
+            const int id[3] = {i, j, k};
             double s = 0.0;
             int m = 0;
             for (int e = 0; e < 3; ++e)
               for (int o = -1; o <= 1; o += 2) {
-                int jd[3] = {i, j, k};
-                jd[e] += o;
-                const int lo_e = 0, hi_e = hi[e];
-                if (jd[e] < lo_e || jd[e] > hi_e) continue;
-                if (known(jd[0], jd[1], jd[2])) {
-                  s += q(jd[0], jd[1], jd[2]);
+                const int je = id[e] + o;
+                if (je < 0 || je > hi[e]) continue;
+                const std::size_t nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + o * st[e]);
+                if (known[nb] == 1) {
+                  s += q[nb];
                   ++m;
                 }
               }
             if (m > 0) {
-              next(i, j, k) = s / m;
-              newly(i, j, k) = 1;
+              next[f] = s / m;
+              known[f] = 2;
             }
           }
+      // end of the layer: the reached faces take their values; after the last one, faces
+      // neither wet nor reached, or closed, get no velocity
+      const bool last = layer + 1 == layers;
 #pragma omp parallel for collapse(2)
       for (int k = 0; k <= hi[2]; ++k)
         for (int j = 0; j <= hi[1]; ++j)
-          for (int i = 0; i <= hi[0]; ++i)
-            if (newly(i, j, k)) {
-              q(i, j, k) = next(i, j, k);
-              known(i, j, k) = 1;
+          for (int i = 0; i <= hi[0]; ++i) {
+            const std::size_t f = g_.idx(i, j, k);
+            if (known[f] == 2) {
+              q[f] = next[f];
+              known[f] = 1;
             }
+            if (last && (!known[f] || !(Ad[f] > 0.0))) q[f] = 0.0;
+          }
     }
-    // faces neither wet nor reached, or closed: no velocity
+    if (layers <= 0) {
 #pragma omp parallel for collapse(2)
-    for (int k = 0; k <= hi[2]; ++k)
-      for (int j = 0; j <= hi[1]; ++j)
-        for (int i = 0; i <= hi[0]; ++i)
-          if (!known(i, j, k) || !((*A[d])(i, j, k) > 0.0)) q(i, j, k) = 0.0;
+      for (int k = 0; k <= hi[2]; ++k)
+        for (int j = 0; j <= hi[1]; ++j)
+          for (int i = 0; i <= hi[0]; ++i) {
+            const std::size_t f = g_.idx(i, j, k);
+            if (!known[f] || !(Ad[f] > 0.0)) q[f] = 0.0;
+          }
+    }
   }
 }
 

@@ -141,7 +141,7 @@ class FreeSurfaceFlow {
   PoissonOperator op_;
   std::unique_ptr<PressureSolver> solver_;
   Field rhs_;
-  LabelField known_, newly_;  // extrapolation scratch (face-located, reused for every family)
+  LabelField known_;  // extrapolation state (face-located, reused for every family)
   Field kappa_, kappa_scratch_;  // interface curvature (1/m), only when σ > 0
   std::vector<Probe> probes_;
   std::vector<double> probe_t_;
