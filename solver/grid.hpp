@@ -15,7 +15,10 @@ namespace sl {
 // [-ng, n+ng-1].
 class Axis {
  public:
-  static constexpr int ng = 2;
+  // One ghost layer: every stencil (7-point pressure operator, momentum fluxes, the wall and
+  // periodic images) reaches one cell or face beyond the interior. (Two layers gave the same
+  // results bitwise and cost 2D grids 5 stored values per cell row instead of 3.)
+  static constexpr int ng = 1;
   Axis() = default;
   static Axis uniform(int n, double lo, double hi, bool periodic = false);
   // Faces given explicitly (strictly increasing, size n+1).

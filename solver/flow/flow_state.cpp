@@ -72,10 +72,9 @@ void wall_ghosts_along(const Grid& g, const SideBc& bc_lo, const SideBc& bc_hi, 
       if (normal) {
         // wall face: index -1 (lo) or n-1 (hi); ghosts mirrored with opposite sign
         at<d>(f, -1, b, c) = 0.0;
-        at<d>(f, -2, b, c) = -at<d>(f, std::min(0, n - 2), b, c);
+        for (int gi = 2; gi <= ng; ++gi) at<d>(f, -gi, b, c) = -at<d>(f, std::min(gi - 2, n - 2), b, c);
         at<d>(f, n - 1, b, c) = 0.0;
-        at<d>(f, n, b, c) = -at<d>(f, std::max(n - 2, -1), b, c);
-        at<d>(f, n + 1, b, c) = -at<d>(f, std::max(n - 3, -1), b, c);
+        for (int gi = 1; gi <= ng; ++gi) at<d>(f, n - 1 + gi, b, c) = -at<d>(f, std::max(n - 1 - gi, -1), b, c);
       } else {
         for (int gi = 1; gi <= ng; ++gi) {
           const int in = std::min(gi - 1, n - 1);  // interior image of ghost -gi (lo side)

@@ -158,8 +158,8 @@ void MgPcg::setup(const PoissonOperator& A) {
   }
   compact_ = compact_layout_possible(A);
   if (compact_) {
-    // 2D: the grid stores 2 ghost cells on either side of the single x cell (5 values a row of
-    // 1); the hierarchy keeps its own copy without x ghosts (row stride 1 in y), a fifth of the
+    // 2D: the grid stores a ghost cell on either side of the single x cell (3 values a row of
+    // 1); the hierarchy keeps its own copy without x ghosts (row stride 1 in y), a third of the
     // memory traffic per sweep. The x coefficients are 0 (walls), so the kernels' x terms read
     // y neighbours times 0.
     const int n1 = g.ny(), n2 = g.nz();

@@ -199,7 +199,7 @@ TEST(H5Output, AbortKeepsPreviousOutput) {
 TEST(H5Output, CellCentredAveragesFaces) {
   const sl::Grid g(sl::Axis::uniform(4, 0.0, 1.0), sl::Axis::uniform(1, 0.0, 1.0), sl::Axis::uniform(1, 0.0, 1.0));
   sl::Field u(g, sl::Where::FaceX, "u");
-  for (int i = -2; i < 6; ++i) u(i, 0, 0) = g.x().face(i + 1) * g.x().face(i + 1);
+  for (int i = -sl::Grid::ng; i < 4 + sl::Grid::ng; ++i) u(i, 0, 0) = g.x().face(i + 1) * g.x().face(i + 1);
   const auto c = sl::io::cell_centred(u);
   ASSERT_EQ(c.size(), 4u);
   for (int i = 0; i < 4; ++i) {

@@ -32,10 +32,11 @@ TEST(Comm, PeriodicExchangeAndOrderedSum) {
   for (int k = 0; k < 5; ++k)
     for (int j = 0; j < 6; ++j) f(0, j, k) = 10 * j + k;
   comm.exchange_periodic(f);
-  EXPECT_EQ(f(0, -1, 2), f(0, 5, 2));
-  EXPECT_EQ(f(0, -2, 2), f(0, 4, 2));
-  EXPECT_EQ(f(0, 6, 3), f(0, 0, 3));
-  EXPECT_EQ(f(0, 7, 3), f(0, 1, 3));
+  for (int gj = 1; gj <= Grid::ng; ++gj) {  // every ghost layer is the periodic image
+    EXPECT_EQ(f(0, -gj, 2), f(0, 6 - gj, 2));
+    EXPECT_EQ(f(0, 5 + gj, 3), f(0, gj - 1, 3));
+  }
+  EXPECT_NE(f(0, -1, 2), 0.0);
   const double s = comm.sum_cells([&](int i, int j, int k) { return f(i, j, k); });
   EXPECT_DOUBLE_EQ(s, 5 * 10 * 15 + 6 * 10);  // Σ_j Σ_k (10 j + k)
   EXPECT_EQ(g.cells(), 30u);
