@@ -78,4 +78,10 @@ class Grid {
   std::size_t sx_ = 0, sy_ = 0, size_ = 0;
 };
 
+// Chunk (in rows of x) for loops over the (k, j) rows whose work is concentrated at the free
+// surface: chunks of about 256 cells dealt round-robin to the threads (schedule(static, ·))
+// balance the interface cells without the shared counter of a dynamic schedule, whose
+// contended cache line cost more than the work in 2D (one cell per row).
+inline int surface_rows_per_chunk(const Grid& g) { return g.nx() >= 256 ? 1 : 256 / g.nx(); }
+
 }  // namespace sl

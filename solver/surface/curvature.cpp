@@ -43,7 +43,7 @@ CurvatureStats interface_curvature(const Grid& g, const Apertures& ap, const Vof
         }
   };
   // Pass 1: height-function curvature where the columns are complete (NaN elsewhere).
-#pragma omp parallel for collapse(2) schedule(dynamic, 64) reduction(+ : n_hf)
+#pragma omp parallel for collapse(2) schedule(static, surface_rows_per_chunk(g)) reduction(+ : n_hf)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -148,7 +148,7 @@ CurvatureStats interface_curvature(const Grid& g, const Apertures& ap, const Vof
       }
   // Pass 2: every cell takes its own value, or the mean of the values around it if it is an
   // interface cell or next to one; 0 elsewhere.
-#pragma omp parallel for collapse(2) schedule(dynamic, 64) reduction(+ : n_avg, n_none)
+#pragma omp parallel for collapse(2) schedule(static, surface_rows_per_chunk(g)) reduction(+ : n_avg, n_none)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -178,7 +178,7 @@ CurvatureStats interface_curvature(const Grid& g, const Apertures& ap, const Vof
       }
   // Pass 3: interface cells still without a value (no height function within one cell, e.g.
   // slivers of a coarse sphere) take the mean of the values of pass 2 around them, else 0.
-#pragma omp parallel for collapse(2) schedule(dynamic, 64) reduction(+ : n_avg, n_none)
+#pragma omp parallel for collapse(2) schedule(static, surface_rows_per_chunk(g)) reduction(+ : n_avg, n_none)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {

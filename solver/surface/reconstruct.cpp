@@ -4,6 +4,10 @@
 // initial water regions, solid-aware equivalent fractions in cut cells, and E/S/F labels.
 #include "solver/surface/vof.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -57,7 +61,7 @@ void fill_water_boxes(const Grid& g, const Apertures& ap, const std::vector<geo:
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   vof.Fs.fill(0.0);
   vof.planes_current = false;
-#pragma omp parallel for collapse(2) schedule(dynamic, 64)
+#pragma omp parallel for collapse(2) schedule(static, surface_rows_per_chunk(g))
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -84,7 +88,7 @@ void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
   const std::vector<geo::ConvexPiece>* pieces = vof.pieces;
-#pragma omp parallel for collapse(2) schedule(dynamic, 64)
+#pragma omp parallel for collapse(2) schedule(static)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
@@ -135,7 +139,8 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
   };
   // The planes are stored row by row in index order: count each row's interface cells, then
   // each row writes its planes from its offset.
-  std::vector<std::int64_t> offset(static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz) + 1, 0);
+  std::vector<std::int64_t>& offset = vof.row_offset;
+  offset.assign(static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz) + 1, 0);
   auto row = [&](int j, int k) { return static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j); };
 #pragma omp parallel for collapse(2) schedule(static)
   for (int k = 0; k < nz; ++k)
@@ -148,10 +153,33 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
   if (offset.back() > std::numeric_limits<std::int32_t>::max())
     throw std::runtime_error("reconstruct: more interface cells than a 32-bit plane index holds");
   vof.planes.resize(static_cast<std::size_t>(offset.back()));
-#pragma omp parallel for collapse(2) schedule(dynamic, 64) reduction(+ : hf_count, y_count)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j) {
-      std::int64_t next = offset[row(j, k)];
+  // Each thread takes a contiguous range of rows of equal work (an interface cell weighs as much
+  // as kInterfaceWeight other cells): balanced, and the rows stay with the thread that touched
+  // them in the statically scheduled passes before (advection, fractions), in its cache.
+  constexpr double kInterfaceWeight = 64.0;
+  const std::size_t rows = offset.size() - 1;
+  auto work = [&](std::size_t r) { return kInterfaceWeight * static_cast<double>(offset[r]) + static_cast<double>(r) * nx; };
+#pragma omp parallel reduction(+ : hf_count, y_count)
+  {
+#ifdef _OPENMP
+    const int tid = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+    const int tid = 0, nt = 1;
+#endif
+    auto split = [&](int q) {  // first row whose preceding work reaches the share q/nt
+      if (q >= nt) return rows;
+      const double target = work(rows) * q / nt;
+      std::size_t lo = 0, hi = rows;
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (work(mid) < target) lo = mid + 1; else hi = mid;
+      }
+      return lo;
+    };
+    const std::size_t row_end = split(tid + 1);
+    for (std::size_t rw = split(tid); rw < row_end; ++rw) {
+      const int k = static_cast<int>(rw / static_cast<std::size_t>(ny)), j = static_cast<int>(rw % static_cast<std::size_t>(ny));
+      std::int64_t next = offset[rw];
       for (int i = 0; i < nx; ++i) {
         vof.plane_id(i, j, k) = -1;
         if (!has_plane(i, j, k)) continue;
@@ -241,6 +269,7 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
         vof.planes[static_cast<std::size_t>(next++)] = vof::PlicPlane{nrm, vof::plane_alpha(nrm, cc)};
       }
     }
+  }
   vof.stats.hf_normals = hf_count;
   vof.stats.youngs_normals = y_count;
 }

@@ -63,6 +63,7 @@ struct Vof {
   // index into planes, −1 for the other cells. Read them through plane().
   BasicField<std::int32_t> plane_id;
   std::vector<vof::PlicPlane> planes;
+  std::vector<std::int64_t> row_offset;  // reconstruct's scratch: first plane of each (j, k) row
   LabelField cell_label;
   LabelField face_label_x, face_label_y, face_label_z;
   VofOptions opt;
