@@ -10,15 +10,20 @@
 //   bench_dam_break memory <cells_per_a> <nx> <steps>   peak memory per cell (nx > 1: 3D)
 //   front mode, for studies: SL_THETA_MIN (ghost-fluid θ clamp), SL_FREE_SLIP=1 (free-slip
 //   walls), SL_REL_TOL (pressure tolerance) override the DamBreakOptions defaults.
-// Measured 2026-12-13 evening on the final code (AMD EPYC VM, 2 vCPUs, nothing else running;
-// mgpcg 1e-10; to t = 0.3 s; best of 3 per run). The VM has fast and slow phases (the host's
-// memory contention: the 1-thread triad then drops from ~39 to ~30 GB/s), so two runs:
-//   grid  cells  steps  wall s 1 thr / 2 thr (fast phase)  (slow phase)     iter  VmHWM
-//   a/10   5280    175   0.51 / 0.54                          0.71 / 0.59     7.9   16 MB
-//   a/20  21120    349   3.92 / 2.89 (2.89 2.93 3.02)         5.78 / 3.61     8.5   41 MB
-//   a/40  84480    694   35.0 / 26.7                          33.2 / 24.6     8.9   143 MB
-// Per phase (a/20, 2 threads, fast phase, s): solve 1.03, advect 0.57, operator 0.35,
-// extrapolate 0.29, momentum 0.23, setup 0.16, labels 0.10, correct 0.10.
+// Measured 2026-12-13 late evening (AMD EPYC VM, 2 vCPUs, nothing else running; mgpcg 1e-10;
+// to t = 0.3 s; best of 3, 1 and 2 threads alternating; the VM has fast and slow phases of
+// minutes (host memory contention), hence the spread of the single runs):
+//   grid  cells  steps  wall s 1 thr / 2 thr   single 2-thread runs   ns/cell-step 1 thr  iter  VmHWM
+//   a/10   5280    175   0.44 / 0.46            0.47 0.46 0.46         471                 7.9   9.4 MB
+//   a/20  21120    349   3.41 / 2.12            2.19 2.12 3.13         463                 8.5   19 MB
+//   a/40  84480    694   27.4 / 18.4            22.7 18.4 19.4         468                 8.9   57 MB
+// Per phase (a/20, 2 threads, s): solve 0.89, advect 0.44, extrapolate 0.16, momentum 0.14,
+// operator 0.14, setup 0.13, correct 0.10, labels 0.06.
+// 3D (front mode to T = 0.93 with nx = 8, 16, 32 at a/10, a/20, a/40: 42k, 338k, 2.7M cells),
+// ns per cell-step 1 thread 430 / 410 / 409, 2 threads 403 / 312 / 282.
+// Peak memory per cell (memory mode, 20 steps, 2 threads): 3D a/20 with nx = 8 / 32 / 64:
+// 250 / 204 / 197 B (one ghost layer around 8 cells is 59 % more stored cells); 2D a/20 707 B
+// (the x ghosts: 3 stored values per cell row).
 #include <omp.h>
 
 #include <time.h>
