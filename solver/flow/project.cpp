@@ -63,17 +63,13 @@ void build_pressure_rhs(const PoissonOperator& A, const Apertures& ap, const Flo
   const double* Af[3] = {ap.Ax.data(), ap.Ay.data(), ap.Az.data()};
   const std::ptrdiff_t s[3] = {1, static_cast<std::ptrdiff_t>(g.stride(1)), static_cast<std::ptrdiff_t>(g.stride(2))};
   const double scale = -rho / dt;
-  const bool in_place = source == &b;  // the source is b's own content: no reset
-  if (!in_place) b.fill(0.0);
+  b.fill(0.0);
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < g.nz(); ++k)
     for (int j = 0; j < g.ny(); ++j)
       for (int i = 0; i < g.nx(); ++i) {
         const std::size_t c = g.idx(i, j, k);
-        if (!A.active[c]) {
-          if (in_place) b[c] = 0.0;
-          continue;
-        }
+        if (!A.active[c]) continue;
         const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
         double v = scale * flow::net_outflow(q, Af, s, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
         if (source) v += (*source)[c];

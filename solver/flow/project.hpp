@@ -16,8 +16,7 @@ namespace sl {
 void assemble_pressure_operator(const Grid& g, const Comm& comm, const Apertures& ap, PoissonOperator& A);
 
 // b_c = −(ρ/δt) Σ_f ±A_f S_f ũ_f (the net outflow of ũ through the open faces of active cell c)
-// + source_c (optional, e.g. the moving-body term; it may be b itself, whose interior is then
-// added to, ghosts kept); 0 in inactive cells.
+// + source_c (optional, e.g. the moving-body term); 0 in inactive cells.
 void build_pressure_rhs(const PoissonOperator& A, const Apertures& ap, const FlowState& star, double dt, double rho,
                         Field& b, const Field* source = nullptr);
 

@@ -26,6 +26,9 @@ class MgPcg final : public PressureSolver {
  public:
   MgPcg() = default;
   explicit MgPcg(MgOptions o) : mo_(o) {}
+  // r_ … q_ point into own_ or lent fields: not copyable or movable.
+  MgPcg(const MgPcg&) = delete;
+  MgPcg& operator=(const MgPcg&) = delete;
   std::string name() const override { return "mgpcg"; }
   void setup(const PoissonOperator& A) override;
   SolveStats solve(const PoissonOperator& A, const Field& b, Field& p, const SolverOptions& opt) override;

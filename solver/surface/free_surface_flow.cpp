@@ -227,7 +227,10 @@ void FreeSurfaceFlow::extrapolate() {
         for (int j = 0; j <= hi[1]; ++j)
           for (int i = 0; i <= hi[0]; ++i) {
             const std::size_t f = g_.idx(i, j, k);
-            if (known[f]) continue;
+            std::uint8_t kf;
+#pragma omp atomic read
+            kf = known[f];
+            if (kf) continue;
             const int id[3] = {i, j, k};
             double s = 0.0;
             int m = 0;
@@ -236,14 +239,18 @@ void FreeSurfaceFlow::extrapolate() {
                 const int je = id[e] + o;
                 if (je < 0 || je > hi[e]) continue;
                 const std::size_t nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + o * st[e]);
-                if (known[nb] == 1) {
+                std::uint8_t kn;  // another thread may be marking nb 2 (not known either way)
+#pragma omp atomic read
+                kn = known[nb];
+                if (kn == 1) {
                   s += q[nb];
                   ++m;
                 }
               }
             if (m > 0) {
               next[f] = s / m;
-              known[f] = 2;
+#pragma omp atomic write
+              known[f] = std::uint8_t{2};
             }
           }
       // end of the layer: the reached faces take their values; after the last one, faces
@@ -450,13 +457,15 @@ std::size_t FreeSurfaceFlow::assemble_system(double dt, std::size_t& n_dirichlet
           std::array<int, 3> lo{i, j, k};
           lo[static_cast<std::size_t>(d)] -= 1;
           const double tl = dirichlet_theta(d, lo[0], lo[1], lo[2]), th = dirichlet_theta(d, i, j, k);
+          // a Dirichlet face is a wet face, hence open between two open cells (the mask's
+          // F_b >= min_Fb > 0); the test keeps that explicit
           if (tl > 0.0) {
-            face_in_range(d, lo);
-            dsum += coefficient(d, lo) / tl;
+            face_in_range(d, lo);  // the periodic image of a face −1
+            dsum += open_face(d, lo) ? coefficient(d, lo) / tl : 0.0;
             ++nd;
           }
           if (th > 0.0) {
-            dsum += coefficient(d, f) / th;
+            dsum += open_face(d, f) ? coefficient(d, f) / th : 0.0;
             ++nd;
           }
         }

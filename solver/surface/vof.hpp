@@ -77,7 +77,8 @@ struct Vof {
   bool planes_current = false;
   // Scratch of advect: four cell-sized fields of the grid whose values the owner does not need
   // during advect (FreeSurfaceFlow lends its predicted velocity and pressure), else the Vof's
-  // own (allocated at the first advect, kept).
+  // own (allocated at the first advect, kept). A copy of a Vof shares the loan: clear
+  // lent_scratch in a copy that advects on its own.
   std::array<Field*, 4> lent_scratch{};
   std::array<Field, 4> own_scratch;
 

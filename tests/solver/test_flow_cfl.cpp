@@ -39,7 +39,7 @@ TEST(FlowCfl, DiffusiveLimitWithApertures) {
   const double open = momentum_diffusive_dt_limit(g, comm, ap, fl, mo, open_face_mask(g, ap));
   EXPECT_NEAR(open, diffusive_dt_limit(g, fl.nu), 1e-12 * open);
   // cut the top row: F_b = 0.4, its top faces are walls already; side faces 0.4 open
-  for (int j = -2; j < 10; ++j) {
+  for (int j = -Grid::ng; j < 8 + Grid::ng; ++j) {
     ap.Fb(0, j, 7) = j >= 0 && j < 8 ? 0.4 : 0.0;
     if (j >= 0 && j < 7) ap.Ay(0, j, 7) = 0.4;
   }
