@@ -220,42 +220,46 @@ void FreeSurfaceFlow::extrapolate() {
     hi[d] = last_face(g_, d);
     const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
     const Field& Ad = *A[d];
-    const int layers = opt_.extrapolation_layers;
-    for (int layer = 0; layer < layers; ++layer) {
+    // per layer a scan and an apply pass; the last apply pass also clears (with no layer, one
+    // pass only clears)
+    const int layers = opt_.extrapolation_layers, passes = std::max(layers, 1);
+    for (int layer = 0; layer < passes; ++layer) {
+      if (layer < layers) {
 #pragma omp parallel for collapse(2)
-      for (int k = 0; k <= hi[2]; ++k)
-        for (int j = 0; j <= hi[1]; ++j)
-          for (int i = 0; i <= hi[0]; ++i) {
-            const std::size_t f = g_.idx(i, j, k);
-            std::uint8_t kf;
+        for (int k = 0; k <= hi[2]; ++k)
+          for (int j = 0; j <= hi[1]; ++j)
+            for (int i = 0; i <= hi[0]; ++i) {
+              const std::size_t f = g_.idx(i, j, k);
+              std::uint8_t kf;
 #pragma omp atomic read
-            kf = known[f];
-            if (kf) continue;
-            const int id[3] = {i, j, k};
-            double s = 0.0;
-            int m = 0;
-            for (int e = 0; e < 3; ++e)
-              for (int o = -1; o <= 1; o += 2) {
-                const int je = id[e] + o;
-                if (je < 0 || je > hi[e]) continue;
-                const std::size_t nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + o * st[e]);
-                std::uint8_t kn;  // another thread may be marking nb 2 (not known either way)
+              kf = known[f];
+              if (kf) continue;
+              const int id[3] = {i, j, k};
+              double s = 0.0;
+              int m = 0;
+              for (int e = 0; e < 3; ++e)
+                for (int o = -1; o <= 1; o += 2) {
+                  const int je = id[e] + o;
+                  if (je < 0 || je > hi[e]) continue;
+                  const std::size_t nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + o * st[e]);
+                  std::uint8_t kn;  // another thread may be marking nb 2 (not known either way)
 #pragma omp atomic read
-                kn = known[nb];
-                if (kn == 1) {
-                  s += q[nb];
-                  ++m;
+                  kn = known[nb];
+                  if (kn == 1) {
+                    s += q[nb];
+                    ++m;
+                  }
                 }
-              }
-            if (m > 0) {
-              next[f] = s / m;
+              if (m > 0) {
+                next[f] = s / m;
 #pragma omp atomic write
-              known[f] = std::uint8_t{2};
+                known[f] = std::uint8_t{2};
+              }
             }
-          }
+      }
       // end of the layer: the reached faces take their values; after the last one, faces
       // neither wet nor reached, or closed, get no velocity
-      const bool last = layer + 1 == layers;
+      const bool last = layer + 1 == passes;
 #pragma omp parallel for collapse(2)
       for (int k = 0; k <= hi[2]; ++k)
         for (int j = 0; j <= hi[1]; ++j)
@@ -266,15 +270,6 @@ void FreeSurfaceFlow::extrapolate() {
               known[f] = 1;
             }
             if (last && (!known[f] || !(Ad[f] > 0.0))) q[f] = 0.0;
-          }
-    }
-    if (layers <= 0) {
-#pragma omp parallel for collapse(2)
-      for (int k = 0; k <= hi[2]; ++k)
-        for (int j = 0; j <= hi[1]; ++j)
-          for (int i = 0; i <= hi[0]; ++i) {
-            const std::size_t f = g_.idx(i, j, k);
-            if (!known[f] || !(Ad[f] > 0.0)) q[f] = 0.0;
           }
     }
   }
@@ -306,7 +301,6 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
     }
     st.curvature = interface_curvature(g_, ap_, vof_, kappa_, kappa_scratch_);
   }
-  auto p_interface = [&](std::size_t c) { return interface_pressure(c); };
   // 2. momentum: ũ = uⁿ + δt Rⁿ on the wet faces (3.11)
   phase(FreeSurfacePhase::Momentum);
   apply_bc();
@@ -345,7 +339,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt) {
           std::size_t r = f + sd;
           if (per && id[d] == nd_ - 1) r = f + sd - static_cast<std::size_t>(nd_) * sd;
           const bool wl = pcell_[f] != 0;
-          const double dp = wl ? (p_interface(f) - s_.p[f]) / th : (s_.p[r] - p_interface(r)) / th;  // p_R − p_L
+          const double dp = wl ? (interface_pressure(f) - s_.p[f]) / th : (s_.p[r] - interface_pressure(r)) / th;  // p_R − p_L
           q[f] = qs[f] - dt / rho * dp / axd.dc(id[d]);
         }
     comm_.exchange_periodic(q);
