@@ -7,3 +7,5 @@ target_link_libraries(sidelaunch_app PUBLIC sidelaunch_solver sidelaunch_motion 
                       CLI11::CLI11 PRIVATE sidelaunch_warnings)
 add_executable(sidelaunch main.cpp)
 target_link_libraries(sidelaunch PRIVATE sidelaunch_app sidelaunch_warnings)
+# One documented place for the executable: <build>/sidelaunch (build/release/sidelaunch).
+set_target_properties(sidelaunch PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace sl {
 
@@ -90,17 +91,13 @@ motion::LaunchParams make_launch_params(const config::Case& c) {
   p.wind.rho_air = c.f("wind.rho_air");
   p.wind.on_quay = c.b("wind.on_slope");
   p.gravity = c.f("fluid.g");
+  p.heel_limit = c.f("run.heel_limit");
   p.rk.tol_abs = c.f("numerics.rk_tol");
   p.rk.tol_rel = c.f("numerics.rk_tol");
   p.dt0 = c.f("numerics.dt_initial");
   p.dt_max = std::min(c.f("numerics.dt_max"), 2e-3);  // event resolution of the explicit launch model
-  const std::string& m = c.s("numerics.coupling");
-  p.coupling.method = m == "relaxed" ? motion::CouplingMethod::relaxed
-                                     : (m == "aitken" ? motion::CouplingMethod::aitken : motion::CouplingMethod::quasi_simultaneous);
-  p.coupling.omega0 = c.f("numerics.omega");
-  p.coupling.tol = c.f("numerics.coupling_tol");  // with v_floor = 1 m/s: an absolute test near rest
-  p.coupling.v_floor = 1.0;
-  p.coupling.max_iter = static_cast<int>(c.i("numerics.coupling_max_iter"));
+  // The coupling options (numerics.coupling, omega, coupling_tol, coupling_max_iter) belong to the
+  // coupled model, which this version does not run: the schema refuses them, p.coupling keeps its defaults.
   return p;
 }
 
@@ -111,6 +108,7 @@ motion::HydrostaticParams make_hydrostatic_params(const config::Case& c, const g
   hp.z_water = canal.water_level();
   const std::vector<double>& d = c.list("run.damping");
   for (int i = 0; i < 6; ++i) hp.damping(i, i) = d[static_cast<std::size_t>(i)];
+  hp.damping_volume = c.f("vessel.m") / hp.rho;  // in full at the floating displacement
   return hp;
 }
 
@@ -133,6 +131,40 @@ FreeSurfaceOptions make_free_surface_options(const config::Case& c) {
   o.p0 = c.f("fluid.p0");
   o.sigma = c.f("fluid.sigma");
   return o;
+}
+
+std::vector<std::string> placement_errors(const config::Case& c) {
+  std::vector<std::string> out;
+  const Grid g = make_grid(c);
+  const geo::Canal canal = make_canal(c, g);
+  const std::unique_ptr<geo::Hull> hull = make_hull(c);
+  const RigidState s = motion::Launch::initial_state(make_launch_params(c));
+  std::vector<geo::ConvexPiece> hp;
+  hull->pieces_at(s.x, s.q, hp);
+  // The same exact overlap as the launch's contact events, with a tolerance of 1e-9 of the hull:
+  // a hull resting on its sleigh touches nothing.
+  const double tol = 1e-9 * hull->volume();
+  double overlap = 0.0;
+  Vec3 where = Vec3::Zero();
+  for (const auto& cp : canal.convex_pieces())
+    for (const auto& h : hp) {
+      if (!h.bounds.overlaps(cp.bounds)) continue;
+      const geo::Polyhedron P = geo::clip(h, cp.planes);
+      const double v = P.volume();
+      if (v <= tol) continue;
+      where = (overlap * where + v * P.centroid()) / (overlap + v);
+      overlap += v;
+    }
+  if (overlap > 0.0) {
+    char b[320];
+    std::snprintf(b, sizeof b,
+                  "initial.Y0 = %g m, initial.Z0 = %g m, initial.beta = %g rad: the hull at its start pose cuts "
+                  "into the quay or slope (%.3g m3 of the hull inside the canal's solid, around y = %.3f m, "
+                  "z = %.3f m)",
+                  c.f("initial.Y0"), c.f("initial.Z0"), c.f("initial.beta"), overlap, where.y(), where.z());
+    out.emplace_back(b);
+  }
+  return out;
 }
 
 }  // namespace sl

@@ -11,6 +11,8 @@
 #include "solver/surface/free_surface_flow.hpp"
 
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace sl {
 
@@ -22,5 +24,8 @@ motion::LaunchParams make_launch_params(const config::Case& c);
 motion::HydrostaticParams make_hydrostatic_params(const config::Case& c, const geo::Canal& canal);
 FreeSurfaceOptions make_free_surface_options(const config::Case& c);
 FluidProps make_fluid(const config::Case& c);
+// The hull at its start pose (initial.Y0, Z0, beta on the slipway) against the canal: one message
+// per canal piece the hull overlaps (empty if it stands free). An input error, like the schema's.
+std::vector<std::string> placement_errors(const config::Case& c);
 
 }  // namespace sl

@@ -1,17 +1,22 @@
 // The `sidelaunch` command line: parses arguments with CLI11, loads and validates the case
-// (config/case.hpp: all errors at once, with key, file and line), and only then runs it.
-// Exit codes: 0 ok, 2 any input error (before any output exists), 1 a run failure.
+// (config/case.hpp: all errors at once, with key, file and line), checks the hull's start pose
+// against the canal and the output folder, and only then runs it. Exit codes: app/exit_codes.hpp.
 #include "app/cli.hpp"
 
+#include "app/case_setup.hpp"
+#include "app/exit_codes.hpp"
+#include "app/interrupt.hpp"
 #include "app/run_case.hpp"
 #include "app/version.hpp"
 #include "config/case.hpp"
 #include "config/presets.hpp"
+#include "config/resources.hpp"
 #include "config/schema.hpp"
 
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <unistd.h>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -22,7 +27,7 @@ namespace sl {
 
 namespace {
 
-constexpr int kOk = 0, kRunFailure = 1, kInputError = 2;
+constexpr int kOk = kExitOk, kInputError = kExitInput;
 
 // Print the diagnostics; true if the case is usable.
 bool report(const config::LoadResult& r) {
@@ -31,6 +36,58 @@ bool report(const config::LoadResult& r) {
     std::cerr << "sidelaunch: " << r.errors() << (r.errors() == 1 ? " error" : " errors") << " in the case; nothing was run\n";
   }
   return r.ok();
+}
+
+// "memory: about 31.2 MiB (this machine: 23.5 GiB, 20.1 GiB available)": what the run needs,
+// before it starts (config/ refuses a case needing more than the machine has).
+void print_memory(const config::Case& c) {
+  const config::MachineMemory m = config::machine_memory();
+  std::cerr << "sidelaunch: memory: about " << config::format_bytes(config::estimated_memory_bytes(c))
+            << " at the peak (this machine: " << config::format_bytes(m.physical) << ", "
+            << config::format_bytes(m.available) << " available)\n";
+}
+
+// The hull's start pose against the canal (config/ knows no geometry): errors exit 2 like the
+// schema's.
+bool placement_ok(const config::Case& c) {
+  const std::vector<std::string> errs = placement_errors(c);
+  for (const auto& e : errs) std::cerr << c.source() << ": error: " << e << "\n";
+  if (!errs.empty()) std::cerr << "sidelaunch: the case's start pose is impossible; nothing was run\n";
+  return errs.empty();
+}
+
+// The output folder: not empty, a folder (or creatable), and writable: checked before anything
+// is computed, so a bad --out is an input error (exit 2) and leaves nothing behind.
+bool output_dir_ok(const std::string& dir, bool given) {
+  namespace fs = std::filesystem;
+  if (given && dir.empty()) {
+    std::cerr << "sidelaunch: error: --out: empty folder name\n";
+    return false;
+  }
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    std::cerr << "sidelaunch: error: --out " << dir << ": exists and is not a directory\n";
+    return false;
+  }
+  const bool existed = fs::exists(dir, ec);
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    std::cerr << "sidelaunch: error: --out " << dir << ": cannot create the folder (" << ec.message() << ")\n";
+    return false;
+  }
+  const fs::path probe = fs::path(dir) / (".sidelaunch-write-test-" + std::to_string(::getpid()));
+  bool writable = false;
+  if (FILE* f = std::fopen(probe.c_str(), "wb")) {
+    writable = std::fputs("x", f) >= 0;
+    writable = (std::fclose(f) == 0) && writable;
+    fs::remove(probe, ec);
+  }
+  if (!writable) {
+    std::cerr << "sidelaunch: error: --out " << dir << ": the folder is not writable\n";
+    if (!existed) fs::remove(dir, ec);
+    return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -103,7 +160,9 @@ int cli_main(int argc, char** argv) {
     config::LoadResult r = config::load_case(case_arg, sets);
     if (!report(r)) return kInputError;
     const config::Case& c = *r.value;
+    if (!placement_ok(c)) return kInputError;
 
+    print_memory(c);
     if (check->parsed()) {
       if (print_resolved) std::cout << c.canonical_toml();
       const int warnings = static_cast<int>(r.diagnostics.size());
@@ -114,23 +173,21 @@ int cli_main(int argc, char** argv) {
 
     // run
     RunOptions opt;
-    opt.out_dir = out_dir.empty() ? (std::filesystem::path("out") / c.name()).string() : out_dir;
+    const bool out_given = run->count("--out") > 0;
+    opt.out_dir = out_given ? out_dir : (std::filesystem::path("out") / c.name()).string();
     opt.threads = threads;
     for (int a = 0; a < argc; ++a) opt.command_line += (a ? " " : "") + std::string(argv[a]);
-    std::error_code ec;
-    if (std::filesystem::exists(opt.out_dir, ec) && !std::filesystem::is_directory(opt.out_dir, ec)) {
-      std::cerr << "sidelaunch: error: --out " << opt.out_dir << ": exists and is not a directory\n";
-      return kInputError;
-    }
+    if (!output_dir_ok(opt.out_dir, out_given)) return kInputError;
+    install_interrupt_handlers();
     try {
       return run_case(c, opt);
     } catch (const std::exception& e) {
       std::cerr << "sidelaunch: run failed: " << e.what() << "\n";
-      return kRunFailure;
+      return kExitInternal;
     }
   } catch (const std::exception& e) {
     std::cerr << "sidelaunch: error: " << e.what() << "\n";
-    return kRunFailure;
+    return kExitInternal;
   }
 }
 

@@ -4,10 +4,12 @@
 #include "app/run_case.hpp"
 
 #include "app/case_setup.hpp"
+#include "app/exit_codes.hpp"
 #include "app/run_models.hpp"
 #include "app/version.hpp"
 #include "io/h5_output.hpp"
 
+#include <cstdlib>
 #include <ctime>
 #include <iostream>
 
@@ -38,7 +40,7 @@ int run_case(const config::Case& c, const RunOptions& opt) {
   const std::string& model = c.s("run.model");
   if (model != "hydrostatic" && model != "fluid") {  // config/ refuses these already
     std::cerr << "sidelaunch: run.model = \"" << model << "\" is not available in this version\n";
-    return 2;
+    return kExitInput;
   }
   const Grid g = make_grid(c);
   const std::string stem = opt.stem.empty() ? c.name() : opt.stem;
@@ -46,18 +48,26 @@ int run_case(const config::Case& c, const RunOptions& opt) {
   out.write_metadata({{"version", version_string()},
                       {"date", utc_now()},
                       {"threads", std::to_string(threads)},
+                      {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "(runtime default)"},
                       {"grid", g.describe()},
                       {"model", model},
                       {"case_name", c.name()},
                       {"case_source", c.source()},
                       {"command_line", opt.command_line}});
   out.write_case(c.canonical_toml());
+  out.set_t_end(c.f("run.t_end"));
   try {
     return model == "hydrostatic" ? run_hydrostatic_launch(c, opt, out) : run_fluid(c, opt, out);
   } catch (const std::exception& e) {
+    // An error of the program or the system (the models report numerical failures themselves).
     std::cerr << "sidelaunch: run failed: " << e.what() << "\n";
-    out.close();
-    return 1;
+    try {
+      out.set_status("failed", -1.0, std::string("error: ") + e.what());
+      out.close();
+    } catch (const std::exception&) {
+      // the output itself failed (e.g. the disk is full): the destructor marks what it can
+    }
+    return kExitInternal;
   }
 }
 

@@ -2,9 +2,13 @@
 // the hull held at its start pose as a fixed solid): water from canal.h_w and water.boxes, time
 // step by the CFL rule (3.20), fields p, u, v, w, F_s, F_b, labels at output times, a time
 // series of the solver's health (δt, pressure iterations and residual, water volume, velocity,
-// divergence) and the probes' pressures. Divergence, NaN and a collapsing δt stop the run with the
-// step and the cause; what was written before stays.
+// divergence) and the probes' pressures. Output times land on multiples of output.interval.
+// Divergence, NaN, a collapsing δt and an unconverged pressure solve stop the run with the step
+// and the cause (exit 4); what was written before stays, marked "failed".
 #include "app/case_setup.hpp"
+#include "app/exit_codes.hpp"
+#include "app/interrupt.hpp"
+#include "app/output_docs.hpp"
 #include "app/run_models.hpp"
 #include "io/progress.hpp"
 #include "solver/apertures.hpp"
@@ -52,10 +56,15 @@ int run_fluid(const config::Case& c, const RunOptions& opt, io::RunOutput& out) 
   for (std::size_t i = 0; i < probes.size(); ++i)
     flow.add_probe({"probe" + std::to_string(i), Vec3(probes[i][0], probes[i][1], probes[i][2])});
 
-  std::vector<std::string> cols = {"t", "dt", "pressure_iterations", "pressure_residual", "water_volume",
-                                   "volume_error_rel", "max_velocity", "max_divergence", "min_F_s", "max_F_s_excess"};
-  for (std::size_t i = 0; i < probes.size(); ++i) cols.push_back("p_probe" + std::to_string(i));
-  out.set_timeseries_columns(cols);
+  out.set_timeseries_columns(fluid_columns(probes.size()));
+  out.describe_field("p", "Pa", "pressure (gauge unless fluid.p0 > 0), cell centre");
+  out.describe_field("u", "m/s", "velocity along x, averaged from the two x faces to the cell centre");
+  out.describe_field("v", "m/s", "velocity along y, averaged from the two y faces to the cell centre");
+  out.describe_field("w", "m/s", "velocity along z, averaged from the two z faces to the cell centre");
+  out.describe_field("F_s", "1", "fluid fraction of the cell volume (VOF), 0 <= F_s <= F_b");
+  out.describe_field("F_b", "1", "open volume fraction of the cell (canal and hull exactly clipped)");
+  out.describe_field("geometry_labels", "1", std::string("geometry label: ") + kGeometryLabelCodes);
+  out.describe_field("surface_labels", "1", std::string("free-surface label (thesis 3.2.1): ") + kSurfaceLabelCodes);
 
   const auto& names = c.strings("output.fields");
   auto want = [&](const char* n) { return std::find(names.begin(), names.end(), n) != names.end(); };
@@ -88,22 +97,28 @@ int run_fluid(const config::Case& c, const RunOptions& opt, io::RunOutput& out) 
   const double dt_diff = diffusive_dt_limit(g, c.f("fluid.nu"));
   double dt = std::min({c.f("numerics.dt_initial"), control.dt_max, dt_diff});
   double dt_cfl = flow.cfl_dt(cfl);  // largest δt with CFL (3.20) <= cfl for the current velocity
-  double next_out = interval, next_ts = 0.0;
+  long n_out = 1;  // the next output is at n_out * interval: output times land on the interval
+  double next_ts = 0.0;
   io::Progress progress(t_end, opt.progress);
-  auto fail = [&](const std::string& cause) {
+  auto stop = [&](const std::string& state, const std::string& cause, int code) {
     progress.finish();
-    std::cerr << "sidelaunch: run failed at step " << step << ", t = " << flow.time() << " s: " << cause
+    std::cerr << "sidelaunch: run " << state << " at step " << step << ", t = " << flow.time() << " s: " << cause
               << "; the output up to the last good step is kept\n";
+    out.set_status(state, flow.time(), "step " + std::to_string(step) + ": " + cause);
     out.close();
-    return 1;
+    return code;
   };
+  auto fail = [&](const std::string& cause) { return stop("failed", cause, kExitNumerical); };
   while (flow.time() < t_end - 1e-12) {
     // δt: the thesis' rule on the CFL number (3.20), bounded by the diffusive limit, the CFL
-    // bound of the current velocity, and the next output time
+    // bound of the current velocity; the step is shortened to land on the next output time.
     dt = std::min({dt, 0.999 * dt_cfl, dt_diff});
-    dt = std::min(dt, t_end - flow.time());
     if (dt < dt_floor) return fail("the time step collapsed (δt = " + std::to_string(dt) + " s): the flow is diverging");
-    const FreeSurfaceStats st = flow.step(dt);
+    const double t_out = std::min(t_end, static_cast<double>(n_out) * interval);
+    const double dt_step = std::min(dt, t_out - flow.time());
+    const bool lands = dt_step < dt;
+    const FreeSurfaceStats st = flow.step(dt_step);
+    if (lands) flow.set_time(t_out);  // exactly on the output time, not a sum of steps
     ++step;
     const double umax = flow.max_wet_velocity();
     if (!std::isfinite(umax) || !std::isfinite(st.pressure.residual) || !std::isfinite(st.volume))
@@ -115,31 +130,34 @@ int run_fluid(const config::Case& c, const RunOptions& opt, io::RunOutput& out) 
       return fail(m.str());
     }
     const double cfl_unit = cfl_number(g, comm, s, 1.0);  // CFL (3.20) is linear in δt
-    const double cfl_now = cfl_unit * dt;
+    const double cfl_now = cfl_unit * dt_step;
     dt_cfl = cfl_unit > 0.0 ? cfl / cfl_unit : 1e300;
     if (cfl_now > 2.0) return fail("CFL number " + std::to_string(cfl_now) + " > 2: the velocity is blowing up");
     if (flow.time() >= next_ts - 1e-12 || flow.time() >= t_end - 1e-12) {
-      std::vector<double> row = {flow.time(), dt, static_cast<double>(st.pressure.iterations), st.pressure.residual,
+      std::vector<double> row = {flow.time(), dt_step, static_cast<double>(st.pressure.iterations), st.pressure.residual,
                                  st.volume, V0 > 0 ? (st.volume - V0) / V0 : 0.0, umax, st.max_divergence, st.min_Fs,
                                  st.max_excess};
       for (std::size_t i = 0; i < probes.size(); ++i) row.push_back(flow.probe_series(i).back());
       out.append_sample(row);
       next_ts = flow.time() + ts_interval;
     }
-    if (flow.time() >= next_out - 1e-12 || flow.time() >= t_end - 1e-12) {
+    if (flow.time() >= t_out - 1e-12) {
       snapshot();
-      next_out += interval;
+      ++n_out;
     }
-    progress.update(flow.time(), step, dt);
-    dt = control.next(dt, cfl_now, dt_diff);
+    progress.update(flow.time(), step, dt_step);
+    if (const int sig = interrupted()) return stop("interrupted", "signal " + std::to_string(sig), kExitInterrupted + sig);
+    // The controller sees the step it chose, not one shortened to meet an output time.
+    dt = control.next(dt, cfl_unit * dt, dt_diff);
   }
   progress.finish();
+  out.set_status("completed", flow.time(), "reached run.t_end");
   out.close();
   std::cout << "sidelaunch: fluid run of " << g.describe() << " to t = " << flow.time() << " s in " << step
             << " steps, water volume change " << (V0 > 0 ? (water_volume(g, comm, flow.vof()) - V0) / V0 : 0.0)
             << " (relative)\n";
   std::cout << "sidelaunch: wrote " << out.h5_path() << ", " << out.xmf_path() << ", " << out.csv_path() << "\n";
-  return 0;
+  return kExitOk;
 }
 
 }  // namespace sl

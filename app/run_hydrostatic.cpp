@@ -1,14 +1,20 @@
 // The launch of chapter 2 (phases 1-3, transitions, events; motion/launch.hpp) with the water's
 // wrench from the exactly clipped submerged hull below the still-water level (Archimedes) plus a
-// linear damping: the quick first estimate of a launch, without the flow solver. Writes the body
-// time series (HDF5 /timeseries and CSV), the events, and the solid's F_b and labels (canal and
-// hull at its pose) at every output time.
+// linear damping of the wetted hull: the quick first estimate of a launch, without the flow
+// solver. Writes the body time series (HDF5 /timeseries and CSV), the events (HDF5 /events and
+// CSV), the solid's F_b and labels (canal and hull at its pose; those of output.fields) at every
+// output time, and the verdict: ok only when t_end is reached with no risk event.
 #include "app/case_setup.hpp"
+#include "app/exit_codes.hpp"
+#include "app/interrupt.hpp"
+#include "app/output_docs.hpp"
 #include "app/run_models.hpp"
 #include "io/progress.hpp"
 #include "motion/launch_report.hpp"
 #include "solver/apertures_builder.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -33,11 +39,6 @@ std::vector<double> sample_row(const motion::LaunchSample& s) {
   r.push_back(s.right_chine.z());
   return r;
 }
-const std::vector<std::string> kColumns = {
-    "t", "phase", "x_G", "y", "z", "q_w", "q_x", "q_y", "q_z", "v_x", "v_y", "v_z", "omega_x", "omega_y", "omega_z",
-    "y_G_thesis", "z_G_thesis", "phi_G_thesis", "N", "W", "hydro_Fx", "hydro_Fy", "hydro_Fz", "hydro_Mx", "hydro_My",
-    "hydro_Mz", "wind_Fx", "wind_Fy", "wind_Fz", "wind_Mx", "wind_My", "wind_Mz", "dt", "rk_evaluations",
-    "left_chine_y", "left_chine_z", "right_chine_y", "right_chine_z"};
 }  // namespace
 
 int run_hydrostatic_launch(const config::Case& c, const RunOptions& opt, io::RunOutput& out) {
@@ -49,17 +50,31 @@ int run_hydrostatic_launch(const config::Case& c, const RunOptions& opt, io::Run
   const motion::LaunchParams params = make_launch_params(c);
   motion::Launch launch(params, *hull, hydro, &canal);
 
-  out.set_timeseries_columns(kColumns);
+  out.set_timeseries_columns(launch_columns());
+  out.write_attribute("/timeseries", "phase_codes", kPhaseCodes);
+  out.write_attribute("/timeseries", "heel_convention", kHeelConvention);
   const double t_end = c.f("run.t_end"), interval = c.f("output.interval");
   const double ts_interval = c.f("output.timeseries_interval");
+  // The solid's geometry at the output times: the fields of output.fields this model has.
+  const auto& names = c.strings("output.fields");
+  const bool want_Fb = std::find(names.begin(), names.end(), "F_b") != names.end();
+  const bool want_labels = std::find(names.begin(), names.end(), "labels") != names.end();
+  out.describe_field("F_b", "1", "open volume fraction of the cell: canal and hull at the pose of this time, exactly clipped");
+  out.describe_field("labels", "1", std::string("geometry label of the cell: ") + kGeometryLabelCodes);
   ApertureBuilder apertures(g, comm, canal.convex_pieces());  // canal cached, hull re-clipped
   std::vector<geo::ConvexPiece> hull_pieces;
   long snap = 0;
+  double t_geometry = -1.0;  // time of the last geometry output
   auto write_geometry = [&](double t) {
+    if (!want_Fb && !want_labels) return;
+    t_geometry = t;
     hull_pieces.clear();
     hull->pieces_at(launch.state().x, launch.state().q, hull_pieces);
     const Apertures& ap = apertures.update(hull_pieces);
-    out.write_snapshot({snap++, t, {{"F_b", &ap.Fb}}, {{"labels", &ap.label}}});
+    io::Snapshot snapshot{snap++, t, {}, {}};
+    if (want_Fb) snapshot.fields.push_back({"F_b", &ap.Fb});
+    if (want_labels) snapshot.labels.push_back({"labels", &ap.label});
+    out.write_snapshot(snapshot);
   };
   write_geometry(0.0);
   double next_out = interval, next_ts = 0.0;
@@ -73,36 +88,64 @@ int run_hydrostatic_launch(const config::Case& c, const RunOptions& opt, io::Run
         next_ts = S[written].t + ts_interval;
       }
   };
+  auto write_events = [&]() {
+    std::vector<io::EventRow> rows;
+    for (const auto& e : launch.events()) rows.push_back({e.t, motion::event_name(e.kind), e.value, e.description});
+    out.write_events(rows);
+    std::ofstream ev(opt.out_dir + "/" + (opt.stem.empty() ? c.name() : opt.stem) + ".events.csv");
+    motion::write_events_csv(ev, launch.events());
+  };
+  // A stop before t_end that is not the launch's own (NaN, a signal): the output so far is kept,
+  // marked with the state and the reason.
+  auto stop = [&](const std::string& state, const std::string& reason, int code) {
+    progress.finish();
+    flush_samples();
+    write_events();
+    out.set_status(state, launch.time(), reason);
+    out.close();
+    std::cerr << "sidelaunch: run " << state << " at t = " << launch.time() << " s: " << reason
+              << "; the output up to there is kept in " << out.h5_path() << "\n";
+    return code;
+  };
   while (!launch.finished() && launch.time() < t_end - 1e-12) {
-    const double t_stop = std::min(t_end, next_out);
-    launch.run(t_stop);  // adaptive Cash–Karp steps up to the output time (or a terminal event)
+    // Integrate in slices of at most 0.02 s of simulated time, so a signal is seen promptly.
+    const double t_stop = std::min({t_end, next_out, launch.time() + 0.02});
+    launch.run(t_stop);  // adaptive Cash–Karp steps up to t_stop (or a terminal event)
     const RigidState& s = launch.state();
-    if (!s.x.allFinite() || !s.v.allFinite() || !s.omega.allFinite()) {
-      progress.finish();
-      flush_samples();
-      std::cerr << "sidelaunch: run failed at t = " << launch.time()
-                << " s: the body state is not finite (NaN/Inf); the output up to the last good sample is kept\n";
-      out.close();
-      return 1;
-    }
+    if (!s.x.allFinite() || !s.v.allFinite() || !s.omega.allFinite() || !s.q.coeffs().allFinite())
+      return stop("failed", "the body state is not finite (NaN/Inf)", kExitNumerical);
     flush_samples();
     if (launch.time() >= next_out - 1e-12) {
       write_geometry(launch.time());
       next_out += interval;
     }
     progress.update(launch.time(), static_cast<long>(launch.samples().size()), launch.samples().back().dt);
+    if (const int sig = interrupted())
+      return stop("interrupted", "signal " + std::to_string(sig), kExitInterrupted + sig);
   }
   progress.finish();
   flush_samples();
-  // events: CSV beside the time series
-  {
-    std::ofstream ev(opt.out_dir + "/" + (opt.stem.empty() ? c.name() : opt.stem) + ".events.csv");
-    motion::write_events_csv(ev, launch.events());
+  if (launch.time() > t_geometry + 1e-12) write_geometry(launch.time());  // the pose where the run ended
+  write_events();
+  const motion::LaunchSummary sum = motion::summarise(launch, t_end);
+  std::string verdict = "ok";
+  if (!sum.ok()) {
+    verdict = "failed:";
+    for (const auto& e : sum.risks) verdict += std::string(" ") + motion::event_name(e.kind) + " at t = " + std::to_string(e.t) + " s;";
+    if (verdict.back() == ';') verdict.pop_back();
   }
+  out.write_attribute("/status", "verdict", "launch " + verdict);
+  if (sum.reached_end)
+    out.set_status("completed", launch.time(), "reached run.t_end");
+  else
+    out.set_status("stopped", launch.time(),
+                   sum.risks.empty() ? "stopped early"
+                                     : std::string("terminal event ") + motion::event_name(sum.risks.back().kind) + ": " +
+                                           sum.risks.back().description);
   out.close();
-  std::cout << motion::format_summary(motion::summarise(launch), launch.events());
+  std::cout << motion::format_summary(sum, launch.events());
   std::cout << "sidelaunch: wrote " << out.h5_path() << ", " << out.xmf_path() << ", " << out.csv_path() << "\n";
-  return 0;
+  return sum.ok() ? kExitOk : kExitLaunchFailed;
 }
 
 }  // namespace sl

@@ -4,6 +4,7 @@
 #include "config/case.hpp"
 
 #include "config/presets.hpp"
+#include "config/resources.hpp"
 
 #include <toml++/toml.h>
 
@@ -58,6 +59,8 @@ std::string fmt_double(double v) {
   return s;
 }
 
+// A TOML basic string. TOML forbids control characters other than tab in it, so they are
+// escaped (\r, \u0000, \u007F, ...): a title holding one must read back (canonical_toml).
 std::string quote(const std::string& s) {
   std::string o = "\"";
   for (char ch : s) {
@@ -66,10 +69,56 @@ std::string quote(const std::string& s) {
       case '\\': o += "\\\\"; break;
       case '\n': o += "\\n"; break;
       case '\t': o += "\\t"; break;
-      default: o += ch;
+      case '\r': o += "\\r"; break;
+      case '\b': o += "\\b"; break;
+      case '\f': o += "\\f"; break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+          char u[8];
+          std::snprintf(u, sizeof u, "\\u%04X", static_cast<unsigned>(static_cast<unsigned char>(ch)));
+          o += u;
+        } else {
+          o += ch;
+        }
     }
   }
   return o + "\"";
+}
+
+// Whether `s` is well-formed UTF-8: no stray or missing continuation bytes, no overlong forms,
+// no surrogates, nothing above U+10FFFF. TOML text must be; toml++ checks a file, but a --set
+// bare word would reach the Case (and its canonical text) unchecked.
+bool valid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto b = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;  // continuation bytes
+    char32_t cp = b, min = 0;
+    if ((b >> 5) == 0x6) {
+      n = 1;
+      cp = b & 0x1fu;
+      min = 0x80;
+    } else if ((b >> 4) == 0xe) {
+      n = 2;
+      cp = b & 0x0fu;
+      min = 0x800;
+    } else if ((b >> 3) == 0x1e) {
+      n = 3;
+      cp = b & 0x07u;
+      min = 0x10000;
+    } else if (b >= 0x80) {
+      return false;  // a continuation byte without a lead, or 0xf8..0xff
+    }
+    if (i + n >= s.size()) return false;  // truncated
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto c = static_cast<unsigned char>(s[i + k]);
+      if ((c >> 6) != 0x2) return false;
+      cp = (cp << 6) | (c & 0x3fu);
+    }
+    if (cp < min || cp > 0x10ffff || (cp >= 0xd800 && cp <= 0xdfff)) return false;
+    i += n + 1;
+  }
+  return true;
 }
 
 std::string fmt_list(const std::vector<double>& v) {
@@ -170,9 +219,17 @@ std::string Case::canonical_toml() const {
 
 // ---- loading ---------------------------------------------------------------------------------
 
+// Limits on what a valid case may ask for (see cross_checks).
+constexpr double kMaxFieldOutputs = 1e4;  // run.t_end / output.interval
+constexpr double kMaxSamples = 1e7;       // run.t_end / output.timeseries_interval
+constexpr double kMaxSteps = 1e8;         // run.t_end / numerics.dt_max
+constexpr double kMaxCells = 2e9;         // nx ny nz
+constexpr double kMaxCellGrowth = 1e6;    // largest / smallest cell of a stretched axis
+
 struct CaseLoader {
   Case c;
   std::vector<Diagnostic> diags;
+  bool builtin_preset = false;  // the text is a built-in preset (load_case), not the user's file
 
   void init(const std::string& name, const std::string& file, const std::vector<std::string>& overrides) {
     c.name_ = name;
@@ -228,11 +285,16 @@ struct CaseLoader {
     return std::nullopt;
   }
 
+  // inf and nan are TOML floats, but no key means them: an infinite length or time would pass
+  // every "(0, inf)" range and fail later, far from the input.
+  static bool check_finite(double v, std::string& why) {
+    if (std::isfinite(v)) return true;
+    why = "must be finite, got " + fmt_double(v);
+    return false;
+  }
+
   static bool check_range(const KeyDecl& d, double v, std::string& why) {
-    if (std::isnan(v)) {
-      why = "is nan";
-      return false;
-    }
+    if (!check_finite(v, why)) return false;
     if (!d.range.contains(v)) {
       why = "value " + fmt_double(v) + " is out of range " + d.range.describe();
       if (d.range.lo == 0.0 && (v < 0.0 || (d.range.lo_open && v == 0.0)))
@@ -275,6 +337,10 @@ struct CaseLoader {
       case Type::String: {
         auto* s = n.as_string();
         if (!s) return bad();
+        if (!valid_utf8(s->get())) {
+          why = "is not valid UTF-8 text";
+          return std::nullopt;
+        }
         return Value(s->get());
       }
       case Type::Enum: {
@@ -296,7 +362,10 @@ struct CaseLoader {
             why = expects(d) + ", element " + std::to_string(k) + " is " + node_type(*a->get(k));
             return std::nullopt;
           }
-          if (!check_range(d, *v, why)) return std::nullopt;
+          if (!check_range(d, *v, why)) {
+            why = "element " + std::to_string(k) + ": " + why;
+            return std::nullopt;
+          }
           out.push_back(*v);
         }
         if (d.width > 0 && out.size() != static_cast<std::size_t>(d.width)) {
@@ -322,6 +391,10 @@ struct CaseLoader {
             if (!v) {
               why = expects(d) + ", element [" + std::to_string(k) + "][" + std::to_string(q) + "] is " +
                     node_type(*row->get(q));
+              return std::nullopt;
+            }
+            if (!check_finite(*v, why)) {
+              why = "element [" + std::to_string(k) + "][" + std::to_string(q) + "] " + why;
               return std::nullopt;
             }
             r.push_back(*v);
@@ -454,7 +527,10 @@ struct CaseLoader {
         const int kl = static_cast<int>(kk.source().begin.line), kc = static_cast<int>(kk.source().begin.column);
         const KeyDecl* d = find_decl(full);
         if (!d) {
-          error(file, kl, kc, full, "unknown key" + unknown_key_hint(sec, name));
+          if (const ReservedKey* rk = find_reserved(full))
+            error(file, kl, kc, full, reserved_message(*rk));
+          else
+            error(file, kl, kc, full, "unknown key" + unknown_key_hint(sec, name));
           continue;
         }
         std::string why;
@@ -481,6 +557,10 @@ struct CaseLoader {
     };
     const std::string key = trim(arg.substr(0, eq)), text = trim(arg.substr(eq + 1));
     const KeyDecl* d = find_decl(key);
+    if (!d && find_reserved(key)) {
+      error(where, 0, 0, key, reserved_message(*find_reserved(key)));
+      return;
+    }
     if (!d) {
       const auto dot = key.find('.');
       if (dot == std::string::npos) {
@@ -572,10 +652,45 @@ struct CaseLoader {
       at(E, file, "run.model",
          "\"coupled\" (the Navier-Stokes fluid driving the hull) is not available in this version; use \"hydrostatic\" "
          "(the launch model with hydrostatic water forces) or \"fluid\" (the flow solver with the hull fixed)");
+    // Keys the chosen model does not read: the user gave them, so say that they do nothing.
+    // (A given "coupled" is refused above; its model would read every key.)
+    const std::string& model = c.s("run.model");
+    const std::uint8_t model_mask = model_bit(model);
+    if (model_mask != kCoupled) {
+      // Not for the keys of a built-in preset: it is written for the launch model, and who runs
+      // it with --set run.model=fluid cannot remove them.
+      auto user_gave = [&](std::string_view k) { return c.given(k) && !(builtin_preset && c.origin(k).file == file); };
+      for (const auto& d : schema())
+        if (user_gave(d.key) && !(d.models & model_mask))
+          at(W, file, std::string(d.key), "has no effect with run.model = \"" + model + "\"");
+      if (model_mask == kHydrostatic && user_gave("output.fields")) {
+        // The launch model has no flow: of the fields it writes the solid's F_b and labels only.
+        std::string flow;
+        int n = 0;
+        for (const auto& f : c.strings("output.fields"))
+          if (f != "F_b" && f != "labels") {
+            flow += (n++ ? ", \"" : "\"") + f + "\"";
+          }
+        if (n > 0)
+          at(W, file, "output.fields",
+             flow + (n > 1 ? " have" : " has") + " no effect with run.model = \"hydrostatic\" (it writes F_b and labels only)");
+      }
+      if (model_mask == kFluid && user_gave("numerics.blend") && c.s("numerics.convection") != "blend")
+        at(W, file, "numerics.blend",
+           "has no effect with numerics.convection = \"" + c.s("numerics.convection") + "\" (only \"blend\" uses it)");
+    }
     if (F("initial.Z0") < F("vessel.KG"))
       at2(E, file, "initial.Z0", "vessel.KG",
           "G starts Z0 = " + v(F("initial.Z0")) + " m above the slope, less than its height above the keel (vessel.KG = " +
               v(F("vessel.KG")) + " m): the keel would be below the slope");
+    // The vessel rests on the sleigh, so Z0 = KG + h_s (the launch model takes h_s = Z0 - KG);
+    // one of the two follows from the other (derive_hs, derive_z0), both given must agree.
+    if (c.given("initial.Z0") && c.given("sleigh.h_s") &&
+        std::abs(F("initial.Z0") - (F("vessel.KG") + F("sleigh.h_s"))) > 1e-9)
+      at(E, file, "initial.Z0",
+         "initial.Z0 = " + fmt_double(F("initial.Z0")) + " m contradicts sleigh.h_s = " + fmt_double(F("sleigh.h_s")) +
+             " m: the vessel rests on the sleigh, G at vessel.KG + sleigh.h_s = " +
+             fmt_double(F("vessel.KG") + F("sleigh.h_s")) + " m above the slope; give only one of them");
     // Vessel: G inside the hull.
     if (F("vessel.KG") >= F("vessel.h_v"))
       at2(E, file, "vessel.KG", "vessel.h_v",
@@ -592,6 +707,25 @@ struct CaseLoader {
               v(F("canal.b_c")) + " m)");
     if (!c.is_2d() && F("vessel.l_v") > F("canal.l_c"))
       at2(E, file, "vessel.l_v", "canal.l_c", "the vessel is longer than the canal (canal.l_c)");
+    // G starts on the slipway: y = -canal.b_lk..0, from the top of the slope to the quay edge.
+    // Past the edge (Y0 > 0) the hull would start over the water or beyond the far wall. Behind
+    // the slope top, the launch model carries the sleigh along the slope's line, above the flat
+    // quay: allowed while the sleigh (centred under the hull's centreline, Y0 - JG, half width
+    // b_s/2 along the slope) still reaches the slope, i.e. G at most (b_s/2) cos(alpha) - JG behind
+    // the slope top. (The hull fits the canal then: Y0 + b_v/2 <= b_v/2 < b_c is the check of
+    // vessel.b_v against canal.b_c above. A flat quay, h_lk = 0 or b_lk = 0, has no slope top.)
+    if (F("initial.Y0") > 0.0)
+      at(E, file, "initial.Y0",
+         "G starts past the quay edge, over the water (initial.Y0 = " + v(F("initial.Y0")) +
+             " m; y = 0 is the left quay's edge, the slipway spans y = -canal.b_lk..0)");
+    else if (F("canal.b_lk") > 0.0 && F("canal.h_lk") > 0.0) {
+      const double y_min = -F("canal.b_lk") - 0.5 * F("sleigh.b_s") * std::cos(F("sleigh.alpha")) + F("vessel.JG");
+      if (F("initial.Y0") < y_min - 1e-12)
+        at2(E, file, "initial.Y0", "canal.b_lk",
+            "G starts behind the top of the slipway (initial.Y0 = " + v(F("initial.Y0")) +
+                " m): the sleigh would not reach the slope, which spans y = " + v(-F("canal.b_lk")) +
+                "..0 m; the sleigh's half width (sleigh.b_s/2) allows Y0 >= " + v(y_min) + " m");
+    }
     const double displaced = F("fluid.rho") * F("vessel.l_v") * F("vessel.b_v") * F("vessel.h_v");
     if (F("vessel.m") >= displaced)
       at(W, file, "vessel.m",
@@ -602,8 +736,13 @@ struct CaseLoader {
     // Canal: taluses fit, water below the quays.
     if (F("canal.h_lwt") > F("canal.h_lc"))
       at2(E, file, "canal.h_lwt", "canal.h_lc", "the left talus is higher than the left quay (canal.h_lc)");
-    if (F("canal.h_rwt") > F("canal.h_rc"))
-      at2(E, file, "canal.h_rwt", "canal.h_rc", "the right talus is higher than the right quay (canal.h_rc)");
+    // The right wall carries the underwater talus at its foot and the edge talus at its top
+    // (geometry/canal.hpp): together they must fit its height.
+    if (F("canal.h_rwt") + F("canal.h_rkt") > F("canal.h_rc"))
+      at2(E, file, F("canal.h_rwt") > F("canal.h_rc") || !c.given("canal.h_rkt") ? "canal.h_rwt" : "canal.h_rkt",
+          "canal.h_rc",
+          "the right taluses (canal.h_rwt + canal.h_rkt = " + v(F("canal.h_rwt") + F("canal.h_rkt")) +
+              " m) are higher than the right quay (canal.h_rc = " + v(F("canal.h_rc")) + " m)");
     if (F("canal.b_lwt") + F("canal.b_rwt") > F("canal.b_c"))
       at2(E, file, "canal.b_lwt", "canal.b_rwt", "the taluses (canal.b_lwt + canal.b_rwt) are wider than the canal (canal.b_c)");
     if (F("canal.h_w") > F("canal.h_lc") && F("canal.h_w") > F("canal.h_rc"))
@@ -622,15 +761,91 @@ struct CaseLoader {
         at(W, file, "sleigh.alpha",
            "differs from the left slope's angle atan(canal.h_lk/canal.b_lk) = " + v(a) + " rad");
     }
+    // Counts that pass each key's range and then fail: every output and step costs time and space.
+    const double t_end = F("run.t_end");
+    const double n_fields = t_end / F("output.interval");
+    if (n_fields > kMaxFieldOutputs)
+      at2(E, file, "output.interval", "run.t_end",
+          "would write " + v(n_fields) + " field outputs (run.t_end / output.interval = " + v(t_end) + " s / " +
+              v(F("output.interval")) + " s); at most " + v(kMaxFieldOutputs) + ": raise output.interval");
+    if (F("output.timeseries_interval") > 0.0 && t_end / F("output.timeseries_interval") > kMaxSamples)
+      at2(E, file, "output.timeseries_interval", "run.t_end",
+          "would write " + v(t_end / F("output.timeseries_interval")) +
+              " time-series samples (run.t_end / output.timeseries_interval); at most " + v(kMaxSamples));
+    const bool steps_ok = t_end / F("numerics.dt_max") <= kMaxSteps;
+    if (!steps_ok)
+      at2(E, file, "numerics.dt_max", "run.t_end",
+          "the run would take at least " + v(t_end / F("numerics.dt_max")) +
+              " time steps (run.t_end / numerics.dt_max); at most " + v(kMaxSteps));
+    // Memory: refuse what cannot fit this machine now, not with bad_alloc minutes into the run.
+    const double n_cells = static_cast<double>(c.i("grid.nx")) * static_cast<double>(c.i("grid.ny")) *
+                           static_cast<double>(c.i("grid.nz"));
+    if (n_cells <= kMaxCells && steps_ok) {
+      const MemoryEstimate me = estimate_memory(c);
+      const MachineMemory mm = machine_memory();
+      // Blame what dominates: the grid (the first grid size given) or the launch's step count.
+      std::string key = "grid.nx", what;
+      if (me.steps > me.grid + me.solver) {
+        key = c.given("numerics.dt_max") ? "numerics.dt_max" : "run.t_end";
+        what = "the hydrostatic launch keeps all of its " + v(me.launch_steps) + " or more time steps";
+      } else {
+        for (const char* k : {"grid.nx", "grid.ny", "grid.nz"})
+          if (c.given(k)) {
+            key = k;
+            break;
+          }
+        what = "run.model = \"" + model + "\", " + (c.is_2d() ? "2D" : "3D") + " grid of " + v(n_cells) + " cells";
+        if (me.solver > me.grid) what += ", most of it the Cholesky factor of numerics.pressure_solver = \"cholmod\"";
+      }
+      if (mm.physical > 0 && me.total > mm.physical)
+        at(E, file, key,
+           "the run needs about " + format_bytes(me.total) + " (" + what + "); this machine has " +
+               format_bytes(mm.physical));
+      else if (mm.available > 0 && me.total > mm.available)
+        at(W, file, key,
+           "the run needs about " + format_bytes(me.total) + " (" + what + "); only " + format_bytes(mm.available) +
+               " of this machine's " + format_bytes(mm.physical) + " are available now");
+    }
     // Domain and grid.
     const char* lo[3] = {"grid.x_lo", "grid.y_lo", "grid.z_lo"};
     const char* hi[3] = {"grid.x_hi", "grid.y_hi", "grid.z_hi"};
+    const char* num[3] = {"grid.nx", "grid.ny", "grid.nz"};
+    const char* stretch[3] = {"grid.stretch_x", "grid.stretch_y", "grid.stretch_z"};
     bool domain_ok = true;
-    for (int d = 0; d < 3; ++d)
+    for (int d = 0; d < 3; ++d) {
       if (!(F(lo[d]) < F(hi[d]))) {
         at2(E, file, lo[d], hi[d], std::string("the domain is empty: ") + lo[d] + " must be less than " + hi[d]);
         domain_ok = false;
+        continue;
       }
+      if (!std::isfinite(F(hi[d]) - F(lo[d]))) {  // e.g. -1e308 .. 1e308
+        at2(E, file, lo[d], hi[d], std::string("the domain's extent ") + hi[d] + " - " + lo[d] + " overflows");
+        domain_ok = false;
+        continue;
+      }
+      // A stretched axis grows its cells by the ratio r from one to the next (solver/grid.cpp):
+      // r^(n-1) between the largest and the smallest. Beyond 1e6 the smallest cells dictate a
+      // vanishing time step, and soon (2^160) they fall below the resolution of a double.
+      const double n = static_cast<double>(c.i(num[d]));
+      const double growth = (n - 1.0) * std::abs(std::log(F(stretch[d])));
+      if (growth > std::log(kMaxCellGrowth)) {
+        at2(E, file, stretch[d], num[d],
+            std::string(stretch[d]) + " = " + v(F(stretch[d])) + " over " + num[d] + " = " + v(n) +
+                " cells makes the largest cell " + v(std::exp(growth)) + " times the smallest; at most " +
+                v(kMaxCellGrowth));
+        domain_ok = false;
+        continue;
+      }
+      // Cells must stay resolvable at the coordinates they sit at (the smallest is at least the
+      // mean width / growth).
+      const double h_min = (F(hi[d]) - F(lo[d])) / n / std::exp(growth);
+      if (h_min < 1e-9 * std::max(std::abs(F(lo[d])), std::abs(F(hi[d])))) {
+        at2(E, file, lo[d], hi[d],
+            std::string("cells of ") + v(h_min) + " m cannot be told apart at coordinates of " +
+                v(std::max(std::abs(F(lo[d])), std::abs(F(hi[d])))) + " m: the domain lies too far from the origin");
+        domain_ok = false;
+      }
+    }
     if (!domain_ok) return;
     const double water_top = F("canal.h_w") - F("canal.h_lc");
     if (F("grid.z_lo") > -F("canal.h_lc") + 1e-12)
@@ -652,6 +867,14 @@ struct CaseLoader {
                                    " m) is above the domain top");
     if (!c.is_2d() && F("grid.x_hi") - F("grid.x_lo") < F("vessel.l_v"))
       at2(E, file, "grid.x_lo", "grid.x_hi", "the domain is shorter along x than the vessel (vessel.l_v)");
+    else if (!c.is_2d()) {
+      // G starts at x = 0, the hull's middle at x = -IG (a 2D run's slab cuts the hull instead).
+      const double x0 = -F("vessel.IG") - 0.5 * F("vessel.l_v"), x1 = -F("vessel.IG") + 0.5 * F("vessel.l_v");
+      if (F("grid.x_lo") > x0 + 1e-12 || F("grid.x_hi") < x1 - 1e-12)
+        at2(E, file, F("grid.x_lo") > x0 + 1e-12 ? "grid.x_lo" : "grid.x_hi", "vessel.l_v",
+            "the vessel at its start position (x = " + v(x0) + ".." + v(x1) + " m) sticks out of the domain (grid.x_lo..x_hi = " +
+                v(F("grid.x_lo")) + ".." + v(F("grid.x_hi")) + " m)");
+    }
     // Resolution: the hull must span at least 2 cells in y and z (mean spacing).
     const double dy = (F("grid.y_hi") - F("grid.y_lo")) / static_cast<double>(c.i("grid.ny"));
     const double dz = (F("grid.z_hi") - F("grid.z_lo")) / static_cast<double>(c.i("grid.nz"));
@@ -664,9 +887,7 @@ struct CaseLoader {
       if (F("vessel.l_v") < 2.0 * dx)
         at(E, file, "grid.nx", "grid too small: the vessel's length spans " + v(F("vessel.l_v") / dx) + " cells (need >= 2)");
     }
-    const double cells = static_cast<double>(c.i("grid.nx")) * static_cast<double>(c.i("grid.ny")) *
-                         static_cast<double>(c.i("grid.nz"));
-    if (cells > 2.0e9) at(E, file, "grid.nx", "the grid has more than 2e9 cells");
+    if (n_cells > kMaxCells) at(E, file, "grid.nx", "the grid has more than 2e9 cells");
     // Points and boxes inside the domain.
     auto inside = [&](double x, double y, double z) {
       return x >= F("grid.x_lo") && x <= F("grid.x_hi") && y >= F("grid.y_lo") && y <= F("grid.y_hi") &&
@@ -693,9 +914,11 @@ struct CaseLoader {
   }
 };
 
-LoadResult parse_case(std::string_view text, const std::string& file, const std::string& name,
-                      const std::vector<std::string>& overrides) {
+namespace {
+LoadResult parse(std::string_view text, const std::string& file, const std::string& name,
+                 const std::vector<std::string>& overrides, bool builtin_preset) {
   CaseLoader L;
+  L.builtin_preset = builtin_preset;
   L.init(name, file, overrides);
   L.read_file(text, file);
   for (const auto& o : overrides) L.apply_override(o);
@@ -718,6 +941,12 @@ LoadResult parse_case(std::string_view text, const std::string& file, const std:
   });
   return r;
 }
+}  // namespace
+
+LoadResult parse_case(std::string_view text, const std::string& file, const std::string& name,
+                      const std::vector<std::string>& overrides) {
+  return parse(text, file, name, overrides, false);
+}
 
 LoadResult load_case(const std::string& case_arg, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
@@ -734,7 +963,7 @@ LoadResult load_case(const std::string& case_arg, const std::vector<std::string>
     return parse_case(ss.str(), case_arg, fs::path(case_arg).stem().string(), overrides);
   }
   if (const Preset* p = find_preset(case_arg))
-    return parse_case(p->text, "preset " + std::string(p->name), std::string(p->name), overrides);
+    return parse(p->text, "preset " + std::string(p->name), std::string(p->name), overrides, true);
   LoadResult r;
   std::string msg;
   if (fs::exists(case_arg, ec)) {

@@ -1,6 +1,8 @@
 // The case-file schema in one table: every key with its type, unit, default, range and help.
 // Vessel/sleigh/canal/initial values and their defaults are Van Hooren's standard case 2a
-// (thesis Appendix A, Tables A.1/A.2, Figure A.2); wind (2.53-2.62); coupling (3.7); CFL (3.20).
+// (thesis Appendix A, Tables A.1/A.2, Figure A.2); wind (2.53-2.62); CFL (3.20). Each key also
+// records the run models it acts in (KeyDecl::models), read off app/run_hydrostatic.cpp,
+// app/run_fluid.cpp and app/case_setup.cpp.
 #include "config/schema.hpp"
 
 #include "config/case.hpp"
@@ -24,6 +26,15 @@ Range any() { return {}; }
 Range closed(double lo, double hi) { return {lo, hi, false, false}; }
 Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
 Range open(double lo, double hi) { return {lo, hi, true, true}; }
+Range at_least(double lo) { return {lo, kInf, false, false}; }
+
+// A launch lasts seconds; an hour bounds every run so that t_end/interval counts stay sane.
+constexpr double kMaxTEnd = 3600.0;
+// Sleigh height of Van Hooren's standard case (Appendix A prints 0.32 m; 0.032 m gives the
+// printed Z0 = KG + h_s = 0.194 m of 2a and 0.196 m of 2b).
+constexpr double kStandardSleighHeight = 0.032;
+// The smallest derived heel limit, for a box floating at (or below) its deck.
+constexpr double kMinHeelLimit = 1e-3;
 
 // ---- derived defaults ------------------------------------------------------------------------
 // Radii of gyration of a homogeneous box (used when the case gives none).
@@ -42,6 +53,22 @@ Value derive_alpha(const Case& c) {
 }
 // The vessel rests on the sleigh: G is KG + h_s above the slope (Appendix A: 0.162 + 0.032 = 0.194 m).
 Value derive_z0(const Case& c) { return c.f("vessel.KG") + c.f("sleigh.h_s"); }
+// The launch model puts the sleigh height under the keel at Z0 - KG (app/case_setup.cpp), so a
+// given initial.Z0 decides h_s; the resolved case then states the h_s that is used. Clamped at 0:
+// Z0 < KG is refused by a cross-check of its own. (sleigh.h_s precedes initial.Z0 in the
+// schema, so this runs first and the Z0 it reads is the given one.)
+Value derive_hs(const Case& c) {
+  if (c.given("initial.Z0")) return std::max(0.0, c.f("initial.Z0") - c.f("vessel.KG"));
+  return kStandardSleighHeight;
+}
+// Deck-edge immersion angle of the box at its free-floating draft T = m / (rho l_v b_v): the
+// heel at which the deck edge reaches the water, atan((h_v - T) / (b_v/2)).
+Value derive_heel_limit(const Case& c) {
+  const double T = c.f("vessel.m") / (c.f("fluid.rho") * c.f("vessel.l_v") * c.f("vessel.b_v"));
+  const double freeboard = c.f("vessel.h_v") - T;
+  if (!(freeboard > 0.0)) return kMinHeelLimit;
+  return std::max(kMinHeelLimit, std::atan2(freeboard, 0.5 * c.f("vessel.b_v")));
+}
 Value derive_x_lo(const Case& c) { return c.i("grid.nx") == 1 ? -0.5 : -0.5 * c.f("canal.l_c"); }
 Value derive_x_hi(const Case& c) { return c.i("grid.nx") == 1 ? 0.5 : 0.5 * c.f("canal.l_c"); }
 Value derive_y_lo(const Case& c) {
@@ -82,7 +109,12 @@ std::vector<KeyDecl> build() {
   add("run.damping", T::FloatList, "N s/m, N m s", std::vector<double>{0.0, 20.0, 20.0, 2.0, 0.0, 2.0}, nonneg(), {},
        "hydrostatic model: linear damping of (v_x, v_y, v_z, omega_x, omega_y, omega_z), a stand-in for wave radiation",
        nullptr, {}, 6);
-  add("run.t_end", T::Float, "s", 3.0, positive(), {}, "simulated time at which the run stops");
+  add("run.t_end", T::Float, "s", 3.0, open_closed(0.0, kMaxTEnd), {},
+       "simulated time at which the run stops (at most an hour: a launch lasts seconds)");
+  add("run.heel_limit", T::Float, "rad", 0.0, open_closed(0.0, kPi / 2.0), {},
+       "heel beyond which the launch counts as failed (risk event); default: deck-edge immersion angle at the "
+       "floating draft",
+       derive_heel_limit, "atan((vessel.h_v - T) / (vessel.b_v/2)), T = vessel.m / (fluid.rho vessel.l_v vessel.b_v)");
   add("run.title", T::String, "", std::string(""), any(), {}, "free text describing the case");
   // [vessel] (Figure A.1, Table A.1)
   add("vessel.hull", T::Enum, "", std::string("box"), any(), {"box"}, "hull shape (box: l_v x b_v x h_v)");
@@ -100,7 +132,9 @@ std::vector<KeyDecl> build() {
        derive_iz, "homogeneous box: sqrt((l_v^2 + b_v^2)/12)");
   // [sleigh]
   add("sleigh.b_s", T::Float, "m", 0.47, positive(), {}, "width of the sleigh (across the slope)");
-  add("sleigh.h_s", T::Float, "m", 0.032, nonneg(), {}, "height of the sleigh between slope and keel");
+  add("sleigh.h_s", T::Float, "m", kStandardSleighHeight, nonneg(), {},
+       "height of the sleigh between slope and keel (initial.Z0 = vessel.KG + h_s)", derive_hs,
+       "0.032 (Appendix A); initial.Z0 - vessel.KG if initial.Z0 is given");
   add("sleigh.alpha", T::Float, "rad", 0.0, closed(0.0, kPi / 3.0), {}, "slipway slope angle",
        derive_alpha, "atan(canal.h_lk / canal.b_lk)");
   add("sleigh.V", T::Float, "m/s", 0.6, nonneg(), {}, "speed of the sleigh along the slope (initial speed if force-driven)");
@@ -143,7 +177,8 @@ std::vector<KeyDecl> build() {
   add("fluid.p0", T::Float, "Pa", 0.0, nonneg(), {}, "atmospheric pressure at the free surface (0: gauge pressures)");
   add("fluid.sigma", T::Float, "N/m", 0.0, nonneg(), {}, "surface tension (0: none; water-air 0.0728)");
   // [grid]
-  add("grid.nx", T::Int, "1", std::int64_t{1}, closed(1, 4096), {}, "cells along x (1: a 2D run over 1 m of length, the vessel taken per metre: m/l_v, as the thesis)");
+  add("grid.nx", T::Int, "1", std::int64_t{1}, closed(1, 4096), {}, "cells along x (1: a 2D run; its domain spans grid.x_lo..x_hi, 1 m by default; the flow sees the hull's "
+       "cross-section, the launch model the whole vessel)");
   add("grid.ny", T::Int, "1", std::int64_t{160}, closed(4, 4096), {}, "cells along y (across the canal)");
   add("grid.nz", T::Int, "1", std::int64_t{60}, closed(4, 4096), {}, "cells along z (vertical)");
   add("grid.x_lo", T::Float, "m", 0.0, any(), {}, "domain start along x", derive_x_lo, "2D: -0.5; 3D: -canal.l_c/2");
@@ -167,8 +202,10 @@ std::vector<KeyDecl> build() {
        "points [x, y, z] whose pressure is recorded as a time series", nullptr, {}, 3);
   // [numerics]
   add("numerics.cfl", T::Float, "1", 0.5, open_closed(0.0, 1.0), {}, "maximum CFL number (3.20) for the time step");
-  add("numerics.dt_initial", T::Float, "s", 1.0e-4, positive(), {}, "first time step");
-  add("numerics.dt_max", T::Float, "s", 1.0e-2, positive(), {}, "largest time step");
+  // Lower bounds: a smaller first step only costs a few steps to grow out of; a smaller largest
+  // step would make the step count explode (3600 s / 1e-7 s is already 3.6e10 steps).
+  add("numerics.dt_initial", T::Float, "s", 1.0e-4, at_least(1.0e-9), {}, "first time step");
+  add("numerics.dt_max", T::Float, "s", 1.0e-2, at_least(1.0e-7), {}, "largest time step");
   add("numerics.convection", T::Enum, "", std::string("upwind"), any(), {"upwind", "central", "blend"},
        "convection discretisation (upwind: first order, as the thesis)");
   add("numerics.blend", T::Float, "1", 0.5, closed(0.0, 1.0), {}, "upwind weight beta of the blend beta*upwind + (1-beta)*central");
@@ -177,19 +214,36 @@ std::vector<KeyDecl> build() {
   add("numerics.pressure_tol", T::Float, "1", 1.0e-10, open(0.0, 1.0), {},
        "relative residual tolerance of the pressure solver (1e-10 keeps F_s within [0, F_b] to 1e-12)");
   add("numerics.pressure_max_iter", T::Int, "1", std::int64_t{2000}, closed(1, 1e9), {}, "iteration limit of the pressure solver");
-  add("numerics.pressure_filter", T::Bool, "", true, any(), {}, "median-of-three filter of the hull pressure (3.2.3)");
-  add("numerics.coupling", T::Enum, "", std::string("relaxed"), any(), {"relaxed", "aitken", "quasi-simultaneous"},
-       "fluid-body coupling iteration (relaxed: (3.7) with omega halving)");
-  add("numerics.omega", T::Float, "1", 1.0, open_closed(0.0, 1.0), {}, "initial relaxation factor of the coupling iteration (3.7)");
-  add("numerics.coupling_tol", T::Float, "m/s", 1.0e-6, positive(), {}, "coupling stops when the body velocity changes less than this");
-  add("numerics.coupling_max_iter", T::Int, "1", std::int64_t{50}, closed(1, 1e6), {}, "iteration limit of the coupling loop");
+  // numerics.pressure_filter, coupling, omega, coupling_tol, coupling_max_iter: reserved_keys().
   add("numerics.rk_tol", T::Float, "1", 1.0e-8, open(0.0, 1.0), {}, "error tolerance of the Cash-Karp step doubling (3.1.1)");
   // [output]
   add("output.interval", T::Float, "s", 0.05, positive(), {}, "simulated time between field outputs");
   add("output.fields", T::EnumList, "", std::vector<std::string>{"p", "u", "v", "w", "F_s", "F_b", "labels"}, any(),
-       {"p", "u", "v", "w", "F_s", "F_b", "labels"}, "cell-centred fields written at every output");
+       {"p", "u", "v", "w", "F_s", "F_b", "labels"},
+       "cell-centred fields written at every output (the hydrostatic model has only F_b and labels)");
   add("output.timeseries_interval", T::Float, "s", 0.0, nonneg(), {}, "simulated time between time-series samples (0: every step)");
   // clang-format on
+
+  // The models each key acts in; every key not listed acts in all of them. Read off the code:
+  // app/run_hydrostatic.cpp and make_launch_params/make_hydrostatic_params (the launch model:
+  // body mass and inertia, sleigh, wind, damping, Cash-Karp tolerance, the geometry on the grid
+  // for its F_b/labels output); app/run_fluid.cpp, make_fluid and make_free_surface_options (the
+  // flow: it holds the hull at the start pose of Launch::initial_state, which reads vessel.KG,
+  // sleigh.alpha, initial.beta/Y0 and Z0 - KG only, not the mass, the inertia, sleigh.b_s, V,
+  // mode or mu_M). The coupled model will use them all.
+  constexpr std::uint8_t H = kHydrostatic | kCoupled, F = kFluid | kCoupled;
+  const std::pair<std::string_view, std::uint8_t> only[] = {
+      {"run.damping", H},       {"run.heel_limit", H},     {"vessel.m", H},
+      {"vessel.i_x", H},        {"vessel.i_y", H},         {"vessel.i_z", H},
+      {"sleigh.b_s", H},        {"sleigh.V", H},           {"sleigh.mode", H},
+      {"sleigh.mu_M", H},       {"wind.", H},              {"numerics.rk_tol", H},
+      {"fluid.nu", F},          {"fluid.p0", F},           {"fluid.sigma", F},
+      {"water.", F},            {"probes.", F},            {"numerics.cfl", F},
+      {"numerics.convection", F}, {"numerics.blend", F},   {"numerics.pressure_", F},
+  };
+  for (auto& d : s)
+    for (const auto& [k, m] : only)
+      if ((k.back() == '.' || k.back() == '_') ? d.key.substr(0, k.size()) == k : d.key == k) d.models = m;  // prefix or key
   return s;
 }
 
@@ -236,6 +290,35 @@ const std::vector<std::pair<std::string_view, std::string_view>>& key_aliases() 
       {"numerics.dt", "numerics.dt_initial"}, {"output.dt", "output.interval"},
   };
   return a;
+}
+
+std::uint8_t model_bit(std::string_view model) {
+  if (model == "hydrostatic") return kHydrostatic;
+  if (model == "fluid") return kFluid;
+  if (model == "coupled") return kCoupled;
+  return 0;
+}
+
+const std::vector<ReservedKey>& reserved_keys() {
+  // The coupled model's keys (velocity coupling (3.7) and the hull pressure filter 3.2.3): no
+  // model of this version reads them, so a given one would silently do nothing.
+  static const std::vector<ReservedKey> r = {
+      {"numerics.pressure_filter", "coupled"}, {"numerics.coupling", "coupled"},
+      {"numerics.omega", "coupled"},           {"numerics.coupling_tol", "coupled"},
+      {"numerics.coupling_max_iter", "coupled"},
+  };
+  return r;
+}
+
+const ReservedKey* find_reserved(std::string_view key) {
+  for (const auto& r : reserved_keys())
+    if (r.key == key) return &r;
+  return nullptr;
+}
+
+std::string reserved_message(const ReservedKey& r) {
+  return "acts only with the " + std::string(r.model) + " model (run.model = \"" + std::string(r.model) +
+         "\"), which this version does not run; remove it";
 }
 
 const KeyDecl* find_decl(std::string_view key) {
@@ -319,8 +402,16 @@ std::string schema_reference() {
       o << "  choices:";
       for (auto c : d.choices) o << " " << c;
     }
+    if ((d.models & (kHydrostatic | kFluid)) != (kHydrostatic | kFluid)) {  // the coupled model reads every key
+      o << "  only with run.model =";
+      if (d.models & kHydrostatic) o << " \"hydrostatic\"";
+      if (d.models & kFluid) o << " \"fluid\"";
+    }
     o << "\n      " << d.help << "\n";
   }
+  o << "\nReserved for the coupled model (run.model = \"coupled\", not in this version; refused if given):\n ";
+  for (const auto& r : reserved_keys()) o << " " << r.key;
+  o << "\n";
   return o.str();
 }
 

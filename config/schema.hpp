@@ -44,6 +44,17 @@ struct Range {
 // A default computed from other keys (after all given keys are known), e.g. Z0 = KG + h_s.
 using DeriveFn = Value (*)(const Case&);
 
+// The run models (run.model) a key acts in, as a bitmask: a key the user gives that does not
+// act in the chosen model draws a warning ("fluid.nu has no effect with run.model = ...").
+enum ModelMask : std::uint8_t {
+  kHydrostatic = 1,  // the launch model with hydrostatic water forces (app/run_hydrostatic.cpp)
+  kFluid = 2,        // the flow solver, hull held at its start pose (app/run_fluid.cpp)
+  kCoupled = 4,      // the coupled fluid-hull model (not available in this version)
+  kAllModels = kHydrostatic | kFluid | kCoupled,
+};
+// The bit of a run.model choice ("hydrostatic" -> kHydrostatic); 0 for an unknown name.
+std::uint8_t model_bit(std::string_view model);
+
 struct KeyDecl {
   std::string_view key;   // "section.name"
   Type type;
@@ -55,6 +66,7 @@ struct KeyDecl {
   DeriveFn derive = nullptr;              // derived default
   std::string_view derive_text = {};      // how it is derived, for the docs and canonical text
   int width = 0;                          // FloatList fixed length / VecList row length
+  std::uint8_t models = kAllModels;       // the run models it acts in (ModelMask bits)
   std::string_view section() const { return key.substr(0, key.find('.')); }
   std::string_view name() const { return key.substr(key.find('.') + 1); }
 };
@@ -62,6 +74,18 @@ struct KeyDecl {
 // The table, in canonical order (sections in order of first appearance).
 const std::vector<KeyDecl>& schema();
 const KeyDecl* find_decl(std::string_view key);
+// Keys of a model this version does not run (the coupled fluid-hull model): not in the schema,
+// but refused with a message saying so rather than "unknown key". The next versions turn them
+// back into schema keys.
+struct ReservedKey {
+  std::string_view key;    // "numerics.coupling"
+  std::string_view model;  // the run.model it belongs to: "coupled"
+};
+const std::vector<ReservedKey>& reserved_keys();
+const ReservedKey* find_reserved(std::string_view key);
+// "acts only with the coupled model (run.model = "coupled"), which this version does not run; remove it"
+std::string reserved_message(const ReservedKey& r);
+
 // (alias "section.word", key) pairs: descriptive names for did-you-mean hints only.
 const std::vector<std::pair<std::string_view, std::string_view>>& key_aliases();
 std::vector<std::string_view> sections();

@@ -1,19 +1,48 @@
 // HDF5 (C API) run output: grid face coordinates, cell-centred fields (face velocities averaged,
-// chunked + shuffle + deflate), metadata and case text as strings, an extendible time series;
-// the XDMF sidecar (3DRectMesh + VXVYVZ) and the CSV copy; .part files renamed at close.
+// chunked + shuffle + deflate), metadata and case text as strings, an extendible time series,
+// events and the run's status; the XDMF sidecar (3DRectMesh + VXVYVZ) and the CSV copy.
+//
+// Crash consistency (see the header): the file is created as <stem>.h5.tmp and renamed to
+// <stem>.h5 once its first state is flushed; every later object is created unlinked
+// (H5Gcreate_anon / H5Dcreate_anon), flushed, then linked and flushed again; objects already on
+// disk change only in place (fixed-size /status attributes, time-series datasets extended with
+// uncompressed chunks, group heaps sized in advance). Space HDF5 frees is reused by later
+// allocations, so nothing that a flushed state references is ever freed before the flush that
+// stops referencing it: the on-disk file is the last flushed state plus unreferenced bytes.
+//
+// What remains is the flush itself. HDF5 writes a flush's dirty metadata in address order and
+// the superblock, which holds the end-of-allocation address readers check every read against,
+// last. An object already on disk that now references newly allocated space (a time-series
+// column growing into a new chunk, a group's symbol-table node splitting) therefore reaches the
+// disk before the end address that covers the new space: a kill inside that flush leaves a
+// reference past the end, and reading that object fails ("addr overflow") although the file
+// opens. Such flushes are kept short (the samples are flushed on their own); kill tests measure
+// how often it happens (tests/io/test_h5_output.cpp).
 #include "io/h5_output.hpp"
 
+#include "solver/apertures.hpp"
+#include "solver/surface/vof.hpp"
+
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 namespace sl::io {
 
 namespace {
+
+namespace fs = std::filesystem;
 
 void check(herr_t r, const char* what) {
   if (r < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
@@ -36,6 +65,19 @@ struct H {
   operator hid_t() const { return id; }
 };
 
+// Capacities of the /status strings: fixed so that updates rewrite the attributes in place.
+constexpr std::size_t kStateCapacity = 16, kReasonCapacity = 1024;
+// Local heap of /fields: room for the names of 4096 snapshots (8 bytes each up to step 9999999)
+// before the heap has to move.
+constexpr std::size_t kFieldsHeapHint = 32768;
+// Time-series samples: written at least this often (wall time) and when this many are pending.
+constexpr double kSampleWriteInterval_s = 2.0;
+constexpr std::size_t kMaxPendingSamples = 65536;
+// Time-series chunk (samples): uncompressed, so appending rewrites a chunk in place.
+constexpr hsize_t kSampleChunk = 1024;
+
+const char* const kStates[] = {"running", "completed", "stopped", "failed", "interrupted"};
+
 hid_t string_type(std::size_t n) {
   hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, std::max<std::size_t>(n, 1));
@@ -44,32 +86,90 @@ hid_t string_type(std::size_t n) {
   return t;
 }
 
+// A fixed-length string attribute of exactly the text's length (an existing one is replaced).
 void string_attribute(hid_t obj, const std::string& name, const std::string& value) {
+  if (H5Aexists(obj, name.c_str()) > 0) check(H5Adelete(obj, name.c_str()), "attribute delete");
   H type(string_type(value.size()), H5Tclose, "string type");
   H space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
   H attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "attribute create");
   check(H5Awrite(attr, type, value.empty() ? " " : value.c_str()), "attribute write");
 }
 
-template <class T>
-void scalar_attribute(hid_t obj, const std::string& name, hid_t mem_type, T value) {
+// A string attribute of a fixed capacity, created once and then rewritten in place (the text
+// null-padded, cut to the capacity at a UTF-8 character boundary).
+void fixed_string_attribute(hid_t obj, const std::string& name, std::string value, std::size_t capacity) {
+  if (value.size() > capacity) {
+    std::size_t n = capacity;
+    while (n > 0 && (static_cast<unsigned char>(value[n]) & 0xC0) == 0x80) --n;
+    value.resize(n);
+  }
+  std::vector<char> buf(capacity, '\0');
+  std::copy(value.begin(), value.end(), buf.begin());
+  H type(string_type(capacity), H5Tclose, "string type");
+  if (H5Aexists(obj, name.c_str()) > 0) {
+    H attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "attribute open");
+    check(H5Awrite(attr, type, buf.data()), "attribute write");
+    return;
+  }
   H space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
-  H attr(H5Acreate2(obj, name.c_str(), mem_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "attribute create");
-  check(H5Awrite(attr, mem_type, &value), "attribute write");
+  H attr(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "attribute create");
+  check(H5Awrite(attr, type, buf.data()), "attribute write");
 }
 
-void write_1d(hid_t loc, const std::string& name, const std::vector<double>& v) {
+// A scalar attribute, created once and then rewritten in place.
+template <class T>
+void scalar_attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, T value) {
+  if (H5Aexists(obj, name.c_str()) > 0) {
+    H attr(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "attribute open");
+    check(H5Awrite(attr, mem_type, &value), "attribute write");
+    return;
+  }
+  H space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
+  H attr(H5Acreate2(obj, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose, "attribute create");
+  check(H5Awrite(attr, mem_type, &value), "attribute write");
+}
+void f64_attribute(hid_t obj, const std::string& name, double v) {
+  scalar_attribute<double>(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v);
+}
+void i64_attribute(hid_t obj, const std::string& name, long long v) {
+  scalar_attribute<long long>(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, v);
+}
+
+void describe(hid_t obj, const std::string& unit, const std::string& description) {
+  string_attribute(obj, "unit", unit);
+  string_attribute(obj, "description", description);
+}
+
+void write_1d(hid_t loc, const std::string& name, const std::vector<double>& v, const std::string& unit,
+              const std::string& description) {
   const hsize_t n = v.size();
   H space(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace");
   H ds(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
        "dataset create");
-  check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "dataset write");
+  if (n > 0) check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "dataset write");
+  describe(ds, unit, description);
+}
+
+// A 1D variable-length UTF-8 string dataset.
+void write_strings(hid_t loc, const std::string& name, const std::vector<std::string>& v, const std::string& unit,
+                   const std::string& description) {
+  const hsize_t n = v.size();
+  H type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+  check(H5Tset_size(type, H5T_VARIABLE), "string size");
+  check(H5Tset_cset(type, H5T_CSET_UTF8), "string cset");
+  H space(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace");
+  H ds(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "dataset create");
+  std::vector<const char*> p;
+  for (const auto& s : v) p.push_back(s.c_str());
+  if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "dataset write");
+  describe(ds, unit, description);
 }
 
 // A 3D (nz, ny, nx) dataset, chunked and compressed.
-void write_3d(hid_t loc, const std::string& name, const Grid& g, hid_t file_type, hid_t mem_type, const void* data) {
+void write_3d(hid_t loc, const std::string& name, const Grid& g, hid_t file_type, hid_t mem_type, const void* data,
+              const std::string& unit, const std::string& description) {
   const hsize_t dims[3] = {static_cast<hsize_t>(g.nz()), static_cast<hsize_t>(g.ny()), static_cast<hsize_t>(g.nx())};
-  // Chunks of at most 32 x 32 x 64 cells (64 KiB of doubles at most per 32^2 slab row... ~0.5 MiB).
+  // Chunks of at most 32 x 32 x 64 cells (0.5 MiB of doubles).
   const hsize_t chunk[3] = {std::min<hsize_t>(dims[0], 32), std::min<hsize_t>(dims[1], 32), std::min<hsize_t>(dims[2], 64)};
   H space(H5Screate_simple(3, dims, nullptr), H5Sclose, "dataspace");
   H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list");
@@ -78,6 +178,13 @@ void write_3d(hid_t loc, const std::string& name, const Grid& g, hid_t file_type
   check(H5Pset_deflate(dcpl, 4), "set deflate");
   H ds(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose, "dataset create");
   check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "dataset write");
+  describe(ds, unit, description);
+}
+
+// Links the unlinked object `obj` as `parent`/`name`, replacing an existing link of that name.
+void link_replacing(hid_t parent, const std::string& name, hid_t obj) {
+  if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0) check(H5Ldelete(parent, name.c_str(), H5P_DEFAULT), "unlink");
+  check(H5Olink(obj, parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT), "link");
 }
 
 std::vector<double> faces(const Axis& a) {
@@ -91,10 +198,120 @@ std::vector<double> centres(const Axis& a) {
   return c;
 }
 
-std::string csv_number(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+// The shortest text that reads back as exactly v (std::to_chars): exact like %.17g, shorter,
+// and some 20 times faster, which matters at one CSV row per model step.
+void append_number(std::string& out, double v) {
+  char b[32];
+  const auto r = std::to_chars(b, b + sizeof b, v);
+  out.append(b, r.ptr);
+}
+
+void write_all(int fd, const std::string& text, const std::string& path) {
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t w = ::write(fd, p, left);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    p += w;
+    left -= static_cast<std::size_t>(w);
+  }
+}
+
+// Copies every attribute of `src` onto `dst` (replacing those of the same name).
+void copy_attributes(hid_t src, hid_t dst) {
+  auto copy = [](hid_t loc, const char* name, const H5A_info_t*, void* data) -> herr_t {
+    const hid_t to = *static_cast<hid_t*>(data);
+    const hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+    if (a < 0) return -1;
+    const hid_t type = H5Aget_type(a), space = H5Aget_space(a);
+    const hssize_t n = H5Sget_simple_extent_npoints(space);
+    std::vector<unsigned char> buf(H5Tget_size(type) * static_cast<std::size_t>(std::max<hssize_t>(n, 1)));
+    herr_t r = H5Aread(a, type, buf.data());
+    if (r >= 0 && H5Aexists(to, name) > 0) r = H5Adelete(to, name);
+    if (r >= 0) {
+      const hid_t b = H5Acreate2(to, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+      r = b < 0 ? -1 : H5Awrite(b, type, buf.data());
+      if (b >= 0) H5Aclose(b);
+    }
+    if (H5Tdetect_class(type, H5T_VLEN) > 0 || H5Tis_variable_str(type) > 0) H5Dvlen_reclaim(type, space, H5P_DEFAULT, buf.data());
+    H5Sclose(space);
+    H5Tclose(type);
+    H5Aclose(a);
+    return r < 0 ? -1 : 0;
+  };
+  hid_t to = dst;
+  check(H5Aiterate2(src, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, copy, &to), "attribute copy");
+}
+
+// An unlinked /timeseries group: one extendible float64 dataset per column holding `rows`
+// (possibly none), with unit, description and position; then the attributes of the group
+// `like` and of its columns, if given (what write_attribute put there).
+hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, const std::vector<std::vector<double>>& rows,
+                             hid_t like) {
+  H gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "property list");
+  std::size_t names_size = 64;
+  for (const auto& c : columns) names_size += c.name.size() + 8;
+  check(H5Pset_local_heap_size_hint(gcpl, names_size), "heap size hint");
+  const hid_t ts = check_id(H5Gcreate_anon(file, gcpl, H5P_DEFAULT), "group create");
+  try {
+    string_attribute(ts, "description",
+                     "the time series: one extendible float64 dataset per column, all of the same length (one entry "
+                     "per sample); attribute column = its position in the CSV copy");
+    if (like >= 0) copy_attributes(like, ts);
+    const hsize_t n = rows.size(), unlimited = H5S_UNLIMITED;
+    std::vector<double> col(rows.size());
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      H space(H5Screate_simple(1, &n, &unlimited), H5Sclose, "dataspace");
+      H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list");
+      check(H5Pset_chunk(dcpl, 1, &kSampleChunk), "set chunk");
+      H ds(H5Dcreate2(ts, columns[c].name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
+           "time-series dataset create");
+      for (std::size_t r = 0; r < rows.size(); ++r) col[r] = rows[r][c];
+      if (n > 0) check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, col.data()), "time-series write");
+      i64_attribute(ds, "column", static_cast<long long>(c));
+      describe(ds, columns[c].unit.empty() ? "unknown" : columns[c].unit,
+               columns[c].description.empty() ? "time-series column " + columns[c].name : columns[c].description);
+      if (like >= 0) {
+        H old(H5Dopen2(like, columns[c].name.c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
+        copy_attributes(old, ds);
+      }
+    }
+  } catch (...) {
+    H5Gclose(ts);
+    throw;
+  }
+  return ts;
+}
+
+// One line: line breaks and tabs become spaces.
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+  return s;
+}
+
+// Units and descriptions of the snapshot fields the models write.
+static_assert(kGeomF == 0 && kGeomB == 1 && kGeomX == 2, "the geometry label description lists the codes");
+static_assert(kCellE == 0 && kCellS == 1 && kCellF == 2 && kCellX == 3, "the surface label description lists the codes");
+std::pair<std::string, std::string> builtin_field_doc(const std::string& name) {
+  const std::string geometry =
+      "geometry label of the cell (codes): 0 = F (fluid cell, F_b >= 1/2), 1 = B (F_b < 1/2 with a face-neighbour "
+      "F), 2 = X (other cells: inside the solid)";
+  const std::string average = ", cell-centred: the mean of the cell's two faces";
+  if (name == "p") return {"Pa", "pressure at the cell centre"};
+  if (name == "u") return {"m/s", "velocity component along x" + average};
+  if (name == "v") return {"m/s", "velocity component along y" + average};
+  if (name == "w") return {"m/s", "velocity component along z" + average};
+  if (name == "F_s") return {"1", "fluid (water) volume fraction of the cell, 0 <= F_s <= F_b (VOF)"};
+  if (name == "F_b")
+    return {"1", "open (non-solid) fraction of the cell volume: 1 in water or air, 0 inside the hull or the canal "
+                 "walls, in between in cut cells"};
+  if (name == "labels" || name == "geometry_labels") return {"1", geometry};
+  if (name == "surface_labels")
+    return {"1", "free-surface label of the cell (codes): 0 = E (empty), 1 = S (surface), 2 = F (full), 3 = X "
+                 "(closed: F_b = 0)"};
+  return {"unknown", "snapshot field " + name + " (no unit or description given by the writer)"};
 }
 
 }  // namespace
@@ -124,91 +341,231 @@ std::vector<double> cell_centred(const Field& f) {
   return out;
 }
 
-RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid& g) : g_(&g) {
-  namespace fs = std::filesystem;
+RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid& g)
+    : g_(&g), t_end_(std::numeric_limits<double>::quiet_NaN()), opened_(std::chrono::steady_clock::now()),
+      last_sample_write_(opened_) {
   fs::create_directories(dir);
   const fs::path base = fs::path(dir) / stem;
   h5_ = base.string() + ".h5";
   xmf_ = base.string() + ".xmf";
   csv_ = base.string() + ".csv";
   if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) throw std::runtime_error("HDF5: the deflate filter is not available");
-  file_ = check_id(H5Fcreate((h5_ + ".part").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "file create");
-  // /grid: face coordinates (what XDMF's VXVYVZ wants) and cell centres.
-  H grid(H5Gcreate2(file_, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
-  write_1d(grid, "x", faces(g.x()));
-  write_1d(grid, "y", faces(g.y()));
-  write_1d(grid, "z", faces(g.z()));
-  write_1d(grid, "x_centre", centres(g.x()));
-  write_1d(grid, "y_centre", centres(g.y()));
-  write_1d(grid, "z_centre", centres(g.z()));
-  scalar_attribute<long long>(grid, "nx", H5T_NATIVE_LLONG, g.nx());
-  scalar_attribute<long long>(grid, "ny", H5T_NATIVE_LLONG, g.ny());
-  scalar_attribute<long long>(grid, "nz", H5T_NATIVE_LLONG, g.nz());
-  string_attribute(grid, "layout", "datasets are (nz, ny, nx), x fastest; x, y, z are face coordinates");
-  H fields(H5Gcreate2(file_, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
-  H meta(H5Gcreate2(file_, "metadata", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
-  H ts(H5Gcreate2(file_, "timeseries", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
-  csv_out_.open(csv_ + ".part", std::ios::trunc);
-  if (!csv_out_) throw std::runtime_error("cannot write " + csv_ + ".part");
+  // A run replaces the previous results of the same stem: exactly these names, nothing else.
+  for (const char* suffix : {".h5", ".xmf", ".csv", ".events.csv", ".h5.tmp", ".xmf.tmp", ".csv.tmp", ".h5.part",
+                             ".xmf.part", ".csv.part", ".events.csv.part"}) {
+    const fs::path p = base.string() + suffix;
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(p, ec);
+    if (ec || !fs::exists(st)) continue;
+    if (fs::is_directory(st)) throw std::runtime_error("cannot replace " + p.string() + ": it is a directory");
+    if (!fs::remove(p, ec) && ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+  }
+  // The file is built under a temporary name and renamed once its first state is on disk, so
+  // <stem>.h5 never names a file that HDF5 cannot open. The handle stays valid across the rename.
+  const std::string tmp = h5_ + ".tmp";
+  H fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "property list");
+#if H5_VERSION_GE(1, 10, 7)
+  check(H5Pset_file_locking(fapl, 0, 1), "file locking off");
+#endif
+  // Symbol-table nodes of 128 entries instead of 8: /fields splits a node (a new allocation that
+  // the flush references before it declares it, see the top of this file) every 64 snapshots
+  // instead of every 4. Costs 5 KiB per group. The B-tree rank stays the default 16.
+  H fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose, "property list");
+  check(H5Pset_sym_k(fcpl, 16, 64), "symbol table node size");
+  file_ = check_id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl, fapl), "file create");
+  try {
+    string_attribute(file_, "description",
+                     "sidelaunch run output: /status (how far the run got and why it ended), /metadata, /case, "
+                     "/grid, /fields/<step>, /timeseries, /events; every dataset has the attributes unit and "
+                     "description");
+    // /grid: face coordinates (what XDMF's VXVYVZ wants) and cell centres.
+    {
+      H grid(H5Gcreate2(file_, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
+      const char* axis[3] = {"x", "y", "z"};
+      const char* count[3] = {"nx", "ny", "nz"};
+      for (int d = 0; d < 3; ++d) {
+        const std::string a = axis[d];
+        write_1d(grid, a, faces(g.axis(d)), "m",
+                 a + " coordinates of the " + count[d] + " + 1 cell faces (the XDMF VXVYVZ geometry)");
+        write_1d(grid, a + "_centre", centres(g.axis(d)), "m", a + " coordinates of the " + count[d] + " cell centres");
+        i64_attribute(grid, count[d], g.n(d));
+      }
+      string_attribute(grid, "layout", "datasets are (nz, ny, nx), x fastest; x, y, z are face coordinates");
+    }
+    {
+      H gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "property list");
+      check(H5Pset_local_heap_size_hint(gcpl, kFieldsHeapHint), "heap size hint");
+      H fields(H5Gcreate2(file_, "fields", H5P_DEFAULT, gcpl, H5P_DEFAULT), H5Gclose, "group create");
+      string_attribute(fields, "description",
+                       "one group per snapshot, named by its step (6 digits), attributes time [s] and step; "
+                       "cell-centred (nz, ny, nx) datasets");
+    }
+    for (const char* name : {"metadata", "timeseries"})
+      H(H5Gcreate2(file_, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
+    {
+      H status(H5Gcreate2(file_, "status", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
+      string_attribute(status, "description",
+                       "state of the run: running | completed | stopped (ended early by an event) | failed "
+                       "(numerical failure or error) | interrupted (signal); a file still marked running after the "
+                       "run's process is gone was killed at or after t_reached. reason: why the run ended");
+      string_attribute(status, "units",
+                       "t_reached, t_end: s (simulated time); wall_time_s: s (wall time since the output was opened)");
+    }
+    write_status_attributes();
+    flush_file();
+    fs::rename(tmp, h5_);
+  } catch (...) {
+    H5Fclose(file_);
+    file_ = -1;
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
 }
 
 RunOutput::~RunOutput() {
-  if (!closed_ && file_ >= 0) {
-    H5Fclose(file_);  // abort: leave the .part files, do not touch the final names
+  if (closed_) return;
+  // An exception is unwinding the run (close() was not reached): what was written stays under
+  // the final names, marked failed unless the run already said how it ended.
+  if (file_ >= 0) {
+    try {
+      write_pending_samples();
+    } catch (...) {
+    }
+    try {
+      if (state_ == "running") {
+        state_ = "failed";
+        reason_ = "aborted";
+      }
+      write_status_attributes();
+      flush_file();
+    } catch (...) {
+    }
+    H5Fclose(file_);
     file_ = -1;
   }
+  if (csv_fd_ >= 0) ::close(csv_fd_);
+  csv_fd_ = -1;
+}
+
+void RunOutput::require_open(const char* what) const {
+  if (closed_ || file_ < 0) throw std::logic_error(std::string("RunOutput: ") + what + " after close()");
+}
+
+void RunOutput::flush_file() { check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush"); }
+
+void RunOutput::write_status_attributes() {
+  H status(H5Gopen2(file_, "status", H5P_DEFAULT), H5Gclose, "group open");
+  fixed_string_attribute(status, "state", state_, kStateCapacity);
+  fixed_string_attribute(status, "reason", reason_, kReasonCapacity);
+  f64_attribute(status, "t_reached", t_reached_);
+  f64_attribute(status, "t_end", t_end_);
+  f64_attribute(status, "wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_).count());
 }
 
 void RunOutput::write_metadata(const std::vector<std::pair<std::string, std::string>>& kv) {
-  H meta(H5Gopen2(file_, "metadata", H5P_DEFAULT), H5Gclose, "group open");
-  for (const auto& [k, v] : kv) string_attribute(meta, k, v);
+  require_open("write_metadata");
+  for (const auto& [k, v] : kv) {
+    auto it = std::find_if(metadata_.begin(), metadata_.end(), [&](const auto& e) { return e.first == k; });
+    if (it != metadata_.end())
+      it->second = v;
+    else
+      metadata_.emplace_back(k, v);
+  }
+  // A new group with every key, linked over the old one once it is on disk.
+  H meta(H5Gcreate_anon(file_, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
+  for (const auto& [k, v] : metadata_) string_attribute(meta, k, v);
+  flush_file();
+  link_replacing(file_, "metadata", meta);
+  flush_file();
 }
 
 void RunOutput::write_case(const std::string& toml_text) {
+  require_open("write_case");
+  if (H5Lexists(file_, "case", H5P_DEFAULT) > 0) throw std::logic_error("RunOutput: write_case called twice");
   H type(string_type(toml_text.size()), H5Tclose, "string type");
   H space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
-  H ds(H5Dcreate2(file_, "case", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "dataset create");
+  H ds(H5Dcreate_anon(file_, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "dataset create");
   check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, toml_text.empty() ? " " : toml_text.c_str()), "case write");
   string_attribute(ds, "format", "TOML (sidelaunch case file, resolved)");
+  describe(ds, "n/a", "the resolved case file (TOML text) this run was started with");
+  flush_file();
+  link_replacing(file_, "case", ds);
+  flush_file();
 }
 
 void RunOutput::set_timeseries_columns(const std::vector<std::string>& names) {
+  std::vector<Column> cols;
+  for (const auto& n : names) cols.push_back({n, "unknown", "time-series column " + n + " (no unit or description given by the writer)"});
+  set_timeseries_columns(cols);
+}
+
+void RunOutput::set_timeseries_columns(const std::vector<Column>& columns) {
+  require_open("set_timeseries_columns");
   if (!columns_.empty()) throw std::logic_error("RunOutput: time-series columns set twice");
-  if (names.empty()) throw std::invalid_argument("RunOutput: no time-series columns");
-  columns_ = names;
-  H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
-  const hsize_t zero = 0, unlimited = H5S_UNLIMITED, chunk = 1024;
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    H space(H5Screate_simple(1, &zero, &unlimited), H5Sclose, "dataspace");
-    H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list");
-    check(H5Pset_chunk(dcpl, 1, &chunk), "set chunk");
-    check(H5Pset_deflate(dcpl, 4), "set deflate");
-    H ds(H5Dcreate2(ts, names[c].c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
-         "time-series dataset create");
-    scalar_attribute<long long>(ds, "column", H5T_NATIVE_LLONG, static_cast<long long>(c));
-    csv_out_ << (c ? "," : "") << names[c];
+  if (columns.empty()) throw std::invalid_argument("RunOutput: no time-series columns");
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    const std::string& n = columns[c].name;
+    if (n.empty() || n == "." || n.find_first_of("/,\"\n") != std::string::npos)
+      throw std::invalid_argument("RunOutput: time-series column name \"" + n + "\" is not a valid name");
+    for (std::size_t d = 0; d < c; ++d)
+      if (columns[d].name == n) throw std::invalid_argument("RunOutput: time-series column " + n + " given twice");
   }
-  csv_out_ << "\n";
+  H ts(build_timeseries_group(file_, columns, {}, -1), H5Gclose, "time-series group");
+  flush_file();
+  link_replacing(file_, "timeseries", ts);
+  flush_file();
+  columns_ = columns;
+  t_column_ = -1;
+  for (std::size_t c = 0; c < columns.size(); ++c)
+    if (columns[c].name == "t") t_column_ = static_cast<int>(c);
+  // The CSV appears under its final name with its header; rows are appended to the open file.
+  const std::string tmp = csv_ + ".tmp";
+  csv_fd_ = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (csv_fd_ < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+  std::string header;
+  for (std::size_t c = 0; c < columns.size(); ++c) header += (c ? "," : "") + columns[c].name;
+  header += "\n";
+  write_all(csv_fd_, header, tmp);
+  fs::rename(tmp, csv_);
 }
 
 void RunOutput::append_sample(const std::vector<double>& row) {
+  if (columns_.empty()) throw std::logic_error("RunOutput: append_sample before set_timeseries_columns");
   if (row.size() != columns_.size())
     throw std::invalid_argument("RunOutput: sample has " + std::to_string(row.size()) + " values, expected " +
                                 std::to_string(columns_.size()));
-  for (std::size_t c = 0; c < row.size(); ++c) csv_out_ << (c ? "," : "") << csv_number(row[c]);
-  csv_out_ << "\n";
+  require_open("append_sample");
   pending_.push_back(row);
   ++samples_;
-  if (pending_.size() >= 1024) flush_timeseries();
+  // Buffered: the hydrostatic model appends at every step, and a write with its flush costs far
+  // more than a step. Reading the clock costs some 20 ns.
+  if (pending_.size() >= kMaxPendingSamples ||
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sample_write_).count() >=
+          kSampleWriteInterval_s) {
+    write_pending_samples();
+    write_status_attributes();
+    flush_file();
+  }
 }
 
-void RunOutput::flush_timeseries() {
+void RunOutput::write_pending_samples() {
+  last_sample_write_ = std::chrono::steady_clock::now();
   if (pending_.empty()) return;
   H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
-  const hsize_t old_n = samples_ - pending_.size(), add = pending_.size(), new_n = samples_;
+  const hsize_t add = pending_.size(), new_n = samples_, old_n = new_n - add;
+  if (old_n == 0) {
+    // The first batch allocates each column's chunk index and first chunk. Written into the
+    // columns on disk, the flush would put their references out before the end address that
+    // covers them; instead the group is rebuilt unlinked with the batch, flushed, and linked
+    // over the empty one (the caller's flush completes it).
+    H full(build_timeseries_group(file_, columns_, pending_, ts), H5Gclose, "time-series group");
+    flush_file();
+    link_replacing(file_, "timeseries", full);
+  }
   std::vector<double> col(pending_.size());
-  for (std::size_t c = 0; c < columns_.size(); ++c) {
-    H ds(H5Dopen2(ts, columns_[c].c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
+  for (std::size_t c = 0; c < columns_.size() && old_n > 0; ++c) {
+    H ds(H5Dopen2(ts, columns_[c].name.c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
     check(H5Dset_extent(ds, &new_n), "set extent");
     H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
     check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &old_n, nullptr, &add, nullptr), "select");
@@ -216,40 +573,147 @@ void RunOutput::flush_timeseries() {
     for (std::size_t r = 0; r < pending_.size(); ++r) col[r] = pending_[r][c];
     check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()), "time-series write");
   }
+  if (t_column_ >= 0) t_reached_ = std::max(t_reached_, pending_.back()[static_cast<std::size_t>(t_column_)]);
+  std::string text;
+  text.reserve(pending_.size() * columns_.size() * 24);
+  for (const auto& row : pending_) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      if (c) text += ',';
+      append_number(text, row[c]);
+    }
+    text += '\n';
+  }
   pending_.clear();
-  csv_out_.flush();
+  if (csv_fd_ >= 0) write_all(csv_fd_, text, csv_);
+}
+
+void RunOutput::describe_field(const std::string& name, const std::string& unit, const std::string& description) {
+  field_docs_[name] = {unit.empty() ? "unknown" : unit, description.empty() ? "snapshot field " + name : description};
 }
 
 void RunOutput::write_snapshot(const Snapshot& s) {
+  require_open("write_snapshot");
   const Grid& g = *g_;
+  const std::string name = step_name(s.step);
   H fields(H5Gopen2(file_, "fields", H5P_DEFAULT), H5Gclose, "group open");
-  H grp(H5Gcreate2(fields, step_name(s.step).c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose,
-        "snapshot group create (a step written twice?)");
-  scalar_attribute<double>(grp, "time", H5T_NATIVE_DOUBLE, s.t);
-  scalar_attribute<long long>(grp, "step", H5T_NATIVE_LLONG, static_cast<long long>(s.step));
+  if (H5Lexists(fields, name.c_str(), H5P_DEFAULT) > 0)
+    throw std::invalid_argument("RunOutput: snapshot of step " + std::to_string(s.step) + " written twice");
+  // The samples so far, in a flush of their own: extending the columns may reference new chunks
+  // before the flush's last write makes them part of the file (see the top of this file), and
+  // the shorter that flush, the shorter the window.
+  if (!pending_.empty()) {
+    write_pending_samples();
+    flush_file();
+  }
+  auto doc = [&](const std::string& n) {
+    const auto it = field_docs_.find(n);
+    return it != field_docs_.end() ? it->second : builtin_field_doc(n);
+  };
   SnapInfo info{s.step, s.t, {}, {}};
-  for (const auto& [name, f] : s.fields) {
-    if (&f->grid() != g_ && f->grid().cells() != g.cells())
-      throw std::invalid_argument("RunOutput: field " + name + " is on another grid");
-    const std::vector<double> c = cell_centred(*f);
-    write_3d(grp, name, g, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, c.data());
-    info.names.push_back(name);
-  }
-  for (const auto& [name, l] : s.labels) {
-    std::vector<std::uint8_t> c(g.cells());
-    const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  {
+    // The snapshot is built unlinked, flushed, then linked: a flushed /fields never names a
+    // group whose datasets are not on disk.
+    H grp(H5Gcreate_anon(file_, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "snapshot group create");
+    f64_attribute(grp, "time", s.t);
+    i64_attribute(grp, "step", static_cast<long long>(s.step));
+    string_attribute(grp, "time_unit", "s");
+    for (const auto& [fname, f] : s.fields) {
+      if (&f->grid() != g_ && f->grid().cells() != g.cells())
+        throw std::invalid_argument("RunOutput: field " + fname + " is on another grid");
+      const std::vector<double> c = cell_centred(*f);
+      const auto [unit, description] = doc(fname);
+      write_3d(grp, fname, g, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, c.data(), unit, description);
+      info.names.push_back(fname);
+    }
+    for (const auto& [lname, l] : s.labels) {
+      std::vector<std::uint8_t> c(g.cells());
+      const int nx = g.nx(), ny = g.ny(), nz = g.nz();
 #pragma omp parallel for
-    for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i)
-          c[static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k))] =
-              (*l)(i, j, k);
-    write_3d(grp, name, g, H5T_STD_U8LE, H5T_NATIVE_UINT8, c.data());
-    info.u8_names.push_back(name);
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i < nx; ++i)
+            c[static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k))] =
+                (*l)(i, j, k);
+      const auto [unit, description] = doc(lname);
+      write_3d(grp, lname, g, H5T_STD_U8LE, H5T_NATIVE_UINT8, c.data(), unit, description);
+      info.u8_names.push_back(lname);
+    }
+    flush_file();
+    check(H5Olink(grp, fields, name.c_str(), H5P_DEFAULT, H5P_DEFAULT), "snapshot link");
   }
+  t_reached_ = std::max(t_reached_, s.t);
+  write_status_attributes();
+  flush_file();
   snaps_.push_back(std::move(info));
-  flush_timeseries();
-  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flush");
+  write_xdmf();
+}
+
+void RunOutput::write_attribute(const std::string& object_path, const std::string& name, const std::string& text) {
+  require_open("write_attribute");
+  // /metadata is rebuilt from its key list by every write_metadata: an attribute put there
+  // directly would be lost, so it joins the list.
+  if (object_path == "/metadata" || object_path == "metadata" || object_path == "/metadata/") {
+    write_metadata({{name, text}});
+    return;
+  }
+  // Walk the path link by link, so that a missing object is an error message, not an HDF5 trace.
+  std::string path;
+  std::stringstream parts(object_path);
+  for (std::string part; std::getline(parts, part, '/');) {
+    if (part.empty()) continue;
+    if (!path.empty()) {
+      H parent(H5Oopen(file_, path.c_str(), H5P_DEFAULT), H5Oclose, "object open");
+      if (H5Iget_type(parent) != H5I_GROUP)
+        throw std::invalid_argument("RunOutput: " + object_path + ": " + path + " is not a group");
+    }
+    path += "/" + part;
+    if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) <= 0)
+      throw std::invalid_argument("RunOutput: no object " + object_path + " in the output (for attribute " + name + ")");
+  }
+  H obj(H5Oopen(file_, path.empty() ? "/" : path.c_str(), H5P_DEFAULT), H5Oclose, "object open");
+  string_attribute(obj, name, text);
+  flush_file();
+}
+
+void RunOutput::write_events(const std::vector<EventRow>& events) {
+  require_open("write_events");
+  std::vector<double> t, value;
+  std::vector<std::string> kind, description;
+  for (const auto& e : events) {
+    t.push_back(e.t);
+    value.push_back(e.value);
+    kind.push_back(e.kind);
+    description.push_back(one_line(e.description));
+  }
+  H grp(H5Gcreate_anon(file_, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
+  string_attribute(grp, "description", "the events of the run, one entry per event in time order");
+  write_1d(grp, "t", t, "s", "time of the event");
+  write_strings(grp, "kind", kind, "n/a", "kind of the event (a short keyword)");
+  write_1d(grp, "value", value, "see description", "a value of the event; its meaning and unit are stated in the event's description");
+  write_strings(grp, "description", description, "n/a", "what happened, in one line");
+  flush_file();
+  link_replacing(file_, "events", grp);
+  flush_file();
+}
+
+void RunOutput::set_t_end(double t_end) {
+  require_open("set_t_end");
+  t_end_ = t_end;
+  write_status_attributes();
+  flush_file();
+}
+
+void RunOutput::set_status(const std::string& state, double t_reached, const std::string& reason) {
+  require_open("set_status");
+  if (std::find(std::begin(kStates), std::end(kStates), state) == std::end(kStates))
+    throw std::invalid_argument("RunOutput: unknown run state \"" + state +
+                                "\" (running, completed, stopped, failed, interrupted)");
+  write_pending_samples();
+  state_ = state;
+  if (t_reached >= 0.0) t_reached_ = t_reached;  // < 0 or NaN: not known, keep the last recorded
+  reason_ = one_line(reason);
+  write_status_attributes();
+  flush_file();
 }
 
 std::string xdmf_text(const Grid& g, const std::string& h5_name, const std::vector<std::pair<long, double>>& steps_times,
@@ -287,7 +751,8 @@ std::string xdmf_text(const Grid& g, const std::string& h5_name, const std::vect
   return o.str();
 }
 
-void RunOutput::write_xdmf(const std::string& path) const {
+void RunOutput::write_xdmf() const {
+  if (snaps_.empty()) return;  // an XDMF without a time step makes ParaView crash
   std::vector<std::pair<long, double>> st;
   std::vector<std::vector<std::string>> f64, u8;
   for (const auto& s : snaps_) {
@@ -295,24 +760,31 @@ void RunOutput::write_xdmf(const std::string& path) const {
     f64.push_back(s.names);
     u8.push_back(s.u8_names);
   }
-  std::ofstream out(path, std::ios::trunc);
-  out << xdmf_text(*g_, std::filesystem::path(h5_).filename().string(), st, f64, u8);
-  if (!out) throw std::runtime_error("cannot write " + path);
+  // Written beside and renamed over the old one: a reader sees the previous or the new XDMF.
+  const std::string tmp = xmf_ + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << xdmf_text(*g_, fs::path(h5_).filename().string(), st, f64, u8);
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  fs::rename(tmp, xmf_);
 }
 
 void RunOutput::close() {
   if (closed_) return;
-  namespace fs = std::filesystem;
-  flush_timeseries();
-  check(H5Fclose(file_), "file close");
+  require_open("close");
+  write_pending_samples();
+  if (state_ == "running") state_ = "completed";
+  write_status_attributes();
+  flush_file();
+  write_xdmf();
+  const herr_t r = H5Fclose(file_);
   file_ = -1;
-  csv_out_.close();
-  write_xdmf(xmf_ + ".part");
-  // Rename onto the final names (atomic on POSIX); the HDF5 file last, since it is the record.
-  fs::rename(csv_ + ".part", csv_);
-  fs::rename(xmf_ + ".part", xmf_);
-  fs::rename(h5_ + ".part", h5_);
+  if (csv_fd_ >= 0) ::close(csv_fd_);
+  csv_fd_ = -1;
   closed_ = true;
+  check(r, "file close");
 }
 
 }  // namespace sl::io

@@ -21,8 +21,14 @@ const char* event_name(EventKind k) {
     case EventKind::heel_extremum: return "heel_extremum";
     case EventKind::capsize: return "capsize";
     case EventKind::water_entry: return "water_entry";
+    case EventKind::heel_limit: return "heel_limit";
   }
   return "unknown";
+}
+
+bool is_risk(EventKind k) {
+  return k == EventKind::quay_contact || k == EventKind::far_contact || k == EventKind::bottom_contact ||
+         k == EventKind::capsize || k == EventKind::heel_limit;
 }
 
 Launch::Launch(const LaunchParams& p, const geo::Hull& hull, WrenchFn hydro, const geo::Canal* canal)
@@ -169,7 +175,9 @@ void Launch::check_events(const LaunchSample& prev) {
       events_.push_back({cur.t, EventKind::water_entry, "hull touches the water", zmin});
     }
   }
-  if (cur.phase == LaunchPhase::free && prev.phase == LaunchPhase::free) {
+  // Heel extrema wherever the heel can change: tilting over the edge (phase 2, where the first
+  // and often largest heel occurs) and free motion (phase 3).
+  if (cur.phase != LaunchPhase::slide && prev.phase != LaunchPhase::slide) {
     const double pd0 = -prev.state.omega.x(), pd1 = -cur.state.omega.x();
     if ((pd0 > 0.0 && pd1 <= 0.0) || (pd0 < 0.0 && pd1 >= 0.0)) {
       const double tau = pd0 / (pd0 - pd1) * (cur.t - prev.t);
@@ -178,6 +186,12 @@ void Launch::check_events(const LaunchSample& prev) {
       std::snprintf(buf, sizeof buf, "heel %s %.4f rad", pd0 > 0.0 ? "maximum" : "minimum", phi);
       events_.push_back({prev.t + tau, EventKind::heel_extremum, buf, phi});
     }
+  }
+  if (!heel_limit_ && std::abs(cur.phi_G) > p_.heel_limit) {
+    heel_limit_ = true;
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "heel %.4f rad beyond the limit %.4f rad", cur.phi_G, p_.heel_limit);
+    events_.push_back({cur.t, EventKind::heel_limit, buf, cur.phi_G});
   }
   if (std::abs(cur.phi_G) > p_.capsize_angle) {
     events_.push_back({cur.t, EventKind::capsize, "capsize: |phi_G| beyond the capsize angle", cur.phi_G});

@@ -51,6 +51,7 @@ struct LaunchParams {
   double z_water = -0.006;        // m, still water level (case 2a: h_w − h_lc)
   double gravity = 9.81;          // m/s²
   double capsize_angle = 1.5707963267948966;  // rad, |φ_G| beyond this = capsize (terminal)
+  double heel_limit = 1.5707963267948966;     // rad, |φ_G| beyond this = a risk event (not terminal)
   bool stop_on_contact = true;    // quay re-contact / keel on bottom end the run
   bool project_constraint = true; // phase 2: project onto (2.38) after every step
   // Start in phase 3 from `free_start` instead of on the slipway (e.g. the thesis' draft test 4.1).
@@ -84,11 +85,15 @@ enum class EventKind {
   quay_contact,    // hull touches the launching quay again (failed launch)
   bottom_contact,  // hull (keel) touches the canal bottom (or an underwater talus)
   far_contact,     // hull touches the opposite quay / another wall of the canal
-  heel_extremum,   // dφ_G/dt changes sign (phase 3)
+  heel_extremum,   // dφ_G/dt changes sign (phases 2 and 3)
   capsize,         // |φ_G| > capsize_angle
-  water_entry      // hull first touches the water
+  water_entry,     // hull first touches the water
+  heel_limit       // |φ_G| first exceeds heel_limit (a risk; the run goes on)
 };
 const char* event_name(EventKind k);
+// The events that make a launch fail: quay re-contact, far-side or bottom contact, capsize,
+// heel beyond the limit.
+bool is_risk(EventKind k);
 
 struct LaunchEvent {
   double t = 0.0;
@@ -147,7 +152,7 @@ class Launch {
   double t_ = 0.0, dt_next_;
   double qs_scale_ = 1.0;  // last fitted added-mass scale (quasi-simultaneous coupling)
   bool finished_ = false, wet_ = false;
-  bool quay_contact_ = false, bottom_contact_ = false, far_contact_ = false;
+  bool quay_contact_ = false, bottom_contact_ = false, far_contact_ = false, heel_limit_ = false;
   std::vector<LaunchSample> samples_;
   std::vector<LaunchEvent> events_;
 };

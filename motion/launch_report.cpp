@@ -44,18 +44,28 @@ void write_events_csv(std::ostream& os, const std::vector<LaunchEvent>& events) 
   }
 }
 
-LaunchSummary summarise(const Launch& launch) {
+LaunchSummary summarise(const Launch& launch, double t_requested) {
   LaunchSummary s;
+  s.t_requested = t_requested;
   const auto& smp = launch.samples();
   if (!smp.empty()) s.t_end = smp.back().t;
+  s.reached_end = !launch.finished() && s.t_end >= t_requested - 1e-9;
   for (const auto& e : launch.events()) {
     if (e.kind == EventKind::slide_to_tilt && s.t_slide_to_tilt < 0) s.t_slide_to_tilt = e.t;
     if (e.kind == EventKind::contact_lost && s.t_contact_lost < 0) s.t_contact_lost = e.t;
-    if (e.kind == EventKind::quay_contact || e.kind == EventKind::capsize) s.failed = true;
+    if (is_risk(e.kind)) s.risks.push_back(e);
   }
   for (const auto& x : smp) {
-    s.max_heel = std::max(s.max_heel, x.phi_G);
-    s.min_heel = std::min(s.min_heel, x.phi_G);
+    if (x.phi_G > s.max_heel) {
+      s.max_heel = x.phi_G;
+      s.t_max_heel = x.t;
+      s.phase_max_heel = static_cast<int>(x.phase);
+    }
+    if (x.phi_G < s.min_heel) {
+      s.min_heel = x.phi_G;
+      s.t_min_heel = x.t;
+      s.phase_min_heel = static_cast<int>(x.phase);
+    }
     s.max_y_G = std::max(s.max_y_G, x.y_G);
     if (x.phase == LaunchPhase::free)
       s.min_left_chine_y = std::min(s.min_left_chine_y, x.left_chine.y() - launch.params().edge.y);
@@ -65,16 +75,32 @@ LaunchSummary summarise(const Launch& launch) {
 
 std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent>& events) {
   std::string out;
-  char buf[256];
+  char buf[320];
   for (const auto& e : events) {
     std::snprintf(buf, sizeof buf, "  t = %9.5f s  %-15s %s\n", e.t, event_name(e.kind), e.description.c_str());
     out += buf;
   }
+  if (s.ok()) {
+    std::snprintf(buf, sizeof buf, "launch ok: reached t_end = %g s with no risk event\n", s.t_requested);
+    out += buf;
+  } else {
+    out += "launch FAILED:";
+    for (std::size_t i = 0; i < s.risks.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%s %s at t = %.4f s", i ? ";" : "", event_name(s.risks[i].kind), s.risks[i].t);
+      out += buf;
+    }
+    if (!s.reached_end) {
+      std::snprintf(buf, sizeof buf, "%s the run stopped at t = %.4f s of %g s", s.risks.empty() ? "" : ";", s.t_end,
+                    s.t_requested);
+      out += buf;
+    }
+    out += "\n";
+  }
   std::snprintf(buf, sizeof buf,
-                "launch %s: t_end %.3f s, tilt at %.4f s, free at %.4f s, heel %.4f … %.4f rad, "
-                "max y_G %.4f m, closest quay-side chine y %.4f m\n",
-                s.failed ? "FAILED" : "ok", s.t_end, s.t_slide_to_tilt, s.t_contact_lost, s.min_heel,
-                s.max_heel, s.max_y_G, s.min_left_chine_y < 1e299 ? s.min_left_chine_y : 0.0);
+                "  tilt at %.4f s, free at %.4f s; heel %.4f rad (t = %.3f s, phase %d) ... %.4f rad (t = %.3f s, "
+                "phase %d); max y_G %.4f m; closest quay-side chine y %.4f m\n",
+                s.t_slide_to_tilt, s.t_contact_lost, s.min_heel, s.t_min_heel, s.phase_min_heel, s.max_heel,
+                s.t_max_heel, s.phase_max_heel, s.max_y_G, s.min_left_chine_y < 1e299 ? s.min_left_chine_y : 0.0);
   out += buf;
   return out;
 }

@@ -15,14 +15,23 @@ void write_samples_csv(std::ostream& os, const std::vector<LaunchSample>& sample
 void write_events_csv(std::ostream& os, const std::vector<LaunchEvent>& events);
 
 struct LaunchSummary {
-  double t_end = 0.0;
+  double t_requested = 0.0;  // s, the run's t_end
+  double t_end = 0.0;        // s, time reached
   double t_slide_to_tilt = -1.0, t_contact_lost = -1.0;  // s, −1 if not reached
-  double max_heel = 0.0, min_heel = 0.0;  // rad, thesis sign (toward the water positive)
+  double max_heel = 0.0, min_heel = 0.0;  // rad, thesis sign (toward the water positive), every phase
+  double t_max_heel = 0.0, t_min_heel = 0.0;  // s, when they occur
+  int phase_max_heel = 1, phase_min_heel = 1;  // the phase they occur in
   double max_y_G = 0.0;                   // m, drift from the edge
   double min_left_chine_y = 1e300;        // m, phase 3: closest approach of the quay-side chine
-  bool failed = false;                    // quay re-contact or capsize
+  bool reached_end = false;               // the run reached t_requested
+  std::vector<LaunchEvent> risks;         // risk events (is_risk), in time order
+  // A launch is ok only when it reached t_end with no risk event.
+  bool ok() const { return reached_end && risks.empty(); }
 };
-LaunchSummary summarise(const Launch& launch);
+// t_requested: the run's end time; a launch that stopped before it (a terminal event) is not ok.
+LaunchSummary summarise(const Launch& launch, double t_requested);
+// The events, then one verdict line: "launch ok: ..." or "launch FAILED: <every risk event with
+// its time>; ...", then the extrema.
 std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent>& events);
 
 }  // namespace sl::motion

@@ -11,6 +11,14 @@ base = {
 canal = dict(l_c=8.5, b_c=1.5, h_lc=0.246, h_rc=0.246, b_lwt=0.0, h_lwt=0.0, b_rwt=0.0, h_rwt=0.0, h_w=0.24,
              b_lk=0.3, h_lk=0.021, b_rk=0.0, h_rk=0.0, b_rkt=0.0, h_rkt=0.0)
 star = dict(m=58.8, KG=0.156, i_x=0.18)
+# The table's "hlc" of 7a (0.042 m), 5b (0.032 m) and 6b (0.042 m) is read as the slope height
+# h_lk (standard 0.021 m), not the quay height h_lc (standard 0.246 m): as h_lc these would put the
+# quay top 0.2 m below the 0.24 m water, so the hull would float off the submerged slipway at
+# t = 0 and launch with no heel; every other "hlc" of the table (0.257-0.297 m) is a quay a few
+# centimetres above the water. As h_lk they make the slipway steeper (0.032-0.042 m over
+# b_lk = 0.3 m: 6-8 deg instead of 4; sleigh.alpha follows, derived from h_lk/b_lk); in all three
+# the sleigh is raised to h_s = 0.042 m too, as in 4b and 8a where that is the only change.
+SLOPE_NOT_QUAY = {'7a', '5b', '6b'}
 cases = {
  'a': {1: dict(V=0.3), 2: {}, 3: dict(V=0.889), 4: dict(h_lc=0.288), 5: dict(h_lc=0.257), 6: dict(h_w=0.28, h_lc=0.297),
        7: dict(h_lc=0.042, h_s=0.042), 8: dict(h_s=0.042), 9: dict(KG=0.194, V=0.3), 10: dict(KG=0.194),
@@ -24,6 +32,8 @@ def f(x): return repr(float(x))
 for letter, table in cases.items():
     for num, ch in table.items():
         name = f"{num}{letter}"
+        if name in SLOPE_NOT_QUAY:
+            ch = {('h_lk' if k == 'h_lc' else k): x for k, x in ch.items()}
         v = dict(base[letter]); v.update({k: ch[k] for k in ch if k in v})
         c = dict(canal); c.update({k: ch[k] for k in ch if k in c})
         V = ch.get('V', 0.6)
@@ -36,6 +46,10 @@ for letter, table in cases.items():
             L.append("# The Flynderborg hull shape is not available yet: a box with its main dimensions stands in.")
         L.append("# sleigh.h_s: the table prints 0.32 m; 0.032 m is used, since Z0 = KG + h_s = 0.194 m (2a)")
         L.append("# and 0.196 m (2b) are printed too. initial.Z0 is left to its derived default KG + h_s.")
+        if name in SLOPE_NOT_QUAY:
+            L.append(f"# canal.h_lk = {c['h_lk']} m: the table prints it as hlc, the quay height, but below the")
+            L.append(f"# {c['h_w']} m water that quay would be submerged and the launch lose contact at t = 0; it is")
+            L.append("# the slope height h_lk (standard 0.021 m) raised with the sleigh (see generate.py).")
         if c['h_lc'] < c['h_w']:
             L.append(f"# canal.h_lc = {c['h_lc']} m as printed in the thesis' table: it lies below the water")
             L.append("# (h_w = %s m), so the left quay is submerged; probably a transcription error." % c['h_w'])

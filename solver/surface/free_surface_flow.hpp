@@ -103,6 +103,9 @@ class FreeSurfaceFlow {
   const FaceMask& wet_faces() const { return mask_; }
   const PoissonOperator& pressure_operator() const { return op_; }
   double time() const { return s_.t; }
+  // Sets the clock, e.g. exactly onto an output time a step was shortened to reach (t + (t_out − t)
+  // may differ from t_out by an ulp).
+  void set_time(double t) { s_.t = t; }
   void apply_bc() { apply_velocity_bc(g_, comm_, bc_, s_); }
   // Largest |u|, |v|, |w| over wet faces (m/s).
   double max_wet_velocity() const;

@@ -4,8 +4,11 @@
 #include "config/presets.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,7 +20,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBinary = SIDELAUNCH_BINARY_DIR "/app/sidelaunch";
+const std::string kBinary = SIDELAUNCH_BINARY_DIR "/sidelaunch";
 
 struct Result {
   int rc = -1;
@@ -164,7 +167,7 @@ TEST(Cli, PresetsListPrintRoundTrip) {
 
 TEST(Cli, RunWritesCheckedOutput) {
   const fs::path out = scratch_root() / "run_out";
-  const Result r = run("run 2a --set grid.ny=40 --set grid.nz=20 --threads 1 --out '" + out.string() + "'");
+  const Result r = run("run 2a --set run.t_end=1 --set grid.ny=40 --set grid.nz=20 --threads 1 --out '" + out.string() + "'");
   EXPECT_EQ(r.rc, 0) << r.err;
   const fs::path h5 = out / "2a.h5", xmf = out / "2a.xmf", csv = out / "2a.csv";
   ASSERT_TRUE(fs::exists(h5)) << r.err;
@@ -227,5 +230,230 @@ TEST(Cli, CoupledModelRefusedBeforeOutput) {
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("run.model"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(scratch_root());
+}
+
+// ---- issue "A run you can trust" -----------------------------------------------------------------
+
+namespace {
+
+// Run a python snippet on an HDF5 file (argv[1]); true if it exits 0.
+bool py_ok(const std::string& code, const fs::path& h5) {
+  const fs::path script = scratch_root() / "snippet.py";
+  std::ofstream(script, std::ios::trunc) << "import sys, h5py, numpy as np\nf = h5py.File(sys.argv[1], 'r')\n" << code;
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + h5.string() + "'";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) && WEXITSTATUS(st) == 0;
+}
+
+std::string attr_of(const std::string& obj, const std::string& name) {
+  return "a = f['" + obj + "'].attrs['" + name + "']\na = a.decode() if isinstance(a, bytes) else str(a)\n";
+}
+
+}  // namespace
+
+// The verdict tells the truth (item 2): case 2a stops at 1.92 s on contact with the far quay:
+// "launch FAILED" naming the event, exit 3, the HDF5 status "stopped" with the verdict; heel
+// extrema are events in phase 2 (tilting) as in phase 3, and the largest one is the time series'
+// largest heel; to t = 1 s the same launch is ok (exit 0, "completed").
+TEST(CliVerdict, FarQuayContactFailsTheLaunch) {
+  const fs::path out = scratch_root() / "verdict";
+  const Result r = run("run 2a --set grid.ny=40 --set grid.nz=20 --out '" + out.string() + "'");
+  EXPECT_EQ(r.rc, 3) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "launch FAILED: far_contact at t = 1.9")) << r.out;
+  EXPECT_FALSE(contains(r.out, "launch ok")) << r.out;
+  EXPECT_TRUE(py_ok(attr_of("status", "state") + "assert a == 'stopped', a\n" + attr_of("status", "verdict") +
+                        "assert a.startswith('launch failed: far_contact'), a\n"
+                        "t = f['status'].attrs['t_reached']\nassert 1.8 < t < 2.0, t\n"
+                        "k = [x.decode() if isinstance(x, bytes) else x for x in f['events/kind'][()]]\n"
+                        "assert 'far_contact' in k and 'water_entry' in k, k\n"
+                        "t = f['events/t'][()]\nv = f['events/value'][()]\n"
+                        "lost = t[k.index('contact_lost')]\n"
+                        "ext = [(t[i], v[i]) for i in range(len(k)) if k[i] == 'heel_extremum']\n"
+                        "print('contact lost', lost, 'extrema', ext)\n"
+                        "assert any(te < lost for te, _ in ext), 'no heel extremum while tilting (phase 2)'\n"
+                        "phi = f['timeseries/phi_G_thesis'][()]\n"
+                        "assert abs(max(e for _, e in ext) - phi.max()) < 2e-3, (ext, phi.max())\n",
+                    out / "2a.h5"));
+  const Result ok = run("run 2a --set run.t_end=1 --set grid.ny=40 --set grid.nz=20 --out '" + out.string() + "'");
+  EXPECT_EQ(ok.rc, 0) << ok.out << ok.err;
+  EXPECT_TRUE(contains(ok.out, "launch ok: reached t_end = 1 s with no risk event")) << ok.out;
+  EXPECT_TRUE(py_ok(attr_of("status", "state") + "assert a == 'completed', a\n", out / "2a.h5"));
+  fs::remove_all(scratch_root());
+}
+
+// Every risk event fails the launch: bottom contact (shallow water), heel beyond run.heel_limit.
+TEST(CliVerdict, BottomContactAndHeelLimitFail) {
+  const fs::path out = scratch_root() / "risk";
+  Result r = run("run 2a --set canal.h_w=0.06 --set grid.ny=40 --set grid.nz=20 --out '" + out.string() + "'");
+  EXPECT_EQ(r.rc, 3) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "launch FAILED: ")) << r.out;
+  EXPECT_TRUE(contains(r.out, "bottom_contact at t = 0.3")) << r.out;  // every risk event named
+  r = run("run 2a --set run.t_end=1 --set run.heel_limit=0.3 --set grid.ny=40 --set grid.nz=20 --out '" +
+          out.string() + "'");
+  EXPECT_EQ(r.rc, 3) << r.out << r.err;
+  EXPECT_TRUE(contains(r.out, "launch FAILED: heel_limit at t = 0.")) << r.out;
+  EXPECT_TRUE(py_ok(attr_of("status", "state") + "assert a == 'completed', a\n", out / "2a.h5"));
+  fs::remove_all(scratch_root());
+}
+
+// A hull placed past the far wall or cutting into the quay is bad input (exit 2, nothing written).
+TEST(CliBadInput, StartPoseCheckedAgainstTheCanal) {
+  const fs::path out = scratch_root() / "pose";
+  Result r = run("run 2a --set initial.Y0=5 --out '" + out.string() + "'");
+  EXPECT_EQ(r.rc, 2) << r.out << r.err;
+  EXPECT_TRUE(contains(r.err, "initial.Y0")) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = run("check 2a --set initial.beta=-0.6");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "cuts into the quay or slope")) << r.err;
+  fs::remove_all(scratch_root());
+}
+
+// The hydrostatic model damps only a wet hull (item 6): before the water entry (t = 0.18 s) the
+// water force is exactly zero; after it, it is not.
+TEST(CliHydrostatic, DryHullFeelsNoWater) {
+  const fs::path out = scratch_root() / "dry";
+  const Result r = run("run 2a --set run.t_end=0.5 --set grid.ny=40 --set grid.nz=20 --out '" + out.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(py_ok("t = f['timeseries/t'][()]\nF = np.abs(f['timeseries/hydro_Fy'][()]) + "
+                    "np.abs(f['timeseries/hydro_Fz'][()]) + np.abs(f['timeseries/hydro_Mx'][()])\n"
+                    "te = f['events/t'][()][[k == b'water_entry' or k == 'water_entry' for k in f['events/kind'][()]]][0]\n"
+                    "print('dry max |F|', F[t < te].max(), 'wet max', F[t > te].max(), 'entry', te)\n"
+                    "assert F[t < te].max() == 0.0 and F[t > te].max() > 1.0\n",
+                    out / "2a.h5"));
+  fs::remove_all(scratch_root());
+}
+
+// --out: an empty name and a folder that cannot be created are input errors (exit 2).
+TEST(CliBadInput, OutFolderProblemsExitTwo) {
+  Result r = run("run 2a --out ''");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "--out: empty")) << r.err;
+  r = run("run 2a --out /proc/sidelaunch-cannot-be-here");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "cannot create")) << r.err;
+  fs::remove_all(scratch_root());
+}
+
+// Fluid output times land on the output interval (item 8): 0.005, 0.010, ... not step sums; every
+// dataset has a unit and a description; the threads wait passively unless the user says otherwise
+// (item 9).
+TEST(CliOutput, FluidOutputTimesOnTheIntervalAndSelfDescribing) {
+  const fs::path out = scratch_root() / "fluid_times";
+  const Result r = run("run 2a --set run.model=fluid --set run.t_end=0.02 --set grid.ny=40 --set grid.nz=20 "
+                       "--set output.interval=0.005 --out '" + out.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(py_ok("ts = sorted(float(g.attrs['time']) for g in f['fields'].values())\nprint('times', ts)\n"
+                    "assert ts == [0.0, 0.005, 0.01, 0.015, 0.02], ts\n"
+                    "bad = []\n"
+                    "def visit(n, o):\n"
+                    "    if isinstance(o, h5py.Dataset) and (not o.attrs.get('unit') or not o.attrs.get('description')):\n"
+                    "        bad.append(n)\n"
+                    "f.visititems(visit)\nassert not bad, bad\n" +
+                        attr_of("metadata", "omp_wait_policy") + "assert a == 'passive', a\n",
+                    out / "2a.h5"));
+  fs::remove_all(scratch_root());
+}
+
+// SIGTERM ends a run cleanly (exit 143): the HDF5 says "interrupted", the XDMF lists what was
+// written, check_h5.py accepts the pair.
+TEST(CliOutput, SigtermLeavesAValidInterruptedRun) {
+  const fs::path out = scratch_root() / "term";
+  const fs::path o = scratch_root() / "term_stdout.txt", e = scratch_root() / "term_stderr.txt";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string so = o.string(), se = e.string();
+    if (!freopen(so.c_str(), "w", stdout) || !freopen(se.c_str(), "w", stderr)) _exit(99);
+    const std::string dir = out.string();
+    execl(kBinary.c_str(), kBinary.c_str(), "run", "2a", "--set", "run.model=fluid", "--set", "output.interval=0.01",
+          "--out", dir.c_str(), static_cast<char*>(nullptr));
+    _exit(98);
+  }
+  // Wait for the first outputs, then ask it to stop.
+  for (int i = 0; i < 600 && !fs::exists(out / "2a.xmf"); ++i) usleep(50000);
+  usleep(300000);
+  kill(pid, SIGTERM);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  ASSERT_TRUE(WIFEXITED(st)) << "killed by a signal";
+  EXPECT_EQ(WEXITSTATUS(st), 143) << slurp(e);
+  EXPECT_TRUE(py_ok(attr_of("status", "state") + "assert a == 'interrupted', a\n", out / "2a.h5"));
+  const std::string cmd = "/usr/bin/python3 " SIDELAUNCH_SOURCE_DIR "/tests/io/check_h5.py '" + (out / "2a.h5").string() +
+                          "' '" + (out / "2a.xmf").string() + "' '" + (out / "2a.csv").string() + "'";
+  const int c = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(c) && WEXITSTATUS(c) == 0);
+  fs::remove_all(scratch_root());
+}
+
+// Values that would pass and then fail (item 3): `check` and `run` print the memory a run needs;
+// a 1024³ fluid grid is refused with the figure (exit 2) instead of dying of bad_alloc minutes
+// later; inf and an output interval of 1e-300 are refused.
+TEST(CliBadInput, MemoryAndRunawayValuesRefused) {
+  Result r = run("check 2a");
+  EXPECT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "memory: about ")) << r.err;
+  const fs::path out = scratch_root() / "huge";
+  r = run("run 2a --set run.model=fluid --set grid.nx=1024 --set grid.ny=1024 --set grid.nz=1024 --out '" +
+          out.string() + "'");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "GiB")) << r.err;
+  EXPECT_TRUE(contains(r.err, "this machine has")) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  r = run("check 2a --set run.t_end=inf");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "run.t_end")) << r.err;
+  r = run("check 2a --set output.interval=1e-300");
+  EXPECT_EQ(r.rc, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "output.interval")) << r.err;
+  fs::remove_all(scratch_root());
+}
+
+// The README's first command execs the one documented executable path, <build>/sidelaunch (item 1:
+// it used to exec build/release/sidelaunch while the binary was build/release/app/sidelaunch).
+// CI runs `scripts/run` itself (.ci/run); this catches a drift between the script and CMake.
+TEST(CliSetup, ScriptsRunExecsTheBuiltExecutable) {
+  const std::string script = slurp(SIDELAUNCH_SOURCE_DIR "/scripts/run");
+  EXPECT_TRUE(contains(script, "\"$ROOT/build/release/sidelaunch\" run")) << script;
+  EXPECT_TRUE(fs::exists(kBinary)) << kBinary;
+}
+
+// ctest labels exist as documented (item 10): module labels, `slow` and `heavy`, so
+// `ctest -LE slow` leaves the long validations out.
+TEST(CliSetup, CtestLabelsExist) {
+  auto count = [](const std::string& args) {
+    const fs::path o = scratch_root() / "ctest.txt";
+    const std::string cmd = "ctest --test-dir '" SIDELAUNCH_BINARY_DIR "' -N " + args + " > '" + o.string() + "' 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    const std::string text = slurp(o);
+    const auto p = text.find("Total Tests: ");
+    return p == std::string::npos ? -1 : std::stoi(text.substr(p + 13));
+  };
+  const int all = count(""), slow = count("-L slow"), heavy = count("-L heavy"), app = count("-L app");
+  const int fast = count("-LE slow");
+  std::printf("[ctest labels] all %d, slow %d, heavy %d, app %d, not slow %d\n", all, slow, heavy, app, fast);
+  EXPECT_GT(slow, 0);
+  EXPECT_GT(heavy, 0);
+  EXPECT_GT(app, 5);
+  EXPECT_EQ(fast + slow, all);
+  fs::remove_all(scratch_root());
+}
+
+// output.fields acts in the hydrostatic model too (item 4): only the fields asked for are written.
+TEST(CliOutput, HydrostaticHonoursOutputFields) {
+  const fs::path out = scratch_root() / "fields";
+  const Result r = run("run 2a --set run.t_end=0.2 --set output.fields='[\"F_b\"]' --set grid.ny=40 --set grid.nz=20 --out '" +
+                       out.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_TRUE(py_ok("names = set()\nfor g in f['fields'].values(): names |= set(g.keys())\n"
+                    "print('fields', names)\nassert names == {'F_b'}, names\n"
+                    "bad = []\n"
+                    "def visit(n, o):\n"
+                    "    if isinstance(o, h5py.Dataset) and (not o.attrs.get('unit') or not o.attrs.get('description')):\n"
+                    "        bad.append(n)\n"
+                    "f.visititems(visit)\nassert not bad, bad\n"
+                    "assert 'phase_codes' in f['timeseries'].attrs and 'heel_convention' in f['timeseries'].attrs\n",
+                    out / "2a.h5"));
   fs::remove_all(scratch_root());
 }

@@ -3,11 +3,13 @@
 // (with key, file, line and hint), --set overrides and the cross-key checks.
 #include "config/case.hpp"
 #include "config/presets.hpp"
+#include "config/resources.hpp"
 #include "config/schema.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <set>
 #include <string>
 
@@ -28,6 +30,17 @@ bool has_error(const LoadResult& r, const std::string& key, int line, const std:
       return true;
   return false;
 }
+
+// True if some warning mentions `key` at `line` (-1: any) with `text` in its message.
+bool has_warning(const LoadResult& r, const std::string& key, int line, const std::string& text) {
+  for (const auto& d : r.diagnostics)
+    if (d.level == Diagnostic::Level::Warning && d.key == key && (line < 0 || d.line == line) &&
+        d.message.find(text) != std::string::npos)
+      return true;
+  return false;
+}
+
+int warnings(const LoadResult& r) { return static_cast<int>(r.diagnostics.size()) - r.errors(); }
 
 }  // namespace
 
@@ -65,9 +78,14 @@ TEST(Schema, CompleteAndConsistent) {
         "wind.rho_air", "wind.on_slope", "fluid.rho", "fluid.nu", "fluid.g", "fluid.p0", "fluid.sigma", "grid.nx",
         "grid.ny", "grid.nz", "grid.stretch_y", "water.boxes", "probes.points", "numerics.cfl", "numerics.dt_initial",
         "numerics.dt_max", "numerics.convection", "numerics.blend", "numerics.pressure_solver", "numerics.pressure_tol",
-        "numerics.coupling", "numerics.omega", "numerics.coupling_tol", "numerics.rk_tol", "output.interval",
-        "output.fields"})
+        "numerics.rk_tol", "run.heel_limit", "output.interval", "output.fields"})
     EXPECT_NE(sl::config::find_decl(k), nullptr) << k;
+  // The coupled model's keys are reserved, not declared: no model of this version reads them.
+  for (const char* k : {"numerics.pressure_filter", "numerics.coupling", "numerics.omega", "numerics.coupling_tol",
+                        "numerics.coupling_max_iter"}) {
+    EXPECT_EQ(sl::config::find_decl(k), nullptr) << k;
+    EXPECT_NE(sl::config::find_reserved(k), nullptr) << k;
+  }
   EXPECT_EQ(std::get<double>(sl::config::find_decl("fluid.rho")->dflt), 999.63);  // the thesis' density
   EXPECT_NE(sl::config::schema_reference().find("l_v  (float, m)"), std::string::npos);
 }
@@ -146,6 +164,23 @@ TEST(Presets, AllValidWithAppendixAValues) {
   EXPECT_EQ(b15.f("vessel.i_x"), 0.18);
   EXPECT_EQ(b15.f("sleigh.V"), 0.6);
   EXPECT_EQ(sl::config::find_preset("13a"), nullptr);  // the table has no 13a-16a
+  // The table's "hlc" of 7a, 5b and 6b is the slope height h_lk: the quay keeps its 0.246 m above
+  // the 0.24 m water, the slipway is steeper, and these cases load without any warning (before,
+  // a submerged left quay: the launch lost contact at t = 0).
+  for (const auto& [n, h_lk] : {std::pair{"7a", 0.042}, std::pair{"5b", 0.032}, std::pair{"6b", 0.042}}) {
+    const auto r = parse_case(sl::config::find_preset(n)->text, n, n);
+    ASSERT_TRUE(r.ok()) << n;
+    EXPECT_TRUE(r.diagnostics.empty()) << n << "\n" << all(r);
+    EXPECT_EQ(r.value->f("canal.h_lc"), 0.246) << n;
+    EXPECT_EQ(r.value->f("canal.h_lk"), h_lk) << n;
+    EXPECT_EQ(r.value->f("sleigh.h_s"), 0.042) << n;
+    EXPECT_NEAR(r.value->f("sleigh.alpha"), std::atan(h_lk / 0.3), 1e-15) << n;
+  }
+  for (const auto& p : ps) {
+    const auto r = parse_case(p.text, std::string(p.name), std::string(p.name));
+    ASSERT_TRUE(r.ok()) << p.name;
+    EXPECT_LT(r.value->f("canal.h_w"), r.value->f("canal.h_lc")) << p.name << ": the left quay stands above the water";
+  }
 }
 
 // The canonical text holds every key and parses back into the same values (doubles exactly:
@@ -282,4 +317,338 @@ TEST(CaseErrors, SetOverrides) {
   EXPECT_TRUE(has_error(bad, "grid.nx", -1, "out of range")) << all(bad);
   EXPECT_TRUE(has_error(bad, "wind.on_slope", -1, "expects a boolean")) << all(bad);
   for (const auto& d : bad.diagnostics) EXPECT_EQ(d.file.rfind("--set ", 0), 0u) << d.format();
+}
+
+// 1. inf and nan are TOML floats but no key's value: refused for Float keys and for every element
+// of FloatList/VecList keys, in the file and by --set, naming key, file and line. (Before, `inf`
+// passed every "(0, inf)" range: t_end = inf ran forever.)
+TEST(CaseErrors, NonFiniteValuesRefused) {
+  const char* text =
+      "[run]\n"
+      "t_end = inf\n"                                   // 2
+      "damping = [0.0, 20.0, -inf, 2.0, 0.0, 2.0]\n"    // 3
+      "[vessel]\n"
+      "m = nan\n"                                       // 5
+      "IG = -inf\n"                                     // 6 range "any"
+      "[probes]\n"
+      "points = [[0.0, nan, 0.0]]\n";                   // 8 VecList, range "any"
+  auto r = parse_case(text, "nf.toml", "nf", {"fluid.rho=inf", "initial.Y0=-nan"});
+  ASSERT_FALSE(r.ok());
+  EXPECT_TRUE(has_error(r, "run.t_end", 2, "must be finite, got inf")) << all(r);
+  EXPECT_TRUE(has_error(r, "run.damping", 3, "element 2: must be finite, got -inf")) << all(r);
+  EXPECT_TRUE(has_error(r, "vessel.m", 5, "must be finite, got nan")) << all(r);
+  EXPECT_TRUE(has_error(r, "vessel.IG", 6, "must be finite, got -inf")) << all(r);
+  EXPECT_TRUE(has_error(r, "probes.points", 8, "element [0][1] must be finite, got nan")) << all(r);
+  EXPECT_TRUE(has_error(r, "fluid.rho", -1, "must be finite, got inf")) << all(r);
+  EXPECT_TRUE(has_error(r, "initial.Y0", -1, "must be finite, got nan")) << all(r);
+  EXPECT_EQ(r.errors(), 7) << all(r);
+  for (const auto& d : r.diagnostics) {
+    if (d.key == "fluid.rho") {
+      EXPECT_EQ(d.format(), "--set fluid.rho=inf: error: fluid.rho: must be finite, got inf");
+    }
+  }
+  EXPECT_NE(r.report().find("nf.toml:2:1: error: run.t_end: must be finite, got inf"), std::string::npos) << all(r);
+}
+
+// 2. Values inside their ranges whose combination would make a run write or step without end:
+// t_end at most an hour, at most 1e4 field outputs and 1e7 time-series samples, dt_max >= 1e-7 s
+// and at most 1e8 steps. The error names the key the user wrote, with the count.
+TEST(CaseErrors, CountsThatPassThenFail) {
+  {  // an hour at most
+    auto r = parse_case("[run]\nt_end = 4000.0\n", "t.toml", "t");
+    EXPECT_TRUE(has_error(r, "run.t_end", 2, "out of range (0, 3600]")) << all(r);
+  }
+  {  // the brief's example: 3 s every 1e-300 s
+    auto r = parse_case("[output]\ninterval = 1e-300\n", "o.toml", "o");
+    EXPECT_TRUE(has_error(r, "output.interval", 2, "would write 3e+300 field outputs")) << all(r);
+    EXPECT_TRUE(has_error(r, "output.interval", 2, "at most 10000")) << all(r);
+    EXPECT_EQ(r.errors(), 1) << all(r);
+  }
+  {  // 3 s / 1e-4 s = 30000 outputs: too many; 3 s / 1e-3 s = 3000: fine
+    EXPECT_TRUE(has_error(parse_case("", "o", "o", {"output.interval=1e-4"}), "output.interval", -1,
+                          "would write 30000 field outputs"));
+    EXPECT_TRUE(parse_case("", "o", "o", {"output.interval=1e-3"}).ok());
+  }
+  {  // t_end given, interval default: the error points at t_end's line and names output.interval
+    auto r = parse_case("[run]\nt_end = 3600.0\n", "t.toml", "t");
+    EXPECT_TRUE(has_error(r, "run.t_end", 2, "would write 72000 field outputs (run.t_end / output.interval")) << all(r);
+  }
+  {  // time-series samples: 3 s / 1e-7 s = 3e7 > 1e7; 0 (every step) and 1e-6 s are fine
+    auto r = parse_case("[output]\ntimeseries_interval = 1e-7\n", "s.toml", "s");
+    EXPECT_TRUE(has_error(r, "output.timeseries_interval", 2, "would write 3e+07 time-series samples")) << all(r);
+    EXPECT_TRUE(parse_case("", "s", "s", {"output.timeseries_interval=1e-6"}).ok());
+    EXPECT_TRUE(parse_case("", "s", "s", {"output.timeseries_interval=0"}).ok());
+  }
+  {  // time steps: bounds on dt_initial and dt_max, then the step count t_end / dt_max
+    auto r = parse_case("[numerics]\ndt_initial = 1e-10\ndt_max = 1e-8\n", "d.toml", "d");
+    EXPECT_TRUE(has_error(r, "numerics.dt_initial", 2, "out of range [1e-09, inf)")) << all(r);
+    EXPECT_TRUE(has_error(r, "numerics.dt_max", 3, "out of range [1e-07, inf)")) << all(r);
+    auto s = parse_case("[run]\nt_end = 3600.0\n[output]\ninterval = 1.0\n[numerics]\ndt_initial = 1e-8\ndt_max = 1e-7\n",
+                        "d.toml", "d");
+    EXPECT_TRUE(has_error(s, "numerics.dt_max", 7, "the run would take at least 3.6e+10 time steps")) << all(s);
+    EXPECT_EQ(s.errors(), 1) << all(s);
+    EXPECT_TRUE(parse_case("", "d", "d", {"run.model=fluid", "numerics.dt_max=1e-7", "numerics.dt_initial=1e-7"}).ok());
+    // The launch model would keep all of those 3e7 steps in memory: about 35 GiB.
+    auto h = parse_case("", "d", "d", {"numerics.dt_max=1e-7", "numerics.dt_initial=1e-7"});
+    if (sl::config::machine_memory().physical < (std::uint64_t{30} << 30)) {
+      EXPECT_TRUE(has_error(h, "numerics.dt_max", -1, "the hydrostatic launch keeps all of its 3e+07 or more time steps"))
+          << all(h);
+    }
+  }
+}
+
+// 3. The memory estimate: the fit of config/README.md "Memory" stays above the measured peaks
+// (by its 25 % margin, less the fit's 2.5 %) and not far above; a case needing more than the
+// machine's physical memory is refused (`check` exits 2) on the grid size the user gave, with
+// both figures. (Before, a 1024^3 fluid grid passed and died of bad_alloc minutes later.)
+TEST(CaseErrors, MemoryEstimateAndMachineLimit) {
+  struct Measured {
+    std::vector<std::string> set;
+    double mib;  // "Maximum resident set size" of `sidelaunch run 2a --set ... --set run.t_end=0.001`
+  };
+  const std::vector<Measured> measured = {
+      {{"grid.ny=160", "grid.nz=60"}, 20.1},                                         // hydrostatic 2D
+      {{"grid.ny=2560", "grid.nz=960"}, 512.3},                                      // hydrostatic 2D
+      {{"grid.nx=64", "grid.ny=320", "grid.nz=120"}, 201.4},                         // hydrostatic 3D
+      {{"run.model=fluid", "grid.ny=1280", "grid.nz=480"}, 393.9},                   // fluid 2D
+      {{"run.model=fluid", "grid.nx=64", "grid.ny=160", "grid.nz=60"}, 150.5},      // fluid 3D
+      {{"run.model=fluid", "grid.nx=64", "grid.ny=320", "grid.nz=120"}, 523.8},     // fluid 3D
+      {{"run.model=fluid", "grid.ny=2560", "grid.nz=960", "numerics.pressure_solver=cholmod"}, 1970.1},
+      {{"run.model=fluid", "grid.nx=32", "grid.ny=160", "grid.nz=60", "numerics.pressure_solver=cholmod"}, 341.9},
+  };
+  for (const auto& m : measured) {
+    auto set = m.set;
+    set.push_back("run.t_end=0.001");
+    auto r = parse_case("", "m", "m", set);
+    ASSERT_TRUE(r.ok()) << all(r);
+    const double est = static_cast<double>(sl::config::estimated_memory_bytes(*r.value)) / (1024.0 * 1024.0);
+    EXPECT_GE(est, m.mib) << m.set.back();
+    EXPECT_LE(est, 1.5 * m.mib) << m.set.back();
+  }
+  const auto mm = sl::config::machine_memory();
+  ASSERT_GT(mm.physical, 0u);
+  EXPECT_LE(mm.available, mm.physical);
+  EXPECT_EQ(sl::config::format_bytes(std::uint64_t{51650000000}), "48.1 GiB");
+  EXPECT_EQ(sl::config::format_bytes(std::uint64_t{300} << 20), "300 MiB");
+
+  // 1024^3 cells of the flow: about 256 GiB (1026^3 stored cells of 203 B, plus 25 %).
+  if (mm.physical > (std::uint64_t{256} << 30)) GTEST_SKIP() << "this machine has " << sl::config::format_bytes(mm.physical);
+  auto r = parse_case("[run]\nmodel = \"fluid\"\n[grid]\nny = 1024\nnz = 1024\n", "big.toml", "big", {"grid.nx=1024"});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.errors(), 1) << all(r);
+  EXPECT_TRUE(has_error(r, "grid.nx", -1, "the run needs about 255.8 GiB (run.model = \"fluid\", 3D grid of 1.07374e+09 "
+                                          "cells); this machine has " + sl::config::format_bytes(mm.physical)))
+      << all(r);
+  EXPECT_EQ(r.diagnostics[0].file, "--set grid.nx=1024");  // the first grid size given
+  // The same grid without the nx: 2D, 1024 x 1024 cells, about 0.7 GiB: fine.
+  EXPECT_TRUE(parse_case("[run]\nmodel = \"fluid\"\n[grid]\nny = 1024\nnz = 1024\n", "big.toml", "big").ok());
+}
+
+// 4a. The coupled model's keys: no model of this version reads them, so they are refused with a
+// message saying why, in the file and by --set (before, they were accepted and did nothing).
+TEST(CaseErrors, ReservedCouplingKeysRefused) {
+  auto r = parse_case("[numerics]\ncoupling = \"aitken\"\nomega = 0.5\npressure_filter = false\n", "c.toml", "c",
+                      {"numerics.coupling_tol=1e-6", "numerics.coupling_max_iter=10"});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.errors(), 5) << all(r);
+  const std::string why = "acts only with the coupled model (run.model = \"coupled\"), which this version does not run; remove it";
+  EXPECT_TRUE(has_error(r, "numerics.coupling", 2, why)) << all(r);
+  EXPECT_TRUE(has_error(r, "numerics.omega", 3, why)) << all(r);
+  EXPECT_TRUE(has_error(r, "numerics.pressure_filter", 4, why)) << all(r);
+  EXPECT_TRUE(has_error(r, "numerics.coupling_tol", -1, why)) << all(r);
+  EXPECT_TRUE(has_error(r, "numerics.coupling_max_iter", -1, why)) << all(r);
+  EXPECT_NE(r.report().find("c.toml:2:1: error: numerics.coupling: acts only with the coupled model"), std::string::npos);
+  // Not in the resolved case, but listed by `sidelaunch keys`.
+  auto ok = parse_case("", "e", "e");
+  EXPECT_EQ(ok.value->canonical_toml().find("coupling"), std::string::npos);
+  EXPECT_NE(sl::config::schema_reference().find("numerics.coupling_max_iter"), std::string::npos);
+}
+
+// 4b. sleigh.h_s and initial.Z0 say the same thing (the vessel rests on the sleigh: Z0 = KG + h_s;
+// the launch model takes h_s = Z0 - KG): both given must agree, a given Z0 derives h_s.
+// (Before, an explicit Z0 silently overrode h_s and the resolved case stated a wrong h_s.)
+TEST(CaseErrors, SleighHeightAndZ0Agree) {
+  {  // both given, contradicting: an error naming both keys and the numbers, at Z0's line
+    auto r = parse_case("[sleigh]\nh_s = 0.032\n[initial]\nZ0 = 0.3\n", "z.toml", "z");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.errors(), 1) << all(r);
+    EXPECT_TRUE(has_error(r, "initial.Z0", 4,
+                          "initial.Z0 = 0.3 m contradicts sleigh.h_s = 0.032 m: the vessel rests on the sleigh, G at "
+                          "vessel.KG + sleigh.h_s = 0.194 m above the slope; give only one of them"))
+        << all(r);
+  }
+  {  // both given and agreeing (to rounding)
+    auto r = parse_case("[sleigh]\nh_s = 0.05\n[initial]\nZ0 = 0.212\n", "z.toml", "z");
+    EXPECT_TRUE(r.ok()) << all(r);
+  }
+  {  // Z0 alone: h_s = Z0 - KG, derived, and the resolved case reads back consistently
+    auto r = parse_case("[initial]\nZ0 = 0.25\n", "z.toml", "z");
+    ASSERT_TRUE(r.ok()) << all(r);
+    EXPECT_NEAR(r.value->f("sleigh.h_s"), 0.25 - 0.162, 1e-15);
+    EXPECT_EQ(r.value->origin("sleigh.h_s").kind, sl::config::Origin::Kind::Derived);
+    auto back = parse_case(r.value->canonical_toml(), "canonical", "z");
+    ASSERT_TRUE(back.ok()) << all(back);
+    EXPECT_EQ(back.value->f("sleigh.h_s"), r.value->f("sleigh.h_s"));
+  }
+  {  // h_s alone (or neither): Z0 = KG + h_s as before
+    auto r = parse_case("[sleigh]\nh_s = 0.042\n", "z.toml", "z");
+    ASSERT_TRUE(r.ok()) << all(r);
+    EXPECT_NEAR(r.value->f("initial.Z0"), 0.204, 1e-15);
+    EXPECT_EQ(r.value->origin("initial.Z0").kind, sl::config::Origin::Kind::Derived);
+    EXPECT_EQ(parse_case("", "e", "e").value->f("sleigh.h_s"), 0.032);
+  }
+  {  // Z0 below KG: the keel below the slope (one error, no second one from the derived h_s)
+    auto r = parse_case("[initial]\nZ0 = 0.1\n", "z.toml", "z");
+    EXPECT_EQ(r.errors(), 1) << all(r);
+    EXPECT_TRUE(has_error(r, "initial.Z0", 2, "the keel would be below the slope")) << all(r);
+  }
+}
+
+// 4c. Keys that the chosen model does not read draw a warning when the user gives them (not when
+// they hold their defaults); output.fields beyond F_b and labels under the hydrostatic model;
+// the help of grid.nx says what a 2D run is.
+TEST(CaseErrors, KeysWithoutEffectInTheModelWarn) {
+  {
+    auto r = parse_case("[fluid]\nnu = 1e-5\nsigma = 0.07\n[output]\nfields = [\"p\", \"F_b\", \"w\"]\n[probes]\n"
+                        "points = [[0.0, 0.5, -0.1]]\n",
+                        "h.toml", "h", {"numerics.cfl=0.3"});
+    ASSERT_TRUE(r.ok()) << all(r);
+    EXPECT_TRUE(has_warning(r, "fluid.nu", 2, "has no effect with run.model = \"hydrostatic\"")) << all(r);
+    EXPECT_TRUE(has_warning(r, "fluid.sigma", 3, "has no effect with run.model = \"hydrostatic\"")) << all(r);
+    EXPECT_TRUE(has_warning(r, "output.fields", 5,
+                            "\"p\", \"w\" have no effect with run.model = \"hydrostatic\" (it writes F_b and labels only)"))
+        << all(r);
+    EXPECT_TRUE(has_warning(r, "probes.points", 7, "has no effect")) << all(r);
+    EXPECT_TRUE(has_warning(r, "numerics.cfl", -1, "has no effect")) << all(r);
+    EXPECT_EQ(warnings(r), 5) << all(r);
+    EXPECT_NE(r.report().find("h.toml:2:1: warning: fluid.nu: has no effect with run.model = \"hydrostatic\""),
+              std::string::npos)
+        << all(r);
+  }
+  {  // the flow holds the hull at its start pose: mass, inertia, sleigh speed and friction, wind,
+     // damping, the launch's tolerance and heel limit do nothing; the pose keys do
+    auto r = parse_case("[run]\nmodel = \"fluid\"\ndamping = [0, 0, 0, 0, 0, 0]\nheel_limit = 0.5\n[vessel]\nm = 40.0\n"
+                        "i_x = 0.2\nKG = 0.15\n[sleigh]\nV = 0.3\nmu_M = 0.07\nh_s = 0.04\nb_s = 0.4\n[wind]\nspeed = 5.0\n"
+                        "[initial]\nbeta = 0.1\nY0 = -0.1\n[numerics]\nrk_tol = 1e-6\nblend = 0.3\n",
+                        "f.toml", "f");
+    ASSERT_TRUE(r.ok()) << all(r);
+    for (const auto& [k, line] : std::vector<std::pair<std::string, int>>{{"run.damping", 3}, {"run.heel_limit", 4},
+                                                                          {"vessel.m", 6}, {"vessel.i_x", 7},
+                                                                          {"sleigh.V", 10}, {"sleigh.mu_M", 11},
+                                                                          {"sleigh.b_s", 13}, {"wind.speed", 15},
+                                                                          {"numerics.rk_tol", 20}})
+      EXPECT_TRUE(has_warning(r, k, line, "has no effect with run.model = \"fluid\"")) << k << "\n" << all(r);
+    EXPECT_TRUE(has_warning(r, "numerics.blend", 21, "has no effect with numerics.convection = \"upwind\"")) << all(r);
+    EXPECT_EQ(warnings(r), 10) << all(r);
+  }
+  // Defaults draw nothing, in either model; nor do the keys of a built-in preset run with the
+  // flow (written for the launch model: whoever runs it with the fluid model cannot remove them).
+  EXPECT_TRUE(parse_case("", "e", "e").diagnostics.empty());
+  EXPECT_TRUE(parse_case("", "e", "e", {"run.model=fluid"}).diagnostics.empty());
+  EXPECT_TRUE(sl::config::load_case("2a", {"run.model=fluid"}).diagnostics.empty()) << all(sl::config::load_case("2a", {"run.model=fluid"}));
+  const auto p2a = sl::config::load_case("2a", {"run.model=fluid", "vessel.m=40"});
+  EXPECT_TRUE(has_warning(p2a, "vessel.m", -1, "has no effect with run.model = \"fluid\"")) << all(p2a);
+  EXPECT_EQ(warnings(p2a), 1) << all(p2a);
+  // The same text as the user's own file warns.
+  const std::string text2a(sl::config::find_preset("2a")->text);
+  EXPECT_EQ(warnings(parse_case(text2a, "my2a.toml", "my2a", {"run.model=fluid"})), 6);
+  const std::string nx_help(sl::config::find_decl("grid.nx")->help);
+  EXPECT_EQ(nx_help.find("per metre"), std::string::npos);
+  EXPECT_NE(nx_help.find("the launch model the whole vessel"), std::string::npos);
+  // Every key of the schema acts in the coupled model; run.damping only in the launch.
+  for (const auto& d : sl::config::schema()) EXPECT_TRUE(d.models & sl::config::kCoupled) << d.key;
+  EXPECT_EQ(sl::config::find_decl("run.damping")->models & sl::config::kFluid, 0);
+  EXPECT_EQ(sl::config::find_decl("fluid.nu")->models & sl::config::kHydrostatic, 0);
+}
+
+// 4d. run.heel_limit: by default the deck-edge immersion angle of the box at its floating draft
+// T = m / (rho l_v b_v); a small positive angle when the box floats at or below its deck.
+TEST(Case, HeelLimitDerivedFromTheFloatingDraft) {
+  auto r = parse_case("", "e", "e");
+  ASSERT_TRUE(r.ok()) << all(r);
+  const double T = 47.8 / (999.63 * 1.76 * 0.47);
+  EXPECT_NEAR(r.value->f("run.heel_limit"), std::atan((0.228 - T) / 0.235), 1e-15);  // 0.63 rad (36 deg)
+  EXPECT_EQ(r.value->origin("run.heel_limit").kind, sl::config::Origin::Kind::Derived);
+  auto heavy = parse_case("[vessel]\nm = 200.0\n", "h", "h");  // T = 0.242 m > h_v
+  ASSERT_TRUE(heavy.ok()) << all(heavy);
+  EXPECT_GT(heavy.value->f("run.heel_limit"), 0.0);
+  EXPECT_LT(heavy.value->f("run.heel_limit"), 0.01);
+  EXPECT_TRUE(has_error(parse_case("[run]\nheel_limit = 2.0\n", "h", "h"), "run.heel_limit", 2, "out of range (0, 1.5708]"));
+  EXPECT_EQ(parse_case("", "e", "e", {"run.heel_limit=0.3"}).value->f("run.heel_limit"), 0.3);
+}
+
+// 5. G starts on the slipway, y = -canal.b_lk..0: not past the quay edge (before, Y0 = 5 put the
+// hull beyond the far wall and the run said ok), not so far behind the slope top that the sleigh
+// misses the slope (its half width b_s/2 along the slope allows (b_s/2) cos(alpha) = 0.234 m).
+TEST(CaseErrors, StartPlacementOnTheSlipway) {
+  {
+    auto r = parse_case("[initial]\nY0 = 5.0\n", "y.toml", "y");
+    ASSERT_FALSE(r.ok());
+    EXPECT_TRUE(has_error(r, "initial.Y0", 2, "G starts past the quay edge, over the water (initial.Y0 = 5 m")) << all(r);
+    EXPECT_EQ(r.errors(), 1) << all(r);
+  }
+  {
+    auto r = parse_case("[initial]\nY0 = -0.6\n", "y.toml", "y");
+    ASSERT_FALSE(r.ok());
+    EXPECT_TRUE(has_error(r, "initial.Y0", 2, "G starts behind the top of the slipway (initial.Y0 = -0.6 m)")) << all(r);
+    EXPECT_TRUE(has_error(r, "initial.Y0", 2, "allows Y0 >= -0.534")) << all(r);
+  }
+  {  // a narrower slipway, Y0 at its default: the error goes to the slope width the user wrote
+    auto r = parse_case("[vessel]\nJG = 0.2\n[sleigh]\nb_s = 0.1\n[canal]\nb_lk = 0.1\n", "y.toml", "y",
+                        {"initial.Y0=-0.2"});
+    EXPECT_TRUE(has_error(r, "initial.Y0", -1, "behind the top of the slipway")) << all(r);
+  }
+  for (const char* y : {"initial.Y0=0", "initial.Y0=-0.3", "initial.Y0=-0.5"})
+    EXPECT_TRUE(parse_case("", "y", "y", {y}).ok()) << y;
+  // A flat quay (no slope) has no slope top to start behind.
+  EXPECT_TRUE(parse_case("[canal]\nh_lk = 0.0\n", "y", "y", {"initial.Y0=-1.0"}).ok());
+}
+
+// Gaps the fuzz of the front end (tests/app/test_fuzz.cpp) found: cases that `check` accepted
+// and the canal, the grid or the canonical text then refused.
+TEST(CaseErrors, FuzzFoundGaps) {
+  {  // control characters in a string: escaped in the canonical text, which reads back
+    auto r = parse_case("[run]\ntitle = \"cr\\rhere nul\\u0000 del\\u007F bell\\u0007\"\n", "t.toml", "t");
+    ASSERT_TRUE(r.ok()) << all(r);
+    const std::string canon = r.value->canonical_toml();
+    EXPECT_NE(canon.find(R"(title = "cr\rhere nul\u0000 del\u007F bell\u0007")"), std::string::npos);
+    auto back = parse_case(canon, "canonical", "t");
+    ASSERT_TRUE(back.ok()) << all(back);
+    EXPECT_EQ(back.value->s("run.title"), r.value->s("run.title"));
+    EXPECT_EQ(back.value->s("run.title").size(), 23u);
+  }
+  {  // a --set bare word that is not UTF-8
+    auto r = parse_case("", "t", "t", {"run.title=a\xff" "b", "run.title=\xc0\xaf", "run.title=\xed\xa0\x80"});
+    EXPECT_EQ(r.errors(), 3) << all(r);
+    EXPECT_TRUE(has_error(r, "run.title", -1, "is not valid UTF-8 text")) << all(r);
+    EXPECT_TRUE(parse_case("", "t", "t", {"run.title=Zürich → 2a"}).ok());
+  }
+  {  // the right wall holds both its taluses (geometry/canal.cpp refuses h_rwt + h_rkt > h_rc)
+    auto r = parse_case("[canal]\nh_rwt = 0.1\nh_rkt = 0.2\n", "c.toml", "c");
+    EXPECT_TRUE(has_error(r, "canal.h_rkt", 3, "the right taluses (canal.h_rwt + canal.h_rkt = 0.3 m) are higher than the "
+                                              "right quay (canal.h_rc = 0.246 m)"))
+        << all(r);
+    EXPECT_TRUE(has_error(parse_case("[canal]\nh_rkt = 1e5\n", "c", "c"), "canal.h_rkt", 2, "higher than the right quay"));
+  }
+  {  // a stretched axis: r^(n-1) at most 1e6 (2^159 made faces that do not increase)
+    auto r = parse_case("[grid]\nstretch_y = 2.0\nny = 160\n", "g.toml", "g");
+    EXPECT_EQ(r.errors(), 1) << all(r);
+    EXPECT_TRUE(has_error(r, "grid.stretch_y", 2, "grid.stretch_y = 2 over grid.ny = 160 cells makes the largest cell "
+                                                 "7.30751e+47 times the smallest; at most 1e+06"))
+        << all(r);
+    EXPECT_TRUE(has_error(parse_case("", "g", "g", {"grid.stretch_z=0.5"}), "grid.stretch_z", -1, "times the smallest"));
+    EXPECT_TRUE(parse_case("", "g", "g", {"grid.stretch_y=1.05"}).ok());  // 1.05^159 = 2346
+  }
+  {  // a domain whose extent overflows, or too far from the origin to resolve its cells
+    auto r = parse_case("[grid]\nz_lo = -1e308\nz_hi = 1e308\n", "g.toml", "g");
+    EXPECT_TRUE(has_error(r, "grid.z_lo", 2, "overflows")) << all(r);
+    auto f = parse_case("[grid]\nx_lo = 1e12\nx_hi = 1.0000000001e12\nnx = 1\n", "g.toml", "g");
+    EXPECT_TRUE(has_error(f, "grid.x_lo", 2, "cannot be told apart")) << all(f);
+  }
+  {  // 3D: the hull (x = -IG -+ l_v/2 around G at x = 0) inside the domain along x
+    auto r = parse_case("[grid]\nnx = 40\nx_lo = 0.0\nx_hi = 4.0\n", "g.toml", "g");
+    EXPECT_TRUE(has_error(r, "grid.x_lo", 3, "the vessel at its start position (x = -0.88..0.88 m) sticks out of the domain"))
+        << all(r);
+    EXPECT_TRUE(parse_case("[grid]\nnx = 40\nx_lo = -1.0\nx_hi = 3.0\n", "g.toml", "g").ok());
+  }
 }

@@ -120,3 +120,34 @@ TEST(Hydrostatic, WallSidedRightingMomentOfHeeledBox) {
     EXPECT_NEAR(w.force.z(), kRho * kG * vol, 1e-9 * kM * kG);
   }
 }
+
+// The damping is the water's: a dry hull moving at 1 m/s feels none (the hydrostatic model used
+// to report −11.97 N at t = 0 of case 2a, before water entry); half the floating displacement
+// under water gives half of D v, the full displacement and more give D v.
+TEST(Hydrostatic, DampingActsOnTheWettedHullOnly) {
+  geo::BoxHull hull(geo::BoxHullParams{});
+  HydrostaticParams hp;
+  hp.rho = kRho;
+  hp.gravity = kG;
+  hp.z_water = 0.0;
+  hp.damping.diagonal() << 0, 20, 20, 2, 0, 2;
+  hp.damping_volume = kM / kRho;
+  HydrostaticWrench h(hull, hp);
+  const double T = kM / (kRho * kL * kB);  // floating draft
+  RigidState s;
+  s.v = Vec3(0.0, 1.0, -0.5);
+  s.omega = Vec3(0.3, 0.0, 0.0);
+  s.x.z() = kKG + 0.01;  // keel 1 cm above the water
+  const Wrench dry = h(s);
+  EXPECT_EQ(dry.force.norm(), 0.0);
+  EXPECT_EQ(dry.torque.norm(), 0.0);
+  s.x.z() = kKG - 0.5 * T;  // half the floating draft
+  const Wrench half = h(s);
+  EXPECT_NEAR(half.force.y(), -0.5 * 20.0, 1e-9);
+  EXPECT_NEAR(half.force.z(), kRho * kG * 0.5 * T * kL * kB + 0.5 * 20.0 * 0.5, 1e-6);
+  s.x.z() = kKG - 1.5 * T;
+  const Wrench deep = h(s);
+  EXPECT_NEAR(deep.force.y(), -20.0, 1e-9);
+  std::printf("[hydrostatic damping] dry F=%.3g, half-draft F_y=%.6f N, 1.5 drafts F_y=%.6f N\n", dry.force.norm(),
+              half.force.y(), deep.force.y());
+}

@@ -57,7 +57,7 @@ TEST(Launch, Case2aHydrostaticPhases123) {
   }
   for (const auto& e : L.events())
     std::printf("[launch 2a] t=%.6f s  %-15s %s (%.4g)\n", e.t, event_name(e.kind), e.description.c_str(), e.value);
-  std::printf("%s", format_summary(summarise(L), L.events()).c_str());
+  std::printf("%s", format_summary(summarise(L, 3.0), L.events()).c_str());
   double phimax = 0.0;
   for (const auto& s : L.samples()) phimax = std::max(phimax, std::abs(s.phi_G));
   const auto& end = L.samples().back();
@@ -127,24 +127,35 @@ TEST(Launch, SlideFromForces) {
 
 // A strong wind toward the quay (thesis 4.5: 26 m/s headwind, the launch fails) with the
 // hydrostatic provider: the hull is pushed back onto the quay and the failed launch is reported.
+// Thesis 4.6 (Figure C.9): with a headwind of 26 m/s (c_D = 1) the vessel "hits the quay again
+// and therefore fails". The hydrostatic model says the same (a quay_contact risk event, a failed
+// verdict), and without wind it does not (the control: the contact is the wind's). The thesis'
+// 16 m/s survival is beyond this model (its crude damping lets the hull swing back onto the quay
+// at 1.7 s); the coupled model's validation must show it.
 TEST(Launch, HeadwindCausesQuayContactEvent) {
   const geo::Canal canal(geo::CanalParams{});
   const geo::BoxHull hull(geo::BoxHullParams{});
   HydrostaticParams hp;
   hp.z_water = canal.water_level();
-  hp.damping.diagonal() << 0, 20, 20, 0, 0, 2;
+  hp.damping.diagonal() << 0, 20, 20, 2, 0, 2;  // the case schema's default run.damping
+  hp.damping_volume = 47.8 / hp.rho;
   HydrostaticWrench hydro(hull, hp);
-  LaunchParams p = case2a(canal);
-  p.wind.speed = 40.0;
-  p.wind.gamma_a = -M_PI / 2;  // blowing toward −y (onto the quay)
-  Launch L(p, hull, hydro, &canal);
-  L.run(6.0);
-  bool failed = false;
-  for (const auto& e : L.events()) {
-    std::printf("[launch headwind] t=%.4f %s %s\n", e.t, event_name(e.kind), e.description.c_str());
-    failed |= e.kind == EventKind::quay_contact;
+  for (double speed : {0.0, 26.0}) {
+    LaunchParams p = case2a(canal);
+    p.wind.speed = speed;
+    p.wind.c_D = 1.0;
+    p.wind.gamma_a = -M_PI / 2;  // blowing toward −y (onto the quay)
+    Launch L(p, hull, hydro, &canal);
+    L.run(3.0);
+    bool quay = false;
+    for (const auto& e : L.events()) {
+      std::printf("[launch headwind %g m/s] t=%.4f %s %s\n", speed, e.t, event_name(e.kind), e.description.c_str());
+      quay |= e.kind == EventKind::quay_contact;
+    }
+    const LaunchSummary sum = summarise(L, 3.0);
+    EXPECT_EQ(quay, speed > 20.0) << speed;
+    EXPECT_EQ(sum.ok(), false) << speed;  // no wind: the far-side contact at 2.1 s
   }
-  EXPECT_TRUE(failed);
 }
 
 // Thesis 5.4 C: the coupled step's position update. Free fall from rest in air (phase 3, no
