@@ -110,7 +110,8 @@ int run_hydrostatic_launch(const config::Case& c, const RunOptions& opt, io::Run
   while (!launch.finished() && launch.time() < t_end - 1e-12) {
     // Integrate in slices of at most 0.02 s of simulated time, so a signal is seen promptly.
     const double t_stop = std::min({t_end, next_out, launch.time() + 0.02});
-    launch.run(t_stop);  // adaptive Cash–Karp steps up to t_stop (or a terminal event)
+    launch.run(t_stop, [] { return interrupted() != 0; });  // adaptive Cash–Karp steps (or a terminal event)
+    if (!launch.failure().empty()) return stop("failed", launch.failure(), kExitNumerical);
     const RigidState& s = launch.state();
     if (!s.x.allFinite() || !s.v.allFinite() || !s.omega.allFinite() || !s.q.coeffs().allFinite())
       return stop("failed", "the body state is not finite (NaN/Inf)", kExitNumerical);

@@ -215,7 +215,8 @@ std::vector<KeyDecl> build() {
        "relative residual tolerance of the pressure solver (1e-10 keeps F_s within [0, F_b] to 1e-12)");
   add("numerics.pressure_max_iter", T::Int, "1", std::int64_t{2000}, closed(1, 1e9), {}, "iteration limit of the pressure solver");
   // numerics.pressure_filter, coupling, omega, coupling_tol, coupling_max_iter: reserved_keys().
-  add("numerics.rk_tol", T::Float, "1", 1.0e-8, open(0.0, 1.0), {}, "error tolerance of the Cash-Karp step doubling (3.1.1)");
+  add("numerics.rk_tol", T::Float, "1", 1.0e-8, Range{1e-12, 1.0, false, true}, {},
+       "error tolerance of the Cash-Karp step doubling (3.1.1); from 1e-12 (round-off of the state makes smaller ones unreachable)");
   // [output]
   add("output.interval", T::Float, "s", 0.05, positive(), {}, "simulated time between field outputs");
   add("output.fields", T::EnumList, "", std::vector<std::string>{"p", "u", "v", "w", "F_s", "F_b", "labels"}, any(),

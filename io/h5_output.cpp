@@ -16,8 +16,11 @@
 // column growing into a new chunk, a group's symbol-table node splitting) therefore reaches the
 // disk before the end address that covers the new space: a kill inside that flush leaves a
 // reference past the end, and reading that object fails ("addr overflow") although the file
-// opens. Such flushes are kept short (the samples are flushed on their own); kill tests measure
-// how often it happens (tests/io/test_h5_output.cpp).
+// opens. Hence: the first sample batch, which allocates every column's chunk index, rebuilds the
+// time-series group unlinked instead of growing it; symbol-table nodes hold 128 entries, so
+// /fields splits one every 64 snapshots; the samples are flushed on their own, keeping the
+// flushes that grow a column into a new chunk (every 1024 samples) short. Kill tests measure
+// what is left (tests/io/test_h5_output.cpp).
 #include "io/h5_output.hpp"
 
 #include "solver/apertures.hpp"

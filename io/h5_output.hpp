@@ -101,7 +101,8 @@ class RunOutput {
   void set_timeseries_columns(const std::vector<Column>& columns);
   void set_timeseries_columns(const std::vector<std::string>& names);
   // One sample (one value per column). Buffered in memory; written to the HDF5 file and the CSV
-  // at every snapshot, at least every 2 s of wall time, and when 65536 samples are pending.
+  // at every snapshot, at least every 2 s of wall time, and when 65536 samples are pending (one
+  // CSV write per batch: a kill during a large one can leave a partial last line).
   void append_sample(const std::vector<double>& row);
   // Unit and description of the snapshot field `name` in datasets written afterwards. Without
   // it, a built-in table describes p, u, v, w, F_s, F_b, labels, geometry_labels and

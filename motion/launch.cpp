@@ -251,6 +251,17 @@ bool Launch::step() {
   double t = t_;
   const AdaptiveReport rep = adaptive_step(f, t, y, std::min(dt_next_, p_.dt_max), p_.rk, fix);
   dt_next_ = rep.dt_next;
+  if (!(rep.err_norm <= 1.0) || !y.allFinite()) {
+    // The step was accepted only because it could not shrink further: the tolerance cannot be
+    // met (e.g. numerics.rk_tol below round-off) or the state is not finite. Stop, do not creep.
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "the Cash-Karp step (3.1.1) failed at t = %.6g s: δt = %.3g s, error %.3g times the tolerance "
+                  "(numerics.rk_tol = %.3g)", t_, rep.dt_taken, rep.err_norm, p_.rk.tol_rel);
+    failure_ = b;
+    finished_ = true;
+    return false;
+  }
   RigidState s_new = unpack_state(y);
   enforce_phase(ph, s_new);
   const LaunchSample prev = samples_.back();
@@ -289,10 +300,11 @@ bool Launch::step() {
   return !finished_;
 }
 
-void Launch::run(double t_end) {
+void Launch::run(double t_end, const std::function<bool()>& stop) {
   while (!finished_ && t_ < t_end - 1e-12) {
     dt_next_ = std::min(dt_next_, t_end - t_);
     step();
+    if (stop && stop()) return;
   }
 }
 

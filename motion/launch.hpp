@@ -115,13 +115,17 @@ class Launch {
   // One coupled step of size dt with `fluid` re-evaluated inside the velocity iteration (the app's
   // time loop with the Navier–Stokes solver). Returns false once the run has ended.
   bool step_coupled(double dt, const WrenchFn& fluid);
-  // Explicit steps until t_end or a terminal event.
-  void run(double t_end);
+  // Explicit steps until t_end, a terminal event, or `stop` returning true (polled every step,
+  // e.g. for a signal).
+  void run(double t_end, const std::function<bool()>& stop = {});
 
   double time() const { return t_; }
   LaunchPhase phase() const { return phase_; }
   const RigidState& state() const { return s_; }
   bool finished() const { return finished_; }
+  // Non-empty when the integrator failed (a step that could not meet the tolerance at the
+  // smallest δt, or non-finite values): the run has ended and this says why.
+  const std::string& failure() const { return failure_; }
   const std::vector<LaunchSample>& samples() const { return samples_; }
   const std::vector<LaunchEvent>& events() const { return events_; }
   const LaunchParams& params() const { return p_; }
@@ -155,6 +159,7 @@ class Launch {
   bool quay_contact_ = false, bottom_contact_ = false, far_contact_ = false, heel_limit_ = false;
   std::vector<LaunchSample> samples_;
   std::vector<LaunchEvent> events_;
+  std::string failure_;
 };
 
 }  // namespace sl::motion

@@ -96,10 +96,16 @@ std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent
     }
     out += "\n";
   }
+  auto when = [](double t) {
+    char b[32];
+    if (t < 0.0) return std::string("not reached");
+    std::snprintf(b, sizeof b, "%.4f s", t);
+    return std::string(b);
+  };
   std::snprintf(buf, sizeof buf,
-                "  tilt at %.4f s, free at %.4f s; heel %.4f rad (t = %.3f s, phase %d) ... %.4f rad (t = %.3f s, "
+                "  tilt at %s, free at %s; heel %.4f rad (t = %.3f s, phase %d) ... %.4f rad (t = %.3f s, "
                 "phase %d); max y_G %.4f m; closest quay-side chine y %.4f m\n",
-                s.t_slide_to_tilt, s.t_contact_lost, s.min_heel, s.t_min_heel, s.phase_min_heel, s.max_heel,
+                when(s.t_slide_to_tilt).c_str(), when(s.t_contact_lost).c_str(), s.min_heel, s.t_min_heel, s.phase_min_heel, s.max_heel,
                 s.t_max_heel, s.phase_max_heel, s.max_y_G, s.min_left_chine_y < 1e299 ? s.min_left_chine_y : 0.0);
   out += buf;
   return out;

@@ -48,7 +48,6 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <optional>
 #include <random>
 #include <sstream>
 #include <string>

@@ -214,9 +214,9 @@ int count_lines(const fs::path& p) {
 // ---- the killed writer -------------------------------------------------------------------
 
 // The writer of the kill tests (run in a fresh process by main()): a run in `dir` that writes
-// 20 samples and one snapshot per loop, forever; with stop_after > 0 it stops after that many
-// snapshots, creates <dir>/writer.ready and waits to be killed.
-int writer_child(const std::string& dir, int stop_after) {
+// `samples` samples and one snapshot per loop, forever; with stop_after > 0 it stops after that
+// many snapshots, creates <dir>/writer.ready and waits to be killed.
+int writer_child(const std::string& dir, int stop_after, int samples) {
   const sl::Grid g = test_grid();
   const TestFields f(g);
   sl::io::RunOutput out(dir, "run", g);
@@ -224,7 +224,7 @@ int writer_child(const std::string& dir, int stop_after) {
   out.set_timeseries_columns(kColumns);
   double t = 0.0;
   for (long s = 0;; ++s) {
-    for (int k = 0; k < 20; ++k, t += 1e-3) out.append_sample({t, 0.5 * t, -0.1 * t});
+    for (int k = 0; k < samples; ++k, t += 1e-3) out.append_sample({t, 0.5 * t, -0.1 * t});
     out.write_snapshot(f.snapshot(s, t));
     if (stop_after > 0 && s + 1 == stop_after) {
       std::ofstream(fs::path(dir) / "writer.ready") << "ready\n";
@@ -300,7 +300,8 @@ int run_pv_check(const std::string& pvbatch, const fs::path& xmf, const fs::path
 int main(int argc, char** argv) {
   if (const char* dir = std::getenv("SL_TEST_IO_WRITER_DIR")) {
     const char* stop = std::getenv("SL_TEST_IO_WRITER_STOP");
-    return writer_child(dir, stop ? std::atoi(stop) : 0);
+    const char* samples = std::getenv("SL_TEST_IO_WRITER_SAMPLES");  // per snapshot; 20 in the tests
+    return writer_child(dir, stop ? std::atoi(stop) : 0, samples ? std::atoi(samples) : 20);
   }
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
@@ -504,13 +505,18 @@ TEST(H5Output, EveryDatasetHasUnitAndDescription) {
     sl::io::RunOutput out(dir.string(), "run", g);
     start_run(out, g, "doc");
     out.set_timeseries_columns(kColumns);
+    // Written before the first sample: they survive the time-series group's first write.
+    out.write_attribute("/timeseries", "phase_codes", "1 = slide, 2 = tilt, 3 = free");
+    out.write_attribute("/timeseries/t", "convention", "t = 0 at the release");
+    out.write_attribute("/timeseries/z_G", "unit", "mm");  // replaces the Column's unit
     out.describe_field("q", "kg/m^3", "a test density");
+    out.append_sample({0.0, 0.0, 0.0});
     sl::io::Snapshot s = f.snapshot(0, 0.0);
     s.fields.push_back({"q", &f.p});
     s.fields.push_back({"mystery", &f.p});
     out.write_snapshot(s);
+    out.append_sample({0.1, 0.0, 0.0});
     out.write_events({{0.1, "phase", 2.0, "phase 2 begins"}});
-    out.write_attribute("/timeseries/t", "convention", "t = 0 at the release");
     out.write_attribute("/", "note", "root attribute");
     out.write_attribute("/timeseries/t", "convention", "t = 0 when the hull is released");  // replaced
     EXPECT_THROW(out.write_attribute("/timeseries/nothing", "x", "y"), std::invalid_argument);
@@ -562,6 +568,9 @@ TEST(H5Output, EveryDatasetHasUnitAndDescription) {
   EXPECT_EQ(read_string_attr(h5, "/timeseries/y_G", "unit"), "m");
   EXPECT_EQ(read_string_attr(h5, "/timeseries/y_G", "description"), "transverse position of G");
   EXPECT_EQ(read_string_attr(h5, "/timeseries/t", "convention"), "t = 0 when the hull is released");
+  EXPECT_EQ(read_string_attr(h5, "/timeseries", "phase_codes"), "1 = slide, 2 = tilt, 3 = free");
+  EXPECT_EQ(read_string_attr(h5, "/timeseries/z_G", "unit"), "mm");
+  EXPECT_EQ(read_f64(h5, "/timeseries/t"), (std::vector<double>{0.0, 0.1}));
   EXPECT_EQ(read_string_attr(h5, "/", "note"), "root attribute");
   EXPECT_EQ(read_string_attr(h5, "/metadata", "extra"), "kept");
   EXPECT_EQ(read_string_attr(h5, "/metadata", "date"), "later");
@@ -680,7 +689,7 @@ TEST(H5Output, SamplesReachTheDiskWithinTwoSeconds) {
   }
   const double per_sample_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / n;
   std::printf("append_sample with 38 columns: %.2f us per sample (buffering and writing included)\n", per_sample_us);
-  EXPECT_LT(per_sample_us, 20.0);
+  EXPECT_LT(per_sample_us, 50.0);  // some 4-7 us here; a flush per sample would cost far more
   out.close();
   EXPECT_EQ(count_lines(csv), 1 + 11 + n);
   EXPECT_EQ(read_f64(h5, "/timeseries/c7").size(), static_cast<std::size_t>(11 + n));
@@ -693,9 +702,15 @@ TEST(H5Output, SamplesReachTheDiskWithinTwoSeconds) {
 // get there): every time, the HDF5 file, if it exists yet, opens with h5py, reads in full and
 // passes the checks of a partial output with state "running"; an XDMF, if there is one, lists
 // only snapshots that are complete in the HDF5 file (it may lag by the snapshot being written).
-// Time-series columns of unequal length (a kill inside the flush that extends them) are
-// allowed and counted by the checker (ts_uneven in its summary). Then a writer killed right
-// after its first snapshot appeared: the XDMF exists and is valid.
+// What a kill inside a flush can leave (io/h5_output.cpp) is allowed but counted and printed
+// by the checker: time-series columns of unequal length (ts_uneven) and objects that cannot be
+// read (h5_unreadable_parts; the datasets the XDMF names must always read). Measured with this
+// writer in 800 kills (300 in the first 0.5 s, 200 in the first 40 ms after the folder appears,
+// 300 in the first 0.5 s with 1024 samples per snapshot, so that every batch grows the columns
+// into a new chunk): no file failed to open, no XDMF was invalid, no object was unreadable, 1
+// had uneven columns, 4 a CSV ending in a partial line. (Before the first sample batch rebuilt
+// the time-series group, 2 of 200 early kills left a column unreadable.) Then a writer killed
+// right after its first snapshot appeared: the XDMF exists and is valid.
 TEST(H5Output, KilledWriterLeavesReadableFiles) {
   const fs::path base = scratch("killed");
   fs::create_directories(base);

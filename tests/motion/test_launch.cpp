@@ -320,3 +320,23 @@ TEST(Launch, WindOnTheSlipwayChangesNormalForce) {
     else EXPECT_EQ(s.wind.force.norm(), 0.0);
   }
 }
+
+// A tolerance the integrator cannot meet (below round-off) ends the run with a failure that says
+// why, after one step, instead of creeping on at δt = 1e-12 s (a run with numerics.rk_tol =
+// 5e-324 used to hang, its samples filling the memory).
+TEST(Launch, UnreachableToleranceFailsAtOnce) {
+  const geo::Canal canal(geo::CanalParams{});
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  HydrostaticParams hp;
+  hp.z_water = canal.water_level();
+  HydrostaticWrench hydro(hull, hp);
+  LaunchParams p = case2a(canal);
+  p.rk.tol_abs = p.rk.tol_rel = 5e-324;
+  Launch L(p, hull, hydro, &canal);
+  L.run(0.05);
+  std::printf("[launch tolerance] %s after %zu samples\n", L.failure().c_str(), L.samples().size());
+  EXPECT_TRUE(L.finished());
+  EXPECT_NE(L.failure().find("Cash-Karp step"), std::string::npos) << L.failure();
+  EXPECT_LE(L.samples().size(), 2u);
+  EXPECT_FALSE(summarise(L, 0.05).ok());
+}
