@@ -172,7 +172,9 @@ std::vector<KeyDecl> build() {
   add("wind.on_slope", T::Bool, "", false, any(), {}, "let the wind act during phases 1-2 too (the thesis: phase 3 only)");
   // [fluid]
   add("fluid.rho", T::Float, "kg/m^3", 999.63, positive(), {}, "density of the water (thesis: 999.63)");
-  add("fluid.nu", T::Float, "m^2/s", 1.0e-6, nonneg(), {}, "kinematic viscosity of the water");
+  add("fluid.nu", T::Float, "m^2/s", 1.0e-6, closed(0.0, 1.0e-2), {},
+       "kinematic viscosity of the water (water 1e-6; at most 1e-2: the explicit viscous term limits the time step "
+       "to h^2/(6 nu), a million steps per second of a 1 cm grid at the bound)");
   add("fluid.g", T::Float, "m/s^2", 9.81, nonneg(), {}, "gravitational acceleration (along -z)");
   add("fluid.p0", T::Float, "Pa", 0.0, nonneg(), {}, "atmospheric pressure at the free surface (0: gauge pressures)");
   add("fluid.sigma", T::Float, "N/m", 0.0, nonneg(), {}, "surface tension (0: none; water-air 0.0728)");
@@ -367,18 +369,22 @@ int edit_distance(std::string_view a, std::string_view b) {
 }
 
 std::string closest(std::string_view word, const std::vector<std::string_view>& candidates) {
+  // A hint is useful if it changes at most a third of the longer word (at least 2 edits allowed).
+  auto limit_for = [&](std::size_t n) { return std::max<int>(2, static_cast<int>(std::max(word.size(), n)) / 3); };
   std::string best;
   int best_d = 1 << 30;
   for (auto c : candidates) {
+    // The edit distance is at least the length difference: skip candidates that cannot be a
+    // hint without computing it (a 100 kB unknown key would otherwise cost seconds per key).
+    const int len_diff = static_cast<int>(word.size() > c.size() ? word.size() - c.size() : c.size() - word.size());
+    if (len_diff > limit_for(c.size()) || len_diff >= best_d) continue;
     const int dist = edit_distance(word, c);
     if (dist < best_d) {
       best_d = dist;
       best = std::string(c);
     }
   }
-  // A hint is useful if it changes at most a third of the word (and at least 2 edits allowed).
-  const int limit = std::max<int>(2, static_cast<int>(std::max(word.size(), best.size())) / 3);
-  return best_d <= limit ? best : std::string();
+  return !best.empty() && best_d <= limit_for(best.size()) ? best : std::string();
 }
 
 std::string schema_reference() {

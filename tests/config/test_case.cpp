@@ -652,3 +652,18 @@ TEST(CaseErrors, FuzzFoundGaps) {
     EXPECT_TRUE(parse_case("[grid]\nnx = 40\nx_lo = -1.0\nx_hi = 3.0\n", "g.toml", "g").ok());
   }
 }
+
+// Two more gaps the fuzz found: a viscosity of 100 m²/s passed and made a fluid run creep at the
+// explicit viscous limit (δt = 2.9e-7 s: 170,000 steps for 0.05 s); a 100 kB unknown key name
+// made the did-you-mean search cost 2 s (now skipped by length: a hint is still found for a
+// near miss).
+TEST(CaseErrors, FuzzFoundViscosityAndLongKey) {
+  EXPECT_TRUE(has_error(parse_case("[fluid]\nnu = 100.0\n", "f.toml", "f"), "fluid.nu", 2, "out of range [0, 0.01]"));
+  EXPECT_TRUE(parse_case("[fluid]\nnu = 1e-3\n", "f.toml", "f").ok());  // glycerine-like
+  const std::string longkey(100000, 'k');
+  auto r = parse_case("[vessel]\n" + longkey + " = 1.0\n", "k.toml", "k");
+  EXPECT_EQ(r.errors(), 1);
+  EXPECT_TRUE(has_error(r, "vessel." + longkey, 2, "unknown key")) << r.diagnostics.front().message.substr(0, 80);
+  EXPECT_EQ(sl::config::closest("lenght", {"l_v", "length", "b_v"}), "length");
+  EXPECT_EQ(sl::config::closest(longkey, {"l_v", "length", "b_v"}), "");
+}
