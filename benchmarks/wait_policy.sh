@@ -3,6 +3,18 @@
 # (bench_dam_break front mode) with OMP_WAIT_POLICY = passive (sidelaunch's default) and active,
 # 1 and 2 threads, on an idle machine and with one other busy process (a shell spin loop) taking a
 # core, best of REPS runs each (alternating). Usage: benchmarks/wait_policy.sh [BUILD=build/release] [REPS=3]
+#
+# Measured 2026-12-15 (AMD EPYC VM, 2 vCPUs), wall s, 2D dam break; "busy" = one spin loop beside:
+#   a/20 to T = 0.93   1 thr   2 thr passive   2 thr active   2 thr GOMP_SPINCOUNT=1e4
+#     idle             0.48    0.65-0.78       0.37-0.46      0.35
+#     busy             0.50    0.63-0.75       0.73-1.03      1.5-1.8
+#   a/40 to T = 0.5
+#     idle             1.95    1.87            1.26           1.27 (3e4)
+#     busy             2.0-2.9 2.9-3.1         4.5-5.1        14.6-20.2 (3e4)
+# Spinning threads collapse under load (up to 10x at a/40 with a spin count of 3e4); passive
+# waiting never does, and costs the 2-thread gain on an idle machine for these small 2D grids
+# (thread wake-up per parallel region). sidelaunch defaults to passive; set
+# OMP_WAIT_POLICY=active on a machine of your own.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${1:-$ROOT/build/release}"
