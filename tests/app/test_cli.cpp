@@ -367,7 +367,8 @@ TEST(CliOutput, SigtermLeavesAValidInterruptedRun) {
     const std::string so = o.string(), se = e.string();
     if (!freopen(so.c_str(), "w", stdout) || !freopen(se.c_str(), "w", stderr)) _exit(99);
     const std::string dir = out.string();
-    execl(kBinary.c_str(), kBinary.c_str(), "run", "2a", "--set", "run.model=fluid", "--set", "output.interval=0.01",
+    execl(kBinary.c_str(), kBinary.c_str(), "run", "2a", "--set", "run.model=fluid", "--set", "run.t_end=60", "--set",
+          "output.interval=0.05",
           "--out", dir.c_str(), static_cast<char*>(nullptr));
     _exit(98);
   }
