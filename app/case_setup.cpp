@@ -143,18 +143,12 @@ std::vector<std::string> placement_errors(const config::Case& c) {
   hull->pieces_at(s.x, s.q, hp);
   // The same exact overlap as the launch's contact events, with a tolerance of 1e-9 of the hull:
   // a hull resting on its sleigh touches nothing.
-  const double tol = 1e-9 * hull->volume();
   double overlap = 0.0;
   Vec3 where = Vec3::Zero();
-  for (const auto& cp : canal.convex_pieces())
-    for (const auto& h : hp) {
-      if (!h.bounds.overlaps(cp.bounds)) continue;
-      const geo::Polyhedron P = geo::clip(h, cp.planes);
-      const double v = P.volume();
-      if (v <= tol) continue;
-      where = (overlap * where + v * P.centroid()) / (overlap + v);
-      overlap += v;
-    }
+  for (const geo::Overlap& o : geo::overlaps(hp, canal.convex_pieces(), 1e-9 * hull->volume())) {
+    where = (overlap * where + o.volume * o.centroid) / (overlap + o.volume);
+    overlap += o.volume;
+  }
   if (overlap > 0.0) {
     char b[320];
     std::snprintf(b, sizeof b,

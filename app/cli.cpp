@@ -27,8 +27,6 @@ namespace sl {
 
 namespace {
 
-constexpr int kOk = kExitOk, kInputError = kExitInput;
-
 // Print the diagnostics; true if the case is usable.
 bool report(const config::LoadResult& r) {
   std::cerr << r.report();
@@ -125,17 +123,17 @@ int cli_main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help/version or the error
-    return code == 0 ? kOk : kInputError;
+    return code == 0 ? kExitOk : kExitInput;
   }
 
   try {
     if (list->parsed()) {
       for (const auto& p : config::presets()) std::cout << p.name << "\t" << config::preset_title(p) << "\n";
-      return kOk;
+      return kExitOk;
     }
     if (keys->parsed()) {
       std::cout << config::schema_reference();
-      return kOk;
+      return kExitOk;
     }
     if (show->parsed()) {
       const config::Preset* p = config::find_preset(preset_name);
@@ -145,22 +143,22 @@ int cli_main(int argc, char** argv) {
         const std::string near = config::closest(preset_name, names);
         std::cerr << "sidelaunch: error: no preset '" << preset_name << "'"
                   << (near.empty() ? "" : "; did you mean '" + near + "'?") << " (`sidelaunch presets` lists them)\n";
-        return kInputError;
+        return kExitInput;
       }
       if (resolved_preset) {
         auto r = config::parse_case(p->text, "preset " + std::string(p->name), std::string(p->name));
-        if (!report(r)) return kInputError;
+        if (!report(r)) return kExitInput;
         std::cout << r.value->canonical_toml();
       } else {
         std::cout << p->text;
       }
-      return kOk;
+      return kExitOk;
     }
 
     config::LoadResult r = config::load_case(case_arg, sets);
-    if (!report(r)) return kInputError;
+    if (!report(r)) return kExitInput;
     const config::Case& c = *r.value;
-    if (!placement_ok(c)) return kInputError;
+    if (!placement_ok(c)) return kExitInput;
 
     print_memory(c);
     if (check->parsed()) {
@@ -168,7 +166,7 @@ int cli_main(int argc, char** argv) {
       const int warnings = static_cast<int>(r.diagnostics.size());
       std::cerr << "sidelaunch: " << c.source() << ": ok" << (warnings ? " (" + std::to_string(warnings) + (warnings == 1 ? " warning)" : " warnings)") : "")
                 << "\n";
-      return kOk;
+      return kExitOk;
     }
 
     // run
@@ -177,7 +175,7 @@ int cli_main(int argc, char** argv) {
     opt.out_dir = out_given ? out_dir : (std::filesystem::path("out") / c.name()).string();
     opt.threads = threads;
     for (int a = 0; a < argc; ++a) opt.command_line += (a ? " " : "") + std::string(argv[a]);
-    if (!output_dir_ok(opt.out_dir, out_given)) return kInputError;
+    if (!output_dir_ok(opt.out_dir, out_given)) return kExitInput;
     install_interrupt_handlers();
     try {
       return run_case(c, opt);

@@ -129,13 +129,7 @@ int run_hydrostatic_launch(const config::Case& c, const RunOptions& opt, io::Run
   if (launch.time() > t_geometry + 1e-12) write_geometry(launch.time());  // the pose where the run ended
   write_events();
   const motion::LaunchSummary sum = motion::summarise(launch, t_end);
-  std::string verdict = "ok";
-  if (!sum.ok()) {
-    verdict = "failed:";
-    for (const auto& e : sum.risks) verdict += std::string(" ") + motion::event_name(e.kind) + " at t = " + std::to_string(e.t) + " s;";
-    if (verdict.back() == ';') verdict.pop_back();
-  }
-  out.write_attribute("/status", "verdict", "launch " + verdict);
+  out.write_attribute("/status", "verdict", sum.ok() ? "launch ok" : "launch failed: " + motion::failure_reasons(sum));
   if (sum.reached_end)
     out.set_status("completed", launch.time(), "reached run.t_end");
   else

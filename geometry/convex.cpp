@@ -460,4 +460,17 @@ double intersection_volume(const std::vector<ConvexPiece>& a, const std::vector<
   return v;
 }
 
+std::vector<Overlap> overlaps(const std::vector<ConvexPiece>& solid, const std::vector<ConvexPiece>& other,
+                              double vol_tol) {
+  std::vector<Overlap> out;
+  for (const auto& o : other)
+    for (const auto& p : solid) {
+      if (!p.bounds.overlaps(o.bounds)) continue;
+      const Polyhedron P = clip(p, o.planes);
+      const double v = P.volume();
+      if (v > vol_tol) out.push_back({v, P.centroid()});
+    }
+  return out;
+}
+
 }  // namespace sl::geo

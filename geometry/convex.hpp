@@ -70,4 +70,14 @@ Polyhedron clip_box(const Aabb& box, const ConvexPiece& piece);
 double intersection_volume(const ConvexPiece& a, const ConvexPiece& b);
 double intersection_volume(const std::vector<ConvexPiece>& a, const std::vector<ConvexPiece>& b);
 
+// The pairwise overlaps of the pieces of `solid` with those of `other` (each `solid` piece clipped
+// by the other's planes) that hold more than vol_tol (m³): volume and centroid, in the order of
+// `other`'s pieces, then `solid`'s. The contact events of a launch and the start-pose check.
+struct Overlap {
+  double volume = 0.0;
+  Vec3 centroid = Vec3::Zero();
+};
+std::vector<Overlap> overlaps(const std::vector<ConvexPiece>& solid, const std::vector<ConvexPiece>& other,
+                              double vol_tol);
+
 }  // namespace sl::geo

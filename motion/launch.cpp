@@ -203,35 +203,28 @@ void Launch::check_events(const LaunchSample& prev) {
     // launching quay if on its side of the edge (y <= edge), the opposite side otherwise.
     std::vector<geo::ConvexPiece> hp;
     hull_->pieces_at(cur.state.x, cur.state.q, hp);
-    const double vol_tol = 1e-9 * hull_->volume();
-    for (const auto& cp : canal_->convex_pieces()) {
-      for (const auto& h : hp) {
-        if (!h.bounds.overlaps(cp.bounds)) continue;
-        const geo::Polyhedron P = geo::clip(h, cp.planes);
-        const double v = P.volume();
-        if (v <= vol_tol) continue;
-        const Vec3 c = P.centroid();
-        double z_bottom = 1e300;
-        for (const auto& pp : canal_->profile()) z_bottom = std::min(z_bottom, pp.z);
-        EventKind k = EventKind::bottom_contact;
-        if (c.z() > 0.5 * (z_bottom + p_.z_water))
-          k = c.y() <= p_.edge.y ? EventKind::quay_contact : EventKind::far_contact;
-        bool& flag = k == EventKind::quay_contact ? quay_contact_
-                     : k == EventKind::bottom_contact ? bottom_contact_ : far_contact_;
-        if (flag) continue;
-        // while on the sleigh (phases 1-2) the hull may legitimately be near the quay: only count
-        // the launching quay in phase 3
-        if (k == EventKind::quay_contact && cur.phase != LaunchPhase::free) continue;
-        flag = true;
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "%s at (%.3f, %.3f, %.3f), overlap %.3g m3",
-                      k == EventKind::quay_contact ? "hull touches the launching quay again: failed launch"
-                      : k == EventKind::bottom_contact ? "hull touches the canal bottom"
-                                                       : "hull touches the opposite side of the canal",
-                      c.x(), c.y(), c.z(), v);
-        events_.push_back({cur.t, k, buf, v});
-        if (p_.stop_on_contact) finished_ = true;
-      }
+    double z_bottom = 1e300;
+    for (const auto& pp : canal_->profile()) z_bottom = std::min(z_bottom, pp.z);
+    for (const geo::Overlap& o : geo::overlaps(hp, canal_->convex_pieces(), 1e-9 * hull_->volume())) {
+      const Vec3& c = o.centroid;
+      EventKind k = EventKind::bottom_contact;
+      if (c.z() > 0.5 * (z_bottom + p_.z_water))
+        k = c.y() <= p_.edge.y ? EventKind::quay_contact : EventKind::far_contact;
+      bool& flag = k == EventKind::quay_contact ? quay_contact_
+                   : k == EventKind::bottom_contact ? bottom_contact_ : far_contact_;
+      if (flag) continue;
+      // while on the sleigh (phases 1-2) the hull may legitimately be near the quay: only count
+      // the launching quay in phase 3
+      if (k == EventKind::quay_contact && cur.phase != LaunchPhase::free) continue;
+      flag = true;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s at (%.3f, %.3f, %.3f), overlap %.3g m3",
+                    k == EventKind::quay_contact ? "hull touches the launching quay again: failed launch"
+                    : k == EventKind::bottom_contact ? "hull touches the canal bottom"
+                                                     : "hull touches the opposite side of the canal",
+                    c.x(), c.y(), c.z(), o.volume);
+      events_.push_back({cur.t, k, buf, o.volume});
+      if (p_.stop_on_contact) finished_ = true;
     }
   }
 }

@@ -73,6 +73,21 @@ LaunchSummary summarise(const Launch& launch, double t_requested) {
   return s;
 }
 
+std::string failure_reasons(const LaunchSummary& s) {
+  std::string out;
+  char buf[160];
+  for (std::size_t i = 0; i < s.risks.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%s at t = %.4f s", i ? "; " : "", event_name(s.risks[i].kind), s.risks[i].t);
+    out += buf;
+  }
+  if (!s.reached_end) {
+    std::snprintf(buf, sizeof buf, "%sthe run stopped at t = %.4f s of %g s", s.risks.empty() ? "" : "; ", s.t_end,
+                  s.t_requested);
+    out += buf;
+  }
+  return out;
+}
+
 std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent>& events) {
   std::string out;
   char buf[320];
@@ -84,17 +99,7 @@ std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent
     std::snprintf(buf, sizeof buf, "launch ok: reached t_end = %g s with no risk event\n", s.t_requested);
     out += buf;
   } else {
-    out += "launch FAILED:";
-    for (std::size_t i = 0; i < s.risks.size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%s %s at t = %.4f s", i ? ";" : "", event_name(s.risks[i].kind), s.risks[i].t);
-      out += buf;
-    }
-    if (!s.reached_end) {
-      std::snprintf(buf, sizeof buf, "%s the run stopped at t = %.4f s of %g s", s.risks.empty() ? "" : ";", s.t_end,
-                    s.t_requested);
-      out += buf;
-    }
-    out += "\n";
+    out += "launch FAILED: " + failure_reasons(s) + "\n";
   }
   auto when = [](double t) {
     char b[32];

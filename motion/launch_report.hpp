@@ -30,6 +30,9 @@ struct LaunchSummary {
 };
 // t_requested: the run's end time; a launch that stopped before it (a terminal event) is not ok.
 LaunchSummary summarise(const Launch& launch, double t_requested);
+// What went wrong, "" for an ok launch: every risk event with its time, then "the run stopped at t
+// = … s of … s" if it ended early, e.g. "far_contact at t = 1.9180 s; the run stopped at …".
+std::string failure_reasons(const LaunchSummary& s);
 // The events, then one verdict line: "launch ok: ..." or "launch FAILED: <every risk event with
 // its time>; ...", then the extrema.
 std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent>& events);
