@@ -11,6 +11,7 @@ struct Aabb {
   bool overlaps(const Aabb& o) const {
     return (lo.array() <= o.hi.array()).all() && (o.lo.array() <= hi.array()).all();
   }
+  bool contains(const Vec3& p) const { return (lo.array() <= p.array()).all() && (p.array() <= hi.array()).all(); }
   void expand(const Vec3& p) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
   double volume() const { return empty() ? 0.0 : (hi - lo).prod(); }
 };

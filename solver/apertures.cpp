@@ -141,6 +141,27 @@ void exchange_all(const Comm& comm, Apertures& ap) {
 
 }  // namespace
 
+CellRange range_union(const CellRange& a, const CellRange& b) {
+  if (a.empty()) return b;
+  if (b.empty()) return a;
+  CellRange r;
+  for (int d = 0; d < 3; ++d) {
+    r.lo[d] = std::min(a.lo[d], b.lo[d]);
+    r.hi[d] = std::max(a.hi[d], b.hi[d]);
+  }
+  return r;
+}
+
+CellRange widen(const Grid& g, const CellRange& r, int pad) {
+  if (r.empty()) return r;
+  CellRange w;
+  for (int d = 0; d < 3; ++d) {
+    w.lo[d] = std::max(r.lo[d] - pad, 0);
+    w.hi[d] = std::min(r.hi[d] + pad, g.n(d) - 1);
+  }
+  return w;
+}
+
 CellRange cells_overlapping(const Grid& g, const Aabb& b, int pad) {
   CellRange r;
   if (b.empty()) return r;

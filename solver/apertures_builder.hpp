@@ -19,6 +19,11 @@ struct CellRange {
   }
 };
 
+// The smallest range holding a and b (either may be empty).
+CellRange range_union(const CellRange& a, const CellRange& b);
+// r widened by `pad` cells, clamped to the interior of g.
+CellRange widen(const Grid& g, const CellRange& r, int pad);
+
 // Cells (interior only) whose boxes overlap `b`, widened by `pad` cells.
 CellRange cells_overlapping(const Grid& g, const geo::Aabb& b, int pad = 0);
 
@@ -40,6 +45,8 @@ class ApertureBuilder {
   const Apertures& static_apertures() const { return static_; }
   const std::vector<geo::ConvexPiece>& static_pieces() const { return static_pieces_; }
   std::size_t last_recomputed_cells() const { return last_cells_; }
+  // Cells overlapping the moving pieces' bounds at the last update.
+  const CellRange& last_region() const { return last_region_; }
 
  private:
   void restore(const CellRange& r);

@@ -70,6 +70,10 @@ class Grid {
   std::size_t idx(int i, int j, int k) const {
     return static_cast<std::size_t>(i + ng) + sx_ * (static_cast<std::size_t>(j + ng) + sy_ * static_cast<std::size_t>(k + ng));
   }
+  // (i, j, k) of storage index c (the inverse of idx).
+  std::array<int, 3> ijk(std::size_t c) const {
+    return {static_cast<int>(c % sx_) - ng, static_cast<int>((c / sx_) % sy_) - ng, static_cast<int>(c / (sx_ * sy_)) - ng};
+  }
   double cell_volume(int i, int j, int k) const { return ax_[0].h(i) * ax_[1].h(j) * ax_[2].h(k); }
   std::string describe() const;
 

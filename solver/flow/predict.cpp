@@ -24,6 +24,11 @@ flow::MomentumView view_of(const Grid& g, const Apertures& ap, const FlowState& 
   return m;
 }
 
+flow::SolidShear solid_shear(const MomentumOptions& opt) {
+  if (opt.free_slip_solids) return flow::SolidShear::FreeSlip;
+  return opt.no_slip_cut_walls ? flow::SolidShear::NoSlip : flow::SolidShear::ClosedFree;
+}
+
 // Call fn(std::integral_constant<int, d>) so that loops over a face family are compiled per family.
 template <class Fn>
 void with_family(int d, Fn&& fn) {
@@ -56,6 +61,8 @@ void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, co
         flow::FaceGeom G{};
         G.h0 = ax[d]->h(id[d]);
         G.h1 = ax[d]->h(id[d] + 1);
+        G.end_m = !per[d] && id[d] == 0;
+        G.end_p = !per[d] && id[d] == n[d] - 2;
         for (int e = 0; e < 3; ++e) {
           if (e == d) continue;
           G.h[e] = ax[e]->h(id[e]);
@@ -78,11 +85,12 @@ void momentum_rhs(const Grid& g, const Comm& comm, const Apertures& ap, const Fl
     const double gd = opt.gravity ? fluid.g[d] : 0.0;
     Field& Rd = *R[d];
     const double beta = opt.upwind_weight(), nu = fluid.nu;
+    const flow::SolidShear solid = solid_shear(opt);
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
       for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
         const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
-        Rd[f] = flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, opt.no_slip_cut_walls) + gd;
+        Rd[f] = flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, solid) + gd;
       });
     });
     comm.exchange_periodic(Rd);
@@ -100,11 +108,12 @@ void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, cons
       qs = qn;
     const double gd = opt.gravity ? fluid.g[d] : 0.0;
     const double beta = opt.upwind_weight(), nu = fluid.nu;
+    const flow::SolidShear solid = solid_shear(opt);
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
       for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
         const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
-        qs[f] = qn[f] + dt * (flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, opt.no_slip_cut_walls) + gd);
+        qs[f] = qn[f] + dt * (flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, solid) + gd);
       });
     });
     comm.exchange_periodic(qs);
@@ -117,12 +126,13 @@ double momentum_diffusive_dt_limit(const Grid& g, const Comm& comm, const Apertu
   if (!(fluid.nu > 0.0)) return 1e300;
   const FlowState s(g);  // the rate does not depend on the velocity
   double rmax = 0.0;
+  const flow::SolidShear solid = solid_shear(opt);
   for (int d = 0; d < 3; ++d) {
     Field rate(g, mask.at(d).where(), "rate");
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
       for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
-        rate[f] = flow::diffusion_rate(m, dd, static_cast<std::ptrdiff_t>(f), G, fluid.nu, opt.no_slip_cut_walls);
+        rate[f] = flow::diffusion_rate(m, dd, static_cast<std::ptrdiff_t>(f), G, fluid.nu, solid);
       });
     });
     rmax = std::max(rmax, comm.max_cells([&](int i, int j, int k) { return rate(i, j, k); }));

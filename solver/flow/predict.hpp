@@ -17,6 +17,11 @@ struct MomentumOptions {
   // control-volume face acts as a no-slip wall there. Off: cut walls are free-slip (the thesis'
   // high-Re launch flows do not resolve the wall layer). Domain walls follow FlowBoundary.
   bool no_slip_cut_walls = false;
+  // Zero viscous shear at the solid inside the domain (thesis (2.49), ∂u_t/∂n = 0 at the canal
+  // and the hull): no diffusive coupling to closed faces (A = 0) and no cut-wall shear, whatever
+  // no_slip_cut_walls says. Off: closed faces couple with their stored velocity (see
+  // flow::SolidShear in momentum_kernels.hpp).
+  bool free_slip_solids = false;
   double upwind_weight() const {
     return convection == Convection::Upwind ? 1.0 : (convection == Convection::Central ? 0.0 : beta);
   }

@@ -74,7 +74,10 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
               std::array<int, 3> f = c;
               if (!hi) f[ds] -= 1;
               const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
-              if (!(A(f[0], f[1], f[2]) > 0.0) || ap.Fb(q[0], q[1], q[2]) < minFb) continue;
+              // a cell the solid has covered (F_b < min_Fb, all faces closed) hands its water
+              // to its face-neighbours across the closed faces
+              const bool covered = ap.Fb(c[0], c[1], c[2]) < minFb;
+              if ((!covered && !(A(f[0], f[1], f[2]) > 0.0)) || ap.Fb(q[0], q[1], q[2]) < minFb) continue;
               if (std::find(visited.begin(), visited.end(), q) != visited.end()) continue;
               const double Vq = g.cell_volume(q[0], q[1], q[2]);
               const double Fq = vof.Fs(q[0], q[1], q[2]), Fbq = ap.Fb(q[0], q[1], q[2]);
@@ -106,6 +109,11 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
 
 void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u, const Field& v, const Field& w,
             double dt, Vof& vof) {
+  advect(g, comm, ap, u, v, w, dt, vof, MovingSolidStep{});
+}
+
+void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u, const Field& v, const Field& w,
+            double dt, Vof& vof, const MovingSolidStep& moving) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
@@ -113,7 +121,15 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   (void)comm;
 
   const bool fresh = vof.planes_current;
-  if (!fresh) equivalent_fraction(g, ap, vof);
+  // reconstruction between sweeps: against F_bⁿ when the solid moved (see MovingSolidStep)
+  const Field& Fb_sweep = moving.Fb_start ? *moving.Fb_start : ap.Fb;
+  auto sweep_fraction = [&]() {
+    const std::vector<geo::ConvexPiece>* own = vof.pieces;
+    if (moving.pieces_start) vof.pieces = moving.pieces_start;
+    equivalent_fraction(g, Fb_sweep, vof);
+    vof.pieces = own;
+  };
+  if (!fresh) sweep_fraction();
   vof.planes_current = false;
   // c₀ = [c > 1/2] at the start of the step (WY 2010, eq. (9))
   static const char* names[4] = {"c0", "vof_flux", "vol_flux", "corr_sum"};
@@ -146,8 +162,8 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     const int d = order[s];
     const std::size_t ds = static_cast<std::size_t>(d);
     const bool last = s + 1 == order.size();
-    if (s > 0) equivalent_fraction(g, ap, vof);
-    if (s > 0 || !fresh) reconstruct(g, ap, vof);
+    if (s > 0) sweep_fraction();
+    if (s > 0 || !fresh) reconstruct(g, Fb_sweep, vof);
     const Field& U = d == 0 ? u : (d == 1 ? v : w);
     const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
     const Axis& ax = g.axis(d);

@@ -1,9 +1,15 @@
-// The free-surface flow step (thesis Figure 3.5 with 3.2.1–3.2.3): labels → momentum on the wet
-// faces (3.11) → pressure Poisson (3.18) over the cells whose centre is in the water, with
-// p = p0 at the interface by the ghost-fluid Dirichlet form of (3.14) (free-surface condition
-// (2.50) without viscous and surface-tension terms, (2.51) implied) → correction (3.17) →
-// VOF advection of F_s (2.52) → relabel → extrapolation of velocities into dry faces; probes.
+// The free-surface flow step (thesis Figure 3.5 with 3.2.1–3.2.3) as a driver of phases, one
+// public method each: place the solid (a moving hull: apertures at its pose, swept volume) →
+// classify (pressure cells, wet faces) → predict the momentum on the wet faces (3.11) → project:
+// pressure Poisson (3.18) over the cells whose centre is in the water, p = p0 at the interface by
+// the ghost-fluid Dirichlet form of (3.14) (free-surface condition (2.50) without viscous and
+// surface-tension terms, (2.51) implied), the swept-volume source of a moving solid, correction
+// (3.17), extrapolation into dry faces → hull wrench (2.46)–(2.47) → VOF advection of F_s (2.52).
+// A fixed solid's step(dt) and a moving one's step(dt, body) call them in that order.
 #pragma once
+#include "geometry/rigid.hpp"
+#include "solver/apertures_builder.hpp"
+#include "solver/flow/sponge.hpp"
 #include "solver/flow/cfl.hpp"
 #include "solver/flow/flow_state.hpp"
 #include "solver/flow/predict.hpp"
@@ -15,6 +21,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace sl {
@@ -34,6 +41,32 @@ struct FreeSurfaceOptions {
   // form that divergence acts as a spurious momentum source at the surface (a runaway surge tip).
   bool advective_form = true;
   VofOptions vof;
+  // Damping zones at the domain ends (solver/flow/sponge.hpp): radiated waves leave.
+  SpongeZones sponge;
+  // Median of p^{n−1}, p^n, p^{n+1} in the cells the hull touches (thesis 3.2.3) for the hull
+  // wrench; the raw wrench is recorded beside the filtered one either way.
+  bool pressure_filter = false;
+  // Cut cells of a moving solid with F_b below this are not pressure unknowns but merged into
+  // their best-connected neighbour (assemble.cpp). Off by default: with convex pieces the open
+  // part of a cut cell touches its open faces in proportion to its volume, so its swept-volume
+  // source over its coupling stays bounded without merging, while merging leaves the merged
+  // cell's faces uncorrected and its water to the bound repair.
+  double small_cell = 0.0;
+};
+
+// A rigid body that moves through the grid: its convex pieces in body coordinates (origin at
+// the CoG) with the corners of each (geo::Hull::body_pieces, body_piece_vertices).
+struct MovingBody {
+  std::vector<geo::ConvexPiece> pieces;
+  std::vector<std::vector<Vec3>> vertices;
+};
+
+// Pressure force and torque on the wetted hull (thesis (2.46)–(2.47)), internal frame, torque
+// about the point given to hull_wrench; `filtered` from the median-filtered pressure (equal to
+// `raw` without numerics.pressure_filter).
+struct HullWrench {
+  Wrench raw, filtered;
+  double wetted_area = 0.0;  // m², hull surface in the water
 };
 
 // A pressure probe: name and position (m); its time series is recorded every step.
@@ -44,6 +77,7 @@ struct Probe {
 
 // The phases of a step, in order (Figure 3.5), for the timing breakdown.
 enum class FreeSurfacePhase : int {
+  Place,        // apertures of the moving solid at its pose
   Labels,       // pressure cells, wet faces, θ, curvature
   Momentum,     // boundary values, predictor ũ (3.11), advective form
   Operator,     // pressure operator with the free-surface Dirichlet terms, right-hand side
@@ -52,6 +86,7 @@ enum class FreeSurfacePhase : int {
   Correct,      // velocity correction (3.17), divergence check
   Extrapolate,  // velocities of dry faces next to the water, boundary values
   Advect,       // VOF advection and labels
+  Wrench,       // hull pressure force and torque
   Diagnostics,  // volume, bounds, probes
   Count
 };
@@ -67,13 +102,27 @@ struct FreeSurfaceStats {
   double max_divergence = 0.0; // max |D_h uⁿ⁺¹| over the pressure cells (1/s)
   std::size_t unknowns = 0;    // pressure cells
   std::size_t dirichlet_faces = 0;
+  // Moving solid: Σ_c V_c (F_bⁿ⁺¹ − F_bⁿ) (m³, zero for a rigid motion to round-off), cells it
+  // uncovered (fresh) and covered (dead) this step, cells re-clipped, pressure pockets (components
+  // of the pressure cells without a free-surface face), small cells merged into a neighbour.
+  double swept_volume = 0.0;
+  double swept_volume_abs = 0.0;  // Σ_c V_c |F_bⁿ⁺¹ − F_bⁿ| (m³): the scale of swept_volume
+  int fresh_cells = 0, dead_cells = 0, pockets = 0, merged_cells = 0;
+  std::size_t reclipped_cells = 0;
+  HullWrench wrench;  // when a body moves (step(dt, body)), about its CoG
   VofStats vof;
   CurvatureStats curvature;  // when σ > 0
 };
 
 class FreeSurfaceFlow {
  public:
+  // A fixed solid given by its apertures.
   FreeSurfaceFlow(const Grid& g, const Comm& comm, const Apertures& ap, const FlowBoundary& bc, const FluidProps& fluid,
+                  const FreeSurfaceOptions& opt);
+  // A static solid (canal) and a body moving through it, placed at `start`: the flow owns the
+  // aperture builder (the static apertures are cached, only the cells near the body re-clipped).
+  FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<geo::ConvexPiece> static_pieces, MovingBody body,
+                  const RigidState& start, const FlowBoundary& bc, const FluidProps& fluid,
                   const FreeSurfaceOptions& opt);
   // Work storage is lent between members (see the constructor): not copyable.
   FreeSurfaceFlow(const FreeSurfaceFlow&) = delete;
@@ -82,9 +131,35 @@ class FreeSurfaceFlow {
   // After setting vof().Fs (fill_water_*) and optionally the velocity: reconstruct, label, and
   // set the pressure to p0 + hydrostatic below the interface as a warm start.
   void initialise();
+  // One step of a fixed solid: classify, predict, project, advect.
   FreeSurfaceStats step(double dt);
+  // One step with the body moving to `body` (its state at tⁿ⁺¹): place, classify, predict,
+  // project, hull wrench about the CoG, advect. Requires the moving-body constructor.
+  FreeSurfaceStats step(double dt, const RigidState& body);
+
+  // The phases, in the order a step calls them (each adds to stats().phase_seconds).
+  void place_body(const RigidState& body);  // apertures at the pose, F_bⁿ kept, swept volume
+  void classify();                          // pressure cells (fresh cells included), wet faces
+  void predict(double dt);                  // ũ on the wet faces (3.11), damping zones
+  void project(double dt);                  // (3.18) with the body source, (3.17), extrapolation
+  HullWrench hull_wrench(const Vec3& about);  // (2.46)–(2.47) from the new pressure
+  void advect_surface(double dt);           // F_s (2.52) and labels
+  void begin_step(double dt);               // resets the step's stats (called by step)
+  const FreeSurfaceStats& stats() const { return st_; }
+
   // Largest δt with CFL number (3.20) <= cfl for the current velocity (1e300 at rest).
   double cfl_dt(double cfl) const;
+  // Largest δt over which a body moving with `body`'s velocities moves no corner by more than
+  // `cells` of the smallest cell size (1e300 at rest or without a body).
+  double body_dt(const RigidState& body, double cells = 0.5) const;
+
+  bool has_body() const { return builder_ != nullptr; }
+  const RigidState& body() const { return body_; }
+  const Apertures& apertures() const { return ap_; }
+  // Static pieces and the body's pieces at its pose (the solid of the current apertures).
+  const std::vector<geo::ConvexPiece>& solid_pieces() const { return pieces_now_; }
+  // The body's pieces at its current pose.
+  std::vector<geo::ConvexPiece> body_pieces() const;
 
   void add_probe(const Probe& p) { probes_.push_back(p); probe_p_.emplace_back(); }
   const std::vector<Probe>& probes() const { return probes_; }
@@ -111,7 +186,6 @@ class FreeSurfaceFlow {
   double max_wet_velocity() const;
 
  private:
-  void classify();      // pressure cells and momentum mask
   // Pressure operator (3.18) with the ghost-fluid Dirichlet terms and its right-hand side for
   // the step (op_, rhs_); returns the unknowns, n_dirichlet the Dirichlet faces.
   std::size_t assemble_system(double dt, std::size_t& n_dirichlet);
@@ -125,9 +199,32 @@ class FreeSurfaceFlow {
   // image of a face gives bitwise its θ.
   double dirichlet_theta(int d, int i, int j, int k) const;
 
+  void classify_cells();            // pressure cells and momentum mask
+  double max_divergence_moving(double dt) const;
+  void set_body_face_velocities();  // closed faces of the body: v + ω × r
+  int merge_small_cells(double dt); // see FreeSurfaceOptions::small_cell
+  int solve_pockets();              // pin one cell of each component without Dirichlet faces
+  double swept_source(std::size_t c, double dt) const;  // ρ/δt · V (F_bⁿ⁺¹ − F_bⁿ)/δt term of b
+
   const Grid& g_;
   const Comm& comm_;
+  std::unique_ptr<ApertureBuilder> builder_;  // a moving body's apertures (null for a fixed solid)
   const Apertures& ap_;
+  MovingBody body_geom_;
+  RigidState body_;
+  std::vector<geo::ConvexPiece> pieces_now_, pieces_old_;  // static + body at tⁿ⁺¹ and tⁿ
+  Field Fb_old_;           // F_bⁿ (moving body only)
+  CellRange region_;       // cells the body's old and new pose touch, widened by one
+  std::vector<std::uint8_t> seen_;  // solve_pockets' visited flags
+  bool moved_ = false;     // place_body was called this step
+  FreeSurfaceStats st_;
+  double t_mark_ = 0.0;
+  int cur_phase_ = -1;
+  void phase(FreeSurfacePhase p);
+  // median filter history of the cells next to the hull: p^{n−1}, p^n
+  std::unordered_map<std::size_t, std::array<double, 2>> p_hist_;
+  std::vector<std::size_t> merged_;  // small cells merged this step, and their targets
+  std::vector<std::size_t> merged_into_;
   FlowBoundary bc_;
   FluidProps fluid_;
   FreeSurfaceOptions opt_;

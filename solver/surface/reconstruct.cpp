@@ -84,7 +84,7 @@ void fill_water_level(const Grid& g, const Apertures& ap, double level, const st
   fill_water_boxes(g, ap, {b}, pieces, vof);
 }
 
-void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) {
+void equivalent_fraction(const Grid& g, const Field& open_fraction, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
   const std::vector<geo::ConvexPiece>* pieces = vof.pieces;
@@ -92,7 +92,7 @@ void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) {
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        const double Fb = ap.Fb(i, j, k), Fs = vof.Fs(i, j, k);
+        const double Fb = open_fraction(i, j, k), Fs = vof.Fs(i, j, k);
         double c;
         if (Fb < minFb) {
           c = 0.0;
@@ -100,8 +100,11 @@ void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) {
           c = Fs / Fb;
         } else {
           const double cf = Fs / Fb;
-          if (cf <= tol || cf >= 1.0 - tol) {
-            c = cf;
+          // full or empty up to round-off of the whole cell's volume: a sliver of open volume
+          // (F_b ~ 1e-5 behind a moving hull) that is full to 1e-16 has cf = 1 − 1e-11 and
+          // must not become an interface cell with a level low in the uncut cube
+          if (cf <= tol || cf >= 1.0 - tol || Fb - Fs <= tol || Fs <= tol) {
+            c = Fb - Fs <= tol ? 1.0 : (Fs <= tol ? 0.0 : cf);
           } else {
             // level η in [z_lo, z_hi] with |open ∩ {z <= η}| = F_s V (monotone; bisection)
             const geo::Aabb cb = cell_box(g, i, j, k);
@@ -120,7 +123,7 @@ void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) {
       }
 }
 
-void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
+void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const bool two_d = g.is_2d();
   const std::array<int, 3> n{nx, ny, nz};
@@ -135,7 +138,7 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
   };
   auto has_plane = [&](int i, int j, int k) {
     const double cc = vof.c(i, j, k);
-    return ap.Fb(i, j, k) >= minFb && cc > tol && cc < 1.0 - tol;
+    return open_fraction(i, j, k) >= minFb && cc > tol && cc < 1.0 - tol;
   };
   // The planes are stored row by row in index order: count each row's interface cells, then
   // each row writes its planes from its offset.
@@ -189,9 +192,9 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
         // slope keeps a vertical normal.
         auto C = [&](int di, int dj, int dk) {
           const auto q = cell({i + di, j + dj, k + dk});
-          if (ap.Fb(q[0], q[1], q[2]) >= minFb) return vof.c(q[0], q[1], q[2]);
+          if (open_fraction(q[0], q[1], q[2]) >= minFb) return vof.c(q[0], q[1], q[2]);
           const auto r = cell({i, j, k + dk});
-          if (ap.Fb(r[0], r[1], r[2]) >= minFb) return vof.c(r[0], r[1], r[2]);
+          if (open_fraction(r[0], r[1], r[2]) >= minFb) return vof.c(r[0], r[1], r[2]);
           return cc;
         };
         // Youngs: centred differences of c averaged with weights (1, 2, 1) across (index space).
@@ -228,7 +231,7 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
               if (d1 >= 0) q[static_cast<std::size_t>(d1)] += t1;
               if (d2 >= 0) q[static_cast<std::size_t>(d2)] += t2;
               q = cell(q);
-              if (ap.Fb(q[0], q[1], q[2]) < minFb) return false;
+              if (open_fraction(q[0], q[1], q[2]) < minFb) return false;
               const double cv = vof.c(q[0], q[1], q[2]);
               if (s == -3 && !(fluid_low ? cv >= 1.0 - tol : cv <= tol)) return false;
               if (s == 3 && !(fluid_low ? cv <= tol : cv >= 1.0 - tol)) return false;
@@ -273,6 +276,10 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) {
   vof.stats.hf_normals = hf_count;
   vof.stats.youngs_normals = y_count;
 }
+
+void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) { equivalent_fraction(g, ap.Fb, vof); }
+
+void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) { reconstruct(g, ap.Fb, vof); }
 
 void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();

@@ -109,9 +109,13 @@ void fill_water_level(const Grid& g, const Apertures& ap, double level, const st
 // `vof.pieces` set, the height fraction (η − z_lo)/h_z of the level η at which the open part
 // of the cell below η holds F_s·V (bisection on exact clipped volumes); 0 in closed cells.
 void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof);
+// The same against an open fraction other than the apertures' (a moving solid's F_b of the
+// step's start, see advect).
+void equivalent_fraction(const Grid& g, const Field& open_fraction, Vof& vof);
 
 // PLIC reconstruction of every interface cell from c (call equivalent_fraction first).
 void reconstruct(const Grid& g, const Apertures& ap, Vof& vof);
+void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof);
 
 // Labels E/S/F per cell and FF…EB per face from F_s (thesis 3.2.1).
 void relabel(const Grid& g, const Apertures& ap, Vof& vof);
@@ -125,6 +129,20 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof);
 // Requires δt · |u_d| / h_d <= 1/2 in every cell for boundedness.
 void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u, const Field& v, const Field& w,
             double dt, Vof& vof);
+
+// A solid that moved during the step: `ap` holds the apertures at tⁿ⁺¹ (the fluxes pass A_fⁿ⁺¹,
+// the bounds are [0, F_bⁿ⁺¹]), `Fb_start` and `pieces_start` the open fraction and the solid at
+// tⁿ. The reconstructions between sweeps use F_bⁿ: with the dilation correction a full cell stays
+// full at its F_sⁿ through the sweeps, and its final F_sⁿ − Σ A S u δt / V equals F_bⁿ⁺¹ by the
+// swept-volume continuity, while against F_bⁿ⁺¹ a growing full cell would look partly empty and
+// grow a false interface. Cells the solid covered (F_bⁿ⁺¹ < min_Fb) hand their water to their
+// open face-neighbours in proportion to their room.
+struct MovingSolidStep {
+  const Field* Fb_start = nullptr;
+  const std::vector<geo::ConvexPiece>* pieces_start = nullptr;
+};
+void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u, const Field& v, const Field& w,
+            double dt, Vof& vof, const MovingSolidStep& moving);
 
 // Σ F_s · V over the owned cells (m³), deterministic.
 double water_volume(const Grid& g, const Comm& comm, const Vof& vof);

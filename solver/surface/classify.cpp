@@ -1,0 +1,161 @@
+// Classification of a free-surface step (thesis 3.2.1): the pressure cells (open cells whose
+// centre is in the water, and fresh cells a moving solid uncovered next to them), the wet faces
+// of the momentum equation, and θ, the water fraction of a centre distance across a face toward
+// an empty cell (the ghost-fluid Dirichlet condition).
+#include "solver/surface/free_surface_detail.hpp"
+#include "solver/surface/free_surface_flow.hpp"
+
+#include <algorithm>
+#include <array>
+
+namespace sl {
+
+using fs_detail::wrap;
+
+// θ ∈ [θ_min, 1]: the fraction of the centre distance across face (d; i,j,k) that lies in the
+// water, seen from the water-side cell W (the low cell if low_is_water). From the PLIC plane of W
+// and/or of the other cell N, whichever is an interface cell (the mean if both are); the face
+// itself if neither is (a full cell next to an empty one).
+double FreeSurfaceFlow::theta(int d, int i, int j, int k, bool low_is_water) const {
+  const std::size_t ds = static_cast<std::size_t>(d);
+  std::array<int, 3> L{i, j, k}, R{i, j, k};
+  R[ds] += 1;
+  const std::array<int, 3> W = low_is_water ? L : R, N = low_is_water ? R : L;  // unwrapped indices
+  const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
+  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  auto data = [&](std::array<int, 3> q) {
+    for (std::size_t e = 0; e < 3; ++e) q[e] = wrap(q[e], n[e], per[e]);
+    return q;
+  };
+  auto centre = [&](const std::array<int, 3>& q) {
+    return Vec3(g_.x().centre(q[0]), g_.y().centre(q[1]), g_.z().centre(q[2]));
+  };
+  // plane of cell q (unwrapped q gives its geometry) evaluated at point x
+  auto plane_at = [&](const std::array<int, 3>& q, const Vec3& x) {
+    const auto qd = data(q);
+    const vof::PlicPlane p = vof_.plane(qd[0], qd[1], qd[2]);
+    double s = -p.alpha;
+    for (int e = 0; e < 3; ++e) {
+      const Axis& ax = g_.axis(e);
+      const int qe = q[static_cast<std::size_t>(e)];
+      s += p.n[static_cast<std::size_t>(e)] * (x[e] - ax.face(qe)) / ax.h(qe);
+    }
+    return s;
+  };
+  const double tol = vof_.opt.plane_tol;
+  auto mixed = [&](const std::array<int, 3>& q) {
+    const auto qd = data(q);
+    const double c = vof_.c(qd[0], qd[1], qd[2]);
+    return c > tol && c < 1.0 - tol;
+  };
+  const Vec3 xw = centre(W), xn = centre(N);
+  double sum = 0.0;
+  int cnt = 0;
+  for (const auto& q : {W, N}) {
+    if (!mixed(q)) continue;
+    const double gw = plane_at(q, xw), gn = plane_at(q, xn);
+    if (gw < 0.0 && gn > 0.0) {
+      sum += gw / (gw - gn);
+      ++cnt;
+    } else if (gw < 0.0 && gn <= 0.0) {
+      sum += 1.0;  // this plane puts both centres in the water: the interface is at the far centre
+      ++cnt;
+    }
+  }
+  double th;
+  if (cnt > 0) {
+    th = sum / cnt;
+  } else {
+    const Axis& ax = g_.axis(d);
+    th = 0.5 * ax.h(W[ds]) / ax.dc(L[ds]);  // interface on the face
+  }
+  return std::clamp(th, opt_.theta_min, 1.0);
+}
+
+double FreeSurfaceFlow::dirichlet_theta(int d, int i, int j, int k) const {
+  const std::size_t ds = static_cast<std::size_t>(d);
+  const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
+  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  std::array<int, 3> L{i, j, k};
+  for (std::size_t e = 0; e < 3; ++e) L[e] = wrap(L[e], n[e], per[e]);
+  if (!mask_.at(d)(L[0], L[1], L[2])) return 0.0;
+  std::array<int, 3> R = L;
+  R[ds] = wrap(R[ds] + 1, n[ds], per[ds]);
+  const bool wl = pcell_(L[0], L[1], L[2]) != 0, wr = pcell_(R[0], R[1], R[2]) != 0;
+  return wl != wr ? theta(d, L[0], L[1], L[2], wl) : 0.0;
+}
+
+void FreeSurfaceFlow::classify_cells() {
+  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
+  const double tol = vof_.opt.plane_tol, minFb = vof_.opt.min_Fb;
+  // pressure cells: open cells whose centre is in the water (φ < 0, i.e. c > 1/2 for a plane)
+#pragma omp parallel for collapse(2)
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        std::uint8_t wet = 0;
+        const double c = vof_.c(i, j, k);
+        if (ap_.Fb(i, j, k) >= minFb && vof_.Fs(i, j, k) > 0.0) {
+          if (c >= 1.0 - tol) {
+            wet = 1;
+          } else if (c > tol) {
+            const vof::PlicPlane p = vof_.plane(i, j, k);
+            wet = (0.5 * (p.n[0] + p.n[1] + p.n[2]) - p.alpha) < 0.0 ? 1 : 0;
+          }
+        }
+        pcell_(i, j, k) = wet;
+      }
+  // Fresh cells (uncovered by a moving solid this step, F_s = 0) next to a pressure cell across
+  // an open face are pressure cells: the swept-volume continuity makes the water flow in and
+  // fill them, instead of a void opening behind the hull.
+  int fresh = 0;
+  if (moved_) {
+    const Field* Af[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
+    const CellRange& r = region_;
+    std::vector<std::size_t> add;
+    for (int k = r.lo[2]; k <= r.hi[2]; ++k)
+      for (int j = r.lo[1]; j <= r.hi[1]; ++j)
+        for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
+          const std::size_t c = g_.idx(i, j, k);
+          if (!(Fb_old_[c] < minFb && ap_.Fb[c] >= minFb) || pcell_[c]) continue;
+          ++fresh;
+          bool nb = false;
+          for (int d = 0; d < 3 && !nb; ++d) {
+            if (g_.n(d) == 1) continue;
+            const std::size_t sd = g_.stride(d);
+            const int id[3] = {i, j, k};
+            if (id[d] > 0 && (*Af[d])[c - sd] > 0.0 && pcell_[c - sd]) nb = true;
+            if (id[d] < g_.n(d) - 1 && (*Af[d])[c] > 0.0 && pcell_[c + sd]) nb = true;
+          }
+          if (nb) add.push_back(c);
+        }
+    for (std::size_t c : add) pcell_[c] = 1;
+  }
+  st_.fresh_cells = fresh;
+  comm_.exchange_periodic(pcell_);
+  // momentum mask: every open face next to a pressure cell
+  const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
+  const std::array<int, 3> n{nx, ny, nz};
+  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  for (int d = 0; d < 3; ++d) {
+    LabelField& md = mask_.at(d);
+    md.fill(0);
+    int hi[3] = {nx - 1, ny - 1, nz - 1};
+    hi[d] = last_face(g_, d);
+    const std::size_t ds = static_cast<std::size_t>(d);
+#pragma omp parallel for collapse(2)
+    for (int k = 0; k <= hi[2]; ++k)
+      for (int j = 0; j <= hi[1]; ++j)
+        for (int i = 0; i <= hi[0]; ++i) {
+          if (!((*A[d])(i, j, k) > 0.0)) continue;
+          std::array<int, 3> R{i, j, k};
+          R[ds] = wrap(R[ds] + 1, n[ds], per[ds]);
+          if (ap_.Fb(i, j, k) < minFb || ap_.Fb(R[0], R[1], R[2]) < minFb) continue;
+          const bool wl = pcell_(i, j, k) != 0, wr = pcell_(R[0], R[1], R[2]) != 0;
+          if (wl || wr) md(i, j, k) = 1;
+        }
+    comm_.exchange_periodic(md);
+  }
+}
+
+}  // namespace sl

@@ -1,0 +1,127 @@
+// Velocities of the dry faces next to the water, extrapolated layer by layer from the wet ones
+// (the momentum stencils of the next step and the VOF fluxes read them), and the velocity of a
+// moving solid on its closed faces.
+#include "solver/surface/free_surface_detail.hpp"
+#include "solver/surface/free_surface_flow.hpp"
+
+#include <algorithm>
+
+namespace sl {
+
+using fs_detail::where_of;
+
+void FreeSurfaceFlow::extrapolate() {
+  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
+  const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
+  // 2D with x walls: u is 0 on both x faces of every cell (no wet x face to extrapolate from)
+  const bool skip_x = g_.is_2d() && !g_.x().periodic();
+  for (int d = 0; d < 3; ++d) {
+    Field& q = s_.vel(d);
+    const LabelField& md = mask_.at(d);
+    if (d == 0 && skip_x) {
+#pragma omp parallel for collapse(2)
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j)
+          for (int i = 0; i <= last_face(g_, 0); ++i) q(i, j, k) = 0.0;
+      continue;
+    }
+    if (known_.size() != g_.size()) known_ = LabelField(g_, where_of(d), "known", 0);
+    // known: 1 wet or extrapolated in an earlier layer, 2 reached in this layer (its value in
+    // next until the layer ends: each layer sees only the earlier ones), 0 not reached
+    std::uint8_t* known = known_.data();
+    double* next = star_.p.data();  // dead after the correction
+    {
+      const std::uint8_t* m = md.data();
+      const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(known_.size());
+#pragma omp parallel for schedule(static)
+      for (std::ptrdiff_t c = 0; c < n; ++c) known[c] = m[c];
+    }
+    int hi[3] = {nx - 1, ny - 1, nz - 1};
+    hi[d] = last_face(g_, d);
+    const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
+    const Field& Ad = *A[d];
+    // per layer a scan and an apply pass; the last apply pass also clears (with no layer, one
+    // pass only clears)
+    const int layers = opt_.extrapolation_layers, passes = std::max(layers, 1);
+    for (int layer = 0; layer < passes; ++layer) {
+      if (layer < layers) {
+#pragma omp parallel for collapse(2)
+        for (int k = 0; k <= hi[2]; ++k)
+          for (int j = 0; j <= hi[1]; ++j)
+            for (int i = 0; i <= hi[0]; ++i) {
+              const std::size_t f = g_.idx(i, j, k);
+              std::uint8_t kf;
+#pragma omp atomic read
+              kf = known[f];
+              if (kf) continue;
+              const int id[3] = {i, j, k};
+              double s = 0.0;
+              int m = 0;
+              for (int e = 0; e < 3; ++e)
+                for (int o = -1; o <= 1; o += 2) {
+                  const int je = id[e] + o;
+                  if (je < 0 || je > hi[e]) continue;
+                  const std::size_t nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + o * st[e]);
+                  std::uint8_t kn;  // another thread may be marking nb 2 (not known either way)
+#pragma omp atomic read
+                  kn = known[nb];
+                  if (kn == 1) {
+                    s += q[nb];
+                    ++m;
+                  }
+                }
+              if (m > 0) {
+                next[f] = s / m;
+#pragma omp atomic write
+                known[f] = std::uint8_t{2};
+              }
+            }
+      }
+      // end of the layer: the reached faces take their values; after the last one, faces
+      // neither wet nor reached, or closed, get no velocity
+      const bool last = layer + 1 == passes;
+#pragma omp parallel for collapse(2)
+      for (int k = 0; k <= hi[2]; ++k)
+        for (int j = 0; j <= hi[1]; ++j)
+          for (int i = 0; i <= hi[0]; ++i) {
+            const std::size_t f = g_.idx(i, j, k);
+            if (known[f] == 2) {
+              q[f] = next[f];
+              known[f] = 1;
+            }
+            if (last && (!known[f] || !(Ad[f] > 0.0))) q[f] = 0.0;
+          }
+    }
+  }
+}
+
+
+// Faces the body closes (open in the static apertures, closed now) carry the body's velocity
+// v + ω × r at the face centre: the no-slip value of the moving wall for the momentum stencils
+// of the faces beside them, and the velocity a face has when the body uncovers it.
+void FreeSurfaceFlow::set_body_face_velocities() {
+  if (!builder_ || region_.empty()) return;
+  const Apertures& st = builder_->static_apertures();
+  const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
+  const Field* As[3] = {&st.Ax, &st.Ay, &st.Az};
+  const CellRange r = widen(g_, region_, 1);
+  for (int d = 0; d < 3; ++d) {
+    Field& q = s_.vel(d);
+    const Field& Ad = *A[d];
+    const Field& Asd = *As[d];
+    const int lo_d = r.lo[d] - 1, hi_d = std::min(r.hi[d], last_face(g_, d));
+#pragma omp parallel for collapse(2)
+    for (int k = (d == 2 ? lo_d : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
+      for (int j = (d == 1 ? lo_d : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)
+        for (int i = (d == 0 ? lo_d : r.lo[0]); i <= (d == 0 ? hi_d : r.hi[0]); ++i) {
+          const std::size_t f = g_.idx(i, j, k);
+          if (Ad[f] > 0.0 || !(Asd[f] > 0.0)) continue;
+          Vec3 x(g_.x().centre(i), g_.y().centre(j), g_.z().centre(k));
+          const int id[3] = {i, j, k};
+          x[d] = g_.axis(d).face(id[d] + 1);
+          q[f] = body_.point_velocity(x)[d];
+        }
+  }
+}
+
+}  // namespace sl

@@ -1,0 +1,235 @@
+// The hydrodynamic wrench on a moving hull (thesis (2.46)–(2.47)): F = −∫ p n dS and
+// M = −∫ (x − x_G) × p n dS over the wetted hull surface, pressure only (as the thesis; the
+// shear of a 1e-6 m²/s water on a ship-scale hull is orders smaller and not added).
+// The hull surface in each cell is taken from the exact clip of the cell with each body piece
+// (the faces that come from the piece's planes), its wet part cut by the cell's PLIC plane; the
+// pressure on it is a linear reconstruction about the cell centre, p_c + G·(x − x_c), whose
+// gradient G is ρg plus a least-squares fit of the departure from hydrostatics to the pressures
+// of the neighbouring unknowns and the interface values of the cell's Dirichlet faces (the fit
+// reproduces any linear field, so a hull at rest gets ρ g ∇ exactly). Surface cells whose centre
+// is dry take the hydrostatic pressure below their PLIC plane. On each triangle of the wet
+// polygons the edge-midpoint rule integrates p and p (x − x_G) exactly for a linear p.
+#include "solver/surface/free_surface_detail.hpp"
+#include "solver/surface/free_surface_flow.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace sl {
+
+using fs_detail::wrap;
+
+namespace {
+
+// Keep the part of polygon `in` with phi <= 0 (Sutherland–Hodgman against one plane).
+template <class Phi>
+void clip_polygon(const std::vector<Vec3>& in, Phi phi, std::vector<Vec3>& out) {
+  out.clear();
+  const std::size_t n = in.size();
+  for (std::size_t a = 0; a < n; ++a) {
+    const Vec3& p = in[a];
+    const Vec3& q = in[(a + 1) % n];
+    const double fp = phi(p), fq = phi(q);
+    if (fp <= 0.0) out.push_back(p);
+    if ((fp < 0.0 && fq > 0.0) || (fp > 0.0 && fq < 0.0)) out.push_back(p + (fp / (fp - fq)) * (q - p));
+  }
+}
+
+}  // namespace
+
+HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
+  HullWrench out;
+  if (!builder_) return out;
+  phase(FreeSurfacePhase::Wrench);
+  const double tol = vof_.opt.plane_tol, minFb = vof_.opt.min_Fb;
+  const double rho = fluid_.rho;
+  const Vec3 rg = rho * fluid_.g;
+  const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
+  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  const std::size_t n_static = builder_->static_pieces().size();
+  const bool filter = opt_.pressure_filter;
+
+  // filtered pressure of cell c: median of p^{n−1}, p^n, p^{n+1} once two earlier values exist
+  std::unordered_map<std::size_t, std::array<double, 2>> next_hist;
+  auto pressure = [&](std::size_t c, bool filtered) {
+    const double p = s_.p[c];
+    if (!filter) return p;
+    next_hist.try_emplace(c, std::array<double, 2>{0.0, 0.0});
+    if (!filtered) return p;
+    const auto it = p_hist_.find(c);
+    if (it == p_hist_.end()) return p;
+    const double a = it->second[0], b = it->second[1];
+    return std::max(std::min(a, b), std::min(std::max(a, b), p));
+  };
+  auto centre = [&](const std::array<int, 3>& q) {
+    return Vec3(g_.x().centre(q[0]), g_.y().centre(q[1]), g_.z().centre(q[2]));
+  };
+  // linear model of an unknown cell: p_c and gradient G
+  auto fit = [&](const std::array<int, 3>& id, bool filtered, double& pc, Vec3& G) {
+    const std::size_t c = g_.idx(id[0], id[1], id[2]);
+    pc = pressure(c, filtered);
+    const Vec3 xc = centre(id);
+    Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    auto add = [&](const Vec3& d, double r) {
+      const double w = 1.0 / d.squaredNorm();
+      M += w * d * d.transpose();
+      b += w * r * d;
+    };
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          if (di == 0 && dj == 0 && dk == 0) continue;
+          const std::array<int, 3> off{di, dj, dk};
+          std::array<int, 3> q = id, qu = id;
+          bool ok = true;
+          for (std::size_t e = 0; e < 3 && ok; ++e) {
+            if (off[e] != 0 && n[e] == 1) ok = false;
+            qu[e] = id[e] + off[e];
+            q[e] = wrap(qu[e], n[e], per[e]);
+            if (q[e] < 0 || q[e] >= n[e]) ok = false;
+          }
+          if (!ok) continue;
+          const std::size_t nb = g_.idx(q[0], q[1], q[2]);
+          if (!op_.active[nb]) continue;
+          const Vec3 d = centre(qu) - xc;
+          add(d, pressure(nb, filtered) - pc - rg.dot(d));
+        }
+    for (int d = 0; d < 3; ++d) {
+      if (n[static_cast<std::size_t>(d)] == 1) continue;
+      for (int side = 0; side < 2; ++side) {
+        std::array<int, 3> f = id;
+        if (!side) f[static_cast<std::size_t>(d)] -= 1;
+        const double th = dirichlet_theta(d, f[0], f[1], f[2]);
+        if (!(th > 0.0)) continue;
+        Vec3 dv = Vec3::Zero();
+        dv[d] = (side ? 1.0 : -1.0) * th * g_.axis(d).dc(f[static_cast<std::size_t>(d)]);
+        add(dv, interface_pressure(c) - pc - rg.dot(dv));
+      }
+    }
+    const double tr = M.trace();
+    M += (1e-9 * tr + 1e-300) * Eigen::Matrix3d::Identity();  // axes without neighbours: hydrostatic
+    const Eigen::Vector3d dG = M.ldlt().solve(b);
+    G = rg + Vec3(dG[0], dG[1], dG[2]);
+  };
+  // pressure at x in cell id, for a wet point: the cell's model
+  std::vector<std::size_t> merged_sorted;
+  auto merged_target = [&](std::size_t c) -> long {
+    for (std::size_t a = 0; a < merged_.size(); ++a)
+      if (merged_[a] == c) return static_cast<long>(merged_into_[a]);
+    return -1;
+  };
+  const Vec3 up = fluid_.g.norm() > 0.0 ? Vec3(-fluid_.g / fluid_.g.norm()) : Vec3(0.0, 0.0, 1.0);
+  std::vector<Vec3> wet, scratch;
+  for (int pass = 0; pass < (filter ? 2 : 1); ++pass) {
+    const bool filtered = pass == 1;
+    Wrench W;
+    double area = 0.0;
+    for (std::size_t pi = n_static; pi < pieces_now_.size(); ++pi) {
+      const geo::ConvexPiece& piece = pieces_now_[pi];
+      const CellRange r = cells_overlapping(g_, piece.bounds);
+      if (r.empty()) continue;
+      for (int k = r.lo[2]; k <= r.hi[2]; ++k)
+        for (int j = r.lo[1]; j <= r.hi[1]; ++j)
+          for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
+            const std::size_t c = g_.idx(i, j, k);
+            if (ap_.Fb[c] < minFb) continue;
+            const double cc = vof_.c[c];
+            const bool mixed = cc > tol && cc < 1.0 - tol;
+            const bool wet_all = !mixed && (pcell_[c] || cc >= 1.0 - tol);
+            if (!mixed && !wet_all) continue;
+            const geo::Aabb box{Vec3(g_.x().face(i), g_.y().face(j), g_.z().face(k)),
+                                Vec3(g_.x().face(i + 1), g_.y().face(j + 1), g_.z().face(k + 1))};
+            const geo::Polyhedron P = geo::clip_box(box, piece);
+            if (P.empty()) continue;
+            // the pressure model of this cell
+            const std::array<int, 3> id{i, j, k};
+            double pc = interface_pressure(c);
+            Vec3 G = rg, xc = centre(id);
+            bool hydro_plane = false;
+            const long tgt = op_.active[c] ? -1 : merged_target(c);
+            if (op_.active[c]) {
+              fit(id, filtered, pc, G);
+            } else if (tgt >= 0) {
+              const std::array<int, 3> t = g_.ijk(static_cast<std::size_t>(tgt));
+              fit(t, filtered, pc, G);
+              xc = centre(t);
+            } else if (mixed) {
+              hydro_plane = true;
+            } else {
+              continue;  // wet but outside the system (no open face): no pressure to apply
+            }
+            const vof::PlicPlane pl = vof_.plane(i, j, k);
+            const Vec3 lo = box.lo, h = box.hi - box.lo;
+            auto phi = [&](const Vec3& x) {
+              double s = -pl.alpha;
+              for (int e = 0; e < 3; ++e) s += pl.n[static_cast<std::size_t>(e)] * (x[e] - lo[e]) / h[e];
+              return s;
+            };
+            Vec3 Nphys(pl.n[0] / h[0], pl.n[1] / h[1], pl.n[2] / h[2]);
+            const double nup = Nphys.dot(up);
+            auto p_at = [&](const Vec3& x) {
+              if (!hydro_plane) return pc + G.dot(x - xc);
+              const double depth = nup > 0.0 ? -phi(x) / nup : 0.0;  // distance below the plane along up
+              return interface_pressure(c) + rho * fluid_.g.norm() * std::max(depth, 0.0);
+            };
+            for (std::size_t f = 0; f < P.faces.size(); ++f) {
+              const int tag = P.tags[f];
+              if (tag < 0 || tag >= static_cast<int>(piece.planes.size())) continue;  // a face of the cell
+              const std::vector<Vec3>* poly = &P.faces[f];
+              if (mixed) {
+                clip_polygon(P.faces[f], phi, wet);
+                if (wet.size() < 3) continue;
+                poly = &wet;
+              }
+              // hull surface inside the static solid (a hull resting on the sleigh) carries no water
+              Vec3 cen = Vec3::Zero();
+              for (const Vec3& v : *poly) cen += v;
+              cen /= static_cast<double>(poly->size());
+              bool buried = false;
+              for (std::size_t s = 0; s < n_static && !buried; ++s)
+                buried = pieces_now_[s].bounds.contains(cen) && pieces_now_[s].inside(cen);
+              if (buried) continue;
+              const Vec3& v0 = (*poly)[0];
+              for (std::size_t t = 1; t + 1 < poly->size(); ++t) {
+                const Vec3& v1 = (*poly)[t];
+                const Vec3& v2 = (*poly)[t + 1];
+                const Vec3 a = 0.5 * (v1 - v0).cross(v2 - v0);  // area vector, out of the hull
+                const Vec3 m[3] = {0.5 * (v0 + v1), 0.5 * (v1 + v2), 0.5 * (v2 + v0)};
+                double ps = 0.0;
+                Vec3 mom = Vec3::Zero();
+                for (const Vec3& x : m) {
+                  const double p = p_at(x);
+                  ps += p;
+                  mom += p * (x - about);
+                }
+                W.force -= (ps / 3.0) * a;
+                W.torque -= (mom / 3.0).cross(a);
+                area += a.norm();
+              }
+            }
+          }
+    }
+    if (filtered) {
+      out.filtered = W;
+    } else {
+      out.raw = W;
+      out.filtered = W;
+      out.wetted_area = area;
+    }
+  }
+  if (filter) {
+    for (auto& [c, h] : next_hist) {
+      const auto it = p_hist_.find(c);
+      h = {it == p_hist_.end() ? s_.p[c] : it->second[1], s_.p[c]};
+    }
+    p_hist_.swap(next_hist);
+  }
+  st_.wrench = out;
+  return out;
+}
+
+}  // namespace sl

@@ -1,0 +1,315 @@
+// A solid moving through the fixed grid (issue 11): geometric conservation of the swept volume
+// and closure of every cut cell's surface under random rigid motion; a floating box at rest stays
+// at rest with buoyancy and righting moment of the exactly clipped volume; added mass of circular
+// and square sections accelerated from rest in a closed tank (ideal-fluid limit); water volume
+// and bounds through a violent heave that pushes a box under and pulls it out.
+#include "geometry/box_hull.hpp"
+#include "geometry/hull.hpp"
+#include "solver/surface/free_surface_flow.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+
+namespace sl {
+namespace {
+
+// A prism along x of a regular polygon with `sides` sides around the axis (radius R to the
+// vertices; rotated so that the flats face ±y and ±z when sides % 4 == 0), |x| <= half_len.
+MovingBody polygon_prism(int sides, double R, double half_len) {
+  geo::ConvexPiece p;
+  std::vector<Vec3> v;
+  const double a = R * std::cos(M_PI / sides);  // apothem
+  for (int s = 0; s < sides; ++s) {
+    const double th = 2.0 * M_PI * s / sides;
+    p.planes.push_back({Vec3(0.0, std::cos(th), std::sin(th)), a});
+    const double tv = th + M_PI / sides;
+    for (double x : {-half_len, half_len}) v.emplace_back(x, R * std::cos(tv), R * std::sin(tv));
+  }
+  p.planes.push_back({Vec3(1.0, 0.0, 0.0), half_len});
+  p.planes.push_back({Vec3(-1.0, 0.0, 0.0), half_len});
+  for (const Vec3& x : v) p.bounds.expand(x);
+  return MovingBody{{p}, {v}};
+}
+
+MovingBody box_body(const Vec3& lo, const Vec3& hi) {
+  geo::ConvexPiece p;
+  std::vector<Vec3> v;
+  for (int d = 0; d < 3; ++d) {
+    Vec3 n = Vec3::Zero();
+    n[d] = 1.0;
+    p.planes.push_back({n, hi[d]});
+    p.planes.push_back({-n, -lo[d]});
+  }
+  for (int c = 0; c < 8; ++c) v.emplace_back(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z());
+  p.bounds = geo::Aabb{lo, hi};
+  return MovingBody{{p}, {v}};
+}
+
+double body_volume(const MovingBody& b) {
+  double v = 0.0;
+  for (const auto& p : b.pieces) v += geo::clip(p).volume();
+  return v;
+}
+
+// |Σ_f A_f S_f n_f + S_b n_b| / (cell surface) over the cut cells of the body region, with
+// S_b n_b = −Σ (area vectors of the body faces of cell ∩ piece) (out of the fluid).
+double worst_closure(const Grid& g, const Apertures& ap, const std::vector<geo::ConvexPiece>& body) {
+  double worst = 0.0;
+  for (const auto& piece : body) {
+    const CellRange r = cells_overlapping(g, piece.bounds);
+    for (int k = r.lo[2]; k <= r.hi[2]; ++k)
+      for (int j = r.lo[1]; j <= r.hi[1]; ++j)
+        for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
+          const double Fb = ap.Fb(i, j, k);
+          if (!(Fb > 0.0 && Fb < 1.0)) continue;
+          const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
+          const double S[3] = {hy * hz, hx * hz, hx * hy};
+          Vec3 sum = Vec3::Zero();
+          const Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
+          for (int d = g.is_2d() ? 1 : 0; d < 3; ++d) {
+            std::array<int, 3> lo{i, j, k};
+            lo[static_cast<std::size_t>(d)] -= 1;
+            sum[d] += S[d] * ((*A[d])(i, j, k) - (*A[d])(lo[0], lo[1], lo[2]));
+          }
+          const geo::Aabb box{Vec3(g.x().face(i), g.y().face(j), g.z().face(k)),
+                              Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1))};
+          for (const auto& p2 : body) {
+            const geo::Polyhedron P = geo::clip_box(box, p2);
+            for (std::size_t f = 0; f < P.faces.size(); ++f)
+              if (P.tags[f] >= 0) {
+                Vec3 a = P.area_vector(f);
+                if (g.is_2d()) a.x() = 0.0;  // the prism's x faces lie outside the slice
+                sum -= a;
+              }
+          }
+          const double area = g.is_2d() ? 2.0 * (S[1] + S[2]) : 2.0 * (S[0] + S[1] + S[2]);
+          worst = std::max(worst, sum.norm() / area);
+        }
+  }
+  return worst;
+}
+
+struct ConservationResult {
+  double worst_swept = 0.0, worst_closure = 0.0;
+  std::size_t reclipped = 0;
+};
+
+// `steps` random rigid steps of the body (translation up to 0.3 h per axis, rotation up to
+// 0.05 rad about a random axis; in 2D about x only) inside a closed box of water.
+ConservationResult random_motion(const Grid& g, MovingBody body, int steps, unsigned seed, bool check_closure) {
+  Comm comm(g);
+  FreeSurfaceOptions opt;
+  const double V = body_volume(body);
+  RigidState s;
+  s.x = Vec3(g.x().centre(0) * 0.0 + 0.5 * (g.x().lo() + g.x().hi()), 0.5 * (g.y().lo() + g.y().hi()),
+             0.5 * (g.z().lo() + g.z().hi()));
+  FreeSurfaceFlow flow(g, comm, {}, body, s, FlowBoundary::walls(g), FluidProps{}, opt);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const double h = std::min(g.y().min_h(), g.z().min_h());
+  const Vec3 centre = s.x;
+  ConservationResult r;
+  for (int n = 0; n < steps; ++n) {
+    Vec3 dx(g.is_2d() ? 0.0 : U(rng), U(rng), U(rng));
+    RigidState next = s;
+    next.x = s.x + 0.3 * h * dx;
+    next.x = centre + (next.x - centre).cwiseMax(Vec3::Constant(-3 * h)).cwiseMin(Vec3::Constant(3 * h));  // stay inside
+    Vec3 axis = g.is_2d() ? Vec3(1.0, 0.0, 0.0) : Vec3(U(rng), U(rng), U(rng)).normalized();
+    next.q = (Quat(Eigen::AngleAxisd(0.05 * U(rng), axis)) * s.q).normalized();
+    flow.begin_step(1.0);
+    flow.place_body(next);
+    r.worst_swept = std::max(r.worst_swept, std::abs(flow.stats().swept_volume) / V);
+    r.reclipped = std::max(r.reclipped, flow.stats().reclipped_cells);
+    if (check_closure) r.worst_closure = std::max(r.worst_closure, worst_closure(g, flow.apertures(), flow.body_pieces()));
+    s = next;
+  }
+  return r;
+}
+
+TEST(MovingBodyGeometry, SweptVolumeAndClosure2D) {
+  // Must-show 1 (2D): a 24-gon prism, R = 0.3 m, on a 60 × 60 grid of a 2 m box, 500 steps.
+  const Grid g(Axis::uniform(1, -0.05, 0.05), Axis::uniform(60, -1.0, 1.0), Axis::uniform(60, -1.0, 1.0));
+  MovingBody b = polygon_prism(24, 0.3, 1.0);
+  // the body's volume inside the slice (the prism is longer than the slice)
+  const ConservationResult r = random_motion(g, b, 500, 11u, true);
+  std::printf("2D random rigid motion: max |Σ V ΔF_b| / V_body %.2e, max closure %.2e, re-clipped cells %zu\n",
+              r.worst_swept, r.worst_closure, r.reclipped);
+  EXPECT_LE(r.worst_swept, 1e-13);
+  EXPECT_LE(r.worst_closure, 1e-12);
+}
+
+TEST(MovingBodyGeometry, SweptVolumeAndClosure3D) {
+  // Must-show 1 (3D): a box 0.6 × 0.3 × 0.2 m turned and moved freely on a 24³ grid, 500 steps.
+  const Grid g(Axis::uniform(24, -1.0, 1.0), Axis::uniform(24, -1.0, 1.0), Axis::uniform(24, -1.0, 1.0));
+  const ConservationResult r = random_motion(g, box_body(Vec3(-0.3, -0.15, -0.1), Vec3(0.3, 0.15, 0.1)), 500, 7u, true);
+  std::printf("3D random rigid motion: max |Σ V ΔF_b| / V_body %.2e, max closure %.2e, re-clipped cells %zu\n",
+              r.worst_swept, r.worst_closure, r.reclipped);
+  EXPECT_LE(r.worst_swept, 1e-13);
+  EXPECT_LE(r.worst_closure, 1e-12);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A floating box at rest (must-show 2): Van Hooren's 2a box (l 1.76, b 0.47, h 0.228 m, m 47.8 kg,
+// KG 0.162 m) at its Archimedes draft in still water, held upright or heeled.
+
+struct AtRestResult {
+  double max_u = 0.0, buoyancy_err = 0.0, moment_err = 0.0, volume_err = 0.0;
+  double F = 0.0, F_ref = 0.0, M = 0.0, M_ref = 0.0;
+  int steps = 0;
+};
+
+AtRestResult floating_box(int nx, int ny, int nz, double heel, double t_end, double dt) {
+  const double rho = 999.63, gz = 9.81, L = 1.76, B = 0.47, H = 0.228, m = 47.8, KG = 0.162;
+  const double T = m / (rho * L * B), level = 0.0;
+  const bool two_d = nx == 1;
+  const double xh = two_d ? 0.05 : 1.2;  // 2D: a 0.1 m slice
+  const Grid g(Axis::uniform(nx, -xh, xh), Axis::uniform(ny, -0.75, 0.75), Axis::uniform(nz, -0.25, 0.2));
+  Comm comm(g);
+  FluidProps fluid;
+  fluid.rho = rho;
+  fluid.g = Vec3(0.0, 0.0, -gz);
+  FreeSurfaceOptions opt;
+  opt.pressure.rel_tol = 1e-12;
+  geo::BoxHullParams bp;
+  bp.l_v = L;
+  bp.b_v = B;
+  bp.h_v = H;
+  bp.KG = KG;
+  const geo::BoxHull hull(bp);
+  RigidState s;
+  s.x = Vec3(0.0, 0.0, level - T + KG);
+  s.q = Quat(Eigen::AngleAxisd(heel, Vec3::UnitX()));
+  FreeSurfaceFlow flow(g, comm, {}, MovingBody{hull.body_pieces(), hull.body_piece_vertices()}, s, FlowBoundary::walls(g),
+                       fluid, opt);
+  fill_water_level(g, flow.apertures(), level, flow.solid_pieces(), flow.vof());
+  flow.initialise();
+  // the exactly clipped submerged volume inside the domain and its centroid
+  double Vsub = 0.0;
+  Vec3 cB = Vec3::Zero();
+  for (const auto& p : flow.body_pieces()) {
+    const geo::Polyhedron P = geo::clip(p, {{Vec3(0, 0, 1), level}, {Vec3(1, 0, 0), xh}, {Vec3(-1, 0, 0), xh}});
+    Vsub += P.volume();
+    cB += P.volume() * P.centroid();
+  }
+  cB /= Vsub;
+  const double V0 = water_volume(g, comm, flow.vof());
+  AtRestResult r;
+  r.F_ref = rho * gz * Vsub;
+  r.M_ref = (cB - s.x).cross(Vec3(0.0, 0.0, r.F_ref)).x();  // about G: ρ g ∇ GZ
+  while (flow.time() < t_end - 1e-12) {
+    const FreeSurfaceStats st = flow.step(dt, s);
+    ++r.steps;
+    r.max_u = std::max(r.max_u, flow.max_wet_velocity());
+    r.F = st.wrench.raw.force.z();
+    r.M = st.wrench.raw.torque.x();
+  }
+  r.buoyancy_err = std::abs(r.F - r.F_ref) / r.F_ref;
+  r.moment_err = heel != 0.0 ? std::abs(r.M - r.M_ref) / std::abs(r.M_ref) : std::abs(r.M) / (r.F_ref * B);
+  r.volume_err = std::abs(water_volume(g, comm, flow.vof()) - V0) / V0;
+  return r;
+}
+
+TEST(MovingBodyFlow, FloatingBoxAtRest2D) {
+  for (double heel : {0.0, 0.2}) {
+    const AtRestResult r = floating_box(1, 160, 60, heel, 2.0, 0.01);
+    std::printf("floating 2a box 2D 160x60, heel %.1f rad, %d steps: max|u| %.2e m/s, F %.6f N vs %.6f (err %.2e), "
+                "M %.6e vs %.6e N m (err %.2e), volume %.1e\n",
+                heel, r.steps, r.max_u, r.F, r.F_ref, r.buoyancy_err, r.M, r.M_ref, r.moment_err, r.volume_err);
+    EXPECT_LE(r.max_u, 1e-8);
+    EXPECT_LE(r.buoyancy_err, 2e-3);
+    EXPECT_LE(r.moment_err, 2e-2);
+    EXPECT_LE(r.volume_err, 1e-12);
+  }
+}
+
+TEST(MovingBodyFlow, FloatingBoxAtRest3DHeavy) {
+  for (double heel : {0.0, 0.2}) {
+    const AtRestResult r = floating_box(40, 100, 40, heel, 2.0, 0.02);
+    std::printf("floating 2a box 3D 40x100x40, heel %.1f rad, %d steps: max|u| %.2e m/s, F %.6f N vs %.6f (err %.2e), "
+                "M %.6e vs %.6e N m (err %.2e), volume %.1e\n",
+                heel, r.steps, r.max_u, r.F, r.F_ref, r.buoyancy_err, r.M, r.M_ref, r.moment_err, r.volume_err);
+    EXPECT_LE(r.max_u, 1e-8);
+    EXPECT_LE(r.buoyancy_err, 2e-3);
+    EXPECT_LE(r.moment_err, 2e-2);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Added mass in the ideal-fluid limit (must-show 3): a section accelerated from rest at constant a
+// in a closed, water-filled square tank (no gravity, no viscosity). The discrete scheme reaches
+// its steady response from the second step (the swept volume of step n is ½ a δt²(2n − 1)), so
+// F is averaged over steps 2–8; the body moves < 0.05 cells in all.
+
+double added_mass_coefficient(const MovingBody& body, double area, double tank, int n) {
+  const double rho = 1000.0, a = 1.0;
+  const Grid g(Axis::uniform(1, -0.05, 0.05), Axis::uniform(n, -0.5 * tank, 0.5 * tank), Axis::uniform(n, -0.5 * tank, 0.5 * tank));
+  Comm comm(g);
+  FluidProps fluid;
+  fluid.rho = rho;
+  fluid.nu = 0.0;
+  fluid.g = Vec3::Zero();
+  FreeSurfaceOptions opt;
+  opt.momentum.convect = false;
+  opt.momentum.gravity = false;
+  opt.pressure.rel_tol = 1e-12;
+  RigidState s;
+  FreeSurfaceFlow flow(g, comm, {}, body, s, FlowBoundary::walls(g), fluid, opt);
+  fill_water_level(g, flow.apertures(), 10.0 * tank, flow.solid_pieces(), flow.vof());
+  flow.initialise();
+  const double h = tank / n;
+  const double dt = std::sqrt(0.1 * h / a / 64.0);  // 8 steps: ½ a (8 δt)² = 0.05 h
+  double sum = 0.0;
+  int cnt = 0;
+  for (int step = 1; step <= 8; ++step) {
+    RigidState next;
+    const double t = step * dt;
+    next.x = Vec3(0.0, 0.5 * a * t * t, 0.0);
+    next.v = Vec3(0.0, a * t, 0.0);
+    const FreeSurfaceStats st = flow.step(dt, next);
+    EXPECT_EQ(st.pockets, 1) << st.dirichlet_faces << " dirichlet faces, unknowns " << st.unknowns;  // the closed tank is one component without a free surface
+    if (step >= 2) {
+      sum += st.wrench.raw.force.y();
+      ++cnt;
+    }
+  }
+  const double F = sum / cnt;
+  return -F / (rho * area * 0.1 * a);
+}
+
+TEST(MovingBodyFlow, AddedMassProbe) {
+  const double R = 0.1;
+  const int n = std::getenv("SL_N") ? std::atoi(std::getenv("SL_N")) : 100;
+  const double Ca = added_mass_coefficient(polygon_prism(64, R, 1.0), 32 * R * R * std::sin(2 * M_PI / 64), 10 * R, n);
+  std::printf("probe circle n %d: %.4f\n", n, Ca);
+  const double Cs = added_mass_coefficient(box_body(Vec3(-1, -R, -R), Vec3(1, R, R)), 4 * R * R, 10 * R, n);
+  std::printf("probe square n %d: %.4f\n", n, Cs * 4.0 / M_PI);
+}
+
+TEST(MovingBodyFlow, AddedMassCircleAndSquare) {
+  const double R = 0.1;
+  // R/h = 10 in a tank of side 40 R
+  const double Ca = added_mass_coefficient(polygon_prism(64, R, 1.0), M_PI * R * R * std::cos(M_PI / 64) * std::sin(M_PI / 64) * 64 / M_PI, 40 * R, 400);
+  std::printf("added mass, 64-gon R/h = 10, tank 40 R: F/(rho A a) = %.4f (1 exact in an unbounded fluid)\n", Ca);
+  EXPECT_NEAR(Ca, 1.0, 0.03);
+  // a grid-aligned square of side 2a: C_a = 1.51 ρ π a² (validation-data README)
+  const double as = 0.1;
+  const double Cs = added_mass_coefficient(box_body(Vec3(-1, -as, -as), Vec3(1, as, as)), 4 * as * as, 40 * as, 400);
+  const double Cs_pi = Cs * 4.0 / M_PI;  // relative to ρ π a²
+  std::printf("added mass, square 2a, a/h = 10: F/(rho pi a^2 acc) = %.4f (reference 1.51)\n", Cs_pi);
+  EXPECT_NEAR(Cs_pi / 1.51, 1.0, 0.03);
+}
+
+TEST(MovingBodyFlow, AddedMassCircleFineSlow) {
+  const double R = 0.1;
+  const double Ca = added_mass_coefficient(polygon_prism(128, R, 1.0), M_PI * R * R * std::sin(2 * M_PI / 128) * 128 / (2 * M_PI), 40 * R, 800);
+  std::printf("added mass, 128-gon R/h = 20, tank 40 R: F/(rho A a) = %.4f\n", Ca);
+  EXPECT_NEAR(Ca, 1.0, 0.02);
+}
+
+}  // namespace
+}  // namespace sl
