@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 #include <vector>
 
 namespace sl {
@@ -13,10 +14,13 @@ namespace sl {
 namespace {
 
 // Conservative repair of bound violations: the excess (F_s − F_b)·V, or the deficit F_s·V, goes
-// to the nearest cells (breadth-first through open faces, up to kLayers layers) in proportion to
-// their room (F_b − F_s)V or F_s V, so no cell is pushed past a bound. Serial over the (few)
-// violating cells, in index order (deterministic for any thread count).
-constexpr int kLayers = 4;
+// to the nearest cells (breadth-first through open faces, layer by layer until the layers
+// reached have room for it, at most kMaxVisited cells) in proportion to their room (F_b − F_s)V
+// or F_s V, so no cell is pushed past a bound. Under water every neighbour is full, and the
+// excess of a cell a moving hull squeezed must travel to the nearest cells with room, which may
+// be many layers away. Serial over the (few) violating cells, in index order (deterministic for
+// any thread count).
+constexpr std::size_t kMaxVisited = 4096;
 
 void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
@@ -44,6 +48,7 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
       }
   vof.stats.max_violation = vmax;
   std::vector<std::array<int, 3>> front, next, visited;
+  std::unordered_set<std::size_t> visit_mark;
   std::vector<double> room;
   double vres = 0.0;
   for (const auto& sl : slabs)
@@ -54,11 +59,13 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
       if (std::abs(e) <= tol * V) continue;
       ++vof.stats.redistributed_cells;
       // breadth-first collection of cells with room
+      visit_mark.clear();
       visited.assign(1, c0);
       room.assign(1, 0.0);
       front.assign(1, c0);
       double total = 0.0;
-      for (int layer = 0; layer < kLayers && total < std::abs(e) && !front.empty(); ++layer) {
+      visit_mark.insert(g.idx(i, j, k));
+      for (int layer = 0; total < std::abs(e) && !front.empty() && visited.size() < kMaxVisited; ++layer) {
         next.clear();
         for (const auto& c : front)
           for (int d = 0; d < 3; ++d)
@@ -78,7 +85,7 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
               // to its face-neighbours across the closed faces
               const bool covered = ap.Fb(c[0], c[1], c[2]) < minFb;
               if ((!covered && !(A(f[0], f[1], f[2]) > 0.0)) || ap.Fb(q[0], q[1], q[2]) < minFb) continue;
-              if (std::find(visited.begin(), visited.end(), q) != visited.end()) continue;
+              if (!visit_mark.insert(g.idx(q[0], q[1], q[2])).second) continue;
               const double Vq = g.cell_volume(q[0], q[1], q[2]);
               const double Fq = vof.Fs(q[0], q[1], q[2]), Fbq = ap.Fb(q[0], q[1], q[2]);
               const double r = std::max(0.0, e > 0 ? (Fbq - Fq) * Vq : Fq * Vq);

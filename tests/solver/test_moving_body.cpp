@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <omp.h>
 #include <random>
 
 namespace sl {
@@ -309,6 +310,111 @@ TEST(MovingBodyFlow, AddedMassCircleFineSlow) {
   const double Ca = added_mass_coefficient(polygon_prism(128, R, 1.0), M_PI * R * R * std::sin(2 * M_PI / 128) * 128 / (2 * M_PI), 40 * R, 800);
   std::printf("added mass, 128-gon R/h = 20, tank 40 R: F/(rho A a) = %.4f\n", Ca);
   EXPECT_NEAR(Ca, 1.0, 0.02);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Volume through violent motion (must-show 6): a box (beam 0.3 m, height 0.2 m, draft 0.05 m at
+// rest) heaved harmonically with an amplitude equal to its draft, period 1 s, 3 periods: pushed
+// to twice its draft and pulled out until its keel reaches the still level.
+
+struct ViolentResult {
+  double max_dV = 0.0, min_Fs = 0.0, max_excess = 0.0, spike_raw = 0.0, spike_filtered = 0.0;
+  bool finite = true;
+  int steps = 0;
+  double seconds = 0.0;
+  std::array<double, static_cast<std::size_t>(FreeSurfacePhase::Count)> phases{};
+};
+
+// Largest |F_n − M_n| over the force range, M_n the running median of 11 steps.
+double spike_index(const std::vector<double>& F) {
+  if (F.size() < 12) return 0.0;
+  const auto [lo, hi] = std::minmax_element(F.begin(), F.end());
+  const double range = *hi - *lo;
+  double worst = 0.0;
+  for (std::size_t n = 5; n + 5 < F.size(); ++n) {
+    std::vector<double> w(F.begin() + static_cast<std::ptrdiff_t>(n - 5), F.begin() + static_cast<std::ptrdiff_t>(n + 6));
+    std::nth_element(w.begin(), w.begin() + 5, w.end());
+    worst = std::max(worst, std::abs(F[n] - w[5]));
+  }
+  return range > 0.0 ? worst / range : 0.0;
+}
+
+ViolentResult violent_heave(int nx, int ny, int nz, double periods, bool filter) {
+  const double B = 0.3, H = 0.2, T = 0.05, P = 1.0, level = 0.0;
+  const bool two_d = nx == 1;
+  const double xh = two_d ? 0.05 : 0.4;
+  const Grid g(Axis::uniform(nx, -xh, xh), Axis::uniform(ny, -1.0, 1.0), Axis::uniform(nz, -0.5, 0.3));
+  Comm comm(g);
+  FluidProps fluid;
+  FreeSurfaceOptions opt;
+  opt.pressure_filter = filter;
+  const double L = two_d ? 1.0 : 0.4;  // 3D: a box of length 0.4 m in a 0.8 m long tank
+  MovingBody body = box_body(Vec3(-L / 2, -B / 2, -H / 2), Vec3(L / 2, B / 2, H / 2));
+  RigidState s;
+  const double z0 = level - T + H / 2;
+  s.x = Vec3(0.0, 0.0, z0);
+  FreeSurfaceFlow flow(g, comm, {}, body, s, FlowBoundary::walls(g), fluid, opt);
+  fill_water_level(g, flow.apertures(), level, flow.solid_pieces(), flow.vof());
+  flow.initialise();
+  const double V0 = water_volume(g, comm, flow.vof());
+  const double w = 2.0 * M_PI / P;
+  auto state = [&](double t) {
+    RigidState r;
+    r.x = Vec3(0.0, 0.0, z0 - T * std::sin(w * t));  // down first
+    r.v = Vec3(0.0, 0.0, -T * w * std::cos(w * t));
+    return r;
+  };
+  ViolentResult res;
+  std::vector<double> Fraw, Ffilt;
+  double t = 0.0, dt = 1e-3;
+  const double t_end = periods * P;
+  const double t0 = omp_get_wtime();
+  while (t < t_end - 1e-12) {
+    dt = std::min({2e-3, 0.999 * flow.cfl_dt(0.4), flow.body_dt(state(t), 0.5), t_end - t});
+    const FreeSurfaceStats st = flow.step(dt, state(t + dt));
+    t += dt;
+    ++res.steps;
+    const double V = water_volume(g, comm, flow.vof());
+    res.max_dV = std::max(res.max_dV, std::abs(V - V0) / V0);
+    res.min_Fs = std::min(res.min_Fs, st.min_Fs);
+    res.max_excess = std::max(res.max_excess, st.max_excess);
+    res.finite = res.finite && std::isfinite(st.wrench.raw.force.z()) && std::isfinite(flow.max_wet_velocity());
+    if (!res.finite) break;
+    Fraw.push_back(st.wrench.raw.force.z());
+    Ffilt.push_back(st.wrench.filtered.force.z());
+    for (std::size_t q = 0; q < res.phases.size(); ++q) res.phases[q] += st.phase_seconds[q];
+  }
+  res.seconds = omp_get_wtime() - t0;
+  res.spike_raw = spike_index(Fraw);
+  res.spike_filtered = spike_index(Ffilt);
+  return res;
+}
+
+void report(const char* what, const ViolentResult& r) {
+  std::printf("%s: %d steps in %.1f s, max |dV|/V %.2e, min F_s %.2e, max F_s - F_b %.2e, spike index raw %.3f filtered %.3f\n",
+              what, r.steps, r.seconds, r.max_dV, r.min_Fs, r.max_excess, r.spike_raw, r.spike_filtered);
+  std::printf("  phases:");
+  for (std::size_t q = 0; q < r.phases.size(); ++q)
+    std::printf(" %s %.2f", free_surface_phase_name(static_cast<FreeSurfacePhase>(q)), r.phases[q]);
+  std::printf("\n");
+}
+
+TEST(MovingBodyFlow, ViolentHeaveKeepsVolume2D) {
+  const ViolentResult r = violent_heave(1, 100, 40, 3.0, true);
+  report("violent heave 2D 100x40, 3 periods", r);
+  EXPECT_TRUE(r.finite);
+  EXPECT_LE(r.max_dV, 1e-10);
+  EXPECT_GE(r.min_Fs, -1e-12);
+  EXPECT_LE(r.max_excess, 1e-12);
+}
+
+TEST(MovingBodyFlow, ViolentHeaveKeepsVolume3DHeavy) {
+  const ViolentResult r = violent_heave(16, 40, 16, 3.0, true);
+  report("violent heave 3D 16x40x16, 3 periods", r);
+  EXPECT_TRUE(r.finite);
+  EXPECT_LE(r.max_dV, 1e-10);
+  EXPECT_GE(r.min_Fs, -1e-12);
+  EXPECT_LE(r.max_excess, 1e-12);
 }
 
 }  // namespace
