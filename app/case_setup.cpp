@@ -1,12 +1,14 @@
 // Case file → grid, canal (Figure A.2), box hull (Figure A.1), launch parameters (chapter 2,
-// Appendix A) and free-surface flow options (chapter 3).
+// Appendix A), the forced motion, the flow's boundary and free-surface flow options (chapter 3).
 #include "app/case_setup.hpp"
 
+#include "config/forced_table.hpp"
 #include "motion/case_setup.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace sl {
 
@@ -130,7 +132,60 @@ FreeSurfaceOptions make_free_surface_options(const config::Case& c) {
   o.pressure.max_iterations = static_cast<int>(c.i("numerics.pressure_max_iter"));
   o.p0 = c.f("fluid.p0");
   o.sigma = c.f("fluid.sigma");
+  // canal ends: damping zones (absorb.*; x only in 3D, where the grid has an x extent)
+  const std::vector<double>& ax = c.list("absorb.x");
+  const std::vector<double>& ay = c.list("absorb.y");
+  if (c.i("grid.nx") > 1) o.sponge.length[0] = {ax[0], ax[1]};
+  o.sponge.length[1] = {ay[0], ay[1]};
+  o.sponge.rate = c.f("absorb.rate");
+  o.pressure_filter = c.b("numerics.pressure_filter");
+  // (2.49) on the canal's cut walls and the hull, as on the domain sides (make_flow_boundary)
+  const bool free_slip = c.s("canal.walls") == "free_slip";
+  o.momentum.free_slip_solids = free_slip;
+  o.momentum.no_slip_cut_walls = !free_slip;
   return o;
+}
+
+FlowBoundary make_flow_boundary(const config::Case& c, const Grid& g) {
+  FlowBoundary b = FlowBoundary::walls(g);
+  if (c.s("canal.walls") == "free_slip")
+    for (SideBc& side : b.side)
+      if (side.kind != SideKind::Periodic) side.kind = SideKind::FreeSlip;
+  return b;
+}
+
+motion::ForcedMotionSpec make_forced_spec(const config::Case& c) {
+  using Kind = motion::ForcedMotionSpec::Kind;
+  motion::ForcedMotionSpec sp;
+  const std::string& kind = c.s("forced.kind");
+  sp.kind = kind == "constant" ? Kind::Constant : (kind == "table" ? Kind::Table : Kind::Harmonic);
+  auto vec3 = [&](const char* k) {
+    const std::vector<double>& l = c.list(k);
+    return Vec3(l[0], l[1], l[2]);
+  };
+  auto six = [&](const char* k) {
+    const std::vector<double>& l = c.list(k);
+    std::array<double, 6> a{};
+    std::copy(l.begin(), l.end(), a.begin());
+    return a;
+  };
+  sp.velocity = vec3("forced.velocity");
+  sp.omega = vec3("forced.omega");
+  sp.amplitude = six("forced.amplitude");
+  sp.period = six("forced.period");
+  sp.phase = six("forced.phase");
+  sp.ramp = c.f("forced.ramp");
+  if (sp.kind == Kind::Table) {
+    // config/ checked the file and made its path absolute when the case was loaded.
+    config::ForcedTable t = config::read_forced_table(c.s("forced.table"));
+    if (!t.ok()) {
+      const config::TableProblem& p = t.problems.front();
+      throw std::runtime_error("forced.table '" + c.s("forced.table") + "'" +
+                               (p.line > 0 ? ":" + std::to_string(p.line) : std::string()) + ": " + p.message);
+    }
+    sp.table = std::move(t.rows);
+  }
+  return sp;
 }
 
 std::vector<std::string> placement_errors(const config::Case& c) {

@@ -76,4 +76,54 @@ std::vector<io::Column> fluid_columns(std::size_t probes) {
   return c;
 }
 
+std::vector<io::Column> forced_columns(std::size_t probes) {
+  std::vector<io::Column> c = fluid_columns(probes);
+  const std::vector<io::Column> body = {
+      {"x_G", "m", "x of the centre of gravity G (internal frame)"},
+      {"y_G", "m", "y of G (internal frame)"},
+      {"z_G", "m", "z of G (internal frame)"},
+      {"phi", "rad", "heel angle (thesis sign: positive toward the water)"},
+      {"vx", "m/s", "velocity of G along x"},
+      {"vy", "m/s", "velocity of G along y"},
+      {"vz", "m/s", "velocity of G along z"},
+      {"wx", "rad/s", "angular velocity about x"},
+      {"wy", "rad/s", "angular velocity about y"},
+      {"wz", "rad/s", "angular velocity about z"},
+  };
+  c.insert(c.end(), body.begin(), body.end());
+  auto name = [](const char* a, const char* b, const std::string& k) {
+    std::string n(a);
+    n += b;
+    n += '_';
+    n += k;
+    return n;
+  };
+  for (const char* kind : {"raw", "filtered"}) {
+    const std::string k(kind);
+    std::string note = " on the wetted hull (2.46)-(2.47), from the ";
+    note += k == "raw" ? "pressure" : "median-filtered pressure (numerics.pressure_filter; = raw when off)";
+    note += "; in 2D scaled from the grid's slice to the hull length";
+    for (const char* a : {"x", "y", "z"}) {
+      std::string d = "hydrodynamic force along ";
+      d += a;
+      d += note;
+      c.push_back({name("F", a, k), "N", d});
+    }
+    for (const char* a : {"x", "y", "z"}) {
+      std::string d = "hydrodynamic moment about the axis ";
+      d += a;
+      d += " through G";
+      d += note;
+      c.push_back({name("M", a, k), "N m", d});
+    }
+    c.push_back({name("R_y", "", k), "N", "thesis frame: force along y (toward the water)" + note});
+    c.push_back({name("R_z", "", k), "N", "thesis frame: force along z (positive down)" + note});
+    c.push_back({name("M_x_thesis", "", k), "N m", "thesis frame: heeling moment about G (positive toward the water)" + note});
+  }
+  c.push_back({"wetted_area", "m^2", "hull surface in the water"});
+  c.push_back({"reclipped_cells", "1", "cells whose apertures were recomputed around the hull this step"});
+  c.push_back({"pressure_pockets", "1", "components of the pressure cells without a free surface (trapped water, pinned)"});
+  return c;
+}
+
 }  // namespace sl

@@ -12,6 +12,9 @@ namespace sl {
 std::vector<io::Column> launch_columns();
 // The fluid model's time series, with one p_probeK column per probe.
 std::vector<io::Column> fluid_columns(std::size_t probes);
+// The fluid columns, then the forced hull's pose and velocity, and its pressure wrench raw and
+// median-filtered (internal frame, then thesis frame R_y, R_z, M_x).
+std::vector<io::Column> forced_columns(std::size_t probes);
 // Codes and conventions written as attributes of /timeseries and the label fields.
 extern const char* const kPhaseCodes;
 extern const char* const kHeelConvention;

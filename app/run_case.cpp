@@ -38,7 +38,7 @@ int run_case(const config::Case& c, const RunOptions& opt) {
   const int threads = 1;
 #endif
   const std::string& model = c.s("run.model");
-  if (model != "hydrostatic" && model != "fluid") {  // config/ refuses these already
+  if (model != "hydrostatic" && model != "fluid" && model != "forced") {  // config/ refuses these already
     std::cerr << "sidelaunch: run.model = \"" << model << "\" is not available in this version\n";
     return kExitInput;
   }

@@ -3,18 +3,22 @@
 // Every problem becomes a Diagnostic with the key, the file and the line; all are reported together.
 #include "config/case.hpp"
 
+#include "config/forced_table.hpp"
 #include "config/presets.hpp"
 #include "config/resources.hpp"
 
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -230,6 +234,7 @@ struct CaseLoader {
   Case c;
   std::vector<Diagnostic> diags;
   bool builtin_preset = false;  // the text is a built-in preset (load_case), not the user's file
+  std::vector<std::array<double, 7>> forced_rows;  // forced.table, read by forced_checks
 
   void init(const std::string& name, const std::string& file, const std::vector<std::string>& overrides) {
     c.name_ = name;
@@ -651,7 +656,8 @@ struct CaseLoader {
     if (c.s("run.model") == "coupled")
       at(E, file, "run.model",
          "\"coupled\" (the Navier-Stokes fluid driving the hull) is not available in this version; use \"hydrostatic\" "
-         "(the launch model with hydrostatic water forces) or \"fluid\" (the flow solver with the hull fixed)");
+         "(the launch model with hydrostatic water forces), \"fluid\" (the flow solver with the hull fixed) or "
+         "\"forced\" (the flow solver with the hull on a prescribed path)");
     // Keys the chosen model does not read: the user gave them, so say that they do nothing.
     // (A given "coupled" is refused above; its model would read every key.)
     const std::string& model = c.s("run.model");
@@ -659,7 +665,7 @@ struct CaseLoader {
     if (model_mask != kCoupled) {
       // Not for the keys of a built-in preset: it is written for the launch model, and who runs
       // it with --set run.model=fluid cannot remove them.
-      auto user_gave = [&](std::string_view k) { return c.given(k) && !(builtin_preset && c.origin(k).file == file); };
+      auto user_gave = [&](std::string_view k) { return this->user_gave(k, file); };
       for (const auto& d : schema())
         if (user_gave(d.key) && !(d.models & model_mask))
           at(W, file, std::string(d.key), "has no effect with run.model = \"" + model + "\"");
@@ -675,10 +681,11 @@ struct CaseLoader {
           at(W, file, "output.fields",
              flow + (n > 1 ? " have" : " has") + " no effect with run.model = \"hydrostatic\" (it writes F_b and labels only)");
       }
-      if (model_mask == kFluid && user_gave("numerics.blend") && c.s("numerics.convection") != "blend")
+      if ((model_mask & (kFluid | kForced)) && user_gave("numerics.blend") && c.s("numerics.convection") != "blend")
         at(W, file, "numerics.blend",
            "has no effect with numerics.convection = \"" + c.s("numerics.convection") + "\" (only \"blend\" uses it)");
     }
+    if (model == "forced") forced_checks(file);
     if (F("initial.Z0") < F("vessel.KG"))
       at2(E, file, "initial.Z0", "vessel.KG",
           "G starts Z0 = " + v(F("initial.Z0")) + " m above the slope, less than its height above the keel (vessel.KG = " +
@@ -911,6 +918,252 @@ struct CaseLoader {
     if (F("output.interval") > F("run.t_end"))
       at2(W, file, "output.interval", "run.t_end", "the output interval is longer than the run: only the initial state is written");
     if (c.strings("output.fields").empty()) at(W, file, "output.fields", "no fields are written");
+    if (model_bit(model) & (kFluid | kForced)) absorb_checks(file);
+    if (model == "forced") forced_path_checks(file);
+  }
+
+  // Given by the user: in the file or by --set, and not a key of the built-in preset being run
+  // (written for the launch model: who runs it with --set run.model=fluid cannot remove them).
+  bool user_gave(std::string_view k, const std::string& file) const {
+    return c.given(k) && !(builtin_preset && c.origin(k).file == file);
+  }
+
+  static std::string num(double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", x);
+    return b;
+  }
+
+  // run.model = "forced": keys of the kinds not chosen, a motion that does not move, the table
+  // file (read and checked here, its path made absolute so that the resolved case reads it from
+  // anywhere), and whole periods for the added-mass and damping fit of a harmonic motion.
+  void forced_checks(const std::string& file) {
+    using L = Diagnostic::Level;
+    const auto E = L::Error, W = L::Warning;
+    const std::string& kind = c.s("forced.kind");
+    const std::pair<const char*, const char*> kind_of[] = {
+        {"forced.velocity", "constant"}, {"forced.omega", "constant"}, {"forced.amplitude", "harmonic"},
+        {"forced.period", "harmonic"},   {"forced.phase", "harmonic"}, {"forced.fit_skip", "harmonic"},
+        {"forced.table", "table"},
+    };
+    for (const auto& [k, used_by] : kind_of)
+      if (user_gave(k, file) && kind != used_by)
+        at(W, file, k, "has no effect with forced.kind = \"" + kind + "\" (only \"" + used_by + "\" uses it)");
+    auto all_zero = [](const std::vector<double>& v) {
+      return std::all_of(v.begin(), v.end(), [](double x) { return x == 0.0; });
+    };
+    const char* dof[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+    if (kind == "constant" && all_zero(c.list("forced.velocity")) && all_zero(c.list("forced.omega")))
+      at2(W, file, "forced.velocity", "forced.omega", "forced.velocity and forced.omega are zero: the hull does not move");
+    if (kind == "harmonic") {
+      const auto& a = c.list("forced.amplitude");
+      const auto& T = c.list("forced.period");
+      if (all_zero(a)) at(W, file, "forced.amplitude", "is zero in every degree of freedom: the hull does not move");
+      // The fit (motion/harmonic_fit.hpp) needs a whole period after the skipped ones, and the
+      // skipped ones should cover the ramp.
+      const double skip = c.f("forced.fit_skip"), ramp = c.f("forced.ramp"), t_end = c.f("run.t_end");
+      std::string short_run, in_ramp;
+      for (int i = 0; i < 6; ++i) {
+        if (a[static_cast<std::size_t>(i)] == 0.0) continue;
+        const double Ti = T[static_cast<std::size_t>(i)];
+        if (t_end < (skip + 1.0) * Ti * (1.0 - 1e-12))
+          short_run += (short_run.empty() ? "" : ", ") + std::string(dof[i]) + " (T = " + num(Ti) + " s)";
+        if (skip * Ti < ramp) in_ramp += (in_ramp.empty() ? "" : ", ") + std::string(dof[i]) + " from t = " + num(skip * Ti) + " s";
+      }
+      if (!short_run.empty())
+        at2(W, file, "run.t_end", "forced.period",
+            "run.t_end = " + num(t_end) + " s leaves no whole period after the forced.fit_skip = " + num(skip) +
+                " skipped periods for " + short_run + ": no added mass and damping are fitted for it");
+      if (!in_ramp.empty())
+        at2(W, file, "forced.fit_skip", "forced.ramp",
+            "the added-mass and damping fit starts inside the ramp (forced.ramp = " + num(ramp) + " s) for " + in_ramp +
+                ": the fitted force includes the start");
+    }
+    if (kind != "table") return;
+    const std::string& written = c.s("forced.table");
+    if (written.empty()) {
+      at2(E, file, "forced.table", "forced.kind",
+          "forced.kind = \"table\" needs forced.table, the path of a CSV file with the columns t, x, y, z, roll, pitch, "
+          "yaw");
+      return;
+    }
+    // A relative path is relative to the folder of the case file that gives it (to the working
+    // directory for --set).
+    namespace fs = std::filesystem;
+    const Origin o = c.origin("forced.table");
+    std::string path = written;
+    if (written.find('\0') == std::string::npos && fs::path(written).is_relative()) {
+      const fs::path base = o.kind == Origin::Kind::File && !builtin_preset ? fs::path(o.file).parent_path() : fs::path();
+      std::error_code ec;
+      const fs::path abs = fs::absolute(base / written, ec);
+      if (!ec) path = abs.lexically_normal().string();
+    }
+    const ForcedTable t = read_forced_table(path);
+    for (const TableProblem& p : t.problems) {
+      if (p.line == 0)
+        at(E, file, "forced.table", "'" + written + "'" + (path != written ? " (" + path + ")" : std::string()) + ": " + p.message);
+      else
+        add(E, path, p.line, 0, "forced.table", p.message);
+    }
+    if (!t.ok()) return;
+    forced_rows = t.rows;
+    c.set("forced.table", path, o);
+    const double t_last = t.rows.back()[0];
+    if (t_last < c.f("run.t_end"))
+      at(W, file, "forced.table",
+         "the table ends at t = " + num(t_last) + " s, before run.t_end = " + num(c.f("run.t_end")) +
+             " s: the hull then holds the last row's pose (its velocity drops to 0)");
+  }
+
+  // The path of a forced motion (after the domain checks): G stays inside the domain, and the
+  // hull, moving at most half a cell per time step, does not need more than kMaxSteps steps.
+  // Bounds from the motion's parameters: the displacement of G (harmonic ±a, constant v t up to
+  // run.t_end, the table's range), its speed and the rotation rate (the ramp's factor up to
+  // max(ṙ t + r) = 2.875 and max ṙ = 1.875/ramp included), the rim speed at half the hull's
+  // diagonal; G starts at x = 0, y = initial.Y0, z ≈ canal.h_lk + initial.Z0 (upright at the edge).
+  void forced_path_checks(const std::string& file) {
+    const std::string& kind = c.s("forced.kind");
+    const double t_end = c.f("run.t_end"), ramp = c.f("forced.ramp");
+    // The errors go to the motion's key the user gave.
+    const char* key = kind == "constant" ? "forced.velocity" : (kind == "table" ? "forced.table" : "forced.amplitude");
+    const char* key2 = kind == "constant" ? "forced.omega" : (kind == "table" ? "forced.table" : "forced.period");
+    std::array<double, 3> d_lo{}, d_hi{};
+    double speed = 0.0, spin = 0.0;
+    if (kind == "harmonic") {
+      const auto& a = c.list("forced.amplitude");
+      const auto& T = c.list("forced.period");
+      double v2 = 0.0;
+      for (std::size_t i = 0; i < 6; ++i) {
+        const double rate = std::abs(a[i]) * (2.0 * std::numbers::pi / T[i] + (ramp > 0.0 ? 1.875 / ramp : 0.0));
+        if (i < 3) {
+          d_lo[i] = -std::abs(a[i]);
+          d_hi[i] = std::abs(a[i]);
+          v2 += rate * rate;
+        } else {
+          spin += rate;
+        }
+      }
+      speed = std::sqrt(v2);
+    } else if (kind == "constant") {
+      const auto& vel = c.list("forced.velocity");
+      const auto& om = c.list("forced.omega");
+      const double factor = ramp > 0.0 ? 2.875 : 1.0;
+      for (std::size_t i = 0; i < 3; ++i) {
+        d_lo[i] = std::min(0.0, vel[i] * t_end);
+        d_hi[i] = std::max(0.0, vel[i] * t_end);
+      }
+      speed = factor * std::hypot(vel[0], vel[1], vel[2]);
+      spin = factor * std::hypot(om[0], om[1], om[2]);
+    } else {
+      if (forced_rows.empty()) return;  // refused already
+      for (std::size_t i = 0; i < 3; ++i) d_lo[i] = d_hi[i] = forced_rows.front()[i + 1];
+      for (std::size_t r = 0; r < forced_rows.size(); ++r) {
+        for (std::size_t i = 0; i < 3; ++i) {
+          d_lo[i] = std::min(d_lo[i], forced_rows[r][i + 1]);
+          d_hi[i] = std::max(d_hi[i], forced_rows[r][i + 1]);
+        }
+        if (r == 0) continue;
+        // The spline's slope may exceed the chords' by about half (overshoot between rows).
+        const double dt = forced_rows[r][0] - forced_rows[r - 1][0];
+        double v2 = 0.0, w = 0.0;
+        for (std::size_t i = 1; i <= 6; ++i) {
+          const double rate = 1.5 * std::abs(forced_rows[r][i] - forced_rows[r - 1][i]) / dt;
+          if (i <= 3) v2 += rate * rate;
+          else w += rate;
+        }
+        speed = std::max(speed, std::sqrt(v2));
+        spin = std::max(spin, w);
+      }
+      if (ramp > 0.0) {
+        double d_max = 0.0, a_max = 0.0;
+        for (const auto& row : forced_rows) {
+          d_max = std::max(d_max, std::hypot(row[1], row[2], row[3]));
+          a_max = std::max(a_max, std::abs(row[4]) + std::abs(row[5]) + std::abs(row[6]));
+        }
+        speed += 1.875 / ramp * d_max;
+        spin += 1.875 / ramp * a_max;
+      }
+    }
+    const char* lo[3] = {"grid.x_lo", "grid.y_lo", "grid.z_lo"};
+    const char* hi[3] = {"grid.x_hi", "grid.y_hi", "grid.z_hi"};
+    const char* axis[3] = {"x", "y", "z"};
+    const double g0[3] = {0.0, c.f("initial.Y0"), c.f("canal.h_lk") + c.f("initial.Z0")};
+    for (int d = c.is_2d() ? 1 : 0; d < 3; ++d) {
+      const auto k = static_cast<std::size_t>(d);
+      const double from = g0[d] + d_lo[k], to = g0[d] + d_hi[k];
+      if (from < c.f(lo[d]) || to > c.f(hi[d]))
+        at2(Diagnostic::Level::Error, file, key, key2,
+            std::string("moves G out of the domain along ") + axis[d] + ": from about " + num(g0[d]) + " m to " + num(from) +
+               ".." + num(to) + " m (the domain spans " + lo[d] + ".." + hi[d] + " = " + num(c.f(lo[d])) + ".." +
+               num(c.f(hi[d])) + " m)");
+    }
+    const double l = c.is_2d() ? 0.0 : c.f("vessel.l_v");
+    const double rim = 0.5 * std::sqrt(l * l + c.f("vessel.b_v") * c.f("vessel.b_v") + c.f("vessel.h_v") * c.f("vessel.h_v"));
+    double h = std::numeric_limits<double>::infinity();
+    const char* n[3] = {"grid.nx", "grid.ny", "grid.nz"};
+    for (int d = c.is_2d() ? 1 : 0; d < 3; ++d)
+      h = std::min(h, (c.f(hi[d]) - c.f(lo[d])) / static_cast<double>(c.i(n[d])));
+    const double fastest = speed + spin * rim, steps = fastest * t_end / (0.5 * h);
+    if (steps > kMaxSteps)
+      at2(Diagnostic::Level::Error, file, key, key2,
+          "moves the hull at up to about " + num(fastest) + " m/s: at half a cell (" + num(0.5 * h) +
+             " m) per time step, the run would take at least " + num(steps) + " time steps; at most " + num(kMaxSteps));
+  }
+
+  // Absorbing zones (fluid and forced models): along x only in 3D, together shorter than the
+  // domain along their axis, clear of the hull at its start.
+  void absorb_checks(const std::string& file) {
+    using L = Diagnostic::Level;
+    const auto E = L::Error, W = L::Warning;
+    const auto& ax = c.list("absorb.x");
+    const auto& ay = c.list("absorb.y");
+    const bool zones_x = !c.is_2d() && (ax[0] > 0.0 || ax[1] > 0.0), zones_y = ay[0] > 0.0 || ay[1] > 0.0;
+    if (c.is_2d() && (ax[0] > 0.0 || ax[1] > 0.0))
+      at(W, file, "absorb.x", "has no effect in a 2D run (grid.nx = 1): the x ends are the faces of its one-cell slab");
+    if (c.given("absorb.rate") && !zones_x && !zones_y)
+      at(W, file, "absorb.rate", "has no effect: there is no absorbing zone (absorb.x and absorb.y are 0)");
+    if (c.s("run.model") == "forced" && c.s("forced.start") == "floating" &&
+        (c.f("forced.y0") - 0.5 * c.f("vessel.b_v") < 0.0 || c.f("forced.y0") + 0.5 * c.f("vessel.b_v") > c.f("canal.b_c")))
+      at2(Diagnostic::Level::Error, file, "forced.y0", "canal.b_c",
+          "the floating hull (beam vessel.b_v = " + num(c.f("vessel.b_v")) + " m) at y = forced.y0 = " + num(c.f("forced.y0")) +
+              " m does not fit between the quay edge (y = 0) and the far side of the canal (canal.b_c = " + num(c.f("canal.b_c")) + " m)");
+    // The hull's start extent along the axis (upright; a heel widens it a little).
+    const bool floating = c.s("run.model") == "forced" && c.s("forced.start") == "floating";
+    const double x_mid = floating ? 0.0 : -c.f("vessel.IG"), y_mid = floating ? c.f("forced.y0") : c.f("initial.Y0");
+    struct Axis {
+      const char* key;
+      const char* name;
+      const char* lo;
+      const char* hi;
+      bool zones;
+      double hull_lo, hull_hi;
+    };
+    const Axis axes[2] = {
+        {"absorb.x", "x", "grid.x_lo", "grid.x_hi", zones_x, x_mid - 0.5 * c.f("vessel.l_v"), x_mid + 0.5 * c.f("vessel.l_v")},
+        {"absorb.y", "y", "grid.y_lo", "grid.y_hi", zones_y, y_mid - 0.5 * c.f("vessel.b_v"), y_mid + 0.5 * c.f("vessel.b_v")},
+    };
+    for (const Axis& a : axes) {
+      if (!a.zones) continue;
+      const auto& z = c.list(a.key);
+      const double lo = c.f(a.lo), hi = c.f(a.hi), length = hi - lo;
+      if (z[0] + z[1] >= length) {
+        at(E, file, a.key,
+           std::string("the absorbing zones (") + a.key + " = [" + num(z[0]) + ", " + num(z[1]) + "] m) are together " +
+               "as long as the domain along " + a.name + " or longer (" + a.hi + " - " + a.lo + " = " + num(length) +
+               " m): they must leave some of it undamped");
+        continue;
+      }
+      if (z[0] > 0.0 && lo + z[0] > a.hull_lo)
+        at(W, file, a.key,
+           std::string("the absorbing zone at the low ") + a.name + " end (" + a.name + " < " + num(lo + z[0]) +
+               " m) reaches the vessel at its start position (" + a.name + " = " + num(a.hull_lo) + ".." + num(a.hull_hi) +
+               " m): it damps the flow around the hull");
+      if (z[1] > 0.0 && hi - z[1] < a.hull_hi)
+        at(W, file, a.key,
+           std::string("the absorbing zone at the high ") + a.name + " end (" + a.name + " > " + num(hi - z[1]) +
+               " m) reaches the vessel at its start position (" + a.name + " = " + num(a.hull_lo) + ".." + num(a.hull_hi) +
+               " m): it damps the flow around the hull");
+    }
   }
 };
 

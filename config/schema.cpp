@@ -69,6 +69,7 @@ Value derive_heel_limit(const Case& c) {
   if (!(freeboard > 0.0)) return kMinHeelLimit;
   return std::max(kMinHeelLimit, std::atan2(freeboard, 0.5 * c.f("vessel.b_v")));
 }
+Value derive_forced_y0(const Case& c) { return 0.5 * c.f("canal.b_c"); }
 Value derive_x_lo(const Case& c) { return c.i("grid.nx") == 1 ? -0.5 : -0.5 * c.f("canal.l_c"); }
 Value derive_x_hi(const Case& c) { return c.i("grid.nx") == 1 ? 0.5 : 0.5 * c.f("canal.l_c"); }
 Value derive_y_lo(const Case& c) {
@@ -80,6 +81,14 @@ Value derive_z_hi(const Case& c) {
   // Top of the upright hull at its start position plus a quarter of its height.
   const double keel = c.f("canal.h_lk") + c.f("initial.Z0") - c.f("vessel.KG");
   return keel + 1.25 * c.f("vessel.h_v");
+}
+// The damping rate of the absorbing zones: 1.5 times the frequency scale sqrt(g/h_w) of the
+// canal, the rate that reflected least of waves with kh <= 1 from a zone a wavelength long
+// (3 %; 0.4 % from two wavelengths; tests/solver/test_sponge.cpp). Without gravity (fluid.g = 0) there are no gravity waves; standard gravity
+// keeps the rate positive.
+Value derive_absorb_rate(const Case& c) {
+  const double g = c.f("fluid.g") > 0.0 ? c.f("fluid.g") : 9.81;
+  return 1.5 * std::sqrt(g / c.f("canal.h_w"));
 }
 
 std::vector<KeyDecl> build() {
@@ -103,9 +112,10 @@ std::vector<KeyDecl> build() {
   };
   // clang-format off
   // [run]
-  add("run.model", T::Enum, "", std::string("hydrostatic"), any(), {"hydrostatic", "fluid", "coupled"},
+  add("run.model", T::Enum, "", std::string("hydrostatic"), any(), {"hydrostatic", "fluid", "forced", "coupled"},
        "hydrostatic: launch model with hydrostatic water forces only; fluid: flow solver only (canal water, "
-       "hull fixed at its start pose); coupled: both (not available yet)");
+       "hull fixed at its start pose); forced: flow solver with the hull moving on a prescribed path from its start "
+       "pose ([forced]); coupled: both (not available yet)");
   add("run.damping", T::FloatList, "N s/m, N m s", std::vector<double>{0.0, 20.0, 20.0, 2.0, 0.0, 2.0}, nonneg(), {},
        "hydrostatic model: linear damping of (v_x, v_y, v_z, omega_x, omega_y, omega_z), a stand-in for wave radiation",
        nullptr, {}, 6);
@@ -157,11 +167,46 @@ std::vector<KeyDecl> build() {
   add("canal.h_rk", T::Float, "m", 0.0, nonneg(), {}, "height of the right slope");
   add("canal.b_rkt", T::Float, "m", 0.0, nonneg(), {}, "width of the talus of the right slope");
   add("canal.h_rkt", T::Float, "m", 0.0, nonneg(), {}, "height of the talus of the right slope");
+  add("canal.walls", T::Enum, "", std::string("no_slip"), any(), {"no_slip", "free_slip"},
+       "condition on the canal walls, quays and the domain sides (thesis 2.49): no_slip (u = 0) or free_slip "
+       "(no flow through, no shear)");
   // [initial]
   add("initial.Y0", T::Float, "m", 0.0, any(), {}, "initial y of G from the left quay edge (+ toward the water)");
   add("initial.Z0", T::Float, "m", 0.0, positive(), {}, "initial height of G above the slope",
        derive_z0, "vessel.KG + sleigh.h_s");
   add("initial.beta", T::Float, "rad", 0.0, open(-kPi / 2.0, kPi / 2.0), {}, "initial heel angle of the vessel on the sleigh");
+  // [forced] (run.model = "forced"; motion/forced_motion.hpp): displacements d(t) from the start pose
+  add("forced.start", T::Enum, "", std::string("floating"), any(), {"floating", "slipway"},
+       "start pose: floating = G at forced.y0 (x = 0), upright, at the Archimedes draft of vessel.m in still water "
+       "(the forced-oscillation test); slipway = the launch's start pose on the sleigh (initial.*)");
+  add("forced.y0", T::Float, "m", 0.0, any(), {}, "forced.start = \"floating\": y of G (internal frame, from the left quay edge toward the water)",
+       derive_forced_y0, "canal.b_c / 2");
+  add("forced.kind", T::Enum, "", std::string("harmonic"), any(), {"harmonic", "constant", "table"},
+       "harmonic: a_i sin(2 pi t/T_i + phi_i) per degree of freedom (forced.amplitude, period, phase); constant: "
+       "constant velocity and angular velocity (forced.velocity, omega); table: interpolated from a CSV file (forced.table)");
+  add("forced.velocity", T::FloatList, "m/s", std::vector<double>{0.0, 0.0, 0.0}, any(), {},
+       "kind = \"constant\": velocity of G (x, y, z), internal frame", nullptr, {}, 3);
+  add("forced.omega", T::FloatList, "rad/s", std::vector<double>{0.0, 0.0, 0.0}, any(), {},
+       "kind = \"constant\": angular velocity (about x, y, z through G), internal frame: a rotation about a fixed axis",
+       nullptr, {}, 3);
+  add("forced.amplitude", T::FloatList, "m, rad", std::vector<double>(6, 0.0), any(), {},
+       "kind = \"harmonic\": amplitudes a_i of (x, y, z, roll, pitch, yaw); the angles about the internal x, y, z "
+       "axes through G, rotation Rz(yaw) Ry(pitch) Rx(roll) applied to the start pose",
+       nullptr, {}, 6);
+  add("forced.period", T::FloatList, "s", std::vector<double>(6, 1.0), positive(), {},
+       "kind = \"harmonic\": periods T_i of (x, y, z, roll, pitch, yaw)", nullptr, {}, 6);
+  add("forced.phase", T::FloatList, "rad", std::vector<double>(6, 0.0), any(), {},
+       "kind = \"harmonic\": phases phi_i of (x, y, z, roll, pitch, yaw)", nullptr, {}, 6);
+  add("forced.table", T::String, "", std::string(""), any(), {},
+       "kind = \"table\": CSV file (a relative path from the case file's folder) with a header line and the columns "
+       "t, x, y, z, roll, pitch, yaw (s, m, rad): displacements from the start pose, t from 0 strictly increasing; "
+       "a C2 spline between the rows, the last row held after the table ends");
+  add("forced.ramp", T::Float, "s", 0.0, nonneg(), {},
+       "smooth start: the displacement is multiplied by r = s^3 (10 - 15 s + 6 s^2), s = t/ramp, up to t = ramp "
+       "(0: none)");
+  add("forced.fit_skip", T::Float, "1", 2.0, nonneg(), {},
+       "kind = \"harmonic\": whole periods skipped (the transient) before the added-mass and damping fit over the "
+       "whole periods that follow");
   // [wind] (2.53-2.62)
   add("wind.speed", T::Float, "m/s", 0.0, nonneg(), {}, "wind speed V_B (0 = no wind)");
   add("wind.gamma_a", T::Float, "rad", -kPi / 2.0, closed(-kPi, kPi), {},
@@ -195,6 +240,14 @@ std::vector<KeyDecl> build() {
   add("grid.stretch_x", T::Float, "1", 1.0, closed(0.5, 2.0), {}, "cell growth ratio from x_lo to x_hi (1: uniform)");
   add("grid.stretch_y", T::Float, "1", 1.0, closed(0.5, 2.0), {}, "cell growth ratio from y_lo to y_hi (1: uniform)");
   add("grid.stretch_z", T::Float, "1", 1.0, closed(0.5, 2.0), {}, "cell growth ratio from z_lo to z_hi (1: uniform)");
+  // [absorb] (damping zones at the domain's ends toward still water at the still level, issue 11)
+  add("absorb.x", T::FloatList, "m", std::vector<double>{0.0, 0.0}, nonneg(), {},
+       "lengths of the absorbing (damping) zones at the low and high x ends of the domain (3D only; 0: none)", nullptr,
+       {}, 2);
+  add("absorb.y", T::FloatList, "m", std::vector<double>{0.0, 0.0}, nonneg(), {},
+       "lengths of the absorbing (damping) zones at the low and high y ends of the domain (0: none)", nullptr, {}, 2);
+  add("absorb.rate", T::Float, "1/s", 0.0, positive(), {}, "damping rate at the outer edge of an absorbing zone",
+       derive_absorb_rate, "1.5 sqrt(fluid.g / canal.h_w) (standard gravity if fluid.g = 0)");
   // [water]
   add("water.fill_canal", T::Bool, "", true, any(), {}, "fill the canal with still water of depth canal.h_w");
   add("water.boxes", T::VecList, "m", std::vector<std::vector<double>>{}, any(), {},
@@ -216,7 +269,10 @@ std::vector<KeyDecl> build() {
   add("numerics.pressure_tol", T::Float, "1", 1.0e-10, open(0.0, 1.0), {},
        "relative residual tolerance of the pressure solver (1e-10 keeps F_s within [0, F_b] to 1e-12)");
   add("numerics.pressure_max_iter", T::Int, "1", std::int64_t{2000}, closed(1, 1e9), {}, "iteration limit of the pressure solver");
-  // numerics.pressure_filter, coupling, omega, coupling_tol, coupling_max_iter: reserved_keys().
+  add("numerics.pressure_filter", T::Bool, "", false, any(), {},
+       "median of p^{n-1}, p^n, p^{n+1} on the hull pressure (thesis 3.2.3); the raw and the filtered wrench are both "
+       "recorded");
+  // numerics.coupling, omega, coupling_tol, coupling_max_iter: reserved_keys().
   add("numerics.rk_tol", T::Float, "1", 1.0e-8, Range{1e-12, 1.0, false, true}, {},
        "error tolerance of the Cash-Karp step doubling (3.1.1); from 1e-12 (round-off of the state makes smaller ones unreachable)");
   // [output]
@@ -230,19 +286,23 @@ std::vector<KeyDecl> build() {
   // The models each key acts in; every key not listed acts in all of them. Read off the code:
   // app/run_hydrostatic.cpp and make_launch_params/make_hydrostatic_params (the launch model:
   // body mass and inertia, sleigh, wind, damping, Cash-Karp tolerance, the geometry on the grid
-  // for its F_b/labels output); app/run_fluid.cpp, make_fluid and make_free_surface_options (the
-  // flow: it holds the hull at the start pose of Launch::initial_state, which reads vessel.KG,
-  // sleigh.alpha, initial.beta/Y0 and Z0 - KG only, not the mass, the inertia, sleigh.b_s, V,
-  // mode or mu_M). The coupled model will use them all.
-  constexpr std::uint8_t H = kHydrostatic | kCoupled, F = kFluid | kCoupled;
+  // for its F_b/labels output); app/run_fluid.cpp, make_fluid, make_free_surface_options and
+  // make_flow_boundary (the flow: it holds the hull at the start pose of Launch::initial_state,
+  // which reads vessel.KG, sleigh.alpha, initial.beta/Y0 and Z0 - KG only, not the mass, the
+  // inertia, sleigh.b_s, V, mode or mu_M). The forced model is the flow with the hull moved from
+  // its start pose (make_forced_spec): every key of the flow, [forced], the hull pressure filter
+  // and vessel.m (the floating start's Archimedes draft). The coupled model will use them all but [forced]. A later entry overrides an earlier.
+  constexpr std::uint8_t H = kHydrostatic | kCoupled, F = kFluid | kForced | kCoupled;
   const std::pair<std::string_view, std::uint8_t> only[] = {
-      {"run.damping", H},       {"run.heel_limit", H},     {"vessel.m", H},
+      {"run.damping", H},       {"run.heel_limit", H},     {"vessel.m", H | kForced},
       {"vessel.i_x", H},        {"vessel.i_y", H},         {"vessel.i_z", H},
       {"sleigh.b_s", H},        {"sleigh.V", H},           {"sleigh.mode", H},
       {"sleigh.mu_M", H},       {"wind.", H},              {"numerics.rk_tol", H},
       {"fluid.nu", F},          {"fluid.p0", F},           {"fluid.sigma", F},
       {"water.", F},            {"probes.", F},            {"numerics.cfl", F},
       {"numerics.convection", F}, {"numerics.blend", F},   {"numerics.pressure_", F},
+      {"canal.walls", F},       {"absorb.", F},            {"forced.", kForced},
+      {"numerics.pressure_filter", kForced | kCoupled},
   };
   for (auto& d : s)
     for (const auto& [k, m] : only)
@@ -298,16 +358,18 @@ const std::vector<std::pair<std::string_view, std::string_view>>& key_aliases() 
 std::uint8_t model_bit(std::string_view model) {
   if (model == "hydrostatic") return kHydrostatic;
   if (model == "fluid") return kFluid;
+  if (model == "forced") return kForced;
   if (model == "coupled") return kCoupled;
   return 0;
 }
 
 const std::vector<ReservedKey>& reserved_keys() {
-  // The coupled model's keys (velocity coupling (3.7) and the hull pressure filter 3.2.3): no
-  // model of this version reads them, so a given one would silently do nothing.
+  // The coupled model's keys (the velocity coupling (3.7)): no model of this version reads
+  // them, so a given one would silently do nothing.
   static const std::vector<ReservedKey> r = {
-      {"numerics.pressure_filter", "coupled"}, {"numerics.coupling", "coupled"},
-      {"numerics.omega", "coupled"},           {"numerics.coupling_tol", "coupled"},
+      {"numerics.coupling", "coupled"},
+      {"numerics.omega", "coupled"},
+      {"numerics.coupling_tol", "coupled"},
       {"numerics.coupling_max_iter", "coupled"},
   };
   return r;
@@ -409,10 +471,11 @@ std::string schema_reference() {
       o << "  choices:";
       for (auto c : d.choices) o << " " << c;
     }
-    if ((d.models & (kHydrostatic | kFluid)) != (kHydrostatic | kFluid)) {  // the coupled model reads every key
+    if ((d.models & kRunnableModels) != kRunnableModels) {  // the models this version runs
       o << "  only with run.model =";
       if (d.models & kHydrostatic) o << " \"hydrostatic\"";
       if (d.models & kFluid) o << " \"fluid\"";
+      if (d.models & kForced) o << " \"forced\"";
     }
     o << "\n      " << d.help << "\n";
   }

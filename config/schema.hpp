@@ -50,7 +50,9 @@ enum ModelMask : std::uint8_t {
   kHydrostatic = 1,  // the launch model with hydrostatic water forces (app/run_hydrostatic.cpp)
   kFluid = 2,        // the flow solver, hull held at its start pose (app/run_fluid.cpp)
   kCoupled = 4,      // the coupled fluid-hull model (not available in this version)
-  kAllModels = kHydrostatic | kFluid | kCoupled,
+  kForced = 8,       // the flow solver, hull moving on a prescribed path ([forced], motion/forced_motion.hpp)
+  kAllModels = kHydrostatic | kFluid | kCoupled | kForced,
+  kRunnableModels = kHydrostatic | kFluid | kForced,  // the models this version runs
 };
 // The bit of a run.model choice ("hydrostatic" -> kHydrostatic); 0 for an unknown name.
 std::uint8_t model_bit(std::string_view model);

@@ -88,6 +88,22 @@ double FreeSurfaceFlow::dirichlet_theta(int d, int i, int j, int k) const {
 void FreeSurfaceFlow::classify_cells() {
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
   const double tol = vof_.opt.plane_tol, minFb = vof_.opt.min_Fb;
+  const bool body = builder_ != nullptr;
+  const std::array<int, 3> nn{nx, ny, nz};
+  const std::array<bool, 3> pp{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  auto submerged = [&](int i, int j, int k) {
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t ds = static_cast<std::size_t>(d);
+      if (nn[ds] == 1) continue;
+      for (int o = -1; o <= 1; o += 2) {
+        std::array<int, 3> q{i, j, k};
+        q[ds] = wrap(q[ds] + o, nn[ds], pp[ds]);
+        if (q[ds] < 0 || q[ds] >= nn[ds]) continue;
+        if (ap_.Fb(q[0], q[1], q[2]) >= minFb && vof_.c(q[0], q[1], q[2]) <= tol) return false;
+      }
+    }
+    return true;
+  };
   // pressure cells: open cells whose centre is in the water (φ < 0, i.e. c > 1/2 for a plane)
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < nz; ++k)
@@ -101,6 +117,10 @@ void FreeSurfaceFlow::classify_cells() {
           } else if (c > tol) {
             const vof::PlicPlane p = vof_.plane(i, j, k);
             wet = (0.5 * (p.n[0] + p.n[1] + p.n[2]) - p.alpha) < 0.0 ? 1 : 0;
+            // With a moving hull: an interface cell none of whose face-neighbours is empty is a
+            // deficit the hull left under water (or in a cut cell under its bottom), not a free
+            // surface; the ghost-fluid p = p0 there would pull the pressure around the hull down.
+            if (!wet && body) wet = submerged(i, j, k) ? 1 : 0;
           }
         }
         pcell_(i, j, k) = wet;

@@ -40,6 +40,7 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<ge
   vof_.opt = opt.vof;
   vof_.lent_scratch = {&star_.u, &star_.v, &star_.w, &star_.p};
   solver_->lend_workspace({&s_.u, &s_.v, &s_.w, &star_.p});
+  vof_.opt.full_tol = std::max(vof_.opt.full_tol, 1e-6);  // see VofOptions::full_tol
   place_body(start);
   moved_ = false;  // the start pose is the initial geometry, not a motion
   Fb_old_ = ap_.Fb;

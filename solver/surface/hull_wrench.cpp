@@ -123,6 +123,19 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
     return -1;
   };
   const Vec3 up = fluid_.g.norm() > 0.0 ? Vec3(-fluid_.g / fluid_.g.norm()) : Vec3(0.0, 0.0, 1.0);
+  auto submerged = [&](int i, int j, int k) {
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t ds = static_cast<std::size_t>(d);
+      if (n[ds] == 1) continue;
+      for (int o = -1; o <= 1; o += 2) {
+        std::array<int, 3> q{i, j, k};
+        q[ds] = wrap(q[ds] + o, n[ds], per[ds]);
+        if (q[ds] < 0 || q[ds] >= n[ds]) continue;
+        if (ap_.Fb(q[0], q[1], q[2]) >= minFb && vof_.c(q[0], q[1], q[2]) <= tol) return false;
+      }
+    }
+    return true;
+  };
   std::vector<Vec3> wet, scratch;
   for (int pass = 0; pass < (filter ? 2 : 1); ++pass) {
     const bool filtered = pass == 1;
@@ -138,7 +151,10 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
             const std::size_t c = g_.idx(i, j, k);
             if (ap_.Fb[c] < minFb) continue;
             const double cc = vof_.c[c];
-            const bool mixed = cc > tol && cc < 1.0 - tol;
+            // an interface cell none of whose neighbours is empty is water with a deficit the
+            // hull left (classify_cells), e.g. a cell it uncovered that is still filling: its
+            // hull face is wet
+            const bool mixed = cc > tol && cc < 1.0 - tol && !(pcell_[c] && submerged(i, j, k));
             const bool wet_all = !mixed && (pcell_[c] || cc >= 1.0 - tol);
             if (!mixed && !wet_all) continue;
             const geo::Aabb box{Vec3(g_.x().face(i), g_.y().face(j), g_.z().face(k)),

@@ -94,8 +94,11 @@ void equivalent_fraction(const Grid& g, const Field& open_fraction, Vof& vof) {
       for (int i = 0; i < nx; ++i) {
         const double Fb = open_fraction(i, j, k), Fs = vof.Fs(i, j, k);
         double c;
+        const double ftol = vof.opt.full_tol;
         if (Fb < minFb) {
           c = 0.0;
+        } else if (ftol > 0.0 && (Fs >= (1.0 - ftol) * Fb || Fs <= ftol * Fb)) {
+          c = Fs >= (1.0 - ftol) * Fb ? 1.0 : 0.0;
         } else if (Fb >= 1.0 - 1e-14 || pieces == nullptr) {
           c = Fs / Fb;
         } else {

@@ -40,6 +40,12 @@ struct VofOptions {
   double clamp_tol = 1e-14;
   // Use height-function normals where a 7-cell column exists (else only Youngs).
   bool height_functions = true;
+  // Cells holding within this fraction of their open volume count as full (and within it of
+  // nothing as empty) for the reconstruction, F_s itself untouched. 0 for a fixed solid; a moving
+  // hull's flow sets 1e-6: the water a hull squeezes or draws leaves deficits of that order in
+  // cells under water, and in a cut cell under the hull's bottom a nearly full cell would get the
+  // level of its open part, low in the uncut cube, and a dry centre (no pressure under the hull).
+  double full_tol = 0.0;
   // Minimum open fraction of a cell taking part in advection (smaller cells count as closed).
   double min_Fb = 1e-12;
 };

@@ -78,11 +78,14 @@ TEST(Schema, CompleteAndConsistent) {
         "wind.rho_air", "wind.on_slope", "fluid.rho", "fluid.nu", "fluid.g", "fluid.p0", "fluid.sigma", "grid.nx",
         "grid.ny", "grid.nz", "grid.stretch_y", "water.boxes", "probes.points", "numerics.cfl", "numerics.dt_initial",
         "numerics.dt_max", "numerics.convection", "numerics.blend", "numerics.pressure_solver", "numerics.pressure_tol",
-        "numerics.rk_tol", "run.heel_limit", "output.interval", "output.fields"})
+        "numerics.rk_tol", "run.heel_limit", "output.interval", "output.fields", "numerics.pressure_filter",
+        "forced.kind", "forced.velocity", "forced.omega", "forced.amplitude", "forced.period", "forced.phase",
+        "forced.table", "forced.ramp", "forced.fit_skip", "canal.walls", "absorb.x", "absorb.y", "absorb.rate"})
     EXPECT_NE(sl::config::find_decl(k), nullptr) << k;
   // The coupled model's keys are reserved, not declared: no model of this version reads them.
-  for (const char* k : {"numerics.pressure_filter", "numerics.coupling", "numerics.omega", "numerics.coupling_tol",
-                        "numerics.coupling_max_iter"}) {
+  // (numerics.pressure_filter was one of them until the forced model read it.)
+  EXPECT_EQ(sl::config::find_reserved("numerics.pressure_filter"), nullptr);
+  for (const char* k : {"numerics.coupling", "numerics.omega", "numerics.coupling_tol", "numerics.coupling_max_iter"}) {
     EXPECT_EQ(sl::config::find_decl(k), nullptr) << k;
     EXPECT_NE(sl::config::find_reserved(k), nullptr) << k;
   }
@@ -446,15 +449,16 @@ TEST(CaseErrors, MemoryEstimateAndMachineLimit) {
 
 // 4a. The coupled model's keys: no model of this version reads them, so they are refused with a
 // message saying why, in the file and by --set (before, they were accepted and did nothing).
+// numerics.pressure_filter is a key of the forced model now: accepted (tests/config/test_forced_case.cpp).
 TEST(CaseErrors, ReservedCouplingKeysRefused) {
   auto r = parse_case("[numerics]\ncoupling = \"aitken\"\nomega = 0.5\npressure_filter = false\n", "c.toml", "c",
                       {"numerics.coupling_tol=1e-6", "numerics.coupling_max_iter=10"});
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.errors(), 5) << all(r);
+  EXPECT_EQ(r.errors(), 4) << all(r);
   const std::string why = "acts only with the coupled model (run.model = \"coupled\"), which this version does not run; remove it";
   EXPECT_TRUE(has_error(r, "numerics.coupling", 2, why)) << all(r);
   EXPECT_TRUE(has_error(r, "numerics.omega", 3, why)) << all(r);
-  EXPECT_TRUE(has_error(r, "numerics.pressure_filter", 4, why)) << all(r);
+  EXPECT_FALSE(has_error(r, "numerics.pressure_filter", 4, "")) << all(r);
   EXPECT_TRUE(has_error(r, "numerics.coupling_tol", -1, why)) << all(r);
   EXPECT_TRUE(has_error(r, "numerics.coupling_max_iter", -1, why)) << all(r);
   EXPECT_NE(r.report().find("c.toml:2:1: error: numerics.coupling: acts only with the coupled model"), std::string::npos);
@@ -555,8 +559,9 @@ TEST(CaseErrors, KeysWithoutEffectInTheModelWarn) {
   const std::string nx_help(sl::config::find_decl("grid.nx")->help);
   EXPECT_EQ(nx_help.find("per metre"), std::string::npos);
   EXPECT_NE(nx_help.find("the launch model the whole vessel"), std::string::npos);
-  // Every key of the schema acts in the coupled model; run.damping only in the launch.
-  for (const auto& d : sl::config::schema()) EXPECT_TRUE(d.models & sl::config::kCoupled) << d.key;
+  // Every key of the schema but the prescribed motion ([forced]) acts in the coupled model;
+  // run.damping only in the launch.
+  for (const auto& d : sl::config::schema()) EXPECT_EQ((d.models & sl::config::kCoupled) != 0, d.section() != "forced") << d.key;
   EXPECT_EQ(sl::config::find_decl("run.damping")->models & sl::config::kFluid, 0);
   EXPECT_EQ(sl::config::find_decl("fluid.nu")->models & sl::config::kHydrostatic, 0);
 }
