@@ -178,9 +178,15 @@ int run_fluid(const config::Case& c, const RunOptions& opt, io::RunOutput& out) 
       dt = std::min({dt, flow.body_dt(motion->at(t)), flow.body_dt(motion->at(t + dt))});
     }
     if (dt < dt_floor) return fail("the time step collapsed (δt = " + std::to_string(dt) + " s): the flow is diverging");
+    // The steps up to the next output time are made equal (the remaining interval over the
+    // number of steps of at most δt it needs) rather than the last one shortened: a moving
+    // hull's velocity enters as its mean over the step, so a short step followed by a long one
+    // is a false acceleration and a pressure spike.
     const double t_out = std::min(t_end, static_cast<double>(n_out) * interval);
-    const double dt_step = std::min(dt, t_out - flow.time());
-    const bool lands = dt_step < dt;
+    const double remain = t_out - flow.time();
+    const double n_steps = std::max(1.0, std::ceil(remain / dt - 1e-9));
+    const double dt_step = n_steps == 1.0 ? remain : remain / n_steps;
+    const bool lands = n_steps == 1.0;
     const FreeSurfaceStats st = forced ? flow.step(dt_step, motion->at(flow.time() + dt_step)) : flow.step(dt_step);
     if (lands) flow.set_time(t_out);  // exactly on the output time, not a sum of steps
     ++step;
