@@ -286,7 +286,7 @@ TEST(Sponge, StillWaterStaysStill) {
 // 0.22 at 0.5 √(g/h), too weak, the wave reaches the wall behind the zone; 0.06 at 1; 0.05 at
 // 3; 0.09 at 6 and 0.14 at 12, too strong, the ramp itself reflects). Asserted R < 0.06, and
 // the water volume conserved to 1e-12 at every step.
-TEST(Sponge, WaveTankReflection) {
+TEST(Sponge, WaveTankReflectionHeavy) {
   const auto t0 = std::chrono::steady_clock::now();
   const ReflectionStudy s = reflection_study(TankSpec{}, {1.0}, {1.5, 2.0});
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
