@@ -85,25 +85,29 @@ double FreeSurfaceFlow::dirichlet_theta(int d, int i, int j, int k) const {
   return wl != wr ? theta(d, L[0], L[1], L[2], wl) : 0.0;
 }
 
+// No open face-neighbour of cell (i,j,k) is empty (c <= plane_tol): an interface cell for which
+// this holds is water with a deficit a moving hull left, not a free surface.
+bool FreeSurfaceFlow::submerged(int i, int j, int k) const {
+  const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
+  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
+  const double tol = vof_.opt.plane_tol, minFb = vof_.opt.min_Fb;
+  for (int d = 0; d < 3; ++d) {
+    const std::size_t ds = static_cast<std::size_t>(d);
+    if (n[ds] == 1) continue;
+    for (int o = -1; o <= 1; o += 2) {
+      std::array<int, 3> q{i, j, k};
+      q[ds] = wrap(q[ds] + o, n[ds], per[ds]);
+      if (q[ds] < 0 || q[ds] >= n[ds]) continue;
+      if (ap_.Fb(q[0], q[1], q[2]) >= minFb && vof_.c(q[0], q[1], q[2]) <= tol) return false;
+    }
+  }
+  return true;
+}
+
 void FreeSurfaceFlow::classify_cells() {
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
   const double tol = vof_.opt.plane_tol, minFb = vof_.opt.min_Fb;
   const bool body = builder_ != nullptr;
-  const std::array<int, 3> nn{nx, ny, nz};
-  const std::array<bool, 3> pp{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
-  auto submerged = [&](int i, int j, int k) {
-    for (int d = 0; d < 3; ++d) {
-      const std::size_t ds = static_cast<std::size_t>(d);
-      if (nn[ds] == 1) continue;
-      for (int o = -1; o <= 1; o += 2) {
-        std::array<int, 3> q{i, j, k};
-        q[ds] = wrap(q[ds] + o, nn[ds], pp[ds]);
-        if (q[ds] < 0 || q[ds] >= nn[ds]) continue;
-        if (ap_.Fb(q[0], q[1], q[2]) >= minFb && vof_.c(q[0], q[1], q[2]) <= tol) return false;
-      }
-    }
-    return true;
-  };
   // pressure cells: open cells whose centre is in the water (φ < 0, i.e. c > 1/2 for a plane)
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < nz; ++k)

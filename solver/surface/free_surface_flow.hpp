@@ -200,6 +200,7 @@ class FreeSurfaceFlow {
   double dirichlet_theta(int d, int i, int j, int k) const;
 
   void classify_cells();            // pressure cells and momentum mask
+  bool submerged(int i, int j, int k) const;  // no open face-neighbour is empty
   double max_divergence_moving(double dt) const;
   void set_body_face_velocities();  // closed faces of the body: v + ω × r
   int merge_small_cells(double dt); // see FreeSurfaceOptions::small_cell

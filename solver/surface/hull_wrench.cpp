@@ -123,19 +123,6 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
     return -1;
   };
   const Vec3 up = fluid_.g.norm() > 0.0 ? Vec3(-fluid_.g / fluid_.g.norm()) : Vec3(0.0, 0.0, 1.0);
-  auto submerged = [&](int i, int j, int k) {
-    for (int d = 0; d < 3; ++d) {
-      const std::size_t ds = static_cast<std::size_t>(d);
-      if (n[ds] == 1) continue;
-      for (int o = -1; o <= 1; o += 2) {
-        std::array<int, 3> q{i, j, k};
-        q[ds] = wrap(q[ds] + o, n[ds], per[ds]);
-        if (q[ds] < 0 || q[ds] >= n[ds]) continue;
-        if (ap_.Fb(q[0], q[1], q[2]) >= minFb && vof_.c(q[0], q[1], q[2]) <= tol) return false;
-      }
-    }
-    return true;
-  };
   std::vector<Vec3> wet, scratch;
   for (int pass = 0; pass < (filter ? 2 : 1); ++pass) {
     const bool filtered = pass == 1;
