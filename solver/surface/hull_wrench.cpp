@@ -116,14 +116,13 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
     G = rg + Vec3(dG[0], dG[1], dG[2]);
   };
   // pressure at x in cell id, for a wet point: the cell's model
-  std::vector<std::size_t> merged_sorted;
   auto merged_target = [&](std::size_t c) -> long {
     for (std::size_t a = 0; a < merged_.size(); ++a)
       if (merged_[a] == c) return static_cast<long>(merged_into_[a]);
     return -1;
   };
   const Vec3 up = fluid_.g.norm() > 0.0 ? Vec3(-fluid_.g / fluid_.g.norm()) : Vec3(0.0, 0.0, 1.0);
-  std::vector<Vec3> wet, scratch;
+  std::vector<Vec3> wet;
   for (int pass = 0; pass < (filter ? 2 : 1); ++pass) {
     const bool filtered = pass == 1;
     Wrench W;

@@ -29,8 +29,11 @@ void FreeSurfaceFlow::place_body(const RigidState& body) {
   builder_->update(moving);
   region_ = widen(g_, range_union(old_region, builder_->last_region()), 1);
   // Σ V (F_bⁿ⁺¹ − F_bⁿ): zero for a rigid motion (the clipped volumes of the body add to its
-  // volume exactly); serial in index order, so the same for any thread count
+  // volume exactly); serial in index order, so the same for any thread count. The same pass
+  // counts the cells the body covered.
   double sum = 0.0, sum_abs = 0.0;
+  int dead = 0;
+  const double minFb = vof_.opt.min_Fb;
   const CellRange& r = region_;
   for (int k = r.lo[2]; k <= r.hi[2]; ++k)
     for (int j = r.lo[1]; j <= r.hi[1]; ++j)
@@ -39,18 +42,11 @@ void FreeSurfaceFlow::place_body(const RigidState& body) {
         const double dv = g_.cell_volume(i, j, k) * (ap_.Fb[c] - Fb_old_[c]);
         sum += dv;
         sum_abs += std::abs(dv);
+        if (Fb_old_[c] >= minFb && ap_.Fb[c] < minFb) ++dead;
       }
   st_.swept_volume = sum;
   st_.swept_volume_abs = sum_abs;
   st_.reclipped_cells = builder_->last_recomputed_cells();
-  int dead = 0;
-  const double minFb = vof_.opt.min_Fb;
-  for (int k = r.lo[2]; k <= r.hi[2]; ++k)
-    for (int j = r.lo[1]; j <= r.hi[1]; ++j)
-      for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
-        const std::size_t c = g_.idx(i, j, k);
-        if (Fb_old_[c] >= minFb && ap_.Fb[c] < minFb) ++dead;
-      }
   st_.dead_cells = dead;
   body_ = body;
   moved_ = true;
