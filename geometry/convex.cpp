@@ -77,12 +77,17 @@ Plane shifted(const Plane& p, const Vec3& c) { return Plane{p.n, p.d - p.n.dot(c
 
 // Planes of `piece` that cut the box (centre c, half widths hw), shifted to local coordinates.
 // Returns false if the box is entirely outside one plane (touching counts as outside).
-bool cutting_planes(const Vec3& c, const Vec3& hw, const ConvexPiece& piece, std::vector<Plane>& cut) {
+// A box within `tol` (relative to its size) outside a plane counts as on it, i.e. inside: a grid
+// face that lies on a solid's face up to the round-off of the grid coordinates is closed, as the
+// exactly coincident one is, so that it agrees with the zero volume of the cell behind it.
+bool cutting_planes(const Vec3& c, const Vec3& hw, const ConvexPiece& piece, std::vector<Plane>& cut,
+                    double tol = 0.0) {
   cut.clear();
+  const double size = tol > 0.0 ? hw.maxCoeff() : 0.0;
   for (const auto& p : piece.planes) {
     const double sc = p.eval(c);
     const double r = p.n.cwiseAbs().dot(hw);
-    if (sc + r <= 0.0) continue;
+    if (sc + r <= tol * size * p.n.norm()) continue;
     if (sc - r >= 0.0) return false;
     cut.push_back(shifted(p, c));
   }
@@ -419,15 +424,17 @@ double clipped_volume(const Aabb& cell, const ConvexPiece& piece) {
 }
 
 double clipped_area(int axis, const Aabb& face, const ConvexPiece& piece) {
-  if (!face.overlaps(piece.bounds)) return 0.0;
   const int b = (axis + 1) % 3, e = (axis + 2) % 3;
   const Vec3 c = 0.5 * (face.lo + face.hi);
   Vec3 hw = 0.5 * (face.hi - face.lo);
   hw[axis] = 0.0;
+  constexpr double kOnPlane = 1e-12;  // relative distance at which a face lies on a solid's plane
+  const double slack = kOnPlane * hw.maxCoeff();
+  if (!Aabb{face.lo.array() - slack, face.hi.array() + slack}.overlaps(piece.bounds)) return 0.0;
   const double full = 4.0 * hw[b] * hw[e];
   if (full <= 0.0) return 0.0;
   thread_local std::vector<Plane> cut;
-  if (!cutting_planes(c, hw, piece, cut)) return 0.0;
+  if (!cutting_planes(c, hw, piece, cut, kOnPlane)) return 0.0;
   if (cut.empty()) return full;
   thread_local std::vector<Vec3> poly, out;
   poly.assign(4, Vec3::Zero());

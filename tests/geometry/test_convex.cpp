@@ -171,6 +171,25 @@ TEST(ClippedArea, RandomLinesMatchClosedForm) {
   EXPECT_LT(worst, 1e-13);  // round-off only
 }
 
+TEST(ClippedArea, FaceOnASolidPlaneUpToRoundOffIsClosed) {
+  // A grid face meant to lie on a box's side, its coordinate off by the round-off of
+  // lo + k·h (−1 + 55·0.02 = 0.10000000000000009 against the side at 0.1): the face is closed
+  // on either side of the plane, as the exactly coincident one, so that it agrees with the zero
+  // volume of the cell behind it; a face a real distance outside stays open.
+  ConvexPiece box;
+  box.planes = {{Vec3(0, 0, 1), 0.1}, {Vec3(0, 0, -1), 0.1}, {Vec3(0, 1, 0), 0.1}, {Vec3(0, -1, 0), 0.1},
+                {Vec3(1, 0, 0), 1.0}, {Vec3(-1, 0, 0), 1.0}};
+  box.bounds = Aabb{Vec3(-1, -0.1, -0.1), Vec3(1, 0.1, 0.1)};
+  const double zf = -1.0 + 55 * 0.02;
+  ASSERT_GT(zf, 0.1);  // the round-off this test is about
+  for (double z : {0.1, zf, std::nextafter(0.1, 0.0)}) {
+    const Aabb face{Vec3(-0.05, 0.0, z), Vec3(0.05, 0.02, z)};
+    EXPECT_DOUBLE_EQ(clipped_area(2, face, box), 0.1 * 0.02) << "z = " << z;
+  }
+  const Aabb outside{Vec3(-0.05, 0.0, 0.1 + 1e-9), Vec3(0.05, 0.02, 0.1 + 1e-9)};
+  EXPECT_EQ(clipped_area(2, outside, box), 0.0);
+}
+
 TEST(Polyhedron, TiltedBoxCutByWaterLevel) {
   // Box L × B × H (centre at origin) heeled by θ about x, cut by z <= z0: the submerged part is
   // a prism whose section is the rectangle below the line ζ = (z0 − η sinθ)/cosθ in body

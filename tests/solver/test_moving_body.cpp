@@ -309,6 +309,18 @@ TEST(MovingBodyFlow, AddedMassCircleHeavy) {
   EXPECT_NEAR(Ca, 1.0, 0.03);
 }
 
+TEST(MovingBodyFlow, AddedMassSquareCoarse) {
+  // A grid-aligned square of side 2a (C_a = 1.51 relative to ρ π a², validation-data README) at
+  // a/h = 5 in a tank of side 40 a. Its sides lie on grid faces up to the round-off of the grid
+  // coordinates: those faces must be closed (geo::clipped_area), else the corner cells the hull
+  // uncovers open fully onto the side flow and C_a comes out 5 % higher.
+  const double as = 0.1;
+  const double Cs = added_mass_coefficient(box_body(Vec3(-1, -as, -as), Vec3(1, as, as)), 4 * as * as, 40 * as, 200);
+  const double Cs_pi = Cs * 4.0 / M_PI;
+  std::printf("added mass, square 2a, a/h = 5, tank 40 a: F/(rho pi a^2 acc) = %.4f (reference 1.51)\n", Cs_pi);
+  EXPECT_NEAR(Cs_pi / 1.51, 1.0, 0.04);
+}
+
 TEST(MovingBodyFlow, AddedMassCircleAndSquareSlow) {
   const double R = 0.1;
   // R/h = 10 in a tank of side 40 R
@@ -319,10 +331,8 @@ TEST(MovingBodyFlow, AddedMassCircleAndSquareSlow) {
   const double as = 0.1;
   const double Cs = added_mass_coefficient(box_body(Vec3(-1, -as, -as), Vec3(1, as, as)), 4 * as * as, 40 * as, 400);
   const double Cs_pi = Cs * 4.0 / M_PI;  // relative to ρ π a²
-  std::printf("added mass, square 2a, a/h = 10: F/(rho pi a^2 acc) = %.4f (reference 1.51)\n", Cs_pi);
-  // measured 1.623 (7.5 % high; 1.669, 1.660 at a/h = 10, 20 in a 10 a tank): the 3 % is
-  // not met for the square's corners yet; this bar guards what is reached
-  EXPECT_NEAR(Cs_pi / 1.51, 1.0, 0.10);
+  std::printf("added mass, square 2a, a/h = 10, tank 40 a: F/(rho pi a^2 acc) = %.4f (reference 1.51)\n", Cs_pi);
+  EXPECT_NEAR(Cs_pi / 1.51, 1.0, 0.03);
 }
 
 TEST(MovingBodyFlow, AddedMassCircleFineSlow) {
@@ -447,4 +457,5 @@ TEST(MovingBodyFlow, ViolentHeaveKeepsVolume3DHeavy) {
 }
 
 }  // namespace
+
 }  // namespace sl
