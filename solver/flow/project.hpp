@@ -12,7 +12,7 @@ namespace sl {
 // and closed faces); active = cells with F_b > 0 and at least one open face (every open cell is
 // an unknown, so every open face is corrected and D_h uⁿ⁺¹ = 0 in every open cell, including
 // B cells and X cells with F_b > 0; cells without open volume are not in the system). No
-// Dirichlet coefficients (filled domain); calls A.finalize(). A must be constructed on (g, comm).
+// Dirichlet coefficients (filled domain; pressure_assembly.hpp). A must be constructed on (g, comm).
 void assemble_pressure_operator(const Grid& g, const Comm& comm, const Apertures& ap, PoissonOperator& A);
 
 // b_c = −(ρ/δt) Σ_f ±A_f S_f ũ_f (the net outflow of ũ through the open faces of active cell c)

@@ -1,8 +1,9 @@
 // Assembly of the pressure system of a free-surface step (3.18): the operator over the pressure
 // cells with the ghost-fluid Dirichlet terms, its right-hand side with the moving solid's
 // swept volume, small cut cells merged into a neighbour, and pockets without a free surface made
-// regular. One assembly serves the filled and the free-surface flows.
+// regular. The operator and b come from the assembly the filled flow uses too.
 #include "solver/flow/momentum_kernels.hpp"
+#include "solver/flow/pressure_assembly.hpp"
 #include "solver/surface/free_surface_detail.hpp"
 #include "solver/surface/free_surface_flow.hpp"
 
@@ -13,124 +14,32 @@ namespace sl {
 
 using fs_detail::wrap;
 
-// Two passes over the cells instead of the filled-flow assembly, two label passes, finalize and
-// the right-hand side (about ten passes over the operator's arrays). The coefficient of a face
-// is A S/Δc between two active cells, the active cells are the pressure cells with an open face;
-// across a Dirichlet face (always open between two open cells) the geometric coefficient over θ
-// goes to the diagonal and, times p_interface, to b. Ghost coefficients and flags stay 0 (never
-// written) or are periodic images.
+// The shared assembly (solver/flow/pressure_assembly.hpp) with this flow's cells: the unknowns
+// are the pressure cells (small cut cells of a moving solid left out when merging is on), the
+// Dirichlet faces are the ghost-fluid faces toward empty cells, and the moving solid adds its
+// swept volume to b; then the small cells are merged and the pockets made regular.
 std::size_t FreeSurfaceFlow::assemble_system(double dt, std::size_t& n_dirichlet) {
-  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
-  const std::array<int, 3> n{nx, ny, nz};
-  const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
-  const std::array<int, 3> hi{last_face(g_, 0), last_face(g_, 1), last_face(g_, 2)};
-  const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
-  Field* C[3] = {&op_.cx, &op_.cy, &op_.cz};
-  const Field& Fb = ap_.Fb;
-  // face (d; q) with q in range (q[d] in [-1, n-1]): the open-face test and A S/Δc of the
-  // filled operator; faces off the range [0, hi] (walls) are closed
-  auto face_in_range = [&](int d, std::array<int, 3>& q) {
-    const std::size_t ds = static_cast<std::size_t>(d);
-    q[ds] = wrap(q[ds], n[ds], per[ds]);
-    return q[ds] >= 0 && q[ds] <= hi[ds];
-  };
-  auto right_of = [&](int d, std::array<int, 3> q) {
-    const std::size_t ds = static_cast<std::size_t>(d);
-    q[ds] = wrap(q[ds] + 1, n[ds], per[ds]);
-    return q;
-  };
-  auto open_face = [&](int d, std::array<int, 3> q) {
-    if (!face_in_range(d, q)) return false;
-    const auto r = right_of(d, q);
-    return (*A[d])(q[0], q[1], q[2]) > 0.0 && Fb(q[0], q[1], q[2]) > 0.0 && Fb(r[0], r[1], r[2]) > 0.0;
-  };
-  auto coefficient = [&](int d, const std::array<int, 3>& q) {  // q in range, face open
-    const std::size_t e1 = static_cast<std::size_t>((d + 1) % 3), e2 = static_cast<std::size_t>((d + 2) % 3);
-    const double S = g_.axis(static_cast<int>(e1)).h(q[e1]) * g_.axis(static_cast<int>(e2)).h(q[e2]);
-    return (*A[d])(q[0], q[1], q[2]) * S / g_.axis(d).dc(q[static_cast<std::size_t>(d)]);
+  struct Cells {
+    const FreeSurfaceFlow& f;
+    double dt;
+    double small_fb;
+    static constexpr bool dirichlet() { return true; }
+    bool unknown(int i, int j, int k) const {
+      if (!f.pcell_(i, j, k)) return false;
+      if (!(small_fb > 0.0)) return true;
+      const double fb = f.ap_.Fb(i, j, k);
+      return !(fb < small_fb && fb != f.Fb_old_(i, j, k));
+    }
+    bool pressure_cell(std::size_t c) const { return f.pcell_[c] != 0; }
+    double theta(int d, int i, int j, int k) const { return f.dirichlet_theta(d, i, j, k); }
+    double interface_pressure(std::size_t c) const { return f.interface_pressure(c); }
+    bool has_source() const { return f.moved_; }
+    double source(std::size_t c) const { return f.swept_source(c, dt); }
   };
   // small cut cells of a moving solid are merged into a neighbour (merge_small_cells)
-  const double small_fb = moved_ ? opt_.small_cell : 0.0;
-  auto small = [&](int i, int j, int k) {
-    if (!(small_fb > 0.0)) return false;
-    const double f = Fb(i, j, k);
-    return f < small_fb && f != Fb_old_(i, j, k);
-  };
-  // 1. active cells: pressure cells that are open with an open face
-  std::size_t unknowns = 0;
-#pragma omp parallel for collapse(2) reduction(+ : unknowns)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        bool a = pcell_(i, j, k) && Fb(i, j, k) > 0.0 && !small(i, j, k);
-        bool any = false;
-        for (int d = 0; d < 3 && a && !any; ++d) {
-          std::array<int, 3> lo{i, j, k};
-          lo[static_cast<std::size_t>(d)] -= 1;
-          any = open_face(d, lo) || open_face(d, {i, j, k});
-        }
-        a = a && any;
-        op_.active(i, j, k) = a ? 1 : 0;
-        unknowns += a ? 1 : 0;
-      }
-  comm_.exchange_periodic(op_.active);
-  // 2. coefficients of every cell's high faces, Dirichlet coefficient and right-hand side
-  const double scale = -fluid_.rho / dt;
-  const double* q[3] = {star_.u.data(), star_.v.data(), star_.w.data()};
-  const double* Af[3] = {ap_.Ax.data(), ap_.Ay.data(), ap_.Az.data()};
-  const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
-  std::size_t nd = 0;
-#pragma omp parallel for collapse(2) reduction(+ : nd)
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t c = g_.idx(i, j, k);
-        const bool a = op_.active[c] != 0;
-        double dsum = 0.0;
-        for (int d = 0; d < 3; ++d) {
-          std::array<int, 3> f{i, j, k};
-          if (f[static_cast<std::size_t>(d)] <= hi[static_cast<std::size_t>(d)]) {
-            const auto r = right_of(d, f);
-            (*C[d])[c] = a && op_.active(r[0], r[1], r[2]) && open_face(d, f) ? coefficient(d, f) : 0.0;
-          }
-          if (!pcell_[c]) continue;
-          std::array<int, 3> lo{i, j, k};
-          lo[static_cast<std::size_t>(d)] -= 1;
-          const double tl = dirichlet_theta(d, lo[0], lo[1], lo[2]), th = dirichlet_theta(d, i, j, k);
-          // a Dirichlet face is a wet face, hence open between two open cells (the mask's
-          // F_b >= min_Fb > 0); the test keeps that explicit
-          if (tl > 0.0) {
-            face_in_range(d, lo);  // the periodic image of a face −1
-            dsum += open_face(d, lo) ? coefficient(d, lo) / tl : 0.0;
-            ++nd;
-          }
-          if (th > 0.0) {
-            dsum += open_face(d, f) ? coefficient(d, f) / th : 0.0;
-            ++nd;
-          }
-        }
-        op_.dirichlet[c] = a ? dsum : 0.0;
-        double b = 0.0;
-        if (a) {
-          const double hx = g_.x().h(i), hy = g_.y().h(j), hz = g_.z().h(k);
-          b = scale * flow::net_outflow(q, Af, st, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
-          b += dsum * interface_pressure(c);
-          if (moved_) b += swept_source(c, dt);
-        }
-        rhs_[c] = b;
-      }
-  comm_.exchange_periodic(op_.cx);
-  comm_.exchange_periodic(op_.cy);
-  comm_.exchange_periodic(op_.cz);
-  if (per[0] || per[1] || per[2]) {  // rhs_ held the net outflow with its periodic images
-    const int ng = Grid::ng;
-#pragma omp parallel for collapse(2)
-    for (int k = -ng; k < nz + ng; ++k)
-      for (int j = -ng; j < ny + ng; ++j)
-        for (int i = -ng; i < nx + ng; ++i)
-          if (i < 0 || i >= nx || j < 0 || j >= ny || k < 0 || k >= nz) rhs_(i, j, k) = 0.0;
-  }
-  n_dirichlet = nd;
+  const Cells cells{*this, dt, moved_ ? opt_.small_cell : 0.0};
+  const std::size_t unknowns = assemble_pressure_operator(g_, comm_, ap_, cells, op_, n_dirichlet);
+  build_pressure_rhs(op_, ap_, star_, dt, fluid_.rho, cells, rhs_);
   if (moved_) st_.merged_cells = merge_small_cells(dt);
   st_.pockets = solve_pockets();
   return unknowns;
