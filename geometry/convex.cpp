@@ -428,7 +428,6 @@ double clipped_area(int axis, const Aabb& face, const ConvexPiece& piece) {
   const Vec3 c = 0.5 * (face.lo + face.hi);
   Vec3 hw = 0.5 * (face.hi - face.lo);
   hw[axis] = 0.0;
-  constexpr double kOnPlane = 1e-12;  // relative distance at which a face lies on a solid's plane
   const double slack = kOnPlane * hw.maxCoeff();
   if (!Aabb{face.lo.array() - slack, face.hi.array() + slack}.overlaps(piece.bounds)) return 0.0;
   const double full = 4.0 * hw[b] * hw[e];

@@ -25,6 +25,11 @@ struct ConvexPiece {
   }
 };
 
+// Relative distance (to the cell size) within which a grid face lies on a solid's plane: such a
+// face is closed (clipped_area), as an exactly coincident one is, whatever the round-off of the
+// grid coordinates.
+inline constexpr double kOnPlane = 1e-12;
+
 // |cell ∩ piece|: volume of an axis-aligned box clipped by a convex piece (m³).
 // Planes that do not cut the cell are skipped; one cutting plane uses a closed-form surface
 // integral over the six clipped faces; more use the general polyhedron clip.

@@ -58,7 +58,7 @@ double FreeSurfaceFlow::swept_source(std::size_t c, double dt) const {
 // FreeSurfaceOptions::small_cell > 0, pressure cells with F_bⁿ⁺¹ < small_cell whose F_b changed,
 // are not unknowns: the volume they lose or gain, V (F_bⁿ⁺¹ − F_bⁿ), and for a small cell the net
 // outflow of ũ through its faces (which keep ũ), go to the right-hand side of the active
-// face-neighbour with the largest open face (for a covered cell, the largest open volume), so
+// face-neighbour with the largest open face (for a covered cell, the one the hull moves toward), so
 // the pressure cells still balance the whole swept volume (Σ b = 0 over a closed pocket) and the
 // water of a covered cell, handed to its neighbours by the advection's bound repair, leaves
 // through them. A small cell's pressure is its target's. Returns the number of cells handed over.
@@ -81,8 +81,13 @@ int FreeSurfaceFlow::merge_small_cells(double dt) {
         const bool small = opt_.small_cell > 0.0 && pcell_[c] && f >= minFb && f < opt_.small_cell && f != Fb_old_[c];
         if (!covered && !small) continue;
         const int id[3] = {i, j, k};
-        std::size_t best = c;
-        double best_w = 0.0;
+        // the hull's velocity at the cell: a covered cell's water is pushed ahead of the hull,
+        // so its volume goes to the open neighbour the hull moves toward (weighted by that
+        // neighbour's open volume); the largest open volume when the hull does not move toward any
+        const Vec3 xc(g_.x().centre(i), g_.y().centre(j), g_.z().centre(k));
+        const Vec3 vb = body_.v + body_.omega.cross(xc - body_.x);
+        std::size_t best = c, best_any = c;
+        double best_w = 0.0, best_any_w = 0.0;
         for (int d = 0; d < 3; ++d) {
           if (g_.n(d) == 1) continue;
           const std::size_t sd = g_.stride(d);
@@ -92,13 +97,19 @@ int FreeSurfaceFlow::merge_small_cells(double dt) {
             if (side == 0 ? id[d] == 0 : id[d] == g_.n(d) - 1) continue;
             const std::size_t nb = side ? c + sd : c - sd;
             if (!op_.active[nb]) continue;
+            const double toward = covered ? std::max(0.0, (side ? 1.0 : -1.0) * vb[d]) : 1.0;
             const double w = covered ? ap_.Fb[nb] : (*A[d])[side ? c : c - sd] * S;
-            if (w > best_w) {
-              best_w = w;
+            if (toward * w > best_w) {
+              best_w = toward * w;
               best = nb;
+            }
+            if (w > best_any_w) {
+              best_any_w = w;
+              best_any = nb;
             }
           }
         }
+        if (best == c) best = best_any;
         if (best == c) continue;  // no active neighbour: the advection's bound repair alone
         double b = swept_source(c, dt);
         if (small) {

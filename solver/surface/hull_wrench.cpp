@@ -122,7 +122,118 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
     return -1;
   };
   const Vec3 up = fluid_.g.norm() > 0.0 ? Vec3(-fluid_.g / fluid_.g.norm()) : Vec3(0.0, 0.0, 1.0);
+  // Is cell (i,j,k) wet on the hull, and is it a mixed (interface) cell?
+  auto wet_cell = [&](int i, int j, int k, bool& mixed) {
+    const std::size_t c = g_.idx(i, j, k);
+    if (ap_.Fb[c] < minFb) return false;
+    const double cc = vof_.c[c];
+    // an interface cell none of whose neighbours is empty is water with a deficit the hull left
+    // (classify_cells), e.g. a cell it uncovered that is still filling: its hull face is wet
+    mixed = cc > tol && cc < 1.0 - tol && !(pcell_[c] && submerged(i, j, k));
+    const bool wet_all = !mixed && (pcell_[c] || cc >= 1.0 - tol);
+    return mixed || wet_all;
+  };
+  // The hull polygons `polys` (each oriented out of the hull) in wet cell (i,j,k), integrated
+  // with the cell's pressure model into W and area.
   std::vector<Vec3> wet;
+  auto integrate = [&](int i, int j, int k, bool mixed, const std::vector<const std::vector<Vec3>*>& polys,
+                       bool filtered, Wrench& W, double& area) {
+    const std::size_t c = g_.idx(i, j, k);
+    const std::array<int, 3> id{i, j, k};
+    double pc = interface_pressure(c);
+    Vec3 G = rg, xc = centre(id);
+    bool hydro_plane = false;
+    const long tgt = op_.active[c] ? -1 : merged_target(c);
+    if (op_.active[c]) {
+      fit(id, filtered, pc, G);
+    } else if (tgt >= 0) {
+      const std::array<int, 3> t = g_.ijk(static_cast<std::size_t>(tgt));
+      fit(t, filtered, pc, G);
+      xc = centre(t);
+    } else if (mixed) {
+      hydro_plane = true;
+    } else {
+      return;  // wet but outside the system (no open face): no pressure to apply
+    }
+    const vof::PlicPlane pl = vof_.plane(i, j, k);
+    const Vec3 lo(g_.x().face(i), g_.y().face(j), g_.z().face(k));
+    const Vec3 h(g_.x().h(i), g_.y().h(j), g_.z().h(k));
+    auto phi = [&](const Vec3& x) {
+      double s = -pl.alpha;
+      for (int e = 0; e < 3; ++e) s += pl.n[static_cast<std::size_t>(e)] * (x[e] - lo[e]) / h[e];
+      return s;
+    };
+    Vec3 Nphys(pl.n[0] / h[0], pl.n[1] / h[1], pl.n[2] / h[2]);
+    const double nup = Nphys.dot(up);
+    auto p_at = [&](const Vec3& x) {
+      if (!hydro_plane) return pc + G.dot(x - xc);
+      const double depth = nup > 0.0 ? -phi(x) / nup : 0.0;  // distance below the plane along up
+      return interface_pressure(c) + rho * fluid_.g.norm() * std::max(depth, 0.0);
+    };
+    for (const std::vector<Vec3>* face : polys) {
+      const std::vector<Vec3>* poly = face;
+      if (mixed) {
+        clip_polygon(*face, phi, wet);
+        if (wet.size() < 3) continue;
+        poly = &wet;
+      }
+      // hull surface inside the static solid (a hull resting on the sleigh) carries no water
+      Vec3 cen = Vec3::Zero();
+      for (const Vec3& v : *poly) cen += v;
+      cen /= static_cast<double>(poly->size());
+      bool buried = false;
+      for (std::size_t s = 0; s < n_static && !buried; ++s)
+        buried = pieces_now_[s].bounds.contains(cen) && pieces_now_[s].inside(cen);
+      if (buried) continue;
+      const Vec3& v0 = (*poly)[0];
+      for (std::size_t t = 1; t + 1 < poly->size(); ++t) {
+        const Vec3& v1 = (*poly)[t];
+        const Vec3& v2 = (*poly)[t + 1];
+        const Vec3 a = 0.5 * (v1 - v0).cross(v2 - v0);  // area vector, out of the hull
+        const Vec3 m[3] = {0.5 * (v0 + v1), 0.5 * (v1 + v2), 0.5 * (v2 + v0)};
+        double ps = 0.0;
+        Vec3 mom = Vec3::Zero();
+        for (const Vec3& x : m) {
+          const double p = p_at(x);
+          ps += p;
+          mom += p * (x - about);
+        }
+        W.force -= (ps / 3.0) * a;
+        W.torque -= (mom / 3.0).cross(a);
+        area += a.norm();
+      }
+    }
+  };
+  // A plane of a hull piece that lies on a grid plane (normal along an axis, at a face
+  // coordinate up to geo::kOnPlane of the cell size) puts its surface on cell faces, where the
+  // clip of a cell sees no area, or a sliver on either side of the face. Such a plane's surface
+  // is integrated face by face in the wet cell on its outer side, and the cells' clips skip it.
+  struct GridPlane {
+    int axis = -1, face = 0, wet = 0;  // face index (coordinate face(face)), wet cell index
+  };
+  auto grid_plane = [&](const geo::Plane& pl) {
+    GridPlane gp;
+    const double nn = pl.n.norm();
+    int axis = -1;
+    for (int a = 0; a < 3; ++a)
+      if (std::abs(pl.n[a]) >= nn * (1.0 - 1e-14)) axis = a;
+    if (axis < 0 || n[static_cast<std::size_t>(axis)] == 1) return gp;
+    const Axis& ax = g_.axis(axis);
+    const double xa = pl.d / pl.n[axis];
+    const int ic = std::clamp(ax.locate(xa), 0, ax.n() - 1);
+    for (int f : {ic, ic + 1}) {
+      if (std::abs(ax.face(f) - xa) > geo::kOnPlane * ax.h(ic)) continue;
+      const int w = pl.n[axis] > 0.0 ? f : f - 1;
+      if (w < 0 || w >= ax.n()) return gp;  // on a domain wall
+      gp.axis = axis;
+      gp.face = f;
+      gp.wet = w;
+    }
+    return gp;
+  };
+  std::vector<const std::vector<Vec3>*> polys;
+  std::vector<Vec3> rect, rect_clipped;
+  std::vector<GridPlane> on_grid;
   for (int pass = 0; pass < (filter ? 2 : 1); ++pass) {
     const bool filtered = pass == 1;
     Wrench W;
@@ -131,89 +242,63 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
       const geo::ConvexPiece& piece = pieces_now_[pi];
       const CellRange r = cells_overlapping(g_, piece.bounds);
       if (r.empty()) continue;
+      on_grid.clear();
+      for (const geo::Plane& pl : piece.planes) on_grid.push_back(grid_plane(pl));
       for (int k = r.lo[2]; k <= r.hi[2]; ++k)
         for (int j = r.lo[1]; j <= r.hi[1]; ++j)
           for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
-            const std::size_t c = g_.idx(i, j, k);
-            if (ap_.Fb[c] < minFb) continue;
-            const double cc = vof_.c[c];
-            // an interface cell none of whose neighbours is empty is water with a deficit the
-            // hull left (classify_cells), e.g. a cell it uncovered that is still filling: its
-            // hull face is wet
-            const bool mixed = cc > tol && cc < 1.0 - tol && !(pcell_[c] && submerged(i, j, k));
-            const bool wet_all = !mixed && (pcell_[c] || cc >= 1.0 - tol);
-            if (!mixed && !wet_all) continue;
+            bool mixed = false;
+            if (!wet_cell(i, j, k, mixed)) continue;
             const geo::Aabb box{Vec3(g_.x().face(i), g_.y().face(j), g_.z().face(k)),
                                 Vec3(g_.x().face(i + 1), g_.y().face(j + 1), g_.z().face(k + 1))};
             const geo::Polyhedron P = geo::clip_box(box, piece);
             if (P.empty()) continue;
-            // the pressure model of this cell
-            const std::array<int, 3> id{i, j, k};
-            double pc = interface_pressure(c);
-            Vec3 G = rg, xc = centre(id);
-            bool hydro_plane = false;
-            const long tgt = op_.active[c] ? -1 : merged_target(c);
-            if (op_.active[c]) {
-              fit(id, filtered, pc, G);
-            } else if (tgt >= 0) {
-              const std::array<int, 3> t = g_.ijk(static_cast<std::size_t>(tgt));
-              fit(t, filtered, pc, G);
-              xc = centre(t);
-            } else if (mixed) {
-              hydro_plane = true;
-            } else {
-              continue;  // wet but outside the system (no open face): no pressure to apply
-            }
-            const vof::PlicPlane pl = vof_.plane(i, j, k);
-            const Vec3 lo = box.lo, h = box.hi - box.lo;
-            auto phi = [&](const Vec3& x) {
-              double s = -pl.alpha;
-              for (int e = 0; e < 3; ++e) s += pl.n[static_cast<std::size_t>(e)] * (x[e] - lo[e]) / h[e];
-              return s;
-            };
-            Vec3 Nphys(pl.n[0] / h[0], pl.n[1] / h[1], pl.n[2] / h[2]);
-            const double nup = Nphys.dot(up);
-            auto p_at = [&](const Vec3& x) {
-              if (!hydro_plane) return pc + G.dot(x - xc);
-              const double depth = nup > 0.0 ? -phi(x) / nup : 0.0;  // distance below the plane along up
-              return interface_pressure(c) + rho * fluid_.g.norm() * std::max(depth, 0.0);
-            };
+            polys.clear();
             for (std::size_t f = 0; f < P.faces.size(); ++f) {
               const int tag = P.tags[f];
               if (tag < 0 || tag >= static_cast<int>(piece.planes.size())) continue;  // a face of the cell
-              const std::vector<Vec3>* poly = &P.faces[f];
-              if (mixed) {
-                clip_polygon(P.faces[f], phi, wet);
-                if (wet.size() < 3) continue;
-                poly = &wet;
-              }
-              // hull surface inside the static solid (a hull resting on the sleigh) carries no water
-              Vec3 cen = Vec3::Zero();
-              for (const Vec3& v : *poly) cen += v;
-              cen /= static_cast<double>(poly->size());
-              bool buried = false;
-              for (std::size_t s = 0; s < n_static && !buried; ++s)
-                buried = pieces_now_[s].bounds.contains(cen) && pieces_now_[s].inside(cen);
-              if (buried) continue;
-              const Vec3& v0 = (*poly)[0];
-              for (std::size_t t = 1; t + 1 < poly->size(); ++t) {
-                const Vec3& v1 = (*poly)[t];
-                const Vec3& v2 = (*poly)[t + 1];
-                const Vec3 a = 0.5 * (v1 - v0).cross(v2 - v0);  // area vector, out of the hull
-                const Vec3 m[3] = {0.5 * (v0 + v1), 0.5 * (v1 + v2), 0.5 * (v2 + v0)};
-                double ps = 0.0;
-                Vec3 mom = Vec3::Zero();
-                for (const Vec3& x : m) {
-                  const double p = p_at(x);
-                  ps += p;
-                  mom += p * (x - about);
-                }
-                W.force -= (ps / 3.0) * a;
-                W.torque -= (mom / 3.0).cross(a);
-                area += a.norm();
-              }
+              if (on_grid[static_cast<std::size_t>(tag)].axis >= 0) continue;          // on a grid plane: below
+              polys.push_back(&P.faces[f]);
             }
+            if (!polys.empty()) integrate(i, j, k, mixed, polys, filtered, W, area);
           }
+      // the planes on grid planes: each cell face of the piece's extent, clipped by its other planes
+      for (std::size_t q = 0; q < on_grid.size(); ++q) {
+        const GridPlane& gp = on_grid[q];
+        if (gp.axis < 0) continue;
+        const int a = gp.axis, b = (a + 1) % 3, e = (a + 2) % 3;
+        const double xa = g_.axis(a).face(gp.face);
+        const std::array<int, 3> id_lo = r.lo, id_hi = r.hi;
+        for (int ib = id_lo[static_cast<std::size_t>(b)]; ib <= id_hi[static_cast<std::size_t>(b)]; ++ib)
+          for (int ie = id_lo[static_cast<std::size_t>(e)]; ie <= id_hi[static_cast<std::size_t>(e)]; ++ie) {
+            std::array<int, 3> id{};
+            id[static_cast<std::size_t>(a)] = gp.wet;
+            id[static_cast<std::size_t>(b)] = ib;
+            id[static_cast<std::size_t>(e)] = ie;
+            bool mixed = false;
+            if (!wet_cell(id[0], id[1], id[2], mixed)) continue;
+            // the face rectangle, counter-clockwise seen from the wet side (out of the hull)
+            const double b0 = g_.axis(b).face(ib), b1 = g_.axis(b).face(ib + 1);
+            const double e0 = g_.axis(e).face(ie), e1 = g_.axis(e).face(ie + 1);
+            rect.assign(4, Vec3::Zero());
+            const double cb[4] = {b0, b1, b1, b0}, ce[4] = {e0, e0, e1, e1};
+            for (int v = 0; v < 4; ++v) {
+              rect[static_cast<std::size_t>(v)][a] = xa;
+              rect[static_cast<std::size_t>(v)][b] = cb[v];
+              rect[static_cast<std::size_t>(v)][e] = ce[v];
+            }
+            if (piece.planes[q].n[a] < 0.0) std::reverse(rect.begin(), rect.end());
+            for (std::size_t o = 0; o < piece.planes.size() && rect.size() >= 3; ++o) {
+              if (o == q) continue;
+              const geo::Plane& po = piece.planes[o];
+              clip_polygon(rect, [&](const Vec3& x) { return po.eval(x); }, rect_clipped);
+              rect.swap(rect_clipped);
+            }
+            if (rect.size() < 3) continue;
+            polys.assign(1, &rect);
+            integrate(id[0], id[1], id[2], mixed, polys, filtered, W, area);
+          }
+      }
     }
     if (filtered) {
       out.filtered = W;
