@@ -451,6 +451,9 @@ TEST(MovingBodyFlow, ViolentHeaveKeepsVolume3DHeavy) {
   const ViolentResult r = violent_heave(16, 40, 16, 3.0, true);
   report("violent heave 3D 16x40x16, 3 periods", r);
   EXPECT_TRUE(r.finite);
+  // the box's faces cross grid planes exactly (measured 0.003 raw; 0.78 when the wrench missed
+  // the hull on grid faces and the covered cells' volume went to the cells beside the hull)
+  EXPECT_LE(r.spike_raw, 0.05);
   EXPECT_LE(r.max_dV, 1e-10);
   EXPECT_GE(r.min_Fs, -1e-12);
   EXPECT_LE(r.max_excess, 1e-12);
