@@ -10,36 +10,40 @@
 #include <utility>
 
 namespace sl {
-namespace {
 
 using geo::Aabb;
 using geo::ConvexPiece;
 
-// A pair of pieces whose bounds overlap: their intersection, subtracted from the sum of their
-// clipped volumes/areas. `volume` is false when the intersection has no volume (pieces that only
-// touch, e.g. adjacent canal columns); such a pair still matters for faces lying in the contact.
-struct PiecePair {
-  int a, b;
-  ConvexPiece both;
-  CellRange cells;
-  bool volume;
-};
-
-struct Prepared {
-  const std::vector<ConvexPiece>* pieces = nullptr;
+// The pieces' cell ranges and overlapping pairs: a function of the pieces and the grid only, so
+// every clip of a cell or face against the same pieces gives bitwise the same number, whichever
+// region it is computed for.
+struct PreparedPieces {
+  // A pair of pieces whose bounds overlap: their intersection, subtracted from the sum of their
+  // clipped volumes/areas. `volume` is false when the intersection has no volume (pieces that
+  // only touch, e.g. adjacent canal columns); such a pair still matters for faces lying in the
+  // contact.
+  struct PiecePair {
+    int a, b;
+    ConvexPiece both;
+    CellRange cells;
+    bool volume;
+  };
   std::vector<CellRange> cells;  // cells overlapping each piece's bounds
   std::vector<PiecePair> pairs;
 };
 
+namespace {
+
+using Prepared = PreparedPieces;
+
 Prepared prepare(const Grid& g, const std::vector<ConvexPiece>& pieces) {
   Prepared P;
-  P.pieces = &pieces;
   P.cells.reserve(pieces.size());
   for (const auto& p : pieces) P.cells.push_back(cells_overlapping(g, p.bounds));
   for (std::size_t a = 0; a < pieces.size(); ++a)
     for (std::size_t b = a + 1; b < pieces.size(); ++b) {
       if (P.cells[a].empty() || P.cells[b].empty() || !pieces[a].bounds.overlaps(pieces[b].bounds)) continue;
-      PiecePair pp;
+      Prepared::PiecePair pp;
       pp.a = static_cast<int>(a);
       pp.b = static_cast<int>(b);
       pp.both.planes = pieces[a].planes;
@@ -68,8 +72,8 @@ inline bool in_range(const CellRange& r, const std::array<int, 3>& idx, int axis
 // Solid measure (volume if axis < 0, else area of the face of that axis) of the union of the
 // pieces inside `box`: Σ_i |box ∩ P_i| − Σ_{i<j} |box ∩ P_i ∩ P_j| (exact for up to two
 // mutually overlapping solids, each a union of pieces with disjoint interiors).
-double solid_measure(const Aabb& box, int axis, const std::array<int, 3>& idx, const Prepared& P) {
-  const auto& pieces = *P.pieces;
+double solid_measure(const Aabb& box, int axis, const std::array<int, 3>& idx, const std::vector<ConvexPiece>& pieces,
+                     const Prepared& P) {
   thread_local std::vector<double> val;
   thread_local std::vector<int> touched;
   if (val.size() < pieces.size()) val.assign(pieces.size(), 0.0);
@@ -174,13 +178,24 @@ CellRange cells_overlapping(const Grid& g, const Aabb& b, int pad) {
   return r;
 }
 
-void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<ConvexPiece>& pieces,
-                          const CellRange& region, Apertures& ap) {
+namespace {
+
+// The face rectangle's open fraction 1 − |face ∩ solid| / |face| (face `axis`, index idx).
+double face_aperture(const Grid& g, int axis, const std::array<int, 3>& idx, const std::vector<ConvexPiece>& pieces,
+                     const Prepared& P) {
+  const int b = (axis + 1) % 3, c = (axis + 2) % 3;
+  const Aabb fb = face_box(g, axis, idx);
+  const double area = (fb.hi[b] - fb.lo[b]) * (fb.hi[c] - fb.lo[c]);
+  return std::clamp(1.0 - solid_measure(fb, axis, idx, pieces, P) / area, 0.0, 1.0);
+}
+
+// compute_apertures_in with the pieces already prepared.
+void compute_prepared_in(const Grid& g, const Comm& comm, const std::vector<ConvexPiece>& pieces, const Prepared& P,
+                         const CellRange& region, Apertures& ap) {
   if (region.empty()) {
     exchange_all(comm, ap);
     return;
   }
-  const Prepared P = prepare(g, pieces);
   const CellRange& r = region;
 
   // Face ranges: A_a for the faces attached to the region's cells. On a non-periodic axis the
@@ -205,23 +220,17 @@ void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<Con
         for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
           const Aabb box = cell_box(g, i, j, k);
           const double v = box.volume();
-          ap.Fb(i, j, k) = std::clamp(1.0 - solid_measure(box, -1, {i, j, k}, P) / v, 0.0, 1.0);
+          ap.Fb(i, j, k) = std::clamp(1.0 - solid_measure(box, -1, {i, j, k}, pieces, P) / v, 0.0, 1.0);
         }
     // A_a = 1 − |face ∩ solid| / |face|
     for (int a = 0; a < 3; ++a) {
       const CellRange& f = fr[static_cast<std::size_t>(a)];
       if (f.empty()) continue;
       Field& Af = *A[a];
-      const int b = (a + 1) % 3, c = (a + 2) % 3;
 #pragma omp for collapse(2) schedule(dynamic, 4) nowait
       for (int k = f.lo[2]; k <= f.hi[2]; ++k)
         for (int j = f.lo[1]; j <= f.hi[1]; ++j)
-          for (int i = f.lo[0]; i <= f.hi[0]; ++i) {
-            const std::array<int, 3> idx{i, j, k};
-            const Aabb fb = face_box(g, a, idx);
-            const double area = (fb.hi[b] - fb.lo[b]) * (fb.hi[c] - fb.lo[c]);
-            Af(i, j, k) = std::clamp(1.0 - solid_measure(fb, a, idx, P) / area, 0.0, 1.0);
-          }
+          for (int i = f.lo[0]; i <= f.hi[0]; ++i) Af(i, j, k) = face_aperture(g, a, {i, j, k}, pieces, P);
     }
   }
   comm.exchange_periodic(ap.Fb);
@@ -246,6 +255,17 @@ void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<Con
   comm.exchange_periodic(ap.label);
 }
 
+}  // namespace
+
+void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<ConvexPiece>& pieces,
+                          const CellRange& region, Apertures& ap) {
+  if (region.empty()) {
+    exchange_all(comm, ap);
+    return;
+  }
+  compute_prepared_in(g, comm, pieces, prepare(g, pieces), region, ap);
+}
+
 void compute_apertures(const Grid& g, const Comm& comm, const std::vector<ConvexPiece>& pieces, Apertures& ap) {
   if (ap.Fb.size() != g.size() || &ap.Fb.grid() != &g) ap = Apertures(g);
   // Ghosts solid, domain-edge faces walls; the interior is overwritten below.
@@ -263,48 +283,65 @@ void compute_apertures(const Grid& g, const Comm& comm, const std::vector<Convex
 }
 
 ApertureBuilder::ApertureBuilder(const Grid& g, const Comm& comm, std::vector<ConvexPiece> static_pieces)
-    : g_(&g), comm_(&comm), static_pieces_(std::move(static_pieces)), static_(g) {
-  compute_apertures(g, comm, static_pieces_, static_);
-  current_ = static_;
+    : g_(&g), comm_(&comm), static_pieces_(std::move(static_pieces)),
+      static_prep_(std::make_shared<const PreparedPieces>(prepare(g, static_pieces_))), current_(g) {
+  compute_apertures(g, comm, static_pieces_, current_);
 }
 
-void ApertureBuilder::restore(const CellRange& r) {
-  Apertures& ap = current_;
-  if (r.empty()) return;
-  const CellRange l = label_range(*g_, r);
-  for (int k = l.lo[2] - 1; k <= l.hi[2]; ++k)
-    for (int j = l.lo[1] - 1; j <= l.hi[1]; ++j)
-      for (int i = l.lo[0] - 1; i <= l.hi[0]; ++i) {
-        const bool cell = i >= l.lo[0] && j >= l.lo[1] && k >= l.lo[2];
-        const std::size_t n = g_->idx(i, j, k);
-        if (cell) {
-          ap.Fb[n] = static_.Fb[n];
-          ap.label[n] = static_.label[n];
-        }
-        // face a with index (i,j,k) is attached to a cell of l if idx ∈ l widened below along a
-        if (j >= l.lo[1] && k >= l.lo[2]) ap.Ax[n] = static_.Ax[n];
-        if (i >= l.lo[0] && k >= l.lo[2]) ap.Ay[n] = static_.Ay[n];
-        if (i >= l.lo[0] && j >= l.lo[1]) ap.Az[n] = static_.Az[n];
-      }
+CellRange ApertureBuilder::region_of(const std::vector<ConvexPiece>& moving) const {
+  CellRange r;
+  for (const auto& p : moving)
+    r = range_union(r, cells_overlapping(*g_, p.bounds));  // touching cells included; faces and labels widen it
+  return r;
+}
+
+void ApertureBuilder::restore(const CellRange& old_r, const CellRange& new_r) {
+  if (old_r.empty()) return;
+  // old_r minus new_r as disjoint slabs: along each axis in turn, the parts of what is left of
+  // old_r below and above new_r. The cells of new_r (and their faces and labels) are recomputed
+  // with the moving pieces right after, so only the rest needs its static values back.
+  const bool overlap = !new_r.empty() && [&] {
+    for (int d = 0; d < 3; ++d)
+      if (old_r.hi[d] < new_r.lo[d] || old_r.lo[d] > new_r.hi[d]) return false;
+    return true;
+  }();
+  if (!overlap) {
+    compute_prepared_in(*g_, *comm_, static_pieces_, *static_prep_, old_r, current_);
+    return;
+  }
+  CellRange rest = old_r;
+  for (int d = 0; d < 3; ++d) {
+    if (rest.lo[d] < new_r.lo[d]) {
+      CellRange s = rest;
+      s.hi[d] = new_r.lo[d] - 1;
+      compute_prepared_in(*g_, *comm_, static_pieces_, *static_prep_, s, current_);
+      rest.lo[d] = new_r.lo[d];
+    }
+    if (rest.hi[d] > new_r.hi[d]) {
+      CellRange s = rest;
+      s.lo[d] = new_r.hi[d] + 1;
+      compute_prepared_in(*g_, *comm_, static_pieces_, *static_prep_, s, current_);
+      rest.hi[d] = new_r.hi[d];
+    }
+  }
+}
+
+double ApertureBuilder::static_face_aperture(int axis, std::array<int, 3> idx) const {
+  const int n = g_->n(axis);
+  if (idx[axis] == -1 || idx[axis] == n - 1) {
+    if (!g_->axis(axis).periodic()) return 0.0;  // a wall
+    idx[axis] = n - 1;  // face −1 is the periodic image of face n−1
+  }
+  if (static_pieces_.empty()) return 1.0;  // what face_aperture gives with no solid (|face| > 0)
+  return face_aperture(*g_, axis, idx, static_pieces_, *static_prep_);
 }
 
 const Apertures& ApertureBuilder::update(const std::vector<ConvexPiece>& moving) {
-  restore(last_region_);
-  CellRange r;
-  bool first = true;
-  for (const auto& p : moving) {
-    const CellRange c = cells_overlapping(*g_, p.bounds);  // touching cells included; faces and labels widen it
-    if (c.empty()) continue;
-    if (first) {
-      r = c;
-      first = false;
-    } else {
-      for (int d = 0; d < 3; ++d) {
-        r.lo[d] = std::min(r.lo[d], c.lo[d]);
-        r.hi[d] = std::max(r.hi[d], c.hi[d]);
-      }
-    }
-  }
+  const CellRange r = region_of(moving);
+  // Outside the previous region the apertures are the static ones: the cells, faces and labels
+  // the previous moving pieces changed get their static values back by clipping them with the
+  // static pieces alone (the same arithmetic as the full static computation).
+  restore(last_region_, r);
   std::vector<ConvexPiece> all;
   if (!r.empty()) {
     all.reserve(static_pieces_.size() + moving.size());

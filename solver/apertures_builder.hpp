@@ -1,11 +1,14 @@
-// Apertures of a static solid (canal, quays) cached once, plus moving solids (the hull) placed
-// every time step: only the cells and faces within the moving pieces' bounding boxes (at the
-// previous and the new pose) are recomputed (thesis 3.2.1; DESIGN.md step 2).
+// Apertures of a static solid (canal, quays) plus moving solids (the hull) placed every time
+// step: only the cells and faces within the moving pieces' bounding boxes (at the previous and
+// the new pose) are recomputed (thesis 3.2.1; DESIGN.md step 2). No second whole-grid copy of
+// the static apertures is kept: the previous pose's cells get their static values back by
+// clipping them with the static pieces alone.
 #pragma once
 #include "solver/apertures.hpp"
 
 #include <array>
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 namespace sl {
@@ -34,26 +37,34 @@ CellRange cells_overlapping(const Grid& g, const geo::Aabb& b, int pad = 0);
 void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<geo::ConvexPiece>& pieces,
                           const CellRange& region, Apertures& ap);
 
+struct PreparedPieces;  // apertures.cpp: the pieces' cell ranges and overlapping pairs
+
 // Owns the apertures it updates (so that it knows which cells the previous pose touched).
 class ApertureBuilder {
  public:
   ApertureBuilder(const Grid& g, const Comm& comm, std::vector<geo::ConvexPiece> static_pieces);
   // Apertures of static ∪ moving: the neighbourhoods of the previous and the new moving pieces
-  // are recomputed, everything else is the static cache. Returns apertures().
+  // are recomputed, everything else keeps the static values. Returns apertures().
   const Apertures& update(const std::vector<geo::ConvexPiece>& moving);
   const Apertures& apertures() const { return current_; }
-  const Apertures& static_apertures() const { return static_; }
   const std::vector<geo::ConvexPiece>& static_pieces() const { return static_pieces_; }
+  // Open fraction of face `axis` with index idx (−1 … n−1 along axis, interior across it) for
+  // the static pieces alone: bitwise the value compute_apertures gives for them (0 on a wall).
+  double static_face_aperture(int axis, std::array<int, 3> idx) const;
+  // The cells update(moving) recomputes: those overlapping the moving pieces' bounds.
+  CellRange region_of(const std::vector<geo::ConvexPiece>& moving) const;
   std::size_t last_recomputed_cells() const { return last_cells_; }
   // Cells overlapping the moving pieces' bounds at the last update.
   const CellRange& last_region() const { return last_region_; }
 
  private:
-  void restore(const CellRange& r);
+  // Static values back in the cells of old_r outside new_r, their faces and labels.
+  void restore(const CellRange& old_r, const CellRange& new_r);
   const Grid* g_;
   const Comm* comm_;
   std::vector<geo::ConvexPiece> static_pieces_;
-  Apertures static_, current_;
+  std::shared_ptr<const PreparedPieces> static_prep_;  // immutable, shared by copies
+  Apertures current_;
   CellRange last_region_;
   std::size_t last_cells_ = 0;
 };

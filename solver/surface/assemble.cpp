@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 
 namespace sl {
 
@@ -28,7 +29,7 @@ std::size_t FreeSurfaceFlow::assemble_system(double dt, std::size_t& n_dirichlet
       if (!f.pcell_(i, j, k)) return false;
       if (!(small_fb > 0.0)) return true;
       const double fb = f.ap_.Fb(i, j, k);
-      return !(fb < small_fb && fb != f.Fb_old_(i, j, k));
+      return !(fb < small_fb && fb != f.fb_start(i, j, k));
     }
     bool pressure_cell(std::size_t c) const { return f.pcell_[c] != 0; }
     double theta(int d, int i, int j, int k) const { return f.dirichlet_theta(d, i, j, k); }
@@ -48,7 +49,7 @@ std::size_t FreeSurfaceFlow::assemble_system(double dt, std::size_t& n_dirichlet
 // The moving solid's term of b: the discrete continuity V_c (F_bⁿ⁺¹ − F_bⁿ)/δt + Σ_f A_f S_f u_f
 // = 0 with uⁿ⁺¹ = ũ − (δt/ρ) G p gives b = −(ρ/δt)(D ũ + V_c (F_bⁿ⁺¹ − F_bⁿ)/δt).
 double FreeSurfaceFlow::swept_source(std::size_t c, double dt) const {
-  const double dF = ap_.Fb[c] - Fb_old_[c];
+  const double dF = ap_.Fb[c] - fb_start(c);
   if (dF == 0.0) return 0.0;
   const std::array<int, 3> id = g_.ijk(c);
   return -fluid_.rho / dt * g_.cell_volume(id[0], id[1], id[2]) * dF / dt;
@@ -77,8 +78,9 @@ int FreeSurfaceFlow::merge_small_cells(double dt) {
       for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
         const std::size_t c = g_.idx(i, j, k);
         const double f = ap_.Fb[c];
-        const bool covered = Fb_old_[c] >= minFb && f < minFb;
-        const bool small = opt_.small_cell > 0.0 && pcell_[c] && f >= minFb && f < opt_.small_cell && f != Fb_old_[c];
+        const double f0 = fb_start(i, j, k);
+        const bool covered = f0 >= minFb && f < minFb;
+        const bool small = opt_.small_cell > 0.0 && pcell_[c] && f >= minFb && f < opt_.small_cell && f != f0;
         if (!covered && !small) continue;
         const int id[3] = {i, j, k};
         // the hull's velocity at the cell: a covered cell's water is pushed ahead of the hull,
@@ -136,49 +138,63 @@ int FreeSurfaceFlow::solve_pockets() {
   const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
-  if (seen_.size() != g_.size()) seen_.assign(g_.size(), 0);
-  std::fill(seen_.begin(), seen_.end(), std::uint8_t{0});
+  // Visited flags in the extrapolation's state (dead until the extrapolation resets it): 1 seen
+  // by the search of its component, 2 seen again by the pass that corrects a pocket.
+  if (known_.size() != g_.size()) known_ = LabelField(g_, Where::Cell, "known", 0);
+  known_.fill(0);
+  std::uint8_t* seen = known_.data();
   const Field* C[3] = {&op_.cx, &op_.cy, &op_.cz};
-  std::vector<std::size_t> stack, comp;
+  // Depth-first search from c0 over the cells joined by a non-zero coefficient that carry the
+  // mark `from`, marking them `to`; visit(c) for each in the order they leave the stack. The
+  // stack lives in s_.u (dead from the right-hand side to the correction): each cell is pushed
+  // at most once, and storage indices are exact as doubles.
+  double* stack = s_.u.data();
+  auto search = [&](std::size_t c0, std::uint8_t from, std::uint8_t to, auto&& visit) {
+    std::size_t top = 0;
+    stack[top++] = static_cast<double>(c0);
+    seen[c0] = to;
+    while (top > 0) {
+      const std::size_t c = static_cast<std::size_t>(stack[--top]);
+      visit(c);
+      const std::array<int, 3> id = g_.ijk(c);
+      for (int d = 0; d < 3; ++d) {
+        const std::size_t ds = static_cast<std::size_t>(d);
+        if (n[ds] == 1) continue;
+        for (int o = -1; o <= 1; o += 2) {
+          std::array<int, 3> q = id;
+          q[ds] = wrap(q[ds] + o, n[ds], per[ds]);
+          if (q[ds] < 0 || q[ds] >= n[ds]) continue;
+          std::array<int, 3> f = o < 0 ? q : id;  // the face between them has the lower index
+          const double cf = (*C[d])(f[0], f[1], f[2]);
+          const std::size_t nb = g_.idx(q[0], q[1], q[2]);
+          if (!(cf > 0.0) || !op_.active[nb] || seen[nb] != from) continue;
+          seen[nb] = to;
+          stack[top++] = static_cast<double>(nb);
+        }
+      }
+    }
+  };
   int pockets = 0;
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c0 = g_.idx(i, j, k);
-        if (!op_.active[c0] || seen_[c0]) continue;
-        comp.clear();
-        stack.assign(1, c0);
-        seen_[c0] = 1;
+        if (!op_.active[c0] || seen[c0]) continue;
+        // one search: is there a Dirichlet coefficient, and (for a pocket) Σ b in search order,
+        // the cell count and the lowest index
         bool dirichlet = false;
-        while (!stack.empty()) {
-          const std::size_t c = stack.back();
-          stack.pop_back();
-          comp.push_back(c);
+        double sum = 0.0;
+        std::size_t count = 0, pin = c0;
+        search(c0, 0, 1, [&](std::size_t c) {
           dirichlet = dirichlet || op_.dirichlet[c] > 0.0;
-          const std::array<int, 3> id = g_.ijk(c);
-          for (int d = 0; d < 3; ++d) {
-            const std::size_t ds = static_cast<std::size_t>(d);
-            if (n[ds] == 1) continue;
-            for (int o = -1; o <= 1; o += 2) {
-              std::array<int, 3> q = id;
-              q[ds] = wrap(q[ds] + o, n[ds], per[ds]);
-              if (q[ds] < 0 || q[ds] >= n[ds]) continue;
-              std::array<int, 3> f = o < 0 ? q : id;  // the face between them has the lower index
-              const double cf = (*C[d])(f[0], f[1], f[2]);
-              const std::size_t nb = g_.idx(q[0], q[1], q[2]);
-              if (!(cf > 0.0) || !op_.active[nb] || seen_[nb]) continue;
-              seen_[nb] = 1;
-              stack.push_back(nb);
-            }
-          }
-        }
+          sum += rhs_[c];
+          ++count;
+          pin = std::min(pin, c);
+        });
         if (dirichlet) continue;
         ++pockets;
-        double sum = 0.0;
-        for (std::size_t c : comp) sum += rhs_[c];
-        const double mean = sum / static_cast<double>(comp.size());
-        for (std::size_t c : comp) rhs_[c] -= mean;
-        const std::size_t pin = *std::min_element(comp.begin(), comp.end());
+        const double mean = sum / static_cast<double>(count);
+        search(c0, 1, 2, [&](std::size_t c) { rhs_[c] -= mean; });
         const auto [pi, pj, pk] = g_.ijk(pin);
         const double w = std::max({op_.cx(pi - 1, pj, pk), op_.cx(pi, pj, pk), op_.cy(pi, pj - 1, pk), op_.cy(pi, pj, pk),
                                    op_.cz(pi, pj, pk - 1), op_.cz(pi, pj, pk)});

@@ -141,7 +141,7 @@ void FreeSurfaceFlow::classify_cells() {
       for (int j = r.lo[1]; j <= r.hi[1]; ++j)
         for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
           const std::size_t c = g_.idx(i, j, k);
-          if (!(Fb_old_[c] < minFb && ap_.Fb[c] >= minFb) || pcell_[c]) continue;
+          if (!(fb_start(i, j, k) < minFb && ap_.Fb[c] >= minFb) || pcell_[c]) continue;
           ++fresh;
           bool nb = false;
           for (int d = 0; d < 3 && !nb; ++d) {

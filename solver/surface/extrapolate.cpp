@@ -101,21 +101,19 @@ void FreeSurfaceFlow::extrapolate() {
 // of the faces beside them, and the velocity a face has when the body uncovers it.
 void FreeSurfaceFlow::set_body_face_velocities() {
   if (!builder_ || region_.empty()) return;
-  const Apertures& st = builder_->static_apertures();
   const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
-  const Field* As[3] = {&st.Ax, &st.Ay, &st.Az};
   const CellRange r = widen(g_, region_, 1);
   for (int d = 0; d < 3; ++d) {
     Field& q = s_.vel(d);
     const Field& Ad = *A[d];
-    const Field& Asd = *As[d];
     const int lo_d = r.lo[d] - 1, hi_d = std::min(r.hi[d], last_face(g_, d));
 #pragma omp parallel for collapse(2)
     for (int k = (d == 2 ? lo_d : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
       for (int j = (d == 1 ? lo_d : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)
         for (int i = (d == 0 ? lo_d : r.lo[0]); i <= (d == 0 ? hi_d : r.hi[0]); ++i) {
           const std::size_t f = g_.idx(i, j, k);
-          if (Ad[f] > 0.0 || !(Asd[f] > 0.0)) continue;
+          // the static aperture is clipped only for the faces closed now
+          if (Ad[f] > 0.0 || !(builder_->static_face_aperture(d, {i, j, k}) > 0.0)) continue;
           Vec3 x(g_.x().centre(i), g_.y().centre(j), g_.z().centre(k));
           const int id[3] = {i, j, k};
           x[d] = g_.axis(d).face(id[d] + 1);

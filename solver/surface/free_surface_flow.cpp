@@ -30,11 +30,31 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, const Aperture
   solver_->lend_workspace({&s_.u, &s_.v, &s_.w, &star_.p});
 }
 
+namespace {
+std::unique_ptr<Apertures> apertures_of(const Grid& g, const Comm& comm, const std::vector<geo::ConvexPiece>& pieces) {
+  auto ap = std::make_unique<Apertures>(g);
+  compute_apertures(g, comm, pieces, *ap);
+  return ap;
+}
+}  // namespace
+
+FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<geo::ConvexPiece> solid_pieces,
+                                 const FlowBoundary& bc, const FluidProps& fluid, const FreeSurfaceOptions& opt)
+    : g_(g), comm_(comm), fixed_ap_(apertures_of(g, comm, solid_pieces)), ap_(*fixed_ap_),
+      pieces_now_(std::move(solid_pieces)), bc_(bc), fluid_(fluid), opt_(opt), vof_(g), s_(g), star_(g), mask_(g),
+      pcell_(g, Where::Cell, "pressure_cell", 0), op_(g, comm), solver_(make_pressure_solver(opt.pressure_solver)),
+      rhs_(g, Where::Cell, "rhs") {
+  vof_.opt = opt.vof;
+  vof_.lent_scratch = {&star_.u, &star_.v, &star_.w, &star_.p};
+  solver_->lend_workspace({&s_.u, &s_.v, &s_.w, &star_.p});
+  vof_.pieces = &pieces_now_;
+}
+
 FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<geo::ConvexPiece> static_pieces,
                                  MovingBody body, const RigidState& start, const FlowBoundary& bc,
                                  const FluidProps& fluid, const FreeSurfaceOptions& opt)
     : g_(g), comm_(comm), builder_(std::make_unique<ApertureBuilder>(g, comm, std::move(static_pieces))),
-      ap_(builder_->apertures()), body_geom_(std::move(body)), Fb_old_(g, Where::Cell, "F_b_start"), bc_(bc),
+      ap_(builder_->apertures()), body_geom_(std::move(body)), bc_(bc),
       fluid_(fluid), opt_(opt), vof_(g), s_(g), star_(g), mask_(g), pcell_(g, Where::Cell, "pressure_cell", 0),
       op_(g, comm), solver_(make_pressure_solver(opt.pressure_solver)), rhs_(g, Where::Cell, "rhs") {
   vof_.opt = opt.vof;
@@ -43,7 +63,7 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<ge
   vof_.opt.full_tol = std::max(vof_.opt.full_tol, 1e-6);  // see VofOptions::full_tol
   place_body(start);
   moved_ = false;  // the start pose is the initial geometry, not a motion
-  Fb_old_ = ap_.Fb;
+  save_fb_start();  // F_bⁿ = F_b: nothing moved yet
   vof_.pieces = &pieces_now_;
 }
 
@@ -203,7 +223,8 @@ void FreeSurfaceFlow::project(double dt) {
 void FreeSurfaceFlow::advect_surface(double dt) {
   phase(FreeSurfacePhase::Advect);
   if (moved_) {
-    MovingSolidStep ms{&Fb_old_, &pieces_old_};
+    fill_fb_start(rhs_);  // b is dead after the solve
+    MovingSolidStep ms{&rhs_, &pieces_old_};
     advect(g_, comm_, ap_, s_.u, s_.v, s_.w, dt, vof_, ms);
   } else {
     advect(g_, comm_, ap_, s_.u, s_.v, s_.w, dt, vof_);
@@ -228,7 +249,7 @@ double FreeSurfaceFlow::max_divergence_moving(double dt) const {
     if (!op_.active[c]) return 0.0;
     const double hx = g_.x().h(i), hy = g_.y().h(j), hz = g_.z().h(k), V = hx * hy * hz;
     const double out = flow::net_outflow(q, Af, s, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
-    const double div = std::abs(out + V * (ap_.Fb[c] - Fb_old_[c]) / dt) / (ap_.Fb[c] * V);
+    const double div = std::abs(out + V * (ap_.Fb[c] - fb_start(i, j, k)) / dt) / (ap_.Fb[c] * V);
     return std::isfinite(div) ? div : 1e300;
   });
 }

@@ -119,6 +119,10 @@ class FreeSurfaceFlow {
   // A fixed solid given by its apertures.
   FreeSurfaceFlow(const Grid& g, const Comm& comm, const Apertures& ap, const FlowBoundary& bc, const FluidProps& fluid,
                   const FreeSurfaceOptions& opt);
+  // A fixed solid given by its convex pieces: the flow computes and owns their apertures and
+  // keeps the pieces (solid_pieces()) for the solid-aware VOF of cut interface cells.
+  FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<geo::ConvexPiece> solid_pieces, const FlowBoundary& bc,
+                  const FluidProps& fluid, const FreeSurfaceOptions& opt);
   // A static solid (canal) and a body moving through it, placed at `start`: the flow owns the
   // aperture builder (the static apertures are cached, only the cells near the body re-clipped).
   FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<geo::ConvexPiece> static_pieces, MovingBody body,
@@ -156,7 +160,8 @@ class FreeSurfaceFlow {
   bool has_body() const { return builder_ != nullptr; }
   const RigidState& body() const { return body_; }
   const Apertures& apertures() const { return ap_; }
-  // Static pieces and the body's pieces at its pose (the solid of the current apertures).
+  // The solid of the current apertures: static pieces and the body's pieces at its pose, or the
+  // fixed solid's pieces (empty for a fixed solid given by its apertures).
   const std::vector<geo::ConvexPiece>& solid_pieces() const { return pieces_now_; }
   // The body's pieces at its current pose.
   std::vector<geo::ConvexPiece> body_pieces() const;
@@ -210,13 +215,21 @@ class FreeSurfaceFlow {
   const Grid& g_;
   const Comm& comm_;
   std::unique_ptr<ApertureBuilder> builder_;  // a moving body's apertures (null for a fixed solid)
+  std::unique_ptr<Apertures> fixed_ap_;       // a fixed solid's apertures when given its pieces
   const Apertures& ap_;
   MovingBody body_geom_;
   RigidState body_;
   std::vector<geo::ConvexPiece> pieces_now_, pieces_old_;  // static + body at tⁿ⁺¹ and tⁿ
-  Field Fb_old_;           // F_bⁿ (moving body only)
   CellRange region_;       // cells the body's old and new pose touch, widened by one
-  std::vector<std::uint8_t> seen_;  // solve_pockets' visited flags
+  // F_bⁿ of a moving body over region_ (x fastest): outside it F_bⁿ = F_bⁿ⁺¹, the builder
+  // changes F_b only in the cells its old and new pose touch. fb_start_lin_ are the storage
+  // indices of region_'s first and last cell (a quick test for the cells beyond it).
+  std::vector<double> fb_start_;
+  std::array<std::size_t, 2> fb_start_lin_{1, 0};
+  double fb_start(int i, int j, int k) const;   // F_bⁿ of an interior cell
+  double fb_start(std::size_t c) const;         // the same by storage index
+  void save_fb_start();                         // F_bⁿ over region_, before the builder updates
+  void fill_fb_start(Field& out) const;         // F_bⁿ of every cell, ghosts included
   bool moved_ = false;     // place_body was called this step
   FreeSurfaceStats st_;
   double t_mark_ = 0.0;
@@ -234,19 +247,35 @@ class FreeSurfaceFlow {
   // being held apart (the budget is 250 B per cell): star_.p (never a pressure) is the
   // extrapolation's scratch; star_ (dead after the correction) the advection's scratch; s_'s
   // velocities (dead from the right-hand side to the correction, which rewrites them) and
-  // star_.p the pressure solver's CG vectors; rhs_ holds the net outflow of uⁿ before it holds
-  // the right-hand side.
+  // star_.p the pressure solver's CG vectors, and s_.u before that solve_pockets' search
+  // stack; rhs_ holds the net outflow of uⁿ before it holds the right-hand side, and F_bⁿ of
+  // every cell for the advection of a moving solid (dead from the solve to the next step's
+  // predictor).
   FlowState s_, star_;
   FaceMask mask_;
   LabelField pcell_;
   PoissonOperator op_;
   std::unique_ptr<PressureSolver> solver_;
   Field rhs_;
-  LabelField known_;  // extrapolation state (face-located, reused for every family)
+  LabelField known_;  // extrapolation state (face-located, reused for every family); solve_pockets' visited flags
   Field kappa_, kappa_scratch_;  // interface curvature (1/m), only when σ > 0
   std::vector<Probe> probes_;
   std::vector<double> probe_t_;
   std::vector<std::vector<double>> probe_p_;
 };
+
+inline double FreeSurfaceFlow::fb_start(int i, int j, int k) const {
+  const CellRange& r = region_;
+  if (i < r.lo[0] || i > r.hi[0] || j < r.lo[1] || j > r.hi[1] || k < r.lo[2] || k > r.hi[2]) return ap_.Fb(i, j, k);
+  const std::size_t nx = static_cast<std::size_t>(r.hi[0] - r.lo[0] + 1), ny = static_cast<std::size_t>(r.hi[1] - r.lo[1] + 1);
+  return fb_start_[static_cast<std::size_t>(i - r.lo[0]) +
+                   nx * (static_cast<std::size_t>(j - r.lo[1]) + ny * static_cast<std::size_t>(k - r.lo[2]))];
+}
+
+inline double FreeSurfaceFlow::fb_start(std::size_t c) const {
+  if (c < fb_start_lin_[0] || c > fb_start_lin_[1]) return ap_.Fb[c];
+  const std::array<int, 3> id = g_.ijk(c);
+  return fb_start(id[0], id[1], id[2]);
+}
 
 }  // namespace sl

@@ -239,6 +239,42 @@ TEST(Apertures, LabelsAndWallsOnKnownConfiguration) {
   EXPECT_NEAR(app.Fb(0, -1, 1), 0.4, 1e-15);
 }
 
+// Without static pieces (a hull in an open box): the builder's static face apertures are those
+// of compute_apertures with no solid (1 inside, 0 on the walls), and a hull heaving through
+// overlapping regions leaves bitwise the full recompute.
+TEST(ApertureBuilder, NoStaticPiecesMatchesFullRecompute) {
+  const Grid g(Axis::uniform(10, -1.0, 1.0, true), Axis::uniform(12, -0.6, 0.6), Axis::uniform(10, -0.5, 0.5));
+  const Comm comm(g);
+  const BoxHull hull(BoxHullParams{});
+  ApertureBuilder builder(g, comm, {});
+  Apertures st(g);
+  compute_apertures(g, comm, {}, st);
+  const Field* As[3] = {&st.Ax, &st.Ay, &st.Az};
+  for (int d = 0; d < 3; ++d)
+    for (int k = 0; k < g.nz(); ++k)
+      for (int j = 0; j < g.ny(); ++j)
+        for (int i = -1; i < g.nx(); ++i) {
+          std::array<int, 3> idx{i, j, k};
+          if (i < 0 && d != 0) continue;
+          ASSERT_EQ(builder.static_face_aperture(d, idx), (*As[d])(i, j, k)) << "axis " << d;
+        }
+  for (int s = 0; s <= 8; ++s) {
+    const double t = s / 8.0;
+    std::vector<ConvexPiece> mv;
+    hull.pieces_at(Vec3(0.9 * t, 0.05 * t, 0.02 * std::sin(6.0 * t)), Quat(Eigen::AngleAxisd(0.3 * t, Vec3::UnitX())), mv);
+    const Apertures& ap = builder.update(mv);
+    Apertures ref(g);
+    compute_apertures(g, comm, mv, ref);
+    for (std::size_t n = 0; n < g.size(); ++n) {
+      ASSERT_EQ(ap.Fb[n], ref.Fb[n]) << "step " << s;
+      ASSERT_EQ(ap.Ax[n], ref.Ax[n]) << "step " << s;
+      ASSERT_EQ(ap.Ay[n], ref.Ay[n]) << "step " << s;
+      ASSERT_EQ(ap.Az[n], ref.Az[n]) << "step " << s;
+      ASSERT_EQ(ap.label[n], ref.label[n]) << "step " << s;
+    }
+  }
+}
+
 TEST(ApertureBuilder, MatchesFullRecomputeAlongAPath) {
   const CanalParams p = canal_2a_talus();
   const Canal canal(p);
@@ -269,13 +305,31 @@ TEST(ApertureBuilder, MatchesFullRecomputeAlongAPath) {
       ASSERT_EQ(ap.label[n], ref.label[n]) << "step " << s << " index " << n;
     }
   }
-  // The hull moved away from its last box: updating with no hull gives the static apertures.
+  // The hull moved away from its last box: updating with no hull gives the static apertures
+  // (restored by re-clipping the static pieces, bitwise the full static computation), and the
+  // builder's per-face static aperture is that computation's value on every face.
+  Apertures st(g);
+  compute_apertures(g, comm, stat, st);
   const Apertures& ap = builder.update({});
   for (std::size_t n = 0; n < g.size(); ++n) {
-    ASSERT_EQ(ap.Fb[n], builder.static_apertures().Fb[n]);
-    ASSERT_EQ(ap.Ay[n], builder.static_apertures().Ay[n]);
-    ASSERT_EQ(ap.label[n], builder.static_apertures().label[n]);
+    ASSERT_EQ(ap.Fb[n], st.Fb[n]);
+    ASSERT_EQ(ap.Ax[n], st.Ax[n]);
+    ASSERT_EQ(ap.Ay[n], st.Ay[n]);
+    ASSERT_EQ(ap.Az[n], st.Az[n]);
+    ASSERT_EQ(ap.label[n], st.label[n]);
   }
+  const Field* As[3] = {&st.Ax, &st.Ay, &st.Az};
+  for (int d = 0; d < 3; ++d)
+    for (int k = 0; k < g.nz(); ++k)
+      for (int j = 0; j < g.ny(); ++j)
+        for (int i = 0; i < g.nx(); ++i) {
+          std::array<int, 3> idx{i, j, k};
+          ASSERT_EQ(builder.static_face_aperture(d, idx), (*As[d])(i, j, k)) << "axis " << d;
+          if (idx[static_cast<std::size_t>(d)] == 0) {
+            idx[static_cast<std::size_t>(d)] = -1;
+            ASSERT_EQ(builder.static_face_aperture(d, idx), d == 0 ? (*As[d])(-1, j, k) : d == 1 ? (*As[d])(i, -1, k) : (*As[d])(i, j, -1));
+          }
+        }
   std::printf("builder: max deviation %.2e, at most %zu of %zu cells recomputed\n", worst, max_cells, g.cells());
   EXPECT_EQ(worst, 0.0);  // the same arithmetic on the same cells
   EXPECT_LT(max_cells, g.cells());
