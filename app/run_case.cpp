@@ -1,6 +1,7 @@
 // `sidelaunch run`: the output file set (HDF5 + XDMF + CSV, DESIGN.md "Input and output") with
-// its metadata and the resolved case, then the case's model: the hydrostatic launch (thesis
-// chapter 2 with Archimedes' water forces) or the free-surface flow (chapter 3).
+// its metadata and the resolved case, then the case's model (the hydrostatic launch of thesis
+// chapter 2 with Archimedes' water forces, or the free-surface flow of chapter 3) driven by the
+// one run loop (app/run_loop.hpp).
 #include "app/run_case.hpp"
 
 #include "app/case_setup.hpp"
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
+#include <memory>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -57,9 +59,16 @@ int run_case(const config::Case& c, const RunOptions& opt) {
   out.write_case(c.canonical_toml());
   out.set_t_end(c.f("run.t_end"));
   try {
-    return model == "hydrostatic" ? run_hydrostatic_launch(c, opt, out) : run_fluid(c, opt, out);
+    const std::unique_ptr<RunModel> m =
+        model == "hydrostatic" ? make_hydrostatic_model(c, opt, out) : make_flow_model(c, opt, out);
+    RunLoopSettings loop;
+    loop.t_end = c.f("run.t_end");
+    loop.output_interval = c.f("output.interval");
+    loop.timeseries_interval = c.f("output.timeseries_interval");
+    loop.progress = opt.progress;
+    return run_loop(*m, loop, out);
   } catch (const std::exception& e) {
-    // An error of the program or the system (the models report numerical failures themselves).
+    // An error of the program or the system (run_loop reports the numerical failures itself).
     std::cerr << "sidelaunch: run failed: " << e.what() << "\n";
     try {
       out.set_status("failed", -1.0, std::string("error: ") + e.what());

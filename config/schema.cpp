@@ -1,8 +1,8 @@
 // The case-file schema in one table: every key with its type, unit, default, range and help.
 // Vessel/sleigh/canal/initial values and their defaults are Van Hooren's standard case 2a
 // (thesis Appendix A, Tables A.1/A.2, Figure A.2); wind (2.53-2.62); CFL (3.20). Each key also
-// records the run models it acts in (KeyDecl::models), read off app/run_hydrostatic.cpp,
-// app/run_fluid.cpp and app/case_setup.cpp.
+// records the run models it acts in (KeyDecl::models), read off app/model_hydrostatic.cpp,
+// app/model_flow.cpp and app/case_setup.cpp.
 #include "config/schema.hpp"
 
 #include "config/case.hpp"
@@ -284,9 +284,9 @@ std::vector<KeyDecl> build() {
   // clang-format on
 
   // The models each key acts in; every key not listed acts in all of them. Read off the code:
-  // app/run_hydrostatic.cpp and make_launch_params/make_hydrostatic_params (the launch model:
+  // app/model_hydrostatic.cpp and make_launch_params/make_hydrostatic_params (the launch model:
   // body mass and inertia, sleigh, wind, damping, Cash-Karp tolerance, the geometry on the grid
-  // for its F_b/labels output); app/run_fluid.cpp, make_fluid, make_free_surface_options and
+  // for its F_b/labels output); app/model_flow.cpp, make_fluid, make_free_surface_options and
   // make_flow_boundary (the flow: it holds the hull at the start pose of Launch::initial_state,
   // which reads vessel.KG, sleigh.alpha, initial.beta/Y0 and Z0 - KG only, not the mass, the
   // inertia, sleigh.b_s, V, mode or mu_M). The forced model is the flow with the hull moved from

@@ -47,8 +47,8 @@ using DeriveFn = Value (*)(const Case&);
 // The run models (run.model) a key acts in, as a bitmask: a key the user gives that does not
 // act in the chosen model draws a warning ("fluid.nu has no effect with run.model = ...").
 enum ModelMask : std::uint8_t {
-  kHydrostatic = 1,  // the launch model with hydrostatic water forces (app/run_hydrostatic.cpp)
-  kFluid = 2,        // the flow solver, hull held at its start pose (app/run_fluid.cpp)
+  kHydrostatic = 1,  // the launch model with hydrostatic water forces (app/model_hydrostatic.cpp)
+  kFluid = 2,        // the flow solver, hull held at its start pose (app/model_flow.cpp)
   kCoupled = 4,      // the coupled fluid-hull model (not available in this version)
   kForced = 8,       // the flow solver, hull moving on a prescribed path ([forced], motion/forced_motion.hpp)
   kAllModels = kHydrostatic | kFluid | kCoupled | kForced,

@@ -1,0 +1,142 @@
+// The hydrostatic model: the launch of chapter 2 (phases 1-3, transitions, events;
+// motion/launch.hpp) with the water's wrench from the exactly clipped submerged hull below the
+// still-water level (Archimedes) plus a linear damping of the wetted hull: the quick first
+// estimate of a launch, without the flow solver. Its time series is the launch's samples (one
+// per Cash–Karp step); its fields are the solid's F_b and labels (canal and hull at its pose;
+// those of output.fields); it records the events (HDF5 /events and CSV) and the verdict: ok only
+// when t_end is reached with no risk event.
+#include "app/case_setup.hpp"
+#include "app/exit_codes.hpp"
+#include "app/output_docs.hpp"
+#include "app/run_models.hpp"
+#include "motion/launch_report.hpp"
+#include "solver/apertures_builder.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <optional>
+#include <ostream>
+
+namespace sl {
+
+namespace {
+
+std::vector<double> sample_row(const motion::LaunchSample& s) {
+  std::vector<double> r = {s.t, static_cast<double>(static_cast<int>(s.phase)), s.state.x.x(), s.state.x.y(),
+                           s.state.x.z(), s.state.q.w(), s.state.q.x(), s.state.q.y(), s.state.q.z(),
+                           s.state.v.x(), s.state.v.y(), s.state.v.z(), s.state.omega.x(), s.state.omega.y(),
+                           s.state.omega.z(), s.y_G, s.z_G, s.phi_G, s.N, s.W};
+  for (int i = 0; i < 3; ++i) r.push_back(s.hydro.force[i]);
+  for (int i = 0; i < 3; ++i) r.push_back(s.hydro.torque[i]);
+  for (int i = 0; i < 3; ++i) r.push_back(s.wind.force[i]);
+  for (int i = 0; i < 3; ++i) r.push_back(s.wind.torque[i]);
+  r.push_back(s.dt);
+  r.push_back(s.iterations);
+  r.push_back(s.left_chine.y());
+  r.push_back(s.left_chine.z());
+  r.push_back(s.right_chine.y());
+  r.push_back(s.right_chine.z());
+  return r;
+}
+
+class HydrostaticModel final : public RunModel {
+ public:
+  HydrostaticModel(const config::Case& c, const RunOptions& opt, io::RunOutput& out)
+      : g_(make_grid(c)), comm_(g_), canal_(make_canal(c, g_)), hull_(make_hull(c)),
+        hydro_(*hull_, make_hydrostatic_params(c, canal_)), launch_(make_launch_params(c), *hull_, hydro_, &canal_),
+        apertures_(g_, comm_, canal_.convex_pieces()),  // canal cached, hull re-clipped at each output
+        t_end_(c.f("run.t_end")),
+        events_csv_(opt.out_dir + "/" + (opt.stem.empty() ? c.name() : opt.stem) + ".events.csv") {
+    out.set_timeseries_columns(launch_columns());
+    out.write_attribute("/timeseries", "phase_codes", kPhaseCodes);
+    out.write_attribute("/timeseries", "heel_convention", kHeelConvention);
+    // The solid's geometry at the output times: the fields of output.fields this model has.
+    const auto& names = c.strings("output.fields");
+    want_Fb_ = std::find(names.begin(), names.end(), "F_b") != names.end();
+    want_labels_ = std::find(names.begin(), names.end(), "labels") != names.end();
+    out.describe_field("F_b", "1", "open volume fraction of the cell: canal and hull at the pose of this time, exactly clipped");
+    out.describe_field("labels", "1", std::string("geometry label of the cell: ") + kGeometryLabelCodes);
+  }
+
+  double time() const override { return launch_.time(); }
+  bool finished() const override { return launch_.finished(); }
+  // Slices of at most 0.02 s of simulated time, so that a signal is seen promptly.
+  double max_slice() const override { return 0.02; }
+  OutputClock output_clock() const override { return OutputClock::accumulated; }
+
+  std::string advance(double t_target, const std::function<bool()>& interrupt_requested) override {
+    launch_.run(t_target, interrupt_requested);  // adaptive Cash–Karp steps (or a terminal event)
+    return launch_.failure();
+  }
+  std::string non_finite() const override {
+    const RigidState& s = launch_.state();
+    if (!s.x.allFinite() || !s.v.allFinite() || !s.omega.allFinite() || !s.q.coeffs().allFinite())
+      return "the body state is not finite (NaN/Inf)";
+    return "";
+  }
+
+  void take_samples(std::vector<std::vector<double>>& rows) override {
+    const auto& S = launch_.samples();
+    for (; taken_ < S.size(); ++taken_) rows.push_back(sample_row(S[taken_]));
+  }
+  // The launch's samples are its start and one per accepted step.
+  long steps() const override { return static_cast<long>(launch_.samples().size()) - 1; }
+  double last_dt() const override { return launch_.samples().back().dt; }
+
+  bool snapshot(io::Snapshot& snap) override {
+    if (!want_Fb_ && !want_labels_) return false;
+    hull_pieces_.clear();
+    hull_->pieces_at(launch_.state().x, launch_.state().q, hull_pieces_);
+    const Apertures& ap = apertures_.update(hull_pieces_);
+    snap = io::Snapshot{snapshots_++, launch_.time(), {}, {}};
+    if (want_Fb_) snap.fields.push_back({"F_b", &ap.Fb});
+    if (want_labels_) snap.labels.push_back({"labels", &ap.label});
+    return true;
+  }
+
+  void write_records(io::RunOutput& out) override {
+    std::vector<io::EventRow> rows;
+    for (const auto& e : launch_.events()) rows.push_back({e.t, motion::event_name(e.kind), e.value, e.description});
+    out.write_events(rows);
+    std::ofstream ev(events_csv_);
+    motion::write_events_csv(ev, launch_.events());
+  }
+
+  RunEnding conclude(io::RunOutput& out) override {
+    summary_ = motion::summarise(launch_, t_end_);
+    const motion::LaunchSummary& sum = *summary_;
+    out.write_attribute("/status", "verdict", sum.ok() ? "launch ok" : "launch failed: " + motion::failure_reasons(sum));
+    const int code = sum.ok() ? kExitOk : kExitLaunchFailed;
+    if (sum.reached_end) return {"completed", "reached run.t_end", code};
+    return {"stopped",
+            sum.risks.empty() ? "stopped early"
+                              : std::string("terminal event ") + motion::event_name(sum.risks.back().kind) + ": " +
+                                    sum.risks.back().description,
+            code};
+  }
+  void print_summary(std::ostream& os) const override { os << motion::format_summary(*summary_, launch_.events()); }
+
+ private:
+  const Grid g_;
+  const Comm comm_;
+  const geo::Canal canal_;
+  const std::unique_ptr<geo::Hull> hull_;
+  const motion::HydrostaticWrench hydro_;
+  motion::Launch launch_;
+  ApertureBuilder apertures_;
+  std::vector<geo::ConvexPiece> hull_pieces_;
+  const double t_end_;
+  const std::string events_csv_;
+  bool want_Fb_ = false, want_labels_ = false;
+  std::size_t taken_ = 0;  // launch samples handed to take_samples
+  long snapshots_ = 0;
+  std::optional<motion::LaunchSummary> summary_;
+};
+
+}  // namespace
+
+std::unique_ptr<RunModel> make_hydrostatic_model(const config::Case& c, const RunOptions& opt, io::RunOutput& out) {
+  return std::make_unique<HydrostaticModel>(c, opt, out);
+}
+
+}  // namespace sl
