@@ -88,6 +88,16 @@ double slab_sum(const std::vector<double>& kw, int nz, bool streaming, RowFn&& r
   return s;
 }
 
+// 1/diagonal of cell c if it is active with a positive diagonal, else 0 (the smoother leaves such
+// cells alone). The smoother computes it from the coefficients it streams anyway (plus the
+// Dirichlet term) instead of reading a stored inverse: 8 bytes per cell and level less, and the
+// sweeps are bound by memory traffic, not by the division.
+inline double inverse_diagonal(const double* CX, const double* CY, const double* CZ, const double* D, const std::uint8_t* act,
+                               std::ptrdiff_t c, std::ptrdiff_t sy, std::ptrdiff_t sz) {
+  const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+  return (act[c] && dg > 0.0) ? 1.0 / dg : 0.0;
+}
+
 template <class T>
 void wrap_level(const std::array<int, 3>& n, const std::array<bool, 3>& per, std::ptrdiff_t sy, std::ptrdiff_t sz,
                 std::ptrdiff_t off, T* a) {
@@ -152,7 +162,6 @@ void MgPcg::setup(const PoissonOperator& A) {
   }
   if (!spare_.empty()) {
     Level& S = spare_[0];
-    L0.s_idg = std::move(S.s_idg);
     L0.s_cx = std::move(S.s_cx), L0.s_cy = std::move(S.s_cy), L0.s_cz = std::move(S.s_cz), L0.s_dd = std::move(S.s_dd);
     L0.s_x = std::move(S.s_x), L0.s_b = std::move(S.s_b), L0.s_act = std::move(S.s_act);
   }
@@ -218,7 +227,7 @@ void MgPcg::setup(const PoissonOperator& A) {
     if (!any) break;
     build_coarse(lv_.size() - 1);
   }
-  for (Level& L : lv_) compute_inverse_diagonal(L);
+  for (Level& L : lv_) compute_plane_work(L);
   spare_.clear();
   setup_coarsest();
   bind_work_vectors(g);
@@ -232,10 +241,10 @@ void MgPcg::lend_workspace(const std::vector<Field*>& fields) {
 // The grid CG vectors: lent fields of this grid first, own storage for the rest; none in the
 // 2D layout (its CG vectors live in level 0's layout).
 void MgPcg::bind_work_vectors(const Grid& g) {
-  static const char* names[4] = {"mg_r", "mg_z", "mg_d", "mg_q"};
-  Field** use[4] = {&r_, &z_, &d_, &q_};
+  static const char* names[3] = {"mg_r", "mg_z", "mg_d"};
+  Field** use[3] = {&r_, &z_, &d_};
   std::size_t next_lent = 0;
-  for (std::size_t i = 0; i < 4; ++i) {
+  for (std::size_t i = 0; i < 3; ++i) {
     Field*& w = *use[i];
     w = nullptr;
     if (compact_) {
@@ -255,35 +264,22 @@ void MgPcg::bind_work_vectors(const Grid& g) {
   }
 }
 
-// The smoother multiplies by the stored inverse diagonal (no division per cell and sweep).
-void MgPcg::compute_inverse_diagonal(Level& L) {
-  L.s_idg.resize(L.size);
-  double* IDG = L.s_idg.data();
-  const std::ptrdiff_t n_all = static_cast<std::ptrdiff_t>(L.size);
-#pragma omp parallel for schedule(static) if (cells_of(L.n) > kParallelCells)
-  for (std::ptrdiff_t c = 0; c < n_all; ++c) IDG[c] = 0.0;  // ghosts stay 0
+// The prefix sums of a level's work per plane, from which every kernel takes its slabs.
+void MgPcg::compute_plane_work(Level& L) {
   const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd;
   const std::uint8_t* act = L.act;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool par = cells_of(L.n) > kParallelCells;
-#pragma omp parallel for collapse(2) schedule(static) if (par)
-  for (int k = 0; k < L.n[2]; ++k)
-    for (int j = 0; j < L.n[1]; ++j) {
-      const std::ptrdiff_t row = L.off + sy * j + sz * k;
-      for (int i = 0; i < L.n[0]; ++i) {
-        const std::ptrdiff_t c = row + i;
-        const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
-        IDG[c] = (act[c] && dg > 0.0) ? 1.0 / dg : 0.0;
-      }
-    }
   // Work per plane: the free surface leaves the upper planes mostly inactive, so equal plane
   // counts per thread would be badly unbalanced; inactive cells still cost a little (streamed).
   L.kw.assign(static_cast<std::size_t>(L.n[2]) + 1, 0.0);
 #pragma omp parallel for schedule(static) if (par)
   for (int k = 0; k < L.n[2]; ++k) {
     double w = 0.0;
-    for (int j = 0; j < L.n[1]; ++j)
-      for (int i = 0; i < L.n[0]; ++i) w += IDG[L.idx(i, j, k)] != 0.0 ? 1.0 : 0.2;
+    for (int j = 0; j < L.n[1]; ++j) {
+      const std::ptrdiff_t row = L.off + sy * j + sz * k;
+      for (int i = 0; i < L.n[0]; ++i) w += inverse_diagonal(CX, CY, CZ, D, act, row + i, sy, sz) != 0.0 ? 1.0 : 0.2;
+    }
     L.kw[static_cast<std::size_t>(k) + 1] = w;
   }
   for (std::size_t k = 1; k < L.kw.size(); ++k) L.kw[k] += L.kw[k - 1];
@@ -294,7 +290,7 @@ void MgPcg::build_coarse(std::size_t l) {
   if (l + 1 < spare_.size()) {  // reuse the previous setup's buffers (assign keeps capacity)
     Level& S = spare_[l + 1];
     C.s_cx = std::move(S.s_cx), C.s_cy = std::move(S.s_cy), C.s_cz = std::move(S.s_cz), C.s_dd = std::move(S.s_dd);
-    C.s_x = std::move(S.s_x), C.s_b = std::move(S.s_b), C.s_act = std::move(S.s_act), C.s_idg = std::move(S.s_idg);
+    C.s_x = std::move(S.s_x), C.s_b = std::move(S.s_b), C.s_act = std::move(S.s_act);
   }
   {
     const Level& F = lv_[l];
@@ -446,7 +442,8 @@ void MgPcg::setup_coarsest() {
 
 // x = half-sweep of `colour` from x = 0: its cells b/diag, the others 0.
 void MgPcg::smooth_init_colour(const Level& L, int colour) {
-  const double *B = L.b, *IDG = L.s_idg.data();
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+  const std::uint8_t* act = L.act;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool par = cells_of(L.n) > kParallelCells;
@@ -456,14 +453,15 @@ void MgPcg::smooth_init_colour(const Level& L, int colour) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
       for (int i = 0; i < L.n[0]; ++i) {
         const std::ptrdiff_t c = row + i;
-        X[c] = (((i + j + k + colour) & 1) == 0) ? B[c] * IDG[c] : 0.0;
+        X[c] = (((i + j + k + colour) & 1) == 0) ? B[c] * inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz) : 0.0;
       }
     }
 }
 
 void MgPcg::smooth_colour(const Level& L, int colour) {
   exchange(L, L.x);
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *IDG = L.s_idg.data(), *B = L.b;
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+  const std::uint8_t* act = L.act;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool par = cells_of(L.n) > kParallelCells;
@@ -473,7 +471,7 @@ void MgPcg::smooth_colour(const Level& L, int colour) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
       for (int i = (colour + j + k) & 1; i < L.n[0]; i += 2) {
         const std::ptrdiff_t c = row + i;
-        const double id = IDG[c];
+        const double id = inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz);
         if (id == 0.0) continue;
         X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
                 CZ[c] * X[c + sz]) *
@@ -486,7 +484,8 @@ void MgPcg::smooth_colour(const Level& L, int colour) {
 // The plane is walked in lines along x, or in 2D (one x cell) as one line along y: lines of one
 // cell would cost more than their work.
 void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *IDG = L.s_idg.data(), *B = L.b;
+  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+  const std::uint8_t* act = L.act;
   double* X = L.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool y_line = L.n[0] == 1;
@@ -497,13 +496,13 @@ void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
     if (init) {
       for (int t = 0; t < len; ++t) {
         const std::ptrdiff_t c = row + step * t;
-        X[c] = (((t + j + k + colour) & 1) == 0) ? B[c] * IDG[c] : 0.0;
+        X[c] = (((t + j + k + colour) & 1) == 0) ? B[c] * inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz) : 0.0;
       }
       continue;
     }
     for (int t = (colour + j + k) & 1; t < len; t += 2) {
       const std::ptrdiff_t c = row + step * t;
-      const double id = IDG[c];
+      const double id = inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz);
       if (id == 0.0) continue;
       X[c] = (B[c] + CX[c - 1] * X[c - 1] + CX[c] * X[c + 1] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] +
               CZ[c] * X[c + sz]) *
@@ -710,7 +709,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   // ghosts, where r and z are the cycle's own b and x (no copies per cycle). Same arithmetic in
   // the same order either way.
   const bool cmp = compact_;
-  double *P, *R, *Z, *D, *Q;
+  double *P, *R, *Z, *D;
   const double* B;
   const std::uint8_t* act;
   const double *CX, *CY, *CZ, *DD;
@@ -718,15 +717,15 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   std::size_t n_all;
   if (cmp) {
     n_all = L0.size;
-    c_p_.assign(n_all, 0.0), c_b_.assign(n_all, 0.0), c_d_.assign(n_all, 0.0), c_q_.assign(n_all, 0.0);
+    c_p_.assign(n_all, 0.0), c_b_.assign(n_all, 0.0), c_d_.assign(n_all, 0.0);
     copy_level0(p.data(), c_p_.data(), true);
     copy_level0(b.data(), c_b_.data(), true);
-    P = c_p_.data(), B = c_b_.data(), R = L0.b, Z = L0.x, D = c_d_.data(), Q = c_q_.data();
+    P = c_p_.data(), B = c_b_.data(), R = L0.b, Z = L0.x, D = c_d_.data();
     act = L0.act, CX = L0.cx, CY = L0.cy, CZ = L0.cz, DD = L0.dd;
     off = L0.off, sy = L0.sy, sz = L0.sz;
   } else {
     n_all = g.size();
-    P = p.data(), B = b.data(), R = r_->data(), Z = z_->data(), D = d_->data(), Q = q_->data();
+    P = p.data(), B = b.data(), R = r_->data(), Z = z_->data(), D = d_->data();
     act = A.active.data(), CX = A.cx.data(), CY = A.cy.data(), CZ = A.cz.data(), DD = A.dirichlet.data();
     off = static_cast<std::ptrdiff_t>(g.idx(0, 0, 0));
     sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
@@ -744,10 +743,11 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       return s;
     });
   };
-  // out = b − A p on the active cells, 0 elsewhere; returns |out| (as PoissonOperator::residual)
+  // out = b − A p on the active cells, 0 elsewhere; returns |out| (as PoissonOperator::residual).
+  // out = nullptr: only the norm.
   auto residual = [&](double* out) {
     if (!cmp) op_->comm->exchange_periodic(p);
-    {
+    if (out != nullptr) {
       const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(n_all);
 #pragma omp parallel for schedule(static)
       for (std::ptrdiff_t c = 0; c < n; ++c)
@@ -761,7 +761,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
           const std::ptrdiff_t c = row + i;
           if (!act[c]) continue;
           const double rc = B[c] - stencil_apply(CX, CY, CZ, DD, P, c, sy, sz);
-          out[c] = rc;
+          if (out != nullptr) out[c] = rc;
           acc += rc * rc;
         }
       }
@@ -788,7 +788,8 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     }
     double rz = dot(R, Z);
     while (it < opt.max_iterations) {
-      // q = A d and d·q in one pass (per-plane partials in plane order, as dot)
+      // d·(A d) (per-plane partials in plane order, as dot); q = A d is not stored: the update
+      // pass recomputes it (the same expression, the same bits), one grid vector less
       if (!cmp) op_->comm->exchange_periodic(*d_);
       const double dq = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
         double s = 0.0;
@@ -798,7 +799,6 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
             const std::ptrdiff_t c = row + i;
             const double v = stencil_apply(CX, CY, CZ, DD, D, c, sy, sz);
             const double qc = act[c] ? v : 0.0;
-            Q[c] = qc;
             s += act[c] ? D[c] * qc : 0.0;
           }
         }
@@ -813,7 +813,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
             const std::ptrdiff_t c = row + i;
             if (!act[c]) continue;
             P[c] += alpha * D[c];
-            R[c] -= alpha * Q[c];
+            R[c] -= alpha * stencil_apply(CX, CY, CZ, DD, D, c, sy, sz);
             s += R[c] * R[c];
           }
         }
@@ -835,7 +835,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       });
     }
   }
-  rnorm = residual(Q);  // true residual
+  rnorm = residual(nullptr);  // true residual
   if (cmp) copy_level0(c_p_.data(), p.data(), false);
   st.iterations = it;
   st.residual = rnorm / bnorm;
@@ -844,7 +844,8 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
 }
 
 double MgPcg::vcycle_bytes() const {
-  // Per cell of a level: a (fused red-black) sweep streams 4 coefficient arrays, act, b and x
+  // Per cell of a level: a (fused red-black) sweep streams 4 coefficient arrays (cx, cy, cz and
+  // the Dirichlet term, from which it computes the inverse diagonal), act, b and x
   // once (read) and writes x (8·4 + 1 + 8 + 8 + 8); the restriction reads coefficients, act, b,
   // x; the prolongation reads act and x_c and updates x. Non-periodic grids (periodic ones use
   // two half-sweeps, twice the sweep traffic).
@@ -863,8 +864,7 @@ double MgPcg::memory_bytes() const {
   double b = 0.0;
   for (const Field& f : own_) b += static_cast<double>(f.size()) * sizeof(double);  // CG vectors not lent
   for (std::size_t l = 1; l < lv_.size(); ++l) b += static_cast<double>(lv_[l].size) * (6 * sizeof(double) + 1);
-  for (const Level& L : lv_) b += static_cast<double>(L.s_idg.size()) * sizeof(double);  // inverse diagonals
-  if (compact_ && !lv_.empty()) b += static_cast<double>(lv_[0].size) * (10 * sizeof(double) + 1);  // 2D copy of level 0, CG vectors
+  if (compact_ && !lv_.empty()) b += static_cast<double>(lv_[0].size) * (9 * sizeof(double) + 1);  // 2D copy of level 0, CG vectors
   return b;
 }
 

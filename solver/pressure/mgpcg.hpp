@@ -26,13 +26,13 @@ class MgPcg final : public PressureSolver {
  public:
   MgPcg() = default;
   explicit MgPcg(MgOptions o) : mo_(o) {}
-  // r_ … q_ point into own_ or lent fields: not copyable or movable.
+  // r_, z_, d_ point into own_ or lent fields: not copyable or movable.
   MgPcg(const MgPcg&) = delete;
   MgPcg& operator=(const MgPcg&) = delete;
   std::string name() const override { return "mgpcg"; }
   void setup(const PoissonOperator& A) override;
   SolveStats solve(const PoissonOperator& A, const Field& b, Field& p, const SolverOptions& opt) override;
-  // The CG vectors r, z, d, q on the grid (3D; the 2D layout has its own) use up to 4 lent fields.
+  // The CG vectors r, z, d on the grid (3D; the 2D layout has its own) use up to 3 lent fields.
   void lend_workspace(const std::vector<Field*>& fields) override;
 
   // z = M⁻¹ r: one cycle from a zero guess (the preconditioner; symmetric positive definite).
@@ -59,7 +59,6 @@ class MgPcg final : public PressureSolver {
     Field* fx = nullptr;               // level 0: the Field behind x (periodic exchange)
     BigVector<double> s_cx, s_cy, s_cz, s_dd, s_x, s_b;  // coarse-level storage
     std::vector<double> kw;            // prefix sums of per-plane work (active cells) for balanced slabs
-    BigVector<double> s_idg;         // 1/diagonal on active cells with a positive diagonal, else 0 (all levels)
     BigVector<std::uint8_t> s_act;
     std::size_t idx(int i, int j, int k) const {
       return static_cast<std::size_t>(off + i + sy * j + sz * k);
@@ -68,7 +67,7 @@ class MgPcg final : public PressureSolver {
   bool compact_layout_possible(const PoissonOperator& A) const;
   void copy_level0(const double* from, double* to, bool to_level0) const;
   void build_coarse(std::size_t l);
-  static void compute_inverse_diagonal(Level& L);
+  static void compute_plane_work(Level& L);
   void setup_coarsest();
   void bind_work_vectors(const Grid& g);
   void vcycle(std::size_t l, bool zero_guess);
@@ -83,7 +82,7 @@ class MgPcg final : public PressureSolver {
   MgOptions mo_;
   const PoissonOperator* op_ = nullptr;
   bool compact_ = false;  // level 0 is a copy without x ghosts (2D)
-  BigVector<double> c_p_, c_b_, c_d_, c_q_;  // CG vectors in that layout (r, z: level 0's b, x)
+  BigVector<double> c_p_, c_b_, c_d_;  // CG vectors in that layout (r, z: level 0's b, x)
   std::vector<Level> lv_;
   std::vector<Level> spare_;  // the previous hierarchy during setup (buffer reuse)
   SparseCholesky coarse_;
@@ -92,8 +91,8 @@ class MgPcg final : public PressureSolver {
   std::vector<std::size_t> coarse_pins_;
   std::vector<double> coarse_rhs_;
   std::vector<Field*> lent_;                     // lend_workspace
-  std::array<Field, 4> own_;                     // r, z, d, q where nothing (valid) is lent
-  Field *r_ = nullptr, *z_ = nullptr, *d_ = nullptr, *q_ = nullptr;  // the grid CG vectors in use
+  std::array<Field, 3> own_;                     // r, z, d where nothing (valid) is lent
+  Field *r_ = nullptr, *z_ = nullptr, *d_ = nullptr;  // the grid CG vectors in use
 };
 
 }  // namespace sl

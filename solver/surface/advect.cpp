@@ -139,9 +139,9 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   if (!fresh) sweep_fraction();
   vof.planes_current = false;
   // c₀ = [c > 1/2] at the start of the step (WY 2010, eq. (9))
-  static const char* names[4] = {"c0", "vof_flux", "vol_flux", "corr_sum"};
-  std::array<Field*, 4> scratch{};
-  for (std::size_t a = 0; a < 4; ++a) {
+  static const char* names[3] = {"vof_flux", "vol_flux", "corr_sum"};
+  std::array<Field*, 3> scratch{};
+  for (std::size_t a = 0; a < 3; ++a) {
     Field* f = vof.lent_scratch[a];
     if (f == nullptr || f->size() != g.size() || &f->grid() != &g) {
       f = &vof.own_scratch[a];
@@ -149,20 +149,21 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     }
     scratch[a] = f;
   }
-  Field& c0 = *scratch[0];
+  if (vof.c0.size() != g.size() || &vof.c0.grid() != &g) vof.c0 = LabelField(g, Where::Cell, "c0", 0);
+  LabelField& c0 = vof.c0;  // 0 or 1: a byte holds it exactly
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) c0(i, j, k) = vof.c(i, j, k) > 0.5 ? 1.0 : 0.0;
+      for (int i = 0; i < nx; ++i) c0(i, j, k) = vof.c(i, j, k) > 0.5 ? 1 : 0;
 
   std::vector<int> order;
   for (int d = g.is_2d() ? 1 : 0; d < 3; ++d) order.push_back(d);
   if (vof.step_parity) std::reverse(order.begin(), order.end());
   vof.step_parity ^= 1;
 
-  Field& flux = *scratch[1];   // Φ at the high face of each cell (m³)
-  Field& qflux = *scratch[2];  // A S u δt at the high face (m³)
-  Field& corr_sum = *scratch[3];
+  Field& flux = *scratch[0];   // Φ at the high face of each cell (m³)
+  Field& qflux = *scratch[1];  // A S u δt at the high face (m³)
+  Field& corr_sum = *scratch[2];
   corr_sum.fill(0.0);
 
   for (std::size_t s = 0; s < order.size(); ++s) {
@@ -229,7 +230,7 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
           const double V = g.cell_volume(i, j, k);
           double corr;
           if (!last) {
-            corr = c0(i, j, k) * (qflux(i, j, k) - q_in) / V;
+            corr = (c0(i, j, k) != 0 ? 1.0 : 0.0) * (qflux(i, j, k) - q_in) / V;
             corr_sum(i, j, k) += corr;
           } else {
             corr = -corr_sum(i, j, k);  // Σ over sweeps = 0 exactly: volume conserved to round-off

@@ -29,7 +29,7 @@ void FreeSurfaceFlow::extrapolate() {
     // known: 1 wet or extrapolated in an earlier layer, 2 reached in this layer (its value in
     // next until the layer ends: each layer sees only the earlier ones), 0 not reached
     std::uint8_t* known = known_.data();
-    double* next = star_.p.data();  // dead after the correction
+    double* next = star_.u.data();  // the predicted velocity is dead after the correction
     {
       const std::uint8_t* m = md.data();
       const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(known_.size());

@@ -26,8 +26,15 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, const Aperture
       pcell_(g, Where::Cell, "pressure_cell", 0), op_(g, comm), solver_(make_pressure_solver(opt.pressure_solver)),
       rhs_(g, Where::Cell, "rhs") {
   vof_.opt = opt.vof;
-  vof_.lent_scratch = {&star_.u, &star_.v, &star_.w, &star_.p};
-  solver_->lend_workspace({&s_.u, &s_.v, &s_.w, &star_.p});
+  lend_work_storage();
+}
+
+// The loans of the memory note at star_ in the header; star_.p is released: the predictor
+// leaves it alone and nothing reads it.
+void FreeSurfaceFlow::lend_work_storage() {
+  star_.p = Field();
+  vof_.lent_scratch = {&star_.u, &star_.v, &star_.w};
+  solver_->lend_workspace({&s_.u, &s_.v, &s_.w});
 }
 
 namespace {
@@ -45,8 +52,7 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<ge
       pcell_(g, Where::Cell, "pressure_cell", 0), op_(g, comm), solver_(make_pressure_solver(opt.pressure_solver)),
       rhs_(g, Where::Cell, "rhs") {
   vof_.opt = opt.vof;
-  vof_.lent_scratch = {&star_.u, &star_.v, &star_.w, &star_.p};
-  solver_->lend_workspace({&s_.u, &s_.v, &s_.w, &star_.p});
+  lend_work_storage();
   vof_.pieces = &pieces_now_;
 }
 
@@ -58,8 +64,7 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<ge
       fluid_(fluid), opt_(opt), vof_(g), s_(g), star_(g), mask_(g), pcell_(g, Where::Cell, "pressure_cell", 0),
       op_(g, comm), solver_(make_pressure_solver(opt.pressure_solver)), rhs_(g, Where::Cell, "rhs") {
   vof_.opt = opt.vof;
-  vof_.lent_scratch = {&star_.u, &star_.v, &star_.w, &star_.p};
-  solver_->lend_workspace({&s_.u, &s_.v, &s_.w, &star_.p});
+  lend_work_storage();
   vof_.opt.full_tol = std::max(vof_.opt.full_tol, 1e-6);  // see VofOptions::full_tol
   place_body(start);
   moved_ = false;  // the start pose is the initial geometry, not a motion

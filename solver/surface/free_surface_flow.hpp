@@ -196,6 +196,7 @@ class FreeSurfaceFlow {
   std::size_t assemble_system(double dt, std::size_t& n_dirichlet);
   double interface_pressure(std::size_t c) const;  // p0 + σκ in cell c
   void extrapolate();   // velocities of dry open faces from their wet neighbours
+  void lend_work_storage();  // the scratch loans of the memory note at star_ (constructors)
   void record_probes();
   void to_advective_form(double dt);
   double theta(int d, int i, int j, int k, bool low_is_water) const;
@@ -244,13 +245,13 @@ class FreeSurfaceFlow {
   FreeSurfaceOptions opt_;
   Vof vof_;
   // Memory: work arrays are borrowed from fields whose values are dead at the time instead of
-  // being held apart (the budget is 250 B per cell): star_.p (never a pressure) is the
-  // extrapolation's scratch; star_ (dead after the correction) the advection's scratch; s_'s
-  // velocities (dead from the right-hand side to the correction, which rewrites them) and
-  // star_.p the pressure solver's CG vectors, and s_.u before that solve_pockets' search
-  // stack; rhs_ holds the net outflow of uⁿ before it holds the right-hand side, and F_bⁿ of
-  // every cell for the advection of a moving solid (dead from the solve to the next step's
-  // predictor).
+  // being held apart (the budget is 250 B per cell): star_'s velocities (dead after the
+  // correction; the predictor rewrites every value) are the extrapolation's and the advection's
+  // scratch; s_'s velocities (dead from the right-hand side to the correction, which rewrites
+  // them) the pressure solver's CG vectors, and s_.u before that solve_pockets' search stack;
+  // rhs_ holds the net outflow of uⁿ before it holds the right-hand side, and F_bⁿ of every
+  // cell for the advection of a moving solid (dead from the solve to the next step's predictor).
+  // star_.p, which nothing reads, is released at construction (lend_work_storage).
   FlowState s_, star_;
   FaceMask mask_;
   LabelField pcell_;

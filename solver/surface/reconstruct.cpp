@@ -327,51 +327,42 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
         }
         vof.cell_label(i, j, k) = l;
       }
-  // face labels: the face on the high side of every cell, and the domain's low edge
-  for (int d = 0; d < 3; ++d) {
-    LabelField& fl = d == 0 ? vof.face_label_x : (d == 1 ? vof.face_label_y : vof.face_label_z);
-#pragma omp parallel for collapse(2)
-    for (int k = (d == 2 ? -1 : 0); k < nz; ++k)
-      for (int j = (d == 1 ? -1 : 0); j < ny; ++j)
-        for (int i = (d == 0 ? -1 : 0); i < nx; ++i) {
-          // cells f and f+1 along d (wrapped if periodic, absent beyond a wall)
-          std::array<int, 3> L{i, j, k}, R{i, j, k};
-          const std::size_t ds = static_cast<std::size_t>(d);
-          R[ds] += 1;
-          bool hasL = L[ds] >= 0, hasR = R[ds] < n[ds];
-          if (per[ds]) {
-            L[ds] = wrap_clamp(L[ds], n[ds], true);
-            R[ds] = wrap_clamp(R[ds], n[ds], true);
-            hasL = hasR = true;
-          }
-          const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
-          int lL = hasL ? static_cast<int>(vof.cell_label(L[0], L[1], L[2])) : static_cast<int>(kCellX);
-          int lR = hasR ? static_cast<int>(vof.cell_label(R[0], R[1], R[2])) : static_cast<int>(kCellX);
-          if (!(hasL && hasR && A(i, j, k) > 0.0)) {
-            // closed face: the open side against a boundary
-            if (lL == kCellX) lL = lR;
-            lR = kCellX;
-          }
-          const int side[2] = {lL, lR};
-          const int a = side[0], b = side[1];
-          SurfaceFaceLabel lab;
-          const bool ba = a == kCellX, bb = b == kCellX;
-          if (ba && bb) {
-            lab = kFaceBB;
-          } else if (ba || bb) {
-            const int o = ba ? b : a;
-            lab = o == kCellF ? kFaceFB : (o == kCellS ? kFaceSB : kFaceEB);
-          } else {
-            const int lo = std::max(a, b), hi = std::min(a, b);  // F=2 > S=1 > E=0
-            if (lo == kCellF && hi == kCellF) lab = kFaceFF;
-            else if (lo == kCellF && hi == kCellS) lab = kFaceFS;
-            else if (lo == kCellS && hi == kCellS) lab = kFaceSS;
-            else if (hi == kCellE && lo != kCellE) lab = kFaceSE;
-            else lab = kFaceEE;
-          }
-          fl(i, j, k) = static_cast<std::uint8_t>(lab);
-        }
+}
+
+SurfaceFaceLabel face_label(const Grid& g, const Apertures& ap, const Vof& vof, int d, int i, int j, int k) {
+  const std::array<int, 3> n{g.nx(), g.ny(), g.nz()};
+  const std::size_t ds = static_cast<std::size_t>(d);
+  const bool periodic = g.axis(d).periodic();
+  // cells f and f+1 along d (wrapped if periodic, absent beyond a wall)
+  std::array<int, 3> L{i, j, k}, R{i, j, k};
+  R[ds] += 1;
+  bool hasL = L[ds] >= 0, hasR = R[ds] < n[ds];
+  if (periodic) {
+    L[ds] = wrap_clamp(L[ds], n[ds], true);
+    R[ds] = wrap_clamp(R[ds], n[ds], true);
+    hasL = hasR = true;
   }
+  const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
+  int lL = hasL ? static_cast<int>(vof.cell_label(L[0], L[1], L[2])) : static_cast<int>(kCellX);
+  int lR = hasR ? static_cast<int>(vof.cell_label(R[0], R[1], R[2])) : static_cast<int>(kCellX);
+  if (!(hasL && hasR && A(i, j, k) > 0.0)) {
+    // closed face: the open side against a boundary
+    if (lL == kCellX) lL = lR;
+    lR = kCellX;
+  }
+  const int a = lL, b = lR;
+  const bool ba = a == kCellX, bb = b == kCellX;
+  if (ba && bb) return kFaceBB;
+  if (ba || bb) {
+    const int o = ba ? b : a;
+    return o == kCellF ? kFaceFB : (o == kCellS ? kFaceSB : kFaceEB);
+  }
+  const int lo = std::max(a, b), hi = std::min(a, b);  // F=2 > S=1 > E=0
+  if (lo == kCellF && hi == kCellF) return kFaceFF;
+  if (lo == kCellF && hi == kCellS) return kFaceFS;
+  if (lo == kCellS && hi == kCellS) return kFaceSS;
+  if (hi == kCellE && lo != kCellE) return kFaceSE;
+  return kFaceEE;
 }
 
 double water_volume(const Grid& g, const Comm& comm, const Vof& vof) {

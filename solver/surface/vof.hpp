@@ -70,8 +70,7 @@ struct Vof {
   BasicField<std::int32_t> plane_id;
   std::vector<vof::PlicPlane> planes;
   std::vector<std::int64_t> row_offset;  // reconstruct's scratch: first plane of each (j, k) row
-  LabelField cell_label;
-  LabelField face_label_x, face_label_y, face_label_z;
+  LabelField cell_label;  // the face (velocity) labels follow from it: face_label()
   VofOptions opt;
   VofStats stats;
   int step_parity = 0;  // alternates the sweep order
@@ -81,18 +80,18 @@ struct Vof {
   // cleared by fill_water_*); advect then skips its first reconstruction. Clear it after
   // changing F_s by hand.
   bool planes_current = false;
-  // Scratch of advect: four cell-sized fields of the grid whose values the owner does not need
-  // during advect (FreeSurfaceFlow lends its predicted velocity and pressure), else the Vof's
-  // own (allocated at the first advect, kept). A copy of a Vof shares the loan: clear
-  // lent_scratch in a copy that advects on its own.
-  std::array<Field*, 4> lent_scratch{};
-  std::array<Field, 4> own_scratch;
+  // Scratch of advect: three cell-sized fields of the grid whose values the owner does not need
+  // during advect (FreeSurfaceFlow lends its predicted velocity), else the Vof's own (allocated
+  // at the first advect, kept). A copy of a Vof shares the loan: clear lent_scratch in a copy
+  // that advects on its own.
+  std::array<Field*, 3> lent_scratch{};
+  std::array<Field, 3> own_scratch;
+  LabelField c0;  // advect's scratch: [c > 1/2] at the start of the step
 
   Vof() = default;
   explicit Vof(const Grid& g)
       : Fs(g, Where::Cell, "F_s"), c(g, Where::Cell, "c"), plane_id(g, Where::Cell, "plic_plane", -1),
-        cell_label(g, Where::Cell, "surface_label", kCellE), face_label_x(g, Where::FaceX, "face_label_x", kFaceBB),
-        face_label_y(g, Where::FaceY, "face_label_y", kFaceBB), face_label_z(g, Where::FaceZ, "face_label_z", kFaceBB) {}
+        cell_label(g, Where::Cell, "surface_label", kCellE) {}
 
   // The cell's plane; a cell without one (full, empty or closed) gets the horizontal plane that
   // holds all (c >= 1/2) or nothing.
@@ -123,8 +122,12 @@ void equivalent_fraction(const Grid& g, const Field& open_fraction, Vof& vof);
 void reconstruct(const Grid& g, const Apertures& ap, Vof& vof);
 void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof);
 
-// Labels E/S/F per cell and FF…EB per face from F_s (thesis 3.2.1).
+// Labels E/S/F (and X) per cell from F_s (thesis 3.2.1).
 void relabel(const Grid& g, const Apertures& ap, Vof& vof);
+// The velocity label FF…BB (thesis 3.2.1) of the face on the high side of cell (i, j, k) along
+// d (index −1 along d: the domain's low edge) from the cell labels of the last relabel. Nothing
+// in the solver reads them, so they are derived on demand instead of stored per face.
+SurfaceFaceLabel face_label(const Grid& g, const Apertures& ap, const Vof& vof, int d, int i, int j, int k);
 
 // One conservative geometric advection step of F_s with the face velocities u, v, w (m/s) over
 // δt (Weymouth & Yue 2010): directional sweeps (order alternating every step), fluxes from the

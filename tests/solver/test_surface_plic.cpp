@@ -144,12 +144,12 @@ TEST(SurfacePlic, SmallDropNormalAndLabels) {
   EXPECT_EQ(vof.cell_label(0, 0, 0), kCellE);
   EXPECT_EQ(vof.cell_label(0, 6, 5), kCellF);  // its neighbour (7,5) is not empty
   // faces: v-face between (5,5) F and (6,5) F → FF; (6,5) F – (7,5) S → FS; (7,5) S – (8,5) E → SE
-  EXPECT_EQ(vof.face_label_y(0, 5, 5), kFaceFF);
-  EXPECT_EQ(vof.face_label_y(0, 6, 5), kFaceFS);
-  EXPECT_EQ(vof.face_label_y(0, 7, 5), kFaceSE);
-  EXPECT_EQ(vof.face_label_y(0, 1, 1), kFaceEE);
-  EXPECT_EQ(vof.face_label_z(0, 5, -1), kFaceEB);  // bottom wall below an empty cell
-  EXPECT_EQ(vof.face_label_z(0, 5, 4), kFaceFS);   // (5,4) S (empty below it) – (5,5) F
+  EXPECT_EQ(face_label(g, ap, vof, 1, 0, 5, 5), kFaceFF);
+  EXPECT_EQ(face_label(g, ap, vof, 1, 0, 6, 5), kFaceFS);
+  EXPECT_EQ(face_label(g, ap, vof, 1, 0, 7, 5), kFaceSE);
+  EXPECT_EQ(face_label(g, ap, vof, 1, 0, 1, 1), kFaceEE);
+  EXPECT_EQ(face_label(g, ap, vof, 2, 0, 5, -1), kFaceEB);  // bottom wall below an empty cell
+  EXPECT_EQ(face_label(g, ap, vof, 2, 0, 5, 4), kFaceFS);   // (5,4) S (empty below it) – (5,5) F
 }
 
 }  // namespace
