@@ -65,6 +65,14 @@ FaceMask open_face_mask(const Grid& g, const Apertures& ap);
 // -1 and n-1 are the walls), [0, n) for a periodic one (face n-1 is the image of face -1).
 inline int last_face(const Grid& g, int d) { return g.axis(d).periodic() ? g.n(d) - 1 : g.n(d) - 2; }
 
+// Cell or face index i of an axis of n cells, wrapped into [0, n) when the axis is periodic
+// (left as it is on a walled axis, where the caller tests the range).
+inline int wrap_index(int i, int n, bool periodic) {
+  if (!periodic) return i;
+  i %= n;
+  return i < 0 ? i + n : i;
+}
+
 // Ghost values of u, v, w: periodic wrap through the comm; at walls the normal velocity is 0 on
 // the wall face and mirrored beyond it, the tangential ghosts give u_wall = U (no-slip / lid:
 // u_g = 2U − u) or zero shear (free-slip: u_g = u).

@@ -10,7 +10,8 @@
 //   double interface_pressure(std::size_t c)   p0 (+ σκ) at the interface of cell c
 //   bool has_source()                    whether source is asked at all
 //   double source(std::size_t c)         extra term of b_c
-//   static constexpr bool dirichlet()    false: theta is never asked (a filled domain)
+//   static constexpr bool dirichlet()    false: pressure_cell, theta and interface_pressure are
+//                                        never asked and need not exist (a filled domain)
 #pragma once
 #include "solver/apertures.hpp"
 #include "solver/flow/flow_state.hpp"
@@ -22,14 +23,6 @@
 
 namespace sl {
 
-namespace assembly_detail {
-inline int wrap(int i, int n, bool periodic) {
-  if (!periodic) return i;
-  i %= n;
-  return i < 0 ? i + n : i;
-}
-}  // namespace assembly_detail
-
 // Two passes over the cells. 1: active = unknown cells with an open face (A_f > 0 between two
 // cells with F_b > 0). 2: the coefficient of each cell's high faces (A S/Δc between two active
 // cells, else 0), and across each Dirichlet face of a pressure cell (always open between two
@@ -39,7 +32,6 @@ inline int wrap(int i, int n, bool periodic) {
 template <class Cells>
 std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Apertures& ap, const Cells& cells,
                                        PoissonOperator& op, std::size_t& n_dirichlet) {
-  using assembly_detail::wrap;
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
@@ -50,12 +42,12 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
   // face (d; q) with q[d] in [-1, n-1]: faces off the range [0, hi] (walls) are closed
   auto face_in_range = [&](int d, std::array<int, 3>& q) {
     const std::size_t ds = static_cast<std::size_t>(d);
-    q[ds] = wrap(q[ds], n[ds], per[ds]);
+    q[ds] = wrap_index(q[ds], n[ds], per[ds]);
     return q[ds] >= 0 && q[ds] <= hi[ds];
   };
   auto right_of = [&](int d, std::array<int, 3> q) {
     const std::size_t ds = static_cast<std::size_t>(d);
-    q[ds] = wrap(q[ds] + 1, n[ds], per[ds]);
+    q[ds] = wrap_index(q[ds] + 1, n[ds], per[ds]);
     return q;
   };
   auto open_face = [&](int d, std::array<int, 3> q) {
@@ -160,9 +152,6 @@ struct FilledCells {
   static constexpr bool dirichlet() { return false; }
   const Field* src = nullptr;
   bool unknown(int, int, int) const { return true; }
-  bool pressure_cell(std::size_t) const { return true; }
-  double theta(int, int, int, int) const { return 0.0; }
-  double interface_pressure(std::size_t) const { return 0.0; }
   bool has_source() const { return src != nullptr; }
   double source(std::size_t c) const { return (*src)[c]; }
 };

@@ -13,7 +13,7 @@
 
 namespace sl {
 
-using fs_detail::wrap;
+using fs_detail::wrap_index;
 
 // The shared assembly (solver/flow/pressure_assembly.hpp) with this flow's cells: the unknowns
 // are the pressure cells (small cut cells of a moving solid left out when merging is on), the
@@ -162,7 +162,7 @@ int FreeSurfaceFlow::solve_pockets() {
         if (n[ds] == 1) continue;
         for (int o = -1; o <= 1; o += 2) {
           std::array<int, 3> q = id;
-          q[ds] = wrap(q[ds] + o, n[ds], per[ds]);
+          q[ds] = wrap_index(q[ds] + o, n[ds], per[ds]);
           if (q[ds] < 0 || q[ds] >= n[ds]) continue;
           std::array<int, 3> f = o < 0 ? q : id;  // the face between them has the lower index
           const double cf = (*C[d])(f[0], f[1], f[2]);

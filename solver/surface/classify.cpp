@@ -10,7 +10,7 @@
 
 namespace sl {
 
-using fs_detail::wrap;
+using fs_detail::wrap_index;
 
 // θ ∈ [θ_min, 1]: the fraction of the centre distance across face (d; i,j,k) that lies in the
 // water, seen from the water-side cell W (the low cell if low_is_water). From the PLIC plane of W
@@ -24,7 +24,7 @@ double FreeSurfaceFlow::theta(int d, int i, int j, int k, bool low_is_water) con
   const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
   const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
   auto data = [&](std::array<int, 3> q) {
-    for (std::size_t e = 0; e < 3; ++e) q[e] = wrap(q[e], n[e], per[e]);
+    for (std::size_t e = 0; e < 3; ++e) q[e] = wrap_index(q[e], n[e], per[e]);
     return q;
   };
   auto centre = [&](const std::array<int, 3>& q) {
@@ -77,10 +77,10 @@ double FreeSurfaceFlow::dirichlet_theta(int d, int i, int j, int k) const {
   const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
   const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
   std::array<int, 3> L{i, j, k};
-  for (std::size_t e = 0; e < 3; ++e) L[e] = wrap(L[e], n[e], per[e]);
+  for (std::size_t e = 0; e < 3; ++e) L[e] = wrap_index(L[e], n[e], per[e]);
   if (!mask_.at(d)(L[0], L[1], L[2])) return 0.0;
   std::array<int, 3> R = L;
-  R[ds] = wrap(R[ds] + 1, n[ds], per[ds]);
+  R[ds] = wrap_index(R[ds] + 1, n[ds], per[ds]);
   const bool wl = pcell_(L[0], L[1], L[2]) != 0, wr = pcell_(R[0], R[1], R[2]) != 0;
   return wl != wr ? theta(d, L[0], L[1], L[2], wl) : 0.0;
 }
@@ -96,7 +96,7 @@ bool FreeSurfaceFlow::submerged(int i, int j, int k) const {
     if (n[ds] == 1) continue;
     for (int o = -1; o <= 1; o += 2) {
       std::array<int, 3> q{i, j, k};
-      q[ds] = wrap(q[ds] + o, n[ds], per[ds]);
+      q[ds] = wrap_index(q[ds] + o, n[ds], per[ds]);
       if (q[ds] < 0 || q[ds] >= n[ds]) continue;
       if (ap_.Fb(q[0], q[1], q[2]) >= minFb && vof_.c(q[0], q[1], q[2]) <= tol) return false;
     }
@@ -173,7 +173,7 @@ void FreeSurfaceFlow::classify_cells() {
         for (int i = 0; i <= hi[0]; ++i) {
           if (!((*A[d])(i, j, k) > 0.0)) continue;
           std::array<int, 3> R{i, j, k};
-          R[ds] = wrap(R[ds] + 1, n[ds], per[ds]);
+          R[ds] = wrap_index(R[ds] + 1, n[ds], per[ds]);
           if (ap_.Fb(i, j, k) < minFb || ap_.Fb(R[0], R[1], R[2]) < minFb) continue;
           const bool wl = pcell_(i, j, k) != 0, wr = pcell_(R[0], R[1], R[2]) != 0;
           if (wl || wr) md(i, j, k) = 1;

@@ -1,15 +1,12 @@
 // Index helpers shared by the phase kernels of FreeSurfaceFlow (classify, assemble, extrapolate,
-// wrench): wrapping of periodic indices and the location of a velocity family.
+// wrench): wrapping of periodic indices (wrap_index) and the location of a velocity family.
 #pragma once
 #include "solver/field.hpp"
+#include "solver/flow/flow_state.hpp"
 
 namespace sl::fs_detail {
 
-inline int wrap(int i, int n, bool periodic) {
-  if (!periodic) return i;
-  i %= n;
-  return i < 0 ? i + n : i;
-}
+using sl::wrap_index;
 
 inline Where where_of(int d) { return d == 0 ? Where::FaceX : (d == 1 ? Where::FaceY : Where::FaceZ); }
 

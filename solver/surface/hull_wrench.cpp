@@ -20,7 +20,7 @@
 
 namespace sl {
 
-using fs_detail::wrap;
+using fs_detail::wrap_index;
 
 namespace {
 
@@ -89,7 +89,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
           for (std::size_t e = 0; e < 3 && ok; ++e) {
             if (off[e] != 0 && n[e] == 1) ok = false;
             qu[e] = id[e] + off[e];
-            q[e] = wrap(qu[e], n[e], per[e]);
+            q[e] = wrap_index(qu[e], n[e], per[e]);
             if (q[e] < 0 || q[e] >= n[e]) ok = false;
           }
           if (!ok) continue;
@@ -234,80 +234,79 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
   std::vector<const std::vector<Vec3>*> polys;
   std::vector<Vec3> rect, rect_clipped;
   std::vector<GridPlane> on_grid;
-  for (int pass = 0; pass < (filter ? 2 : 1); ++pass) {
-    const bool filtered = pass == 1;
-    Wrench W;
-    double area = 0.0;
-    for (std::size_t pi = n_static; pi < pieces_now_.size(); ++pi) {
-      const geo::ConvexPiece& piece = pieces_now_[pi];
-      const CellRange r = cells_overlapping(g_, piece.bounds);
-      if (r.empty()) continue;
-      on_grid.clear();
-      for (const geo::Plane& pl : piece.planes) on_grid.push_back(grid_plane(pl));
-      for (int k = r.lo[2]; k <= r.hi[2]; ++k)
-        for (int j = r.lo[1]; j <= r.hi[1]; ++j)
-          for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
-            bool mixed = false;
-            if (!wet_cell(i, j, k, mixed)) continue;
-            const geo::Aabb box{Vec3(g_.x().face(i), g_.y().face(j), g_.z().face(k)),
-                                Vec3(g_.x().face(i + 1), g_.y().face(j + 1), g_.z().face(k + 1))};
-            const geo::Polyhedron P = geo::clip_box(box, piece);
-            if (P.empty()) continue;
-            polys.clear();
-            for (std::size_t f = 0; f < P.faces.size(); ++f) {
-              const int tag = P.tags[f];
-              if (tag < 0 || tag >= static_cast<int>(piece.planes.size())) continue;  // a face of the cell
-              if (on_grid[static_cast<std::size_t>(tag)].axis >= 0) continue;          // on a grid plane: below
-              polys.push_back(&P.faces[f]);
-            }
-            if (!polys.empty()) integrate(i, j, k, mixed, polys, filtered, W, area);
+  // the raw wrench (pass 0) and, with the filter, the filtered one (pass 1) from one clip of
+  // each cell
+  const int passes = filter ? 2 : 1;
+  std::array<Wrench, 2> W;
+  std::array<double, 2> area{0.0, 0.0};
+  auto integrate_all = [&](int i, int j, int k, bool mixed) {
+    for (int pass = 0; pass < passes; ++pass)
+      integrate(i, j, k, mixed, polys, pass == 1, W[static_cast<std::size_t>(pass)], area[static_cast<std::size_t>(pass)]);
+  };
+  for (std::size_t pi = n_static; pi < pieces_now_.size(); ++pi) {
+    const geo::ConvexPiece& piece = pieces_now_[pi];
+    const CellRange r = cells_overlapping(g_, piece.bounds);
+    if (r.empty()) continue;
+    on_grid.clear();
+    for (const geo::Plane& pl : piece.planes) on_grid.push_back(grid_plane(pl));
+    for (int k = r.lo[2]; k <= r.hi[2]; ++k)
+      for (int j = r.lo[1]; j <= r.hi[1]; ++j)
+        for (int i = r.lo[0]; i <= r.hi[0]; ++i) {
+          bool mixed = false;
+          if (!wet_cell(i, j, k, mixed)) continue;
+          const geo::Aabb box{Vec3(g_.x().face(i), g_.y().face(j), g_.z().face(k)),
+                              Vec3(g_.x().face(i + 1), g_.y().face(j + 1), g_.z().face(k + 1))};
+          const geo::Polyhedron P = geo::clip_box(box, piece);
+          if (P.empty()) continue;
+          polys.clear();
+          for (std::size_t f = 0; f < P.faces.size(); ++f) {
+            const int tag = P.tags[f];
+            if (tag < 0 || tag >= static_cast<int>(piece.planes.size())) continue;  // a face of the cell
+            if (on_grid[static_cast<std::size_t>(tag)].axis >= 0) continue;          // on a grid plane: below
+            polys.push_back(&P.faces[f]);
           }
-      // the planes on grid planes: each cell face of the piece's extent, clipped by its other planes
-      for (std::size_t q = 0; q < on_grid.size(); ++q) {
-        const GridPlane& gp = on_grid[q];
-        if (gp.axis < 0) continue;
-        const int a = gp.axis, b = (a + 1) % 3, e = (a + 2) % 3;
-        const double xa = g_.axis(a).face(gp.face);
-        const std::array<int, 3> id_lo = r.lo, id_hi = r.hi;
-        for (int ib = id_lo[static_cast<std::size_t>(b)]; ib <= id_hi[static_cast<std::size_t>(b)]; ++ib)
-          for (int ie = id_lo[static_cast<std::size_t>(e)]; ie <= id_hi[static_cast<std::size_t>(e)]; ++ie) {
-            std::array<int, 3> id{};
-            id[static_cast<std::size_t>(a)] = gp.wet;
-            id[static_cast<std::size_t>(b)] = ib;
-            id[static_cast<std::size_t>(e)] = ie;
-            bool mixed = false;
-            if (!wet_cell(id[0], id[1], id[2], mixed)) continue;
-            // the face rectangle, counter-clockwise seen from the wet side (out of the hull)
-            const double b0 = g_.axis(b).face(ib), b1 = g_.axis(b).face(ib + 1);
-            const double e0 = g_.axis(e).face(ie), e1 = g_.axis(e).face(ie + 1);
-            rect.assign(4, Vec3::Zero());
-            const double cb[4] = {b0, b1, b1, b0}, ce[4] = {e0, e0, e1, e1};
-            for (int v = 0; v < 4; ++v) {
-              rect[static_cast<std::size_t>(v)][a] = xa;
-              rect[static_cast<std::size_t>(v)][b] = cb[v];
-              rect[static_cast<std::size_t>(v)][e] = ce[v];
-            }
-            if (piece.planes[q].n[a] < 0.0) std::reverse(rect.begin(), rect.end());
-            for (std::size_t o = 0; o < piece.planes.size() && rect.size() >= 3; ++o) {
-              if (o == q) continue;
-              const geo::Plane& po = piece.planes[o];
-              clip_polygon(rect, [&](const Vec3& x) { return po.eval(x); }, rect_clipped);
-              rect.swap(rect_clipped);
-            }
-            if (rect.size() < 3) continue;
-            polys.assign(1, &rect);
-            integrate(id[0], id[1], id[2], mixed, polys, filtered, W, area);
+          if (!polys.empty()) integrate_all(i, j, k, mixed);
+        }
+    // the planes on grid planes: each cell face of the piece's extent, clipped by its other planes
+    for (std::size_t q = 0; q < on_grid.size(); ++q) {
+      const GridPlane& gp = on_grid[q];
+      if (gp.axis < 0) continue;
+      const int a = gp.axis, b = (a + 1) % 3, e = (a + 2) % 3;
+      const double xa = g_.axis(a).face(gp.face);
+      for (int ib = r.lo[static_cast<std::size_t>(b)]; ib <= r.hi[static_cast<std::size_t>(b)]; ++ib)
+        for (int ie = r.lo[static_cast<std::size_t>(e)]; ie <= r.hi[static_cast<std::size_t>(e)]; ++ie) {
+          std::array<int, 3> id{};
+          id[static_cast<std::size_t>(a)] = gp.wet;
+          id[static_cast<std::size_t>(b)] = ib;
+          id[static_cast<std::size_t>(e)] = ie;
+          bool mixed = false;
+          if (!wet_cell(id[0], id[1], id[2], mixed)) continue;
+          // the face rectangle, counter-clockwise seen from the wet side (out of the hull)
+          const double b0 = g_.axis(b).face(ib), b1 = g_.axis(b).face(ib + 1);
+          const double e0 = g_.axis(e).face(ie), e1 = g_.axis(e).face(ie + 1);
+          rect.assign(4, Vec3::Zero());
+          const double cb[4] = {b0, b1, b1, b0}, ce[4] = {e0, e0, e1, e1};
+          for (int v = 0; v < 4; ++v) {
+            rect[static_cast<std::size_t>(v)][a] = xa;
+            rect[static_cast<std::size_t>(v)][b] = cb[v];
+            rect[static_cast<std::size_t>(v)][e] = ce[v];
           }
-      }
-    }
-    if (filtered) {
-      out.filtered = W;
-    } else {
-      out.raw = W;
-      out.filtered = W;
-      out.wetted_area = area;
+          if (piece.planes[q].n[a] < 0.0) std::reverse(rect.begin(), rect.end());
+          for (std::size_t o = 0; o < piece.planes.size() && rect.size() >= 3; ++o) {
+            if (o == q) continue;
+            const geo::Plane& po = piece.planes[o];
+            clip_polygon(rect, [&](const Vec3& x) { return po.eval(x); }, rect_clipped);
+            rect.swap(rect_clipped);
+          }
+          if (rect.size() < 3) continue;
+          polys.assign(1, &rect);
+          integrate_all(id[0], id[1], id[2], mixed);
+        }
     }
   }
+  out.raw = W[0];
+  out.filtered = W[static_cast<std::size_t>(passes - 1)];
+  out.wetted_area = area[0];
   if (filter) {
     for (auto& [c, h] : next_hist) {
       const auto it = p_hist_.find(c);

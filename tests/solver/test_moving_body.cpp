@@ -5,6 +5,7 @@
 // and bounds through a violent heave that pushes a box under and pulls it out.
 #include "geometry/box_hull.hpp"
 #include "geometry/hull.hpp"
+#include "geometry/prism.hpp"
 #include "solver/surface/free_surface_flow.hpp"
 
 #include <gtest/gtest.h>
@@ -18,22 +19,10 @@
 namespace sl {
 namespace {
 
-// A prism along x of a regular polygon with `sides` sides around the axis (radius R to the
-// vertices; rotated so that the flats face ±y and ±z when sides % 4 == 0), |x| <= half_len.
+// A polygon prism along x (geo::polygon_prism) as a moving body.
 MovingBody polygon_prism(int sides, double R, double half_len) {
-  geo::ConvexPiece p;
-  std::vector<Vec3> v;
-  const double a = R * std::cos(M_PI / sides);  // apothem
-  for (int s = 0; s < sides; ++s) {
-    const double th = 2.0 * M_PI * s / sides;
-    p.planes.push_back({Vec3(0.0, std::cos(th), std::sin(th)), a});
-    const double tv = th + M_PI / sides;
-    for (double x : {-half_len, half_len}) v.emplace_back(x, R * std::cos(tv), R * std::sin(tv));
-  }
-  p.planes.push_back({Vec3(1.0, 0.0, 0.0), half_len});
-  p.planes.push_back({Vec3(-1.0, 0.0, 0.0), half_len});
-  for (const Vec3& x : v) p.bounds.expand(x);
-  return MovingBody{{p}, {v}};
+  geo::PrismPiece pr = geo::polygon_prism(sides, R, half_len);
+  return MovingBody{{std::move(pr.piece)}, {std::move(pr.vertices)}};
 }
 
 MovingBody box_body(const Vec3& lo, const Vec3& hi) {

@@ -21,6 +21,7 @@
 // --rate is the zone's outer rate in units of ω (the sponge study's best rate ≈ 1.5 √(g k) = 1.5 ω
 // in deep water).
 #include "geometry/convex.hpp"
+#include "geometry/prism.hpp"
 #include "motion/harmonic_fit.hpp"
 #include "solver/surface/free_surface_flow.hpp"
 
@@ -42,21 +43,10 @@ using namespace sl;
 
 constexpr double kR = 0.0762, kG = 9.81, kRho = 1000.0;
 
-// A prism along x of a regular polygon (flats facing ±y, ±z), vertex radius Rv, |x| <= half_len.
-MovingBody polygon_prism(int sides, double Rv, double half_len) {
-  geo::ConvexPiece p;
-  std::vector<Vec3> v;
-  const double ap = Rv * std::cos(M_PI / sides);
-  for (int s = 0; s < sides; ++s) {
-    const double th = 2.0 * M_PI * s / sides;
-    p.planes.push_back({Vec3(0.0, std::cos(th), std::sin(th)), ap});
-    const double tv = th + M_PI / sides;
-    for (double x : {-half_len, half_len}) v.emplace_back(x, Rv * std::cos(tv), Rv * std::sin(tv));
-  }
-  p.planes.push_back({Vec3(1.0, 0.0, 0.0), half_len});
-  p.planes.push_back({Vec3(-1.0, 0.0, 0.0), half_len});
-  for (const Vec3& x : v) p.bounds.expand(x);
-  return MovingBody{{p}, {v}};
+// A polygon prism along x (geo::polygon_prism) as a moving body.
+MovingBody polygon_prism(int sides, double R, double half_len) {
+  geo::PrismPiece pr = geo::polygon_prism(sides, R, half_len);
+  return MovingBody{{std::move(pr.piece)}, {std::move(pr.vertices)}};
 }
 
 // Faces of one symmetric-or-not axis: uniform h0 on [f_lo, f_hi] (f_lo on a face), growing by
