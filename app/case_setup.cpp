@@ -98,8 +98,22 @@ motion::LaunchParams make_launch_params(const config::Case& c) {
   p.rk.tol_rel = c.f("numerics.rk_tol");
   p.dt0 = c.f("numerics.dt_initial");
   p.dt_max = std::min(c.f("numerics.dt_max"), 2e-3);  // event resolution of the explicit launch model
-  // The coupling options (numerics.coupling, omega, coupling_tol, coupling_max_iter) belong to the
-  // coupled model, which this version does not run: the schema refuses them, p.coupling keeps its defaults.
+  // the velocity coupling of the coupled model (motion/coupling.hpp)
+  const std::string& cm = c.s("numerics.coupling");
+  p.coupling.method = cm == "relaxed" ? motion::CouplingMethod::relaxed
+                      : cm == "aitken" ? motion::CouplingMethod::aitken
+                                       : motion::CouplingMethod::quasi_simultaneous;
+  p.coupling.omega0 = c.f("numerics.omega");
+  p.coupling.tol = c.f("numerics.coupling_tol");
+  p.coupling.max_iter = static_cast<int>(c.i("numerics.coupling_max_iter"));
+  // a free start (initial.start = "free"): at rest at initial.G, heel initial.beta, phase 3
+  if (c.s("initial.start") == "free") {
+    const std::vector<double>& G = c.list("initial.G");
+    p.start_free = true;
+    p.free_start = RigidState{};
+    p.free_start.x = Vec3(0.0, G[0], G[1]);
+    p.free_start.q = Quat(Eigen::AngleAxisd(-c.f("initial.beta"), Vec3::UnitX()));  // φ toward the water (thesis_frame.hpp)
+  }
   return p;
 }
 
@@ -188,12 +202,36 @@ motion::ForcedMotionSpec make_forced_spec(const config::Case& c) {
   return sp;
 }
 
+RigidState start_state(const motion::LaunchParams& p) {
+  return p.start_free ? p.free_start : motion::Launch::initial_state(p);
+}
+
+// The case's water (canal.h_w when water.fill_canal, and water.boxes) into the flow's VOF,
+// exactly clipped against the flow's solid.
+void fill_case_water(const config::Case& c, const Grid& g, const geo::Canal& canal, FreeSurfaceFlow& flow) {
+  std::vector<geo::Aabb> water;
+  const double big = 1e3;
+  if (c.b("water.fill_canal")) {
+    geo::Aabb below;
+    below.lo = Vec3(-big, -big, -big);
+    below.hi = Vec3(big, big, canal.water_level());
+    water.push_back(below);
+  }
+  for (const auto& b : c.vecs("water.boxes")) {
+    geo::Aabb box;
+    box.lo = Vec3(b[0], b[2], b[4]);
+    box.hi = Vec3(b[1], b[3], b[5]);
+    water.push_back(box);
+  }
+  fill_water_boxes(g, flow.apertures(), water, flow.solid_pieces(), flow.vof());
+}
+
 std::vector<std::string> placement_errors(const config::Case& c) {
   std::vector<std::string> out;
   const Grid g = make_grid(c);
   const geo::Canal canal = make_canal(c, g);
   const std::unique_ptr<geo::Hull> hull = make_hull(c);
-  const RigidState s = motion::Launch::initial_state(make_launch_params(c));
+  const RigidState s = start_state(make_launch_params(c));
   std::vector<geo::ConvexPiece> hp;
   hull->pieces_at(s.x, s.q, hp);
   // The same exact overlap as the launch's contact events, with a tolerance of 1e-9 of the hull:

@@ -24,6 +24,8 @@ Grid make_grid(const config::Case& c);
 geo::Canal make_canal(const config::Case& c, const Grid& g);
 std::unique_ptr<geo::Hull> make_hull(const config::Case& c);
 motion::LaunchParams make_launch_params(const config::Case& c);
+// The hull's pose at t = 0: on the slipway, or free (initial.start = "free").
+RigidState start_state(const motion::LaunchParams& p);
 motion::HydrostaticParams make_hydrostatic_params(const config::Case& c, const geo::Canal& canal);
 FreeSurfaceOptions make_free_surface_options(const config::Case& c);
 FluidProps make_fluid(const config::Case& c);
@@ -33,6 +35,8 @@ FlowBoundary make_flow_boundary(const config::Case& c, const Grid& g);
 // The prescribed motion of run.model = "forced" ([forced]); reads the table file of
 // forced.kind = "table" (checked by config/ at load; std::runtime_error if it no longer reads).
 motion::ForcedMotionSpec make_forced_spec(const config::Case& c);
+// The case's water (canal.h_w when water.fill_canal, and water.boxes) into the flow's VOF.
+void fill_case_water(const config::Case& c, const Grid& g, const geo::Canal& canal, FreeSurfaceFlow& flow);
 // The hull at its start pose (initial.Y0, Z0, beta on the slipway) against the canal: one message
 // per canal piece the hull overlaps (empty if it stands free). An input error, like the schema's.
 std::vector<std::string> placement_errors(const config::Case& c);

@@ -105,7 +105,7 @@ FlowModel::FlowModel(const config::Case& c, io::RunOutput& out)
       hull_(make_hull(c)) {
   const motion::LaunchParams lp = make_launch_params(c);
   start_ = forced_ && c.s("forced.start") == "floating" ? floating_start(c, *hull_, canal_.water_level())
-                                                        : motion::Launch::initial_state(lp);
+                                                        : start_state(lp);
   if (forced_) motion_.emplace(make_forced_spec(c), start_);
 
   // The flow: a fixed solid (canal and the hull at its start pose) or the canal with a moving
@@ -122,21 +122,7 @@ FlowModel::FlowModel(const config::Case& c, io::RunOutput& out)
   }
   FreeSurfaceFlow& flow = *flow_;
 
-  std::vector<geo::Aabb> water;
-  const double big = 1e3;
-  if (c.b("water.fill_canal")) {
-    geo::Aabb below;
-    below.lo = Vec3(-big, -big, -big);
-    below.hi = Vec3(big, big, canal_.water_level());
-    water.push_back(below);
-  }
-  for (const auto& b : c.vecs("water.boxes")) {
-    geo::Aabb box;
-    box.lo = Vec3(b[0], b[2], b[4]);
-    box.hi = Vec3(b[1], b[3], b[5]);
-    water.push_back(box);
-  }
-  fill_water_boxes(g_, flow.apertures(), water, flow.solid_pieces(), flow.vof());
+  fill_case_water(c, g_, canal_, flow);
   flow.initialise();
   const auto& probes = c.vecs("probes.points");
   n_probes_ = probes.size();

@@ -21,24 +21,6 @@ namespace sl {
 
 namespace {
 
-std::vector<double> sample_row(const motion::LaunchSample& s) {
-  std::vector<double> r = {s.t, static_cast<double>(static_cast<int>(s.phase)), s.state.x.x(), s.state.x.y(),
-                           s.state.x.z(), s.state.q.w(), s.state.q.x(), s.state.q.y(), s.state.q.z(),
-                           s.state.v.x(), s.state.v.y(), s.state.v.z(), s.state.omega.x(), s.state.omega.y(),
-                           s.state.omega.z(), s.y_G, s.z_G, s.phi_G, s.N, s.W};
-  for (int i = 0; i < 3; ++i) r.push_back(s.hydro.force[i]);
-  for (int i = 0; i < 3; ++i) r.push_back(s.hydro.torque[i]);
-  for (int i = 0; i < 3; ++i) r.push_back(s.wind.force[i]);
-  for (int i = 0; i < 3; ++i) r.push_back(s.wind.torque[i]);
-  r.push_back(s.dt);
-  r.push_back(s.iterations);
-  r.push_back(s.left_chine.y());
-  r.push_back(s.left_chine.z());
-  r.push_back(s.right_chine.y());
-  r.push_back(s.right_chine.z());
-  return r;
-}
-
 class HydrostaticModel final : public RunModel {
  public:
   HydrostaticModel(const config::Case& c, const RunOptions& opt, io::RunOutput& out)
@@ -77,7 +59,7 @@ class HydrostaticModel final : public RunModel {
 
   void take_samples(std::vector<std::vector<double>>& rows) override {
     const auto& S = launch_.samples();
-    for (; taken_ < S.size(); ++taken_) rows.push_back(sample_row(S[taken_]));
+    for (; taken_ < S.size(); ++taken_) rows.push_back(launch_row(S[taken_]));
   }
   // The launch's samples are its start and one per accepted step.
   long steps() const override { return static_cast<long>(launch_.samples().size()) - 1; }

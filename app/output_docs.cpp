@@ -58,6 +58,24 @@ std::vector<io::Column> launch_columns() {
   return c;
 }
 
+std::vector<double> launch_row(const motion::LaunchSample& s) {
+  std::vector<double> r = {s.t, static_cast<double>(static_cast<int>(s.phase)), s.state.x.x(), s.state.x.y(),
+                           s.state.x.z(), s.state.q.w(), s.state.q.x(), s.state.q.y(), s.state.q.z(),
+                           s.state.v.x(), s.state.v.y(), s.state.v.z(), s.state.omega.x(), s.state.omega.y(),
+                           s.state.omega.z(), s.y_G, s.z_G, s.phi_G, s.N, s.W};
+  for (int i = 0; i < 3; ++i) r.push_back(s.hydro.force[i]);
+  for (int i = 0; i < 3; ++i) r.push_back(s.hydro.torque[i]);
+  for (int i = 0; i < 3; ++i) r.push_back(s.wind.force[i]);
+  for (int i = 0; i < 3; ++i) r.push_back(s.wind.torque[i]);
+  r.push_back(s.dt);
+  r.push_back(s.iterations);
+  r.push_back(s.left_chine.y());
+  r.push_back(s.left_chine.z());
+  r.push_back(s.right_chine.y());
+  r.push_back(s.right_chine.z());
+  return r;
+}
+
 std::vector<io::Column> fluid_columns(std::size_t probes) {
   std::vector<io::Column> c = {
       {"t", "s", "simulated time"},

@@ -40,7 +40,7 @@ int run_case(const config::Case& c, const RunOptions& opt) {
   const int threads = 1;
 #endif
   const std::string& model = c.s("run.model");
-  if (model != "hydrostatic" && model != "fluid" && model != "forced") {  // config/ refuses these already
+  if (model != "hydrostatic" && model != "fluid" && model != "forced" && model != "coupled") {  // config/ refuses these
     std::cerr << "sidelaunch: run.model = \"" << model << "\" is not available in this version\n";
     return kExitInput;
   }
@@ -60,7 +60,9 @@ int run_case(const config::Case& c, const RunOptions& opt) {
   out.set_t_end(c.f("run.t_end"));
   try {
     const std::unique_ptr<RunModel> m =
-        model == "hydrostatic" ? make_hydrostatic_model(c, opt, out) : make_flow_model(c, opt, out);
+        model == "hydrostatic" ? make_hydrostatic_model(c, opt, out)
+        : model == "coupled"   ? make_coupled_model(c, opt, out)
+                               : make_flow_model(c, opt, out);
     RunLoopSettings loop;
     loop.t_end = c.f("run.t_end");
     loop.output_interval = c.f("output.interval");

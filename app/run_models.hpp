@@ -17,5 +17,7 @@ namespace sl {
 std::unique_ptr<RunModel> make_hydrostatic_model(const config::Case& c, const RunOptions& opt, io::RunOutput& out);
 // run.model = "fluid" (hull held at its start pose) and "forced" (hull moved by [forced]).
 std::unique_ptr<RunModel> make_flow_model(const config::Case& c, const RunOptions& opt, io::RunOutput& out);
+// run.model = "coupled": the launch model moved by the flow's wrench (app/model_coupled.cpp).
+std::unique_ptr<RunModel> make_coupled_model(const config::Case& c, const RunOptions& opt, io::RunOutput& out);
 
 }  // namespace sl

@@ -652,14 +652,7 @@ struct CaseLoader {
       std::snprintf(b, sizeof b, "%.6g", x);
       return std::string(b);
     };
-    // Models this version runs.
-    if (c.s("run.model") == "coupled")
-      at(E, file, "run.model",
-         "\"coupled\" (the Navier-Stokes fluid driving the hull) is not available in this version; use \"hydrostatic\" "
-         "(the launch model with hydrostatic water forces), \"fluid\" (the flow solver with the hull fixed) or "
-         "\"forced\" (the flow solver with the hull on a prescribed path)");
     // Keys the chosen model does not read: the user gave them, so say that they do nothing.
-    // (A given "coupled" is refused above; its model would read every key.)
     const std::string& model = c.s("run.model");
     const std::uint8_t model_mask = model_bit(model);
     if (model_mask != kCoupled) {

@@ -70,6 +70,9 @@ Value derive_heel_limit(const Case& c) {
   return std::max(kMinHeelLimit, std::atan2(freeboard, 0.5 * c.f("vessel.b_v")));
 }
 Value derive_forced_y0(const Case& c) { return 0.5 * c.f("canal.b_c"); }
+Value derive_free_G(const Case& c) {
+  return std::vector<double>{0.5 * c.f("canal.b_c"), c.f("canal.h_w") - c.f("canal.h_lc")};
+}
 Value derive_x_lo(const Case& c) { return c.i("grid.nx") == 1 ? -0.5 : -0.5 * c.f("canal.l_c"); }
 Value derive_x_hi(const Case& c) { return c.i("grid.nx") == 1 ? 0.5 : 0.5 * c.f("canal.l_c"); }
 Value derive_y_lo(const Case& c) {
@@ -115,7 +118,8 @@ std::vector<KeyDecl> build() {
   add("run.model", T::Enum, "", std::string("hydrostatic"), any(), {"hydrostatic", "fluid", "forced", "coupled"},
        "hydrostatic: launch model with hydrostatic water forces only; fluid: flow solver only (canal water, "
        "hull fixed at its start pose); forced: flow solver with the hull moving on a prescribed path from its start "
-       "pose ([forced]); coupled: both (not available yet)");
+       "pose ([forced]); coupled: both, the hull moved by the launch model under the flow's pressure wrench "
+       "(2.46)-(2.47)");
   add("run.damping", T::FloatList, "N s/m, N m s", std::vector<double>{0.0, 20.0, 20.0, 2.0, 0.0, 2.0}, nonneg(), {},
        "hydrostatic model: linear damping of (v_x, v_y, v_z, omega_x, omega_y, omega_z), a stand-in for wave radiation",
        nullptr, {}, 6);
@@ -175,6 +179,13 @@ std::vector<KeyDecl> build() {
   add("initial.Z0", T::Float, "m", 0.0, positive(), {}, "initial height of G above the slope",
        derive_z0, "vessel.KG + sleigh.h_s");
   add("initial.beta", T::Float, "rad", 0.0, open(-kPi / 2.0, kPi / 2.0), {}, "initial heel angle of the vessel on the sleigh");
+  add("initial.start", T::Enum, "", std::string("slipway"), any(), {"slipway", "free"},
+       "slipway: the launch from the sleigh (initial.Y0, Z0, beta); free: released at rest at initial.G with heel "
+       "initial.beta, in phase 3 from t = 0 (the draft test, thesis 4.1; free decays)");
+  add("initial.G", T::FloatList, "m", std::vector<double>{0.0, 0.0}, any(), {},
+       "initial.start = \"free\": y and z of G (internal frame: from the left quay edge toward the water, up from the "
+       "quay top)",
+       derive_free_G, "[canal.b_c / 2, canal.h_w - canal.h_lc] (G at the still-water level, mid-canal)", 2);
   // [forced] (run.model = "forced"; motion/forced_motion.hpp): displacements d(t) from the start pose
   add("forced.start", T::Enum, "", std::string("floating"), any(), {"floating", "slipway"},
        "start pose: floating = G at forced.y0 (x = 0), upright, at the Archimedes draft of vessel.m in still water "
@@ -272,7 +283,17 @@ std::vector<KeyDecl> build() {
   add("numerics.pressure_filter", T::Bool, "", false, any(), {},
        "median of p^{n-1}, p^n, p^{n+1} on the hull pressure (thesis 3.2.3); the raw and the filtered wrench are both "
        "recorded");
-  // numerics.coupling, omega, coupling_tol, coupling_max_iter: reserved_keys().
+  add("numerics.coupling", T::Enum, "", std::string("quasi-simultaneous"), any(),
+       {"quasi-simultaneous", "aitken", "relaxed"},
+       "velocity coupling of hull and water (coupled model): quasi-simultaneous = the fluid's own added-mass "
+       "estimate on the left-hand side, Aitken on the rest; aitken = (3.7) with Aitken relaxation; relaxed = (3.7) "
+       "with omega halving (the thesis)");
+  add("numerics.omega", T::Float, "1", 1.0, open_closed(0.0, 1.0), {},
+       "first relaxation factor of the coupling iteration (3.7); relaxed: halved while the change grows");
+  add("numerics.coupling_tol", T::Float, "1", 1.0e-6, open(0.0, 1.0), {},
+       "the coupling iteration stops when |V_k+1 - V_k| <= coupling_tol (|V_k+1| + 1e-3 m/s)");
+  add("numerics.coupling_max_iter", T::Int, "1", std::int64_t{30}, closed(1, 1e6), {},
+       "iteration limit of the coupling; a step that does not converge in it stops the run (numerical failure)");
   add("numerics.rk_tol", T::Float, "1", 1.0e-8, Range{1e-12, 1.0, false, true}, {},
        "error tolerance of the Cash-Karp step doubling (3.1.1); from 1e-12 (round-off of the state makes smaller ones unreachable)");
   // [output]
@@ -303,6 +324,9 @@ std::vector<KeyDecl> build() {
       {"numerics.convection", F}, {"numerics.blend", F},   {"numerics.pressure_", F},
       {"canal.walls", F},       {"absorb.", F},            {"forced.", kForced},
       {"numerics.pressure_filter", kForced | kCoupled},
+      {"initial.start", H | kFluid}, {"initial.G", H | kFluid},
+      {"numerics.coupling", kCoupled}, {"numerics.omega", kCoupled},
+      {"numerics.coupling_tol", kCoupled}, {"numerics.coupling_max_iter", kCoupled},
   };
   for (auto& d : s)
     for (const auto& [k, m] : only)
@@ -366,12 +390,7 @@ std::uint8_t model_bit(std::string_view model) {
 const std::vector<ReservedKey>& reserved_keys() {
   // The coupled model's keys (the velocity coupling (3.7)): no model of this version reads
   // them, so a given one would silently do nothing.
-  static const std::vector<ReservedKey> r = {
-      {"numerics.coupling", "coupled"},
-      {"numerics.omega", "coupled"},
-      {"numerics.coupling_tol", "coupled"},
-      {"numerics.coupling_max_iter", "coupled"},
-  };
+  static const std::vector<ReservedKey> r = {};
   return r;
 }
 
@@ -476,12 +495,15 @@ std::string schema_reference() {
       if (d.models & kHydrostatic) o << " \"hydrostatic\"";
       if (d.models & kFluid) o << " \"fluid\"";
       if (d.models & kForced) o << " \"forced\"";
+      if (d.models & kCoupled) o << " \"coupled\"";
     }
     o << "\n      " << d.help << "\n";
   }
-  o << "\nReserved for the coupled model (run.model = \"coupled\", not in this version; refused if given):\n ";
-  for (const auto& r : reserved_keys()) o << " " << r.key;
-  o << "\n";
+  if (!reserved_keys().empty()) {
+    o << "\nReserved for a later version (refused if given):\n ";
+    for (const auto& r : reserved_keys()) o << " " << r.key;
+    o << "\n";
+  }
   return o.str();
 }
 

@@ -49,10 +49,10 @@ using DeriveFn = Value (*)(const Case&);
 enum ModelMask : std::uint8_t {
   kHydrostatic = 1,  // the launch model with hydrostatic water forces (app/model_hydrostatic.cpp)
   kFluid = 2,        // the flow solver, hull held at its start pose (app/model_flow.cpp)
-  kCoupled = 4,      // the coupled fluid-hull model (not available in this version)
+  kCoupled = 4,      // the flow and the launch model together (app/model_coupled.cpp)
   kForced = 8,       // the flow solver, hull moving on a prescribed path ([forced], motion/forced_motion.hpp)
   kAllModels = kHydrostatic | kFluid | kCoupled | kForced,
-  kRunnableModels = kHydrostatic | kFluid | kForced,  // the models this version runs
+  kRunnableModels = kHydrostatic | kFluid | kForced | kCoupled,  // the models this version runs
 };
 // The bit of a run.model choice ("hydrostatic" -> kHydrostatic); 0 for an unknown name.
 std::uint8_t model_bit(std::string_view model);

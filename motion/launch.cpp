@@ -312,7 +312,7 @@ RigidState Launch::advance_pose(const RigidState& sn, const Vec6& Vn, const Vec6
   }
   // ẋ = v(τ), q̇ = ½ ω(τ) q with v, ω linear in τ from Vⁿ to V: Cash–Karp with step doubling.
   const OdeRhs f = [&](double tau, const OdeVec& y) {
-    const double th = tau / dt;
+    const double th = p_.position_update == PositionUpdate::new_velocity ? 1.0 : tau / dt;
     const Vec6 Vt = (1.0 - th) * Vn + th * V;
     OdeVec d(7);
     d.head<3>() = Vt.head<3>();
@@ -342,31 +342,83 @@ RigidState Launch::advance_pose(const RigidState& sn, const Vec6& Vn, const Vec6
   return s;
 }
 
-bool Launch::step_coupled(double dt, const WrenchFn& fluid) {
-  if (finished_) return false;
+void Launch::enter_pending_phases() {
   for (double which = 0.0; transition_function(phase_, s_, &which) >= 0.0;) {
     if (phase_ == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
     else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge", 0.0);
   }
+}
+
+// The predictor of the coupled step: explicit Euler with the last fluid wrench.
+Vec6 Launch::predicted_velocity(double dt) const {
+  const RigidState& sn = s_;
+  Vec6 V = velocity6(sn);
+  const Acceleration a0 = accelerate(phase_, sn, samples_.back().hydro + wind_at(phase_, sn), nullptr, nullptr);
+  V.head<3>() += dt * a0.v_dot;
+  V.tail<3>() += dt * a0.omega_dot;
+  return V;
+}
+
+RigidState Launch::predict_coupled(double dt) {
+  if (!finished_) enter_pending_phases();
+  const Vec6 V = predicted_velocity(dt);
+  RigidState st = advance_pose(s_, velocity6(s_), V, dt);
+  set_velocity6(st, V);
+  enforce_phase(phase_, st);
+  return st;
+}
+
+bool Launch::step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW) {
+  if (finished_) return false;
+  enter_pending_phases();
   const LaunchPhase ph = phase_;
   const RigidState sn = s_;
   const Vec6 Vn = velocity6(sn);
   auto state_of = [&](const Vec6& V) {
     RigidState st = advance_pose(sn, Vn, V, dt);
     set_velocity6(st, V);
+    enforce_phase(ph, st);
     return st;
   };
   const LaunchSample prev = samples_.back();
-  // predictor: explicit Euler with the last fluid wrench
-  Vec6 V = Vn;
-  {
-    const Acceleration a0 = accelerate(ph, sn, prev.hydro + wind_at(ph, sn), nullptr, nullptr);
-    V.head<3>() += dt * a0.v_dot;
-    V.tail<3>() += dt * a0.omega_dot;
-  }
+  Vec6 V = predicted_velocity(dt);
   Wrench last_fluid = prev.hydro;
   CouplingReport rep;
-  if (ph == LaunchPhase::free && p_.coupling.method == CouplingMethod::quasi_simultaneous) {
+  auto G = [&](const Vec6& v) -> Vec6 {
+    RigidState st = state_of(v);
+    last_fluid = fluid(st);
+    const Acceleration a = accelerate(ph, st, last_fluid + wind_at(ph, st), nullptr, nullptr);
+    Vec6 g6;
+    g6 << a.v_dot, a.omega_dot;
+    return Vn + dt * g6;
+  };
+  if (dW && p_.coupling.method == CouplingMethod::quasi_simultaneous) {
+    // J = δt ∂a/∂W · dW · ∂δ/∂V at the predicted state. ∂a/∂W: the phase's accelerations are
+    // linear in the external wrench (friction's sign aside), differenced with m g and m g L.
+    // ∂δ/∂V: δt with the new velocity, δt/2 with the velocity linear over the step, 0 with the old.
+    const RigidState sp = state_of(V);
+    const Wrench Wp = prev.hydro + wind_at(ph, sp);
+    const Acceleration a0 = accelerate(ph, sp, Wp, nullptr, nullptr);
+    const double L = std::max(1e-3, hull_->body_bounds().hi.norm());
+    Mat6 dA = Mat6::Zero();
+    for (int m = 0; m < 6; ++m) {
+      const double eps = p_.body.mass * p_.gravity * (m < 3 ? 1.0 : L);
+      Wrench w = Wp;
+      if (m < 3) w.force[m] += eps; else w.torque[m - 3] += eps;
+      const Acceleration a1 = accelerate(ph, sp, w, nullptr, nullptr);
+      dA.col(m).head<3>() = (a1.v_dot - a0.v_dot) / eps;
+      dA.col(m).tail<3>() = (a1.omega_dot - a0.omega_dot) / eps;
+    }
+    const double dpose = p_.position_update == PositionUpdate::linear         ? 0.5 * dt
+                         : p_.position_update == PositionUpdate::new_velocity ? dt
+                                                                              : 0.0;
+    const Mat6 J = dt * dA * (*dW) * dpose;
+    const Mat6 P = (Mat6::Identity() - J).inverse();
+    auto H = [&](const Vec6& v) -> Vec6 { return v + P * (G(v) - v); };
+    CouplingOptions o = p_.coupling;
+    o.method = CouplingMethod::aitken;  // on the remainder
+    rep = iterate_fixed_point(H, V, o);
+  } else if (ph == LaunchPhase::free && p_.coupling.method == CouplingMethod::quasi_simultaneous) {
     const Mat6 M = p_.body.generalised_mass(sn.q);
     auto Wf = [&](const Vec6& v) {
       last_fluid = fluid(state_of(v));
@@ -386,18 +438,10 @@ bool Launch::step_coupled(double dt, const WrenchFn& fluid) {
   } else {
     CouplingOptions o = p_.coupling;
     if (o.method == CouplingMethod::quasi_simultaneous) o.method = CouplingMethod::aitken;
-    auto G = [&](const Vec6& v) -> Vec6 {
-      RigidState st = state_of(v);
-      last_fluid = fluid(st);
-      const Acceleration a = accelerate(ph, st, last_fluid + wind_at(ph, st), nullptr, nullptr);
-      Vec6 g6;
-      g6 << a.v_dot, a.omega_dot;
-      return Vn + dt * g6;
-    };
     rep = iterate_fixed_point(G, V, o);
   }
+  last_coupling_ = rep;
   s_ = state_of(V);
-  enforce_phase(ph, s_);
   t_ += dt;
   record(dt, rep.iterations, &last_fluid);
   double which = 0.0;

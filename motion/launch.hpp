@@ -25,7 +25,13 @@ enum class LaunchPhase { slide = 1, tilt = 2, free = 3 };
 // Position update of the coupled step (thesis 5.4 C): the thesis moves the body with the old
 // velocity over the step; `linear` integrates ẋ = v(t), q̇ = ½ω(t)q with v, ω linear from the old to
 // the new velocity (Cash–Karp, step doubling), i.e. it uses the new velocity as well.
-enum class PositionUpdate { old_velocity, linear };
+// `new_velocity` integrates them with the new velocity over the whole step (semi-implicit Euler in
+// x, Cash–Karp on q): the hull then sweeps the water with the velocity it ends the step with, so
+// the fluid's boundary velocity and the body's agree at tⁿ⁺¹. With `linear` the fluid sees the mean
+// of the old and the new velocity, which leaves a mode V ∝ λⁿ, λ = −m_a/(2m + m_a), that a light
+// body (m_a ≫ m) barely damps; with `new_velocity` λ = 0 and the scheme stays symplectic (bounded
+// energy error, period error O((ω δt)²)). The coupled model uses it.
+enum class PositionUpdate { old_velocity, linear, new_velocity };
 
 struct SleighParams {
   double b_s = 0.47;       // m, width of the sleigh (across the canal)
@@ -114,7 +120,20 @@ class Launch {
   bool step();
   // One coupled step of size dt with `fluid` re-evaluated inside the velocity iteration (the app's
   // time loop with the Navier–Stokes solver). Returns false once the run has ended.
-  bool step_coupled(double dt, const WrenchFn& fluid);
+  //
+  // With the flow (app/model_coupled.cpp) the step is split in two: predict_coupled(dt) makes the
+  // phase transitions that hold at tⁿ and returns the state the body reaches over dt with the last
+  // fluid wrench (explicit Euler velocity, positions by advance_pose) — where the fluid places the
+  // hull for the step; step_coupled(dt, fluid, dW) then iterates the velocity from that same
+  // predictor. dW (optional): ∂W/∂δ, the fluid wrench's response to an offset δ = (δx, δθ) of the
+  // pose from the predicted one (6×6, internal frame). With it and numerics.coupling =
+  // "quasi-simultaneous" the iteration is Newton-like on (3.7) in every phase: the fixed-point map
+  // G(V) = Vⁿ + δt a(W(V)) is preconditioned by (I − J)⁻¹, J = δt ∂a/∂W · dW · ∂δ/∂V the
+  // estimated ∂G/∂V (the added mass moved to the left-hand side), and Aitken relaxes the rest.
+  bool step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW = nullptr);
+  RigidState predict_coupled(double dt);
+  // The last coupled step's iteration report.
+  const CouplingReport& coupling_report() const { return last_coupling_; }
   // Explicit steps until t_end, a terminal event, or `stop` returning true (polled every step,
   // e.g. for a signal).
   void run(double t_end, const std::function<bool()>& stop = {});
@@ -146,6 +165,9 @@ class Launch {
   void check_events(const LaunchSample& prev);
   void enter_phase(LaunchPhase ph, double t, const std::string& why, double value);
   RigidState advance_pose(const RigidState& sn, const Vec6& Vn, const Vec6& V, double dt) const;
+  void enter_pending_phases();
+  Vec6 predicted_velocity(double dt) const;
+  CouplingReport last_coupling_;
 
   LaunchParams p_;
   const geo::Hull* hull_;

@@ -41,6 +41,7 @@ std::size_t FreeSurfaceFlow::assemble_system(double dt, std::size_t& n_dirichlet
   const Cells cells{*this, dt, moved_ ? opt_.small_cell : 0.0};
   const std::size_t unknowns = assemble_pressure_operator(g_, comm_, ap_, cells, op_, n_dirichlet);
   build_pressure_rhs(op_, ap_, star_, dt, fluid_.rho, cells, rhs_);
+  add_carried_volume(dt);  // the coupled step's last offset (coupled_step.cpp); none otherwise
   if (moved_) st_.merged_cells = merge_small_cells(dt);
   st_.pockets = solve_pockets();
   return unknowns;

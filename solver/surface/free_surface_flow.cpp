@@ -166,19 +166,28 @@ void FreeSurfaceFlow::predict(double dt) {
 // 3.–5. the pressure system (assemble.cpp), its solve, the correction (3.17) and the velocities
 // of the dry faces next to the water
 void FreeSurfaceFlow::project(double dt) {
-  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
-  const double rho = fluid_.rho, p0 = opt_.p0;
-  // 3. D_h^F G_h p = D_h ũ/δt with p = p0 at the interface: c_f/θ on the diagonal, c_f/θ·p0 in b
+  solve_pressure_system(dt);
+  correct_and_extrapolate(dt);
+}
+
+// 3. D_h^F G_h p = D_h ũ/δt with p = p0 at the interface: c_f/θ on the diagonal, c_f/θ·p0 in b
+void FreeSurfaceFlow::solve_pressure_system(double dt) {
   phase(FreeSurfacePhase::Operator);
   std::size_t nd = 0;
   const std::size_t unknowns = assemble_system(dt, nd);
-  FreeSurfaceStats& st = st_;
   phase(FreeSurfacePhase::Setup);
   solver_->setup(op_);
   phase(FreeSurfacePhase::Solve);
-  st.pressure = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
-  st.unknowns = unknowns;
-  st.dirichlet_faces = nd;
+  st_.pressure = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
+  st_.unknowns = unknowns;
+  st_.dirichlet_faces = nd;
+}
+
+// 4.–5. the correction, the pressure outside the water and the dry faces' velocities
+void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
+  const int nx = g_.nx(), ny = g_.ny(), nz = g_.nz();
+  const double rho = fluid_.rho, p0 = opt_.p0;
+  FreeSurfaceStats& st = st_;
   // 4. uⁿ⁺¹ = ũ − (δt/ρ) G p (3.17); across a Dirichlet face p_ghost − p_W = (p0 − p_W)/θ
   phase(FreeSurfacePhase::Correct);
   correct_velocity(op_, mask_, s_.p, dt, rho, star_, s_);
@@ -254,7 +263,12 @@ double FreeSurfaceFlow::max_divergence_moving(double dt) const {
     if (!op_.active[c]) return 0.0;
     const double hx = g_.x().h(i), hy = g_.y().h(j), hz = g_.z().h(k), V = hx * hy * hz;
     const double out = flow::net_outflow(q, Af, s, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
-    const double div = std::abs(out + V * (ap_.Fb[c] - fb_start(i, j, k)) / dt) / (ap_.Fb[c] * V);
+    double swept = V * (ap_.Fb[c] - fb_start(i, j, k));
+    if (!extra_map_.empty() && c >= fb_start_lin_[0] && c <= fb_start_lin_[1]) {
+      const auto it = extra_map_.find(c);  // the coupled step's offset volumes (coupled_step.cpp)
+      if (it != extra_map_.end()) swept += it->second;
+    }
+    const double div = std::abs(out + swept / dt) / (ap_.Fb[c] * V);
     return std::isfinite(div) ? div : 1e300;
   });
 }

@@ -146,9 +146,32 @@ class FreeSurfaceFlow {
   void classify();                          // pressure cells (fresh cells included), wet faces
   void predict(double dt);                  // ũ on the wet faces (3.11), damping zones
   void project(double dt);                  // (3.18) with the body source, (3.17), extrapolation
-  HullWrench hull_wrench(const Vec3& about);  // (2.46)–(2.47) from the new pressure
+  // (2.46)–(2.47) from the new pressure; `commit` advances the pressure filter's history (a
+  // coupling iteration's wrench does not)
+  HullWrench hull_wrench(const Vec3& about, bool commit = true);
   void advect_surface(double dt);           // F_s (2.52) and labels
   void begin_step(double dt);               // resets the step's stats (called by step)
+
+  // The coupled step (DESIGN.md "The coupled step"; coupled_step.cpp): the body is placed at a
+  // predicted pose once per step (place_body, classify, predict as above), then
+  //   solve_pressure(dt)         assembles (3.18) at the placed pose and solves it;
+  //   pressure_wrench(s)         re-solves for the body at state s: the geometry stays at the
+  //                              placed pose, the swept volume of each cut cell is linearised in
+  //                              the offset of s's pose from it (V_c ΔF_b − G_c·δ, G_c the hull's
+  //                              ∫(n, r × n) dA in the cell); returns the wrench about s.x;
+  //   wrench_sensitivity()       ∂W/∂δ of that wrench (6×6, exact: the response is linear in δ),
+  //                              from one solve per rigid-body mode the hull can move in;
+  //   finish_projection(dt, s)   corrects the velocity with the pressure of the last solve, and
+  //                              carries its offset volume G_c·δ into the next step's continuity
+  //                              (the next placement starts from the placed, not the offset pose).
+  // The extra solves reuse the operator and its solver setup, warm-started.
+  void solve_pressure(double dt);
+  HullWrench pressure_wrench(const RigidState& s);
+  Mat6 wrench_sensitivity();
+  void finish_projection(double dt, const RigidState& s);
+  // Pressure solves and their iterations in the coupled step so far (solve_pressure counts one).
+  int coupled_solves() const { return coupled_solves_; }
+  long coupled_solve_iterations() const { return coupled_iterations_; }
   const FreeSurfaceStats& stats() const { return st_; }
 
   // Largest δt with CFL number (3.20) <= cfl for the current velocity (1e300 at rest).
@@ -195,6 +218,27 @@ class FreeSurfaceFlow {
   // the step (op_, rhs_); returns the unknowns, n_dirichlet the Dirichlet faces.
   std::size_t assemble_system(double dt, std::size_t& n_dirichlet);
   double interface_pressure(std::size_t c) const;  // p0 + σκ in cell c
+  void solve_pressure_system(double dt);    // project's first half: assemble, setup, solve
+  void correct_and_extrapolate(double dt);  // project's second half: (3.17), extrapolation
+  // The coupled step: the hull's generalised normal G_c = ∫_{S_c} (n, (x − x_G) × n) dA of each
+  // pressure cell it cuts (collected by hull_wrench), the offset δ the current b is for, and the
+  // volumes Σ G_c·δ of the last step carried into this one's continuity.
+  struct CellNormal {
+    std::size_t cell;
+    Vec6 G;
+  };
+  std::vector<CellNormal> normals_;
+  Vec6 offset_ = Vec6::Zero();
+  std::vector<std::pair<std::size_t, double>> carried_;  // (cell, m³)
+  std::unordered_map<std::size_t, double> extra_map_;  // extra_ by cell for the divergence check
+  bool coupled_ = false;   // solve_pressure was called this step
+  int coupled_solves_ = 0;
+  long coupled_iterations_ = 0;
+  HullWrench wrench0_;     // the wrench of the placed pose (offset 0), about body_.x
+  Vec6 offset_of(const RigidState& s) const;
+  void set_offset(const Vec6& d, double dt);  // b for offset d; solve
+  void add_carried_volume(double dt);
+  std::vector<CellNormal>* collect_normals_ = nullptr;  // hull_wrench's output of G_c when set
   void extrapolate();   // velocities of dry open faces from their wet neighbours
   void lend_work_storage();  // the scratch loans of the memory note at star_ (constructors)
   void record_probes();

@@ -40,7 +40,7 @@ void clip_polygon(const std::vector<Vec3>& in, Phi phi, std::vector<Vec3>& out) 
 
 }  // namespace
 
-HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
+HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
   HullWrench out;
   if (!builder_) return out;
   phase(FreeSurfacePhase::Wrench);
@@ -239,7 +239,36 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
   const int passes = filter ? 2 : 1;
   std::array<Wrench, 2> W;
   std::array<double, 2> area{0.0, 0.0};
+  // the coupled step's generalised normals of the pressure cells: the whole hull surface in the
+  // cell (not only its wet part: the cell's open volume changes by all of it), out of the hull
+  std::unordered_map<std::size_t, Vec6> normals;
+  auto collect = [&](int i, int j, int k) {
+    const std::size_t c = g_.idx(i, j, k);
+    if (!op_.active[c]) return;
+    Vec6 G = Vec6::Zero();
+    for (const std::vector<Vec3>* poly : polys) {
+      Vec3 cen = Vec3::Zero();
+      for (const Vec3& v : *poly) cen += v;
+      cen /= static_cast<double>(poly->size());
+      bool buried = false;
+      for (std::size_t s = 0; s < n_static && !buried; ++s)
+        buried = pieces_now_[s].bounds.contains(cen) && pieces_now_[s].inside(cen);
+      if (buried) continue;
+      const Vec3& v0 = (*poly)[0];
+      for (std::size_t t = 1; t + 1 < poly->size(); ++t) {
+        const Vec3& v1 = (*poly)[t];
+        const Vec3& v2 = (*poly)[t + 1];
+        const Vec3 a = 0.5 * (v1 - v0).cross(v2 - v0);
+        const Vec3 x = (v0 + v1 + v2) / 3.0;  // exact for the linear integrand (x − x_G) × n
+        G.head<3>() += a;
+        G.tail<3>() += (x - about).cross(a);
+      }
+    }
+    auto [it, fresh] = normals.try_emplace(c, G);
+    if (!fresh) it->second += G;
+  };
   auto integrate_all = [&](int i, int j, int k, bool mixed) {
+    if (collect_normals_) collect(i, j, k);
     for (int pass = 0; pass < passes; ++pass)
       integrate(i, j, k, mixed, polys, pass == 1, W[static_cast<std::size_t>(pass)], area[static_cast<std::size_t>(pass)]);
   };
@@ -307,7 +336,13 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about) {
   out.raw = W[0];
   out.filtered = W[static_cast<std::size_t>(passes - 1)];
   out.wetted_area = area[0];
-  if (filter) {
+  if (collect_normals_) {
+    collect_normals_->clear();
+    for (const auto& [c, G] : normals) collect_normals_->push_back({c, G});
+    std::sort(collect_normals_->begin(), collect_normals_->end(),
+              [](const CellNormal& a, const CellNormal& b) { return a.cell < b.cell; });
+  }
+  if (filter && commit) {
     for (auto& [c, h] : next_hist) {
       const auto it = p_hist_.find(c);
       h = {it == p_hist_.end() ? s_.p[c] : it->second[1], s_.p[c]};

@@ -223,16 +223,6 @@ TEST(Cli, FluidRunKeepsStillWaterStill) {
   fs::remove_all(scratch_root());
 }
 
-// A model this version does not run is an input error: exit 2, the key named, nothing written.
-TEST(Cli, CoupledModelRefusedBeforeOutput) {
-  const fs::path out = scratch_root() / "coupled_out";
-  const Result r = run("run 2a --set run.model=coupled --out '" + out.string() + "'");
-  EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.err.find("run.model"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(out));
-  fs::remove_all(scratch_root());
-}
-
 // ---- issue "A run you can trust" -----------------------------------------------------------------
 
 namespace {

@@ -82,12 +82,12 @@ TEST(Schema, CompleteAndConsistent) {
         "forced.kind", "forced.velocity", "forced.omega", "forced.amplitude", "forced.period", "forced.phase",
         "forced.table", "forced.ramp", "forced.fit_skip", "canal.walls", "absorb.x", "absorb.y", "absorb.rate"})
     EXPECT_NE(sl::config::find_decl(k), nullptr) << k;
-  // The coupled model's keys are reserved, not declared: no model of this version reads them.
-  // (numerics.pressure_filter was one of them until the forced model read it.)
+  // The coupled model's keys are declared and act in it alone (they were reserved until it ran).
   EXPECT_EQ(sl::config::find_reserved("numerics.pressure_filter"), nullptr);
   for (const char* k : {"numerics.coupling", "numerics.omega", "numerics.coupling_tol", "numerics.coupling_max_iter"}) {
-    EXPECT_EQ(sl::config::find_decl(k), nullptr) << k;
-    EXPECT_NE(sl::config::find_reserved(k), nullptr) << k;
+    ASSERT_NE(sl::config::find_decl(k), nullptr) << k;
+    EXPECT_EQ(sl::config::find_decl(k)->models, sl::config::kCoupled) << k;
+    EXPECT_EQ(sl::config::find_reserved(k), nullptr) << k;
   }
   EXPECT_EQ(std::get<double>(sl::config::find_decl("fluid.rho")->dflt), 999.63);  // the thesis' density
   EXPECT_NE(sl::config::schema_reference().find("l_v  (float, m)"), std::string::npos);
@@ -447,30 +447,29 @@ TEST(CaseErrors, MemoryEstimateAndMachineLimit) {
   EXPECT_TRUE(parse_case("[run]\nmodel = \"fluid\"\n[grid]\nny = 1024\nnz = 1024\n", "big.toml", "big").ok());
 }
 
-// 4a. The coupled model's keys: no model of this version reads them, so they are refused with a
-// message saying why, in the file and by --set (before, they were accepted and did nothing).
-// numerics.pressure_filter is a key of the forced model now: accepted (tests/config/test_forced_case.cpp).
-TEST(CaseErrors, ReservedCouplingKeysRefused) {
-  auto r = parse_case("[numerics]\ncoupling = \"aitken\"\nomega = 0.5\npressure_filter = false\n", "c.toml", "c",
-                      {"numerics.coupling_tol=1e-6", "numerics.coupling_max_iter=10"});
-  ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.errors(), 4) << all(r);
-  const std::string why = "acts only with the coupled model (run.model = \"coupled\"), which this version does not run; remove it";
-  EXPECT_TRUE(has_error(r, "numerics.coupling", 2, why)) << all(r);
-  EXPECT_TRUE(has_error(r, "numerics.omega", 3, why)) << all(r);
-  EXPECT_FALSE(has_error(r, "numerics.pressure_filter", 4, "")) << all(r);
-  EXPECT_TRUE(has_error(r, "numerics.coupling_tol", -1, why)) << all(r);
-  EXPECT_TRUE(has_error(r, "numerics.coupling_max_iter", -1, why)) << all(r);
-  EXPECT_NE(r.report().find("c.toml:2:1: error: numerics.coupling: acts only with the coupled model"), std::string::npos);
-  // Not in the resolved case, but listed by `sidelaunch keys`.
-  auto ok = parse_case("", "e", "e");
-  EXPECT_EQ(ok.value->canonical_toml().find("coupling"), std::string::npos);
-  EXPECT_NE(sl::config::schema_reference().find("numerics.coupling_max_iter"), std::string::npos);
+// 4a. The coupled model's keys act in it and draw "has no effect" in the other models (until the
+// coupled model ran they were refused as reserved).
+TEST(Case, CouplingKeysActInTheCoupledModel) {
+  auto r = parse_case("[run]\nmodel = \"coupled\"\n[numerics]\ncoupling = \"aitken\"\nomega = 0.5\n", "c.toml", "c",
+                      {"numerics.coupling_tol=1e-7", "numerics.coupling_max_iter=10"});
+  ASSERT_TRUE(r.ok()) << all(r);
+  EXPECT_EQ(warnings(r), 0) << all(r);
+  EXPECT_EQ(r.value->s("numerics.coupling"), "aitken");
+  EXPECT_EQ(r.value->f("numerics.omega"), 0.5);
+  EXPECT_EQ(r.value->f("numerics.coupling_tol"), 1e-7);
+  EXPECT_EQ(r.value->i("numerics.coupling_max_iter"), 10);
+  auto h = parse_case("[numerics]\ncoupling = \"relaxed\"\n", "h.toml", "h");
+  ASSERT_TRUE(h.ok()) << all(h);
+  EXPECT_NE(all(h).find("numerics.coupling: has no effect with run.model = \"hydrostatic\""), std::string::npos) << all(h);
+  auto bad = parse_case("[run]\nmodel = \"coupled\"\n[numerics]\ncoupling = \"newton\"\n", "b.toml", "b");
+  EXPECT_FALSE(bad.ok());
+  EXPECT_TRUE(has_error(bad, "numerics.coupling", 4, "")) << all(bad);
+  // A free start: initial.G defaults to G at the still-water level mid-canal.
+  auto f = parse_case("[initial]\nstart = \"free\"\n", "f.toml", "f");
+  ASSERT_TRUE(f.ok()) << all(f);
+  EXPECT_EQ(f.value->list("initial.G"), (std::vector<double>{0.75, 0.24 - 0.246}));
 }
 
-// 4b. sleigh.h_s and initial.Z0 say the same thing (the vessel rests on the sleigh: Z0 = KG + h_s;
-// the launch model takes h_s = Z0 - KG): both given must agree, a given Z0 derives h_s.
-// (Before, an explicit Z0 silently overrode h_s and the resolved case stated a wrong h_s.)
 TEST(CaseErrors, SleighHeightAndZ0Agree) {
   {  // both given, contradicting: an error naming both keys and the numbers, at Z0's line
     auto r = parse_case("[sleigh]\nh_s = 0.032\n[initial]\nZ0 = 0.3\n", "z.toml", "z");

@@ -1,0 +1,319 @@
+// The coupled model (run.model = "coupled"): the launch of chapter 2 (phases 1–3, transitions,
+// events; motion/launch.hpp) with the hydrodynamic wrench (2.46)–(2.47) of the free-surface flow
+// of chapter 3 in the case's canal, the hull moving through the grid as cut cells. One time step,
+// DESIGN.md "The coupled step" (the thesis' Figure 3.5 with the velocity coupling of 3.1.2):
+//
+//   δt        the CFL rule (3.20) with halving and doubling, the diffusive limit, at most half a
+//             cell of hull motion (at tⁿ and at the predicted pose), the launch's event resolution
+//   pose*     launch.predict_coupled(δt): transitions, explicit Euler with the last wrench
+//   place     flow.place_body(pose*), classify, predict ũ (3.11)
+//   pressure  flow.solve_pressure(δt): (3.18) at pose*; the fluid's added-mass estimate ∂W/∂δ
+//             (flow.wrench_sensitivity) when the wetted surface has changed
+//   couple    launch.step_coupled(δt, W): V_k → pose(V_k) → flow.pressure_wrench → V_k+1 until
+//             |V_k+1 − V_k| <= numerics.coupling_tol; positions by Cash–Karp (3.1.1); events
+//   finish    flow.finish_projection (3.17) with the body's new velocity; advect F_s (2.52)
+//
+// The solver and the launch model meet only here, through RigidState and Wrench. The time series
+// is the launch's columns with the coupling's iteration count, then the flow's health; the fields
+// are the flow's; events and verdict as the hydrostatic model's (HDF5 /events, CSV).
+#include "app/case_setup.hpp"
+#include "app/exit_codes.hpp"
+#include "app/output_docs.hpp"
+#include "app/run_models.hpp"
+#include "motion/launch_report.hpp"
+#include "solver/apertures.hpp"
+#include "solver/flow/cfl.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+namespace sl {
+
+namespace {
+
+std::vector<io::Column> coupled_columns() {
+  std::vector<io::Column> c = launch_columns();
+  for (io::Column& col : c) {
+    if (col.name == "rk_evaluations") {
+      col.name = "coupling_iterations";
+      col.description = "fluid wrench evaluations of the velocity coupling in this step (numerics.coupling)";
+    } else if (col.name == "dt") {
+      col.description = "time step that led here (CFL rule (3.20), half a cell of hull motion, output times)";
+    } else if (col.name.rfind("hydro_", 0) == 0) {
+      col.description += col.name == "hydro_Fx" ? " (coupled model: the flow's pressure wrench (2.46)-(2.47); in 2D "
+                                                  "scaled from the grid's slice to the hull length)"
+                                                : "";
+    }
+  }
+  const std::vector<io::Column> flow = {
+      {"pressure_solves", "1", "pressure solves of the step (one per coupling iteration, plus the added-mass estimate's)"},
+      {"pressure_iterations", "1", "iterations of the pressure solver, summed over the step's solves"},
+      {"pressure_residual", "1", "relative residual of the last pressure solve"},
+      {"added_mass_refreshed", "1", "1 when the fluid's added-mass estimate was recomputed in this step"},
+      {"wetted_area", "m^2", "hull surface in the water (in 2D scaled to the hull length)"},
+      {"water_volume", "m^3", "volume of water in the domain, sum of F_s V_c"},
+      {"volume_error_rel", "1", "(water_volume - initial volume) / initial volume"},
+      {"max_velocity", "m/s", "largest |u| on a wet face"},
+      {"max_divergence", "1/s", "largest discrete divergence of a cell with the hull's swept volume"},
+      {"min_F_s", "1", "smallest fluid fraction F_s (>= 0 up to round-off)"},
+      {"max_F_s_excess", "1", "largest F_s - F_b (<= 0 up to round-off)"},
+      {"pressure_pockets", "1", "components of the pressure cells without a free surface (water trapped by the hull)"},
+  };
+  c.insert(c.end(), flow.begin(), flow.end());
+  return c;
+}
+
+class CoupledModel final : public RunModel {
+ public:
+  CoupledModel(const config::Case& c, const RunOptions& opt, io::RunOutput& out);
+  CoupledModel(const CoupledModel&) = delete;
+  CoupledModel& operator=(const CoupledModel&) = delete;
+
+  double time() const override { return flow_->time(); }
+  bool finished() const override { return launch_->finished(); }
+  std::string advance(double t_target, const std::function<bool()>& interrupt_requested) override;
+  std::string non_finite() const override { return finite_ ? "" : finite_what_; }
+  void take_samples(std::vector<std::vector<double>>& rows) override {
+    if (has_row_) rows.push_back(std::move(row_));
+    has_row_ = false;
+  }
+  long steps() const override { return steps_; }
+  double last_dt() const override { return dt_step_; }
+  bool snapshot(io::Snapshot& snap) override;
+  void write_records(io::RunOutput& out) override;
+  RunEnding conclude(io::RunOutput& out) override;
+  void print_summary(std::ostream& os) const override;
+
+ private:
+  Wrench scaled(const HullWrench& w) const {
+    Wrench r = filter_ ? w.filtered : w.raw;
+    r.force *= scale_;
+    r.torque *= scale_;
+    return r;
+  }
+  void make_row(const FreeSurfaceStats& st, double umax, int solves, bool refreshed);
+
+  const config::Case& c_;
+  const Grid g_;
+  const Comm comm_;
+  const geo::Canal canal_;
+  const std::unique_ptr<geo::Hull> hull_;
+  Wrench last_fluid_;  // the flow's wrench of the last step: the launch's wrench between steps
+  std::unique_ptr<motion::Launch> launch_;
+  std::unique_ptr<FreeSurfaceFlow> flow_;
+  const double t_end_;
+  const std::string events_csv_;
+  const bool filter_;
+  double scale_ = 1.0;  // wrench scale of a 2D slice to the whole hull
+  std::vector<std::string> fields_;
+  double V0_ = 0.0;
+  double cfl_ = 0.0, dt_floor_ = 0.0, dt_diff_ = 0.0, dt_ = 0.0, dt_cfl_ = 1e300, dt_event_ = 0.0;
+  TimeStepControl control_;
+  // the fluid's added-mass estimate ∂W/∂δ and the wetted area it was computed at
+  Mat6 dW_ = Mat6::Zero();
+  double dW_area_ = -1.0;
+  int dW_age_ = 0;
+  long steps_ = 0;
+  double dt_step_ = 0.0;
+  bool finite_ = true;
+  std::string finite_what_;
+  std::vector<double> row_;
+  bool has_row_ = false;
+  long snapshots_ = 0;
+  std::optional<motion::LaunchSummary> summary_;
+};
+
+CoupledModel::CoupledModel(const config::Case& c, const RunOptions& opt, io::RunOutput& out)
+    : c_(c), g_(make_grid(c)), comm_(g_), canal_(make_canal(c, g_)), hull_(make_hull(c)), t_end_(c.f("run.t_end")),
+      events_csv_(opt.out_dir + "/" + (opt.stem.empty() ? c.name() : opt.stem) + ".events.csv"),
+      filter_(c.b("numerics.pressure_filter")) {
+  motion::LaunchParams lp = make_launch_params(c);
+  lp.position_update = motion::PositionUpdate::new_velocity;  // the hull sweeps with V^{n+1} (launch.hpp)
+  const RigidState start = start_state(lp);
+  // Before the first step the hull's water wrench is that of still water (Archimedes, no
+  // damping): the first predictor of a hull released in the water starts from it.
+  motion::HydrostaticParams hp = make_hydrostatic_params(c, canal_);
+  hp.damping.setZero();
+  last_fluid_ = motion::HydrostaticWrench(*hull_, hp)(start);
+  launch_ = std::make_unique<motion::Launch>(lp, *hull_, [this](const RigidState&) { return last_fluid_; }, &canal_);
+
+  flow_ = std::make_unique<FreeSurfaceFlow>(g_, comm_, canal_.convex_pieces(),
+                                            MovingBody{hull_->body_pieces(), hull_->body_piece_vertices()}, start,
+                                            make_flow_boundary(c, g_), make_fluid(c), make_free_surface_options(c));
+  fill_case_water(c, g_, canal_, *flow_);
+  flow_->initialise();
+
+  // In 2D the grid holds a slice of the hull; its wrench is scaled to the whole hull length.
+  const geo::Aabb hb = hull_->body_bounds();
+  const double slice = g_.x().hi() - g_.x().lo();
+  scale_ = g_.is_2d() ? std::max(1.0, (hb.hi.x() - hb.lo.x()) / slice) : 1.0;
+
+  out.set_timeseries_columns(coupled_columns());
+  out.write_attribute("/timeseries", "phase_codes", kPhaseCodes);
+  out.write_attribute("/timeseries", "heel_convention", kHeelConvention);
+  out.describe_field("p", "Pa", "pressure (gauge unless fluid.p0 > 0), cell centre");
+  out.describe_field("u", "m/s", "velocity along x, averaged from the two x faces to the cell centre");
+  out.describe_field("v", "m/s", "velocity along y, averaged from the two y faces to the cell centre");
+  out.describe_field("w", "m/s", "velocity along z, averaged from the two z faces to the cell centre");
+  out.describe_field("F_s", "1", "fluid fraction of the cell volume (VOF), 0 <= F_s <= F_b");
+  out.describe_field("F_b", "1", "open volume fraction of the cell (canal and hull exactly clipped, at the hull's pose)");
+  out.describe_field("geometry_labels", "1", std::string("geometry label: ") + kGeometryLabelCodes);
+  out.describe_field("surface_labels", "1", std::string("free-surface label (thesis 3.2.1): ") + kSurfaceLabelCodes);
+  fields_ = c.strings("output.fields");
+
+  V0_ = water_volume(g_, comm_, flow_->vof());
+  cfl_ = c.f("numerics.cfl");
+  control_.cfl_max = cfl_;
+  control_.cfl_small = 0.4 * cfl_;
+  control_.dt_max = c.f("numerics.dt_max");
+  dt_event_ = lp.dt_max;  // the launch's event resolution (make_launch_params)
+  dt_floor_ = 1e-9 * std::max(control_.dt_max, 1e-12);
+  dt_diff_ = diffusive_dt_limit(g_, c.f("fluid.nu"));
+  dt_ = std::min({c.f("numerics.dt_initial"), control_.dt_max, dt_diff_, dt_event_});
+  dt_cfl_ = flow_->cfl_dt(cfl_);
+}
+
+std::string CoupledModel::advance(double t_target, const std::function<bool()>& /*interrupt_requested*/) {
+  FreeSurfaceFlow& flow = *flow_;
+  motion::Launch& launch = *launch_;
+  finite_ = true;
+  // δt: the CFL rule (3.20), the diffusive limit, the launch's event resolution, and at most half
+  // a cell of hull motion at tⁿ and at the pose predicted for the step.
+  dt_ = std::min({dt_, 0.999 * dt_cfl_, dt_diff_, dt_event_});
+  dt_ = std::min({dt_, flow.body_dt(launch.state()), flow.body_dt(launch.predict_coupled(dt_))});
+  if (dt_ < dt_floor_) return "the time step collapsed (δt = " + std::to_string(dt_) + " s): the flow is diverging";
+  // Equal steps up to the output time (as the flow models: no short step before a long one).
+  const double remain = t_target - flow.time();
+  const double n_steps = std::max(1.0, std::ceil(remain / dt_ - 1e-9));
+  const double dt = n_steps == 1.0 ? remain : remain / n_steps;
+  dt_step_ = dt;
+
+  // pose*: where the hull is placed for the step
+  const RigidState predicted = launch.predict_coupled(dt);
+  flow.begin_step(dt);
+  flow.place_body(predicted);
+  flow.classify();
+  flow.predict(dt);
+  flow.solve_pressure(dt);
+  // The fluid's added-mass estimate, recomputed when the wetted surface changed by a tenth since
+  // the last one (or every 50 steps); none while the hull is dry.
+  const double area = flow.stats().wrench.wetted_area;
+  bool refreshed = false;
+  if (area > 0.0 && (dW_area_ <= 0.0 || std::abs(area - dW_area_) > 0.1 * dW_area_ || ++dW_age_ >= 50)) {
+    dW_ = scale_ * flow.wrench_sensitivity();
+    dW_area_ = area;
+    dW_age_ = 0;
+    refreshed = true;
+  } else if (!(area > 0.0)) {
+    dW_area_ = -1.0;
+  }
+  launch.step_coupled(dt, [&](const RigidState& s) { return scaled(flow.pressure_wrench(s)); },
+                      dW_area_ > 0.0 ? &dW_ : nullptr);
+  last_fluid_ = launch.samples().back().hydro;
+  flow.finish_projection(dt, launch.state());
+  flow.advect_surface(dt);
+  if (n_steps == 1.0) flow.set_time(t_target);
+  ++steps_;
+
+  const FreeSurfaceStats& st = flow.stats();
+  const double umax = flow.max_wet_velocity();
+  const RigidState& b = launch.state();
+  const bool body_ok = b.x.allFinite() && b.v.allFinite() && b.omega.allFinite() && b.q.coeffs().allFinite();
+  const bool flow_ok = std::isfinite(umax) && std::isfinite(st.pressure.residual) && std::isfinite(st.volume);
+  if (!body_ok || !flow_ok) {
+    finite_ = false;
+    finite_what_ = !body_ok ? "the body state is not finite (NaN/Inf)" : "NaN or Inf in the velocity or the pressure";
+    return "";
+  }
+  make_row(st, umax, flow.coupled_solves(), refreshed);
+  if (!launch.failure().empty()) return launch.failure();
+  if (!st.pressure.converged) {
+    std::ostringstream m;
+    m << "the pressure solver (" << c_.s("numerics.pressure_solver") << ") did not converge: residual "
+      << st.pressure.residual << " after " << st.pressure.iterations << " iterations";
+    return m.str();
+  }
+  const motion::CouplingReport& cr = launch.coupling_report();
+  if (!cr.converged) {
+    std::ostringstream m;
+    m << "the velocity coupling (numerics.coupling = \"" << c_.s("numerics.coupling") << "\") did not converge in "
+      << cr.iterations << " iterations (numerics.coupling_max_iter), last change "
+      << (cr.changes.empty() ? 0.0 : cr.changes.back()) << " m/s";
+    return m.str();
+  }
+  const double cfl_unit = cfl_number(g_, comm_, flow.state(), 1.0);
+  dt_cfl_ = cfl_unit > 0.0 ? cfl_ / cfl_unit : 1e300;
+  if (cfl_unit * dt > 2.0) return "CFL number " + std::to_string(cfl_unit * dt) + " > 2: the velocity is blowing up";
+  dt_ = control_.next(dt_, cfl_unit * dt_, dt_diff_);
+  return "";
+}
+
+void CoupledModel::make_row(const FreeSurfaceStats& st, double umax, int solves, bool refreshed) {
+  row_ = launch_row(launch_->samples().back());
+  row_[0] = flow_->time();
+  for (double x : {static_cast<double>(solves), static_cast<double>(st.pressure.iterations), st.pressure.residual,
+                   refreshed ? 1.0 : 0.0, st.wrench.wetted_area * scale_, st.volume,
+                   V0_ > 0 ? (st.volume - V0_) / V0_ : 0.0, umax, st.max_divergence, st.min_Fs, st.max_excess,
+                   static_cast<double>(st.pockets)})
+    row_.push_back(x);
+  has_row_ = true;
+}
+
+bool CoupledModel::snapshot(io::Snapshot& snap) {
+  const FreeSurfaceFlow& flow = *flow_;
+  const FlowState& s = flow.state();
+  const Apertures& ap = flow.apertures();
+  auto want = [&](const char* n) { return std::find(fields_.begin(), fields_.end(), n) != fields_.end(); };
+  snap = io::Snapshot{snapshots_++, flow.time(), {}, {}};
+  if (want("p")) snap.fields.push_back({"p", &s.p});
+  if (want("u")) snap.fields.push_back({"u", &s.u});
+  if (want("v")) snap.fields.push_back({"v", &s.v});
+  if (want("w")) snap.fields.push_back({"w", &s.w});
+  if (want("F_s")) snap.fields.push_back({"F_s", &flow.vof().Fs});
+  if (want("F_b")) snap.fields.push_back({"F_b", &ap.Fb});
+  if (want("labels")) {
+    snap.labels.push_back({"geometry_labels", &ap.label});
+    snap.labels.push_back({"surface_labels", &flow.vof().cell_label});
+  }
+  return true;
+}
+
+void CoupledModel::write_records(io::RunOutput& out) {
+  std::vector<io::EventRow> rows;
+  for (const auto& e : launch_->events()) rows.push_back({e.t, motion::event_name(e.kind), e.value, e.description});
+  out.write_events(rows);
+  std::ofstream ev(events_csv_);
+  motion::write_events_csv(ev, launch_->events());
+}
+
+RunEnding CoupledModel::conclude(io::RunOutput& out) {
+  summary_ = motion::summarise(*launch_, t_end_);
+  const motion::LaunchSummary& sum = *summary_;
+  out.write_attribute("/status", "verdict", sum.ok() ? "launch ok" : "launch failed: " + motion::failure_reasons(sum));
+  const int code = sum.ok() ? kExitOk : kExitLaunchFailed;
+  if (sum.reached_end) return {"completed", "reached run.t_end", code};
+  return {"stopped",
+          sum.risks.empty() ? "stopped early"
+                            : std::string("terminal event ") + motion::event_name(sum.risks.back().kind) + ": " +
+                                  sum.risks.back().description,
+          code};
+}
+
+void CoupledModel::print_summary(std::ostream& os) const {
+  os << "sidelaunch: coupled run of " << g_.describe() << " to t = " << flow_->time() << " s in " << steps_
+     << " steps, water volume change " << (V0_ > 0 ? (water_volume(g_, comm_, flow_->vof()) - V0_) / V0_ : 0.0)
+     << " (relative)\n";
+  if (summary_) os << motion::format_summary(*summary_, launch_->events());
+}
+
+}  // namespace
+
+std::unique_ptr<RunModel> make_coupled_model(const config::Case& c, const RunOptions& opt, io::RunOutput& out) {
+  return std::make_unique<CoupledModel>(c, opt, out);
+}
+
+}  // namespace sl

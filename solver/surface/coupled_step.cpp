@@ -1,0 +1,161 @@
+// The fluid's side of the coupled step (DESIGN.md "The coupled step"): the body is placed once per
+// step at a predicted pose; the coupling loop then asks for the wrench of the body at states whose
+// pose is offset from it by δ = (δx, δθ) (translation of G and rotation vector), which depends on
+// the velocity being iterated. The geometry is not re-clipped for δ: the continuity of each cut
+// pressure cell, V_c (F_bⁿ⁺¹ − F_bⁿ)/δt + Σ_f A_f S_f u_f = 0, takes the open volume at the offset
+// pose to first order, V_c F_bⁿ⁺¹(δ) = V_c F_bⁿ⁺¹ − G_c·δ, with G_c = ∫_{S_c} (n, (x − x_G) × n) dA
+// over the hull surface S_c in the cell (n out of the hull; a rigid displacement δx + δθ × (x − x_G)
+// of the surface sweeps that volume out of the cell). The right-hand side gains ρ/δt² G_c·δ, the
+// operator stays, and each evaluation is one warm-started solve with the solver's setup kept. The
+// pressure, and so the wrench, is affine in δ, which makes the fluid's own added-mass estimate an
+// exact finite difference (wrench_sensitivity).
+//
+// The velocity of the step is corrected with the pressure of the last solve (offset δ_k). The next
+// step places the body at a pose predicted from the state the coupling converged to, while its
+// F_bⁿ is that of this step's placed pose: the volume G_c·δ_k this step's continuity already gave
+// the hull is carried to the next step's right-hand side with the opposite sign, so the swept
+// volumes over the steps add up to the geometric ones exactly (conservation of the water does not
+// depend on it — the VOF fluxes are conservative — but the local continuity does).
+#include "solver/surface/free_surface_flow.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sl {
+
+// δ of s's pose from the placed pose body_: δx = x_s − x_G, δθ the rotation vector of q_s q_Gᵀ.
+Vec6 FreeSurfaceFlow::offset_of(const RigidState& s) const {
+  Vec6 d;
+  d.head<3>() = s.x - body_.x;
+  const Eigen::AngleAxisd r(s.q * body_.q.conjugate());
+  double a = r.angle();
+  Vec3 axis = r.axis();
+  if (a > 3.141592653589793) a -= 2.0 * 3.141592653589793;  // the shorter way round
+  d.tail<3>() = a * axis;
+  if (!(std::abs(a) > 0.0)) d.tail<3>().setZero();
+  return d;
+}
+
+// b over the pressure cells for offset d, then the solve warm-started from the last pressure.
+void FreeSurfaceFlow::set_offset(const Vec6& d, double dt) {
+  const double s = fluid_.rho / (dt * dt);
+  const Vec6 change = d - offset_;
+  for (const CellNormal& cn : normals_) rhs_[cn.cell] += s * cn.G.dot(change);
+  offset_ = d;
+  phase(FreeSurfacePhase::Solve);
+  const SolveStats ss = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
+  ++coupled_solves_;
+  coupled_iterations_ += ss.iterations;
+  st_.pressure.iterations += ss.iterations;
+  st_.pressure.residual = ss.residual;
+  st_.pressure.converged = st_.pressure.converged && ss.converged;
+}
+
+// The volumes the last step's offset gave the hull in its continuity, taken back from this one's.
+void FreeSurfaceFlow::add_carried_volume(double dt) {
+  if (carried_.empty()) return;
+  const double s = fluid_.rho / (dt * dt);
+  for (const auto& [c, vol] : carried_)
+    if (op_.active[c]) rhs_[c] -= s * vol;
+}
+
+void FreeSurfaceFlow::solve_pressure(double dt) {
+  solve_pressure_system(dt);
+  coupled_ = true;
+  coupled_solves_ = 1;
+  coupled_iterations_ = st_.pressure.iterations;
+  offset_.setZero();
+  // the wrench at the placed pose and, from the same clip, the generalised normals G_c
+  collect_normals_ = &normals_;
+  wrench0_ = hull_wrench(body_.x, false);
+  collect_normals_ = nullptr;
+  // Water trapped without a free surface (solve_pockets marked its cells 2 in known_) moves with
+  // the hull: its continuity keeps the mean-free b of the placed pose, no offset term (which
+  // would make the pocket's system incompatible).
+  if (st_.pockets > 0)
+    normals_.erase(std::remove_if(normals_.begin(), normals_.end(),
+                                  [&](const CellNormal& cn) { return known_[cn.cell] == 2; }),
+                   normals_.end());
+}
+
+HullWrench FreeSurfaceFlow::pressure_wrench(const RigidState& s) {
+  const Vec6 d = offset_of(s);
+  if (d == offset_ && d.isZero(0.0)) {
+    // the placed pose itself: its wrench, moved to s.x (the same point)
+    st_.wrench = wrench0_;
+    return wrench0_;
+  }
+  if (d != offset_) set_offset(d, st_.dt);
+  return hull_wrench(s.x, false);
+}
+
+Mat6 FreeSurfaceFlow::wrench_sensitivity() {
+  Mat6 K = Mat6::Zero();
+  if (normals_.empty()) return K;
+  // The modes the hull surface moves the water in: Σ |G_c,m| > 0 (e.g. in a 2D slice surge, pitch
+  // and yaw move none). ε: a tenth of the smallest cell (translation), over the hull's reach
+  // (rotation); the response is affine in δ, so ε only sets the round-off.
+  double h = 1e300;
+  for (int d = 0; d < 3; ++d)
+    if (g_.n(d) > 1) for (int i = 0; i < g_.n(d); ++i) h = std::min(h, g_.axis(d).h(i));
+  double reach = 0.0;
+  for (const auto& v : body_geom_.vertices)
+    for (const Vec3& x : v) reach = std::max(reach, x.norm());
+  Vec6 mag = Vec6::Zero();
+  for (const CellNormal& cn : normals_) mag += cn.G.cwiseAbs();
+  const double mref = mag.maxCoeff();
+  const Vec6 d0 = offset_;
+  const RigidState base = body_;
+  auto wrench6 = [](const Wrench& w) {
+    Vec6 v;
+    v << w.force, w.torque;
+    return v;
+  };
+  // the wrench at d0 about G at d0
+  RigidState s0 = base;
+  s0.x += d0.head<3>();
+  const Vec3 r0 = d0.tail<3>();
+  if (r0.norm() > 0.0) s0.q = Quat(Eigen::AngleAxisd(r0.norm(), r0.normalized())) * base.q;
+  const HullWrench w0 = pressure_wrench(s0);
+  for (int m = 0; m < 6; ++m) {
+    const double scale = m < 3 ? 1.0 : std::max(reach, h);
+    if (!(mag[m] * scale > 1e-12 * mref * std::max(reach, h))) continue;
+    const double eps = m < 3 ? 0.1 * h : 0.1 * h / std::max(reach, h);
+    Vec6 d = d0;
+    d[m] += eps;
+    RigidState sm = base;
+    sm.x += d.head<3>();
+    const Vec3 r = d.tail<3>();
+    if (r.norm() > 0.0) sm.q = Quat(Eigen::AngleAxisd(r.norm(), r.normalized())) * base.q;
+    const HullWrench wm = pressure_wrench(sm);
+    // about the same point for every column: the torque of wm is about sm.x
+    Wrench wm0 = opt_.pressure_filter ? wm.filtered : wm.raw;
+    wm0.torque += (sm.x - s0.x).cross(wm0.force);
+    const Wrench& w0w = opt_.pressure_filter ? w0.filtered : w0.raw;
+    K.col(m) = (wrench6(wm0) - wrench6(w0w)) / eps;
+  }
+  // back to d0's pressure for the caller's iteration
+  pressure_wrench(s0);
+  return K;
+}
+
+void FreeSurfaceFlow::finish_projection(double dt, const RigidState& s) {
+  // the continuity this velocity satisfies has the open volume V_c F_bⁿ⁺¹ − G_c·δ − carried
+  extra_map_.clear();
+  for (const auto& [c, vol] : carried_) extra_map_[c] += vol;
+  for (const CellNormal& cn : normals_) extra_map_[cn.cell] -= cn.G.dot(offset_);
+  carried_.clear();
+  for (const CellNormal& cn : normals_) carried_.push_back({cn.cell, cn.G.dot(offset_)});
+  const RigidState placed = body_;
+  body_.v = s.v;  // the closed faces' velocity (set_body_face_velocities), about the placed G
+  body_.omega = s.omega;
+  correct_and_extrapolate(dt);
+  body_ = placed;
+  body_.v = s.v;
+  body_.omega = s.omega;
+  if (opt_.pressure_filter) hull_wrench(s.x, true);  // the filter's history: once per step
+  coupled_ = false;
+  extra_map_.clear();
+}
+
+}  // namespace sl

@@ -1,0 +1,124 @@
+// The coupled model end to end (issue 12): the 2a box section (density 0.25 of the water) released
+// at rest 1 cm above its floating draft in the 2D canal, hull and water moving together through
+// `sidelaunch run`. Its heave period is that of the mass with the fluid's added mass on the
+// hydrostatic stiffness — the forced model's fit of the same box in the same canal gives 2.7e2 kg
+// at a 1 s period (tests/app/test_forced_run.cpp) —, the water volume is kept to round-off, the
+// quasi-simultaneous coupling needs a few fluid evaluations per step, and the thesis' relaxed
+// iteration (3.7) does not converge for so light a body (ω < 2/(1 + m_a/m) ≈ 0.3 would be needed).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <vector>
+
+namespace {
+
+const std::string kExe = SIDELAUNCH_BINARY_DIR "/sidelaunch";
+
+std::string run(const std::string& cmd, int& code) {
+  std::string out;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  char buf[4096];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  const int st = p ? pclose(p) : -1;
+  code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return out;
+}
+
+// The CSV time series: column name -> values (comment lines start with '#').
+std::map<std::string, std::vector<double>> read_csv(const std::string& path) {
+  std::map<std::string, std::vector<double>> cols;
+  std::ifstream in(path);
+  std::string line;
+  std::vector<std::string> names;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string cell;
+    if (names.empty()) {
+      while (std::getline(ls, cell, ',')) names.push_back(cell);
+      continue;
+    }
+    for (std::size_t i = 0; std::getline(ls, cell, ',') && i < names.size(); ++i) cols[names[i]].push_back(std::stod(cell));
+  }
+  return cols;
+}
+
+// z_G at rest: the keel at the draft m / (ρ l b) below the still water (z = -0.006 m), G KG above it.
+constexpr double kMass = 47.8, kRho = 999.63, kL = 1.76, kB = 0.47, kKG = 0.162, kZw = -0.006;
+const double kZeq = kZw - kMass / (kRho * kL * kB) + kKG;
+
+std::string release_case(const char* coupling) {
+  char b[512];
+  std::snprintf(b, sizeof b,
+                "[run]\nmodel = \"coupled\"\nt_end = 1.4\n[initial]\nstart = \"free\"\nG = [0.75, %.6f]\n"
+                "[grid]\nnx = 1\nny = 80\nnz = 30\n[numerics]\ncoupling = \"%s\"\n[output]\ninterval = 0.7\n",
+                kZeq + 0.01, coupling);
+  return b;
+}
+
+TEST(CoupledRun, LightBoxHeavesWithTheFluidsAddedMass) {
+  const std::string dir = ::testing::TempDir() + "coupled_run";
+  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+  std::ofstream(dir + "/release.toml") << release_case("quasi-simultaneous");
+  int code = -1;
+  const std::string out = run("cd " + dir + " && OMP_NUM_THREADS=1 " + kExe + " run release.toml", code);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_NE(out.find("launch ok"), std::string::npos) << out;
+  auto ts = read_csv(dir + "/out/release/release.csv");
+  const std::vector<double>& t = ts["t"];
+  const std::vector<double>& z = ts["z"];
+  ASSERT_GT(t.size(), 100u);
+  EXPECT_NEAR(t.back(), 1.4, 1e-12);
+  // Coupling: a few evaluations per step (the fluid's added-mass estimate makes it Newton-like).
+  double it_sum = 0.0, it_max = 0.0, vol = 0.0;
+  for (std::size_t n = 1; n < t.size(); ++n) {
+    it_sum += ts["coupling_iterations"][n];
+    it_max = std::max(it_max, ts["coupling_iterations"][n]);
+    vol = std::max(vol, std::abs(ts["volume_error_rel"][n]));
+  }
+  const double it_mean = it_sum / static_cast<double>(t.size() - 1);
+  std::printf("[coupled release] coupling iterations mean %.2f max %.0f, |volume error| %.2e\n", it_mean, it_max, vol);
+  EXPECT_LE(it_mean, 5.0);
+  EXPECT_LE(it_max, 10.0);
+  EXPECT_LE(vol, 1e-10);
+  // Heave: the first trough and the peak after it are half a period apart (their mean is the
+  // closed canal's equilibrium, a few mm above the open-water draft: the water level rises as the
+  // box sinks in); the period against 2π √((m + m_a)/c), c = ρ g l b, m_a = 270 kg (the forced fit).
+  std::size_t lo = 0, hi = 0;
+  for (std::size_t n = 0; n < t.size() && t[n] < 0.9; ++n)
+    if (z[n] < z[lo]) lo = n;
+  for (std::size_t n = lo; n < t.size(); ++n)
+    if (z[n] > z[hi] || hi < lo) hi = n;
+  ASSERT_GT(lo, 0u);
+  ASSERT_LT(hi + 1, t.size()) << "no heave peak after the trough";
+  const double period = 2.0 * (t[hi] - t[lo]);
+  const double expected = 2.0 * M_PI * std::sqrt((kMass + 270.0) / (kRho * 9.81 * kL * kB));
+  std::printf("[coupled release] heave period %.4f s (expected %.4f s), z0 %.4f trough %.4f peak %.4f m\n", period,
+              expected, z[0], z[lo], z[hi]);
+  EXPECT_NEAR(period, expected, 0.15 * expected);
+  // Radiation damps the heave: the peak after the trough stays below the release height.
+  EXPECT_LT(z[hi] - z[lo], z[0] - z[lo]);
+  EXPECT_GT(z[hi] - z[lo], 0.3 * (z[0] - z[lo]));
+}
+
+// The thesis' relaxation (3.7) with ω = 1 diverges for this light body; the run stops with the
+// coupling named, exit 4 (numerical failure), the output so far kept.
+TEST(CoupledRun, RelaxedIterationFailsForALightBody) {
+  const std::string dir = ::testing::TempDir() + "coupled_relaxed";
+  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+  std::ofstream(dir + "/release.toml") << release_case("relaxed");
+  int code = -1;
+  const std::string out = run("cd " + dir + " && OMP_NUM_THREADS=1 " + kExe + " run release.toml", code);
+  EXPECT_EQ(code, 4) << out;
+  EXPECT_NE(out.find("the velocity coupling (numerics.coupling = \"relaxed\") did not converge"), std::string::npos)
+      << out;
+}
+
+}  // namespace
