@@ -153,6 +153,9 @@ FreeSurfaceOptions make_free_surface_options(const config::Case& c) {
   o.sponge.length[1] = {ay[0], ay[1]};
   o.sponge.rate = c.f("absorb.rate");
   o.pressure_filter = c.b("numerics.pressure_filter");
+  // a moving hull's slivers of cut cells: the momentum rate of a control volume under 5 % open
+  // is that of a 5 % one (MomentumOptions::min_cv_fraction)
+  if (c.s("run.model") == "forced" || c.s("run.model") == "coupled") o.momentum.min_cv_fraction = 0.05;
   // (2.49) on the canal's cut walls and the hull, as on the domain sides (make_flow_boundary)
   const bool free_slip = c.s("canal.walls") == "free_slip";
   o.momentum.free_slip_solids = free_slip;

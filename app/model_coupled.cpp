@@ -174,7 +174,7 @@ CoupledModel::CoupledModel(const config::Case& c, const RunOptions& opt, io::Run
   dt_floor_ = 1e-9 * std::max(control_.dt_max, 1e-12);
   dt_diff_ = diffusive_dt_limit(g_, c.f("fluid.nu"));
   dt_ = std::min({c.f("numerics.dt_initial"), control_.dt_max, dt_diff_, dt_event_});
-  dt_cfl_ = flow_->cfl_dt(cfl_);
+  dt_cfl_ = 1e300;  // at rest
 }
 
 std::string CoupledModel::advance(double t_target, const std::function<bool()>& /*interrupt_requested*/) {
@@ -211,8 +211,18 @@ std::string CoupledModel::advance(double t_target, const std::function<bool()>& 
   } else if (!(area > 0.0)) {
     dW_area_ = -1.0;
   }
-  launch.step_coupled(dt, [&](const RigidState& s) { return scaled(flow.pressure_wrench(s)); },
-                      dW_area_ > 0.0 ? &dW_ : nullptr);
+  // a slow iteration re-estimates the added mass at its current iterate (the wetted surface moved)
+  int refreshes = refreshed ? 1 : 0;
+  launch.step_coupled(
+      dt, [&](const RigidState& s) { return scaled(flow.pressure_wrench(s)); }, dW_area_ > 0.0 ? &dW_ : nullptr,
+      [&] {
+        dW_ = scale_ * flow.wrench_sensitivity();
+        dW_area_ = area;
+        dW_age_ = 0;
+        ++refreshes;
+        return dW_;
+      });
+  refreshed = refreshes > 0;
   last_fluid_ = launch.samples().back().hydro;
   flow.finish_projection(dt, launch.state());
   flow.advect_surface(dt);
@@ -245,7 +255,7 @@ std::string CoupledModel::advance(double t_target, const std::function<bool()>& 
       << (cr.changes.empty() ? 0.0 : cr.changes.back()) << " m/s";
     return m.str();
   }
-  const double cfl_unit = cfl_number(g_, comm_, flow.state(), 1.0);
+  const double cfl_unit = cfl_number_flux(g_, comm_, flow.apertures(), flow.state(), flow.vof().Fs, 1e-3, 1.0);
   dt_cfl_ = cfl_unit > 0.0 ? cfl_ / cfl_unit : 1e300;
   if (cfl_unit * dt > 2.0) return "CFL number " + std::to_string(cfl_unit * dt) + " > 2: the velocity is blowing up";
   dt_ = control_.next(dt_, cfl_unit * dt_, dt_diff_);

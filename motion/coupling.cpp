@@ -57,6 +57,45 @@ CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Ve
   return rep;
 }
 
+CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G, Vec6& V, const Mat6& J,
+                                      const CouplingOptions& o, const std::function<Mat6()>& refresh,
+                                      int refresh_after) {
+  CouplingReport rep;
+  Mat6 P = (Mat6::Identity() - J).inverse();
+  double omega = 1.0;
+  Vec6 r_prev = Vec6::Zero();
+  bool have_prev = false, refreshed = false;
+  for (int k = 0; k < o.max_iter; ++k) {
+    if (refresh && !refreshed && k == refresh_after) {
+      P = (Mat6::Identity() - refresh()).inverse();  // J at the current iterate
+      refreshed = true;
+      have_prev = false;
+      omega = 1.0;
+    }
+    const Vec6 r = P * (G(V) - V);
+    ++rep.iterations;
+    if (have_prev) {
+      const Vec6 dr = r - r_prev;
+      const double dd = dr.squaredNorm();
+      if (dd > 0.0) omega = -omega * r_prev.dot(dr) / dd;
+    }
+    const Vec6 step = omega * r;
+    V += step;
+    const double change = step.norm();
+    rep.changes.push_back(change);
+    if (!std::isfinite(change)) break;
+    if (small_change(step, V, o)) {
+      rep.converged = true;
+      break;
+    }
+    r_prev = r;
+    have_prev = true;
+  }
+  rep.omega = omega;
+  rep.halvings = refreshed ? 1 : 0;  // here: the estimate was refreshed once
+  return rep;
+}
+
 CouplingReport couple_velocity(const Mat6& M, const Vec6& V_n, double dt,
                                const std::function<Vec6(const Vec6&)>& W_fluid,
                                const std::function<Vec6(const Vec6&)>& W_body, Vec6& V,

@@ -46,6 +46,15 @@ struct CouplingReport {
 CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Vec6& V,
                                    const CouplingOptions& o);
 
+// Newton-like iteration of the fixed point V = G(V) with an estimate J of ∂G/∂V: V_{k+1} = V_k +
+// ω_k (I − J)⁻¹ (G(V_k) − V_k), ω_k by Aitken Δ² on the preconditioned residuals (1 while J is
+// exact: then a linear G converges in one update, confirmed by the next evaluation). When
+// `refresh` is given and the iteration has not converged after refresh_after evaluations, J is
+// re-estimated at the current V (refresh returns it) and the relaxation restarts.
+CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G, Vec6& V, const Mat6& J,
+                                      const CouplingOptions& o, const std::function<Mat6()>& refresh = {},
+                                      int refresh_after = 4);
+
 // The body's velocity equation δt⁻¹ M (V − Vⁿ) = W_fluid(V) + W_body(V), solved by the method in o.
 // W_fluid is the expensive (re-evaluated) part, W_body the cheap rest (gravity, gyroscopic, wind).
 CouplingReport couple_velocity(const Mat6& M, const Vec6& V_n, double dt,

@@ -368,7 +368,7 @@ RigidState Launch::predict_coupled(double dt) {
   return st;
 }
 
-bool Launch::step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW) {
+bool Launch::step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW, const std::function<Mat6()>& refresh_dW) {
   if (finished_) return false;
   enter_pending_phases();
   const LaunchPhase ph = phase_;
@@ -412,12 +412,9 @@ bool Launch::step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW) {
     const double dpose = p_.position_update == PositionUpdate::linear         ? 0.5 * dt
                          : p_.position_update == PositionUpdate::new_velocity ? dt
                                                                               : 0.0;
-    const Mat6 J = dt * dA * (*dW) * dpose;
-    const Mat6 P = (Mat6::Identity() - J).inverse();
-    auto H = [&](const Vec6& v) -> Vec6 { return v + P * (G(v) - v); };
-    CouplingOptions o = p_.coupling;
-    o.method = CouplingMethod::aitken;  // on the remainder
-    rep = iterate_fixed_point(H, V, o);
+    std::function<Mat6()> refresh;
+    if (refresh_dW) refresh = [&] { return Mat6(dt * dA * refresh_dW() * dpose); };
+    rep = iterate_preconditioned(G, V, dt * dA * (*dW) * dpose, p_.coupling, refresh);
   } else if (ph == LaunchPhase::free && p_.coupling.method == CouplingMethod::quasi_simultaneous) {
     const Mat6 M = p_.body.generalised_mass(sn.q);
     auto Wf = [&](const Vec6& v) {

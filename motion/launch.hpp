@@ -130,7 +130,9 @@ class Launch {
   // "quasi-simultaneous" the iteration is Newton-like on (3.7) in every phase: the fixed-point map
   // G(V) = Vⁿ + δt a(W(V)) is preconditioned by (I − J)⁻¹, J = δt ∂a/∂W · dW · ∂δ/∂V the
   // estimated ∂G/∂V (the added mass moved to the left-hand side), and Aitken relaxes the rest.
-  bool step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW = nullptr);
+  // refresh_dW (optional): re-estimates dW at the current iterate when the iteration is slow.
+  bool step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW = nullptr,
+                    const std::function<Mat6()>& refresh_dW = {});
   RigidState predict_coupled(double dt);
   // The last coupled step's iteration report.
   const CouplingReport& coupling_report() const { return last_coupling_; }

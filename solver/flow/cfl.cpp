@@ -16,6 +16,18 @@ double cfl_number(const Grid& g, const Comm& comm, const FlowState& s, double dt
   });
 }
 
+double cfl_number_flux(const Grid& g, const Comm& comm, const Apertures& ap, const FlowState& s, const Field& Fs,
+                       double min_Fs, double dt) {
+  return comm.max_cells([&](int i, int j, int k) {
+    if (!(Fs(i, j, k) > min_Fs)) return 0.0;
+    const double cu = std::max(std::abs(ap.Ax(i - 1, j, k) * s.u(i - 1, j, k)), std::abs(ap.Ax(i, j, k) * s.u(i, j, k))) / g.x().h(i);
+    const double cv = std::max(std::abs(ap.Ay(i, j - 1, k) * s.v(i, j - 1, k)), std::abs(ap.Ay(i, j, k) * s.v(i, j, k))) / g.y().h(j);
+    const double cw = std::max(std::abs(ap.Az(i, j, k - 1) * s.w(i, j, k - 1)), std::abs(ap.Az(i, j, k) * s.w(i, j, k))) / g.z().h(k);
+    const double c = (cu + cv + cw) * dt;
+    return std::isfinite(c) ? c : 1e300;
+  });
+}
+
 double diffusive_dt_limit(const Grid& g, double nu) {
   if (!(nu > 0.0)) return 1e300;
   double s = 0.0;

@@ -2,6 +2,7 @@
 // Σ_d |u_d| δt / h_d, the thesis rule (halve when too large, double after ten small steps,
 // bounded by dt_max) and the stability limits of explicit central diffusion/convection.
 #pragma once
+#include "solver/apertures.hpp"
 #include "solver/flow/flow_state.hpp"
 
 namespace sl {
@@ -9,6 +10,14 @@ namespace sl {
 // max over cells of Σ_d max(|q_d| on the cell's two d-faces) δt / h_d (3.20; the thesis writes
 // the sum, ComFLO bounds the largest cell value).
 double cfl_number(const Grid& g, const Comm& comm, const FlowState& s, double dt);
+// (3.20) with the volume flux per face area, |A_d q_d|, in place of |q_d|: the transport a face
+// carries. Equal to cfl_number where no face is cut; a sliver face of a cell the moving hull is
+// about to cover or has just uncovered carries the cell's tiny swept volume at a large velocity
+// through a tiny aperture, which moves next to no water and is no reason to shrink δt. Only the
+// cells holding more than min_Fs of water count: a dry face's velocity is an extrapolation, and a
+// wisp of spray (F_s ~ 1e-6) flung at its extrapolated speed transports nothing that matters.
+double cfl_number_flux(const Grid& g, const Comm& comm, const Apertures& ap, const FlowState& s, const Field& Fs,
+                       double min_Fs, double dt);
 
 // Forward-Euler stability of central diffusion: ν δt Σ_d 2/h_d² ≤ 1 (von Neumann), over all cells.
 double diffusive_dt_limit(const Grid& g, double nu);

@@ -30,6 +30,9 @@ struct MomentumView {
   const double* A[3];     // A_x, A_y, A_z
   const double* Fb;       // F_b
   std::ptrdiff_t s[3];    // index strides of x, y, z
+  // Lower bound of the open control volume as a fraction of the full one (MomentumOptions::
+  // min_cv_fraction); the guard 1e-12 keeps an open face between open cells finite.
+  double min_cv = 1e-12;
 };
 
 // Geometry of the control volume of one face of family d (between cells c0 and c1 = c0 + e_d).
@@ -116,7 +119,7 @@ inline double momentum_rhs_d(const MomentumView& m, std::ptrdiff_t f, const Face
   }
   const double vfull = 0.5 * (G.h0 + G.h1) * G.h[e1] * G.h[e2];
   double V = 0.5 * (m.Fb[f] * G.h0 + m.Fb[f + sd] * G.h1) * G.h[e1] * G.h[e2];
-  if (V < 1e-12 * vfull) V = 1e-12 * vfull;  // guard: an open face always joins open cells
+  if (V < m.min_cv * vfull) V = m.min_cv * vfull;  // a sliver control volume (MomentumView::min_cv)
   return (-conv + nu * diff) / V;
 }
 

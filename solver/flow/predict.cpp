@@ -11,8 +11,9 @@ namespace sl {
 
 namespace {
 
-flow::MomentumView view_of(const Grid& g, const Apertures& ap, const FlowState& s) {
+flow::MomentumView view_of(const Grid& g, const Apertures& ap, const FlowState& s, double min_cv_fraction) {
   flow::MomentumView m{};
+  m.min_cv = std::max(1e-12, min_cv_fraction);
   m.q[0] = s.u.data();
   m.q[1] = s.v.data();
   m.q[2] = s.w.data();
@@ -39,8 +40,9 @@ void with_family(int d, Fn&& fn) {
 
 // Visit the masked faces of family d: fn(flat index, view, control-volume geometry).
 template <int d, class Fn>
-void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, const FaceMask& mask, Fn&& fn) {
-  const flow::MomentumView m = view_of(g, ap, s);
+void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, const FaceMask& mask, double min_cv,
+                      Fn&& fn) {
+  const flow::MomentumView m = view_of(g, ap, s, min_cv);
   const LabelField& md = mask.at(d);
   int hi[3] = {g.nx() - 1, g.ny() - 1, g.nz() - 1};
   hi[d] = last_face(g, d);
@@ -88,7 +90,7 @@ void momentum_rhs(const Grid& g, const Comm& comm, const Apertures& ap, const Fl
     const flow::SolidShear solid = solid_shear(opt);
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
-      for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      for_masked_faces<dd>(g, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
         const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
         Rd[f] = flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, solid) + gd;
       });
@@ -111,7 +113,7 @@ void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, cons
     const flow::SolidShear solid = solid_shear(opt);
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
-      for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      for_masked_faces<dd>(g, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
         const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
         qs[f] = qn[f] + dt * (flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, solid) + gd);
       });
@@ -131,7 +133,7 @@ double momentum_diffusive_dt_limit(const Grid& g, const Comm& comm, const Apertu
     Field rate(g, mask.at(d).where(), "rate");
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
-      for_masked_faces<dd>(g, ap, s, mask, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      for_masked_faces<dd>(g, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
         rate[f] = flow::diffusion_rate(m, dd, static_cast<std::ptrdiff_t>(f), G, fluid.nu, solid);
       });
     });

@@ -22,6 +22,14 @@ struct MomentumOptions {
   // no_slip_cut_walls says. Off: closed faces couple with their stored velocity (see
   // flow::SolidShear in momentum_kernels.hpp).
   bool free_slip_solids = false;
+  // The rate of a face (−convection + ν diffusion)/V divides by the open part V of its control
+  // volume; a moving hull's cut cells make V arbitrarily small (a sliver uncovered under a rising
+  // keel) while the fluxes through its full-size transverse faces are not, and that face's ũ
+  // blows up. V is bounded below by this fraction of the full control volume, which caps the rate
+  // of a sliver at that of a control volume of this fraction (its velocity is set by the pressure
+  // correction anyway). 0: the 1e-12 guard only (static geometry, where every result so far was
+  // computed without a bound).
+  double min_cv_fraction = 0.0;
   double upwind_weight() const {
     return convection == Convection::Upwind ? 1.0 : (convection == Convection::Central ? 0.0 : beta);
   }

@@ -321,8 +321,10 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
           const int id[3] = {i, j, k};
           const int e1 = (d + 1) % 3, e2 = (d + 2) % 3;
           const double S = g_.axis(e1).h(id[e1]) * g_.axis(e2).h(id[e2]);
-          const double V = 0.5 * (ap_.Fb[f] * axd.h(id[d]) + ap_.Fb[f + sd] * axd.h(id[d] + 1)) * S;
+          double V = 0.5 * (ap_.Fb[f] * axd.h(id[d]) + ap_.Fb[f + sd] * axd.h(id[d] + 1)) * S;
           if (!(V > 1e-12 * axd.h(id[d]) * S)) continue;
+          // the same floor as the momentum rate's (MomentumOptions::min_cv_fraction)
+          V = std::max(V, opt_.momentum.min_cv_fraction * 0.5 * (axd.h(id[d]) + axd.h(id[d] + 1)) * S);
           qs[f] += dt * qn[f] * 0.5 * (div[f] + div[f + sd]) / V;
         }
     comm_.exchange_periodic(qs);
