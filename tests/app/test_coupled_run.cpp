@@ -122,3 +122,56 @@ TEST(CoupledRun, RelaxedIterationFailsForALightBody) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+// Case 2a coupled (2D 160 x 60) through the three phases to t = 0.5 s: sliding and tilting dry,
+// water entry while tilting, contact lost, free motion; the water volume kept to round-off, a few
+// coupling evaluations per step; and the time series bitwise the same with 1 and 2 threads.
+TEST(CoupledRun, Case2aThroughThePhasesDeterministic) {
+  const std::string dir = ::testing::TempDir() + "coupled_2a";
+  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+  std::string csv[2];
+  for (int threads = 1; threads <= 2; ++threads) {
+    const std::string out_dir = dir + "/t" + std::to_string(threads);
+    int code = -1;
+    const std::string out = run("cd " + dir + " && OMP_NUM_THREADS=" + std::to_string(threads) + " " + kExe +
+                                    " run 2a --set run.model=coupled --set run.t_end=0.5 --set output.interval=0.25"
+                                    " --out " + out_dir,
+                                code);
+    ASSERT_EQ(code, 0) << out;
+    csv[threads - 1] = slurp(out_dir + "/2a.csv");
+    if (threads == 2) break;
+    const std::string events = slurp(out_dir + "/2a.events.csv");
+    for (const char* e : {"slide_to_tilt", "water_entry", "contact_lost", "heel_extremum"})
+      EXPECT_NE(events.find(e), std::string::npos) << e << "\n" << events;
+    auto ts = read_csv(out_dir + "/2a.csv");
+    const std::vector<double>& t = ts["t"];
+    ASSERT_GT(t.size(), 100u);
+    EXPECT_NEAR(t.back(), 0.5, 1e-12);
+    double it_sum = 0.0, it_max = 0.0, vol = 0.0, phase_max = 0.0;
+    for (std::size_t n = 1; n < t.size(); ++n) {
+      it_sum += ts["coupling_iterations"][n];
+      it_max = std::max(it_max, ts["coupling_iterations"][n]);
+      vol = std::max(vol, std::abs(ts["volume_error_rel"][n]));
+      phase_max = std::max(phase_max, ts["phase"][n]);
+    }
+    const double it_mean = it_sum / static_cast<double>(t.size() - 1);
+    std::printf("[coupled 2a] %zu steps, coupling iterations mean %.2f max %.0f, |volume error| %.2e\n", t.size() - 1,
+                it_mean, it_max, vol);
+    EXPECT_EQ(phase_max, 3.0);
+    EXPECT_LE(it_mean, 5.0);
+    EXPECT_LE(vol, 1e-10);
+  }
+  EXPECT_FALSE(csv[0].empty());
+  EXPECT_TRUE(csv[0] == csv[1]) << "the 1- and 2-thread time series differ";
+}
