@@ -1,22 +1,13 @@
 // The coupled model (run.model = "coupled"): the launch of chapter 2 (phases 1–3, transitions,
 // events; motion/launch.hpp) with the hydrodynamic wrench (2.46)–(2.47) of the free-surface flow
-// of chapter 3 in the case's canal, the hull moving through the grid as cut cells. One time step,
-// DESIGN.md "The coupled step" (the thesis' Figure 3.5 with the velocity coupling of 3.1.2):
-//
-//   δt        the CFL rule (3.20) with halving and doubling, the diffusive limit, at most half a
-//             cell of hull motion (at tⁿ and at the predicted pose), the launch's event resolution
-//   pose*     launch.predict_coupled(δt): transitions, explicit Euler with the last wrench
-//   place     flow.place_body(pose*), classify, predict ũ (3.11)
-//   pressure  flow.solve_pressure(δt): (3.18) at pose*; the fluid's added-mass estimate ∂W/∂δ
-//             (flow.wrench_sensitivity) when the wetted surface has changed
-//   couple    launch.step_coupled(δt, W): V_k → pose(V_k) → flow.pressure_wrench → V_k+1 until
-//             |V_k+1 − V_k| <= numerics.coupling_tol; positions by Cash–Karp (3.1.1); events
-//   finish    flow.finish_projection (3.17) with the body's new velocity; advect F_s (2.52)
-//
-// The solver and the launch model meet only here, through RigidState and Wrench. The time series
-// is the launch's columns with the coupling's iteration count, then the flow's health; the fields
-// are the flow's; events and verdict as the hydrostatic model's (HDF5 /events, CSV).
+// of chapter 3 in the case's canal, the hull moving through the grid as cut cells. Each step is
+// app/coupled_step.hpp's; this model chooses δt — the CFL rule (3.20) on the volume fluxes with
+// halving and doubling, the diffusive limit, at most half a cell of hull motion, the launch's
+// event resolution, equal steps up to the output times — and writes the output: the launch's
+// time-series columns with the coupling's iteration count, then the flow's health; the flow's
+// fields; events and verdict as the hydrostatic model's (HDF5 /events, CSV).
 #include "app/case_setup.hpp"
+#include "app/coupled_step.hpp"
 #include "app/exit_codes.hpp"
 #include "app/output_docs.hpp"
 #include "app/run_models.hpp"
@@ -89,12 +80,6 @@ class CoupledModel final : public RunModel {
   void print_summary(std::ostream& os) const override;
 
  private:
-  Wrench scaled(const HullWrench& w) const {
-    Wrench r = filter_ ? w.filtered : w.raw;
-    r.force *= scale_;
-    r.torque *= scale_;
-    return r;
-  }
   void make_row(const FreeSurfaceStats& st, double umax, int solves, bool refreshed);
 
   const config::Case& c_;
@@ -107,16 +92,12 @@ class CoupledModel final : public RunModel {
   std::unique_ptr<FreeSurfaceFlow> flow_;
   const double t_end_;
   const std::string events_csv_;
-  const bool filter_;
   double scale_ = 1.0;  // wrench scale of a 2D slice to the whole hull
   std::vector<std::string> fields_;
   double V0_ = 0.0;
   double cfl_ = 0.0, dt_floor_ = 0.0, dt_diff_ = 0.0, dt_ = 0.0, dt_cfl_ = 1e300, dt_event_ = 0.0;
   TimeStepControl control_;
-  // the fluid's added-mass estimate ∂W/∂δ and the wetted area it was computed at
-  Mat6 dW_ = Mat6::Zero();
-  double dW_area_ = -1.0;
-  int dW_age_ = 0;
+  std::unique_ptr<CoupledStep> step_;
   long steps_ = 0;
   double dt_step_ = 0.0;
   bool finite_ = true;
@@ -129,8 +110,7 @@ class CoupledModel final : public RunModel {
 
 CoupledModel::CoupledModel(const config::Case& c, const RunOptions& opt, io::RunOutput& out)
     : c_(c), g_(make_grid(c)), comm_(g_), canal_(make_canal(c, g_)), hull_(make_hull(c)), t_end_(c.f("run.t_end")),
-      events_csv_(opt.out_dir + "/" + (opt.stem.empty() ? c.name() : opt.stem) + ".events.csv"),
-      filter_(c.b("numerics.pressure_filter")) {
+      events_csv_(opt.out_dir + "/" + (opt.stem.empty() ? c.name() : opt.stem) + ".events.csv") {
   motion::LaunchParams lp = make_launch_params(c);
   lp.position_update = motion::PositionUpdate::new_velocity;  // the hull sweeps with V^{n+1} (launch.hpp)
   const RigidState start = start_state(lp);
@@ -151,6 +131,7 @@ CoupledModel::CoupledModel(const config::Case& c, const RunOptions& opt, io::Run
   const geo::Aabb hb = hull_->body_bounds();
   const double slice = g_.x().hi() - g_.x().lo();
   scale_ = g_.is_2d() ? std::max(1.0, (hb.hi.x() - hb.lo.x()) / slice) : 1.0;
+  step_ = std::make_unique<CoupledStep>(*flow_, *launch_, scale_, c.b("numerics.pressure_filter"));
 
   out.set_timeseries_columns(coupled_columns());
   out.write_attribute("/timeseries", "phase_codes", kPhaseCodes);
@@ -182,50 +163,16 @@ std::string CoupledModel::advance(double t_target, const std::function<bool()>& 
   motion::Launch& launch = *launch_;
   finite_ = true;
   // δt: the CFL rule (3.20), the diffusive limit, the launch's event resolution, and at most half
-  // a cell of hull motion at tⁿ and at the pose predicted for the step.
-  dt_ = std::min({dt_, 0.999 * dt_cfl_, dt_diff_, dt_event_});
-  dt_ = std::min({dt_, flow.body_dt(launch.state()), flow.body_dt(launch.predict_coupled(dt_))});
+  // a cell of hull motion.
+  dt_ = step_->hull_dt(std::min({dt_, 0.999 * dt_cfl_, dt_diff_, dt_event_}));
   if (dt_ < dt_floor_) return "the time step collapsed (δt = " + std::to_string(dt_) + " s): the flow is diverging";
   // Equal steps up to the output time (as the flow models: no short step before a long one).
   const double remain = t_target - flow.time();
   const double n_steps = std::max(1.0, std::ceil(remain / dt_ - 1e-9));
   const double dt = n_steps == 1.0 ? remain : remain / n_steps;
   dt_step_ = dt;
-
-  // pose*: where the hull is placed for the step
-  const RigidState predicted = launch.predict_coupled(dt);
-  flow.begin_step(dt);
-  flow.place_body(predicted);
-  flow.classify();
-  flow.predict(dt);
-  flow.solve_pressure(dt);
-  // The fluid's added-mass estimate, recomputed when the wetted surface changed by a tenth since
-  // the last one (or every 50 steps); none while the hull is dry.
-  const double area = flow.stats().wrench.wetted_area;
-  bool refreshed = false;
-  if (area > 0.0 && (dW_area_ <= 0.0 || std::abs(area - dW_area_) > 0.1 * dW_area_ || ++dW_age_ >= 50)) {
-    dW_ = scale_ * flow.wrench_sensitivity();
-    dW_area_ = area;
-    dW_age_ = 0;
-    refreshed = true;
-  } else if (!(area > 0.0)) {
-    dW_area_ = -1.0;
-  }
-  // a slow iteration re-estimates the added mass at its current iterate (the wetted surface moved)
-  int refreshes = refreshed ? 1 : 0;
-  launch.step_coupled(
-      dt, [&](const RigidState& s) { return scaled(flow.pressure_wrench(s)); }, dW_area_ > 0.0 ? &dW_ : nullptr,
-      [&] {
-        dW_ = scale_ * flow.wrench_sensitivity();
-        dW_area_ = area;
-        dW_age_ = 0;
-        ++refreshes;
-        return dW_;
-      });
-  refreshed = refreshes > 0;
+  const CoupledStepReport rep = step_->advance(dt);
   last_fluid_ = launch.samples().back().hydro;
-  flow.finish_projection(dt, launch.state());
-  flow.advect_surface(dt);
   if (n_steps == 1.0) flow.set_time(t_target);
   ++steps_;
 
@@ -239,7 +186,7 @@ std::string CoupledModel::advance(double t_target, const std::function<bool()>& 
     finite_what_ = !body_ok ? "the body state is not finite (NaN/Inf)" : "NaN or Inf in the velocity or the pressure";
     return "";
   }
-  make_row(st, umax, flow.coupled_solves(), refreshed);
+  make_row(st, umax, rep.pressure_solves, rep.refreshed);
   if (!launch.failure().empty()) return launch.failure();
   if (!st.pressure.converged) {
     std::ostringstream m;
