@@ -155,7 +155,11 @@ FreeSurfaceOptions make_free_surface_options(const config::Case& c) {
   o.pressure_filter = c.b("numerics.pressure_filter");
   // a moving hull's slivers of cut cells: the momentum rate of a control volume under 5 % open
   // is that of a 5 % one (MomentumOptions::min_cv_fraction)
-  if (c.s("run.model") == "forced" || c.s("run.model") == "coupled") o.momentum.min_cv_fraction = 0.05;
+  // and their sliver faces' velocities are not extrapolated onto open dry faces
+  if (c.s("run.model") == "forced" || c.s("run.model") == "coupled") {
+    o.momentum.min_cv_fraction = 0.05;
+    o.extrapolation_min_aperture = 0.05;
+  }
   // (2.49) on the canal's cut walls and the hull, as on the domain sides (make_flow_boundary)
   const bool free_slip = c.s("canal.walls") == "free_slip";
   o.momentum.free_slip_solids = free_slip;

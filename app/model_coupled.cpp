@@ -16,6 +16,7 @@
 #include "solver/flow/cfl.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -98,6 +99,9 @@ class CoupledModel final : public RunModel {
   double cfl_ = 0.0, dt_floor_ = 0.0, dt_diff_ = 0.0, dt_ = 0.0, dt_cfl_ = 1e300, dt_event_ = 0.0;
   TimeStepControl control_;
   std::unique_ptr<CoupledStep> step_;
+  // wall time per flow phase, coupling iterations and pressure solves, summed over the run
+  std::array<double, static_cast<std::size_t>(FreeSurfacePhase::Count)> phase_seconds_{};
+  long coupling_sum_ = 0, solves_sum_ = 0;
   long steps_ = 0;
   double dt_step_ = 0.0;
   bool finite_ = true;
@@ -177,6 +181,9 @@ std::string CoupledModel::advance(double t_target, const std::function<bool()>& 
   ++steps_;
 
   const FreeSurfaceStats& st = flow.stats();
+  for (std::size_t ph = 0; ph < phase_seconds_.size(); ++ph) phase_seconds_[ph] += st.phase_seconds[ph];
+  coupling_sum_ += launch.coupling_report().iterations;
+  solves_sum_ += rep.pressure_solves;
   const double umax = flow.max_wet_velocity();
   const RigidState& b = launch.state();
   const bool body_ok = b.x.allFinite() && b.v.allFinite() && b.omega.allFinite() && b.q.coeffs().allFinite();
@@ -264,6 +271,18 @@ void CoupledModel::print_summary(std::ostream& os) const {
   os << "sidelaunch: coupled run of " << g_.describe() << " to t = " << flow_->time() << " s in " << steps_
      << " steps, water volume change " << (V0_ > 0 ? (water_volume(g_, comm_, flow_->vof()) - V0_) / V0_ : 0.0)
      << " (relative)\n";
+  if (steps_ > 0) {
+    double total = 0.0;
+    for (double x : phase_seconds_) total += x;
+    os << "sidelaunch: per step " << 1e3 * total / static_cast<double>(steps_) << " ms in the flow, "
+       << static_cast<double>(coupling_sum_) / static_cast<double>(steps_) << " coupling iterations, "
+       << static_cast<double>(solves_sum_) / static_cast<double>(steps_) << " pressure solves; flow phases:";
+    for (std::size_t ph = 0; ph < phase_seconds_.size(); ++ph)
+      if (phase_seconds_[ph] > 0.0)
+        os << " " << free_surface_phase_name(static_cast<FreeSurfacePhase>(ph)) << " "
+           << static_cast<int>(std::lround(100.0 * phase_seconds_[ph] / total)) << "%";
+    os << "\n";
+  }
   if (summary_) os << motion::format_summary(*summary_, launch_->events());
 }
 

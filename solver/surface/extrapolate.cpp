@@ -40,6 +40,7 @@ void FreeSurfaceFlow::extrapolate() {
     hi[d] = last_face(g_, d);
     const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
     const Field& Ad = *A[d];
+    const double min_aperture = opt_.extrapolation_min_aperture;
     // per layer a scan and an apply pass; the last apply pass also clears (with no layer, one
     // pass only clears)
     const int layers = opt_.extrapolation_layers, passes = std::max(layers, 1);
@@ -55,8 +56,11 @@ void FreeSurfaceFlow::extrapolate() {
               kf = known[f];
               if (kf) continue;
               const int id[3] = {i, j, k};
-              double s = 0.0;
-              int m = 0;
+              // the mean of the known neighbours; those with an aperture under min_aperture
+              // only when no other is known (a sliver's velocity carries its cell's swept
+              // volume through next to no area: copied onto an open face it would move water)
+              double s = 0.0, s_sliver = 0.0;
+              int m = 0, m_sliver = 0;
               for (int e = 0; e < 3; ++e)
                 for (int o = -1; o <= 1; o += 2) {
                   const int je = id[e] + o;
@@ -66,10 +70,19 @@ void FreeSurfaceFlow::extrapolate() {
 #pragma omp atomic read
                   kn = known[nb];
                   if (kn == 1) {
-                    s += q[nb];
-                    ++m;
+                    if (Ad[nb] < min_aperture) {
+                      s_sliver += q[nb];
+                      ++m_sliver;
+                    } else {
+                      s += q[nb];
+                      ++m;
+                    }
                   }
                 }
+              if (m == 0) {
+                s = s_sliver;
+                m = m_sliver;
+              }
               if (m > 0) {
                 next[f] = s / m;
 #pragma omp atomic write
@@ -95,6 +108,41 @@ void FreeSurfaceFlow::extrapolate() {
   }
 }
 
+
+void FreeSurfaceFlow::limit_sliver_velocities() {
+  const double amin = opt_.extrapolation_min_aperture;
+  if (!builder_ || region_.empty() || !(amin > 0.0)) return;
+  const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
+  const CellRange r = widen(g_, region_, 1);
+  // the bound: the hull's fastest corner and the fastest open wet face near it
+  double U = 0.0;
+  for (const auto& v : body_geom_.vertices)
+    for (const Vec3& x : v) U = std::max(U, body_.point_velocity(body_.x + body_.q * x).norm());
+  for (int d = 0; d < 3; ++d) {
+    if (g_.n(d) == 1) continue;
+    const Field& q = s_.vel(d);
+    const Field& Ad = *A[d];
+    const LabelField& md = mask_.at(d);
+    const int hi_d = std::min(r.hi[d], last_face(g_, d));
+    for (int k = (d == 2 ? r.lo[2] - 1 : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
+      for (int j = (d == 1 ? r.lo[1] - 1 : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)
+        for (int i = (d == 0 ? r.lo[0] - 1 : r.lo[0]); i <= (d == 0 ? hi_d : r.hi[0]); ++i)
+          if (md(i, j, k) && Ad(i, j, k) >= amin) U = std::max(U, std::abs(q(i, j, k)));
+  }
+  for (int d = 0; d < 3; ++d) {
+    if (g_.n(d) == 1) continue;
+    Field& q = s_.vel(d);
+    const Field& Ad = *A[d];
+    const int hi_d = std::min(r.hi[d], last_face(g_, d));
+    for (int k = (d == 2 ? r.lo[2] - 1 : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
+      for (int j = (d == 1 ? r.lo[1] - 1 : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)
+        for (int i = (d == 0 ? r.lo[0] - 1 : r.lo[0]); i <= (d == 0 ? hi_d : r.hi[0]); ++i) {
+          const double a = Ad(i, j, k);
+          if (a > 0.0 && a < amin) q(i, j, k) = std::clamp(q(i, j, k), -U, U);
+        }
+    comm_.exchange_periodic(q);
+  }
+}
 
 // Faces the body closes (open in the static apertures, closed now) carry the body's velocity
 // v + ω × r at the face centre: the no-slip value of the moving wall for the momentum stencils

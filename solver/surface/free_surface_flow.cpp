@@ -227,6 +227,7 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
         if (!op_.active(i, j, k)) s_.p(i, j, k) = p0;
   // 5. velocities of the dry faces next to the water
   phase(FreeSurfacePhase::Extrapolate);
+  limit_sliver_velocities();
   extrapolate();
   set_body_face_velocities();
   apply_bc();

@@ -36,6 +36,15 @@ struct FreeSurfaceOptions {
   double sigma = 0.0;
   double theta_min = 1e-3;    // lower clamp of the ghost-fluid fraction θ (coefficients <= c_f/θ_min)
   int extrapolation_layers = 2;  // dry faces next to wet ones receive extrapolated velocities
+  // Sliver faces of a moving hull (aperture below this, 0 < A < a_min): the continuity of a cut
+  // cell the hull is uncovering or covering drives its swept volume through them at any speed.
+  // Their velocity is bounded by the largest of the open faces around the hull and the hull's
+  // own speed after the projection (the volume they carry, A q, stays small; the VOF is
+  // conservative face by face and its bound repair absorbs the difference), so that it neither
+  // spreads onto open faces by the extrapolation nor, as uⁿ, carries a false volume when the
+  // hull opens the face in the next step. Known slivers are extrapolated from only when no other
+  // neighbour is known (extrapolate.cpp). 0: off (static solids).
+  double extrapolation_min_aperture = 0.0;
   // Convection in advective form, u·∇u: the flow core's conservative form ∇·(uu) minus u(∇·u).
   // The extrapolated velocities around the water are not divergence-free, and in conservative
   // form that divergence acts as a spurious momentum source at the surface (a runaway surge tip).
@@ -240,6 +249,7 @@ class FreeSurfaceFlow {
   void add_carried_volume(double dt);
   std::vector<CellNormal>* collect_normals_ = nullptr;  // hull_wrench's output of G_c when set
   void extrapolate();   // velocities of dry open faces from their wet neighbours
+  void limit_sliver_velocities();  // see FreeSurfaceOptions::extrapolation_min_aperture
   void lend_work_storage();  // the scratch loans of the memory note at star_ (constructors)
   void record_probes();
   void to_advective_form(double dt);

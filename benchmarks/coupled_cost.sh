@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Cost of the coupled model (issue 12 must-show 6): case 2a with run.model = "coupled" on the
+# thesis' grids (2D 160x60; 3D 30x80x30, 40x100x40, 50x120x50) with 1 and 2 threads, to t_end.
+# Per run: steps, wall time, time per step, ns per cell-step, coupling iterations and pressure
+# solves and iterations per step (mean, from the time series), the share of each flow phase is
+# not in the CLI output (see benchmarks/moving_body.cpp for the phase breakdown of a moving hull),
+# and the peak resident memory per cell.
+# Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
+#   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
+set -euo pipefail
+build=${1:-build/release}
+t_end=${2:-0.6}
+shift $(( $# > 2 ? 2 : $# )) || true
+grids=("$@")
+[ ${#grids[@]} -eq 0 ] && grids=(1:160:60 30:80:30 40:100:40 50:120:50)
+exe=$(realpath "$build/sidelaunch")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "sidelaunch: $exe, case 2a coupled, t_end = $t_end s, OMP_WAIT_POLICY=passive"
+printf '%-11s %-7s %8s %6s %8s %9s %12s %8s %8s %8s %8s\n' grid threads cells steps wall_s ms/step ns/cell-step coupl/st solves/st pit/step B/cell
+for grid in "${grids[@]}"; do
+  IFS=: read -r nx ny nz <<<"$grid"
+  cells=$((nx * ny * nz))
+  for threads in 1 2; do
+    log="$work/log"
+    out="$work/out_${nx}_${threads}"
+    ( cd "$work" && OMP_WAIT_POLICY=passive OMP_NUM_THREADS=$threads /usr/bin/time -v "$exe" run 2a --set run.model=coupled \
+        --set run.t_end="$t_end" --set output.interval="$t_end" --set 'output.fields=["p"]' \
+        --set grid.nx="$nx" --set grid.ny="$ny" --set grid.nz="$nz" --out "$out" >"$log" 2>&1 ) || true
+    wall=$(grep 'Elapsed (wall' "$log" | awk '{print $NF}' | awk -F: '{ if (NF == 3) print $1*3600 + $2*60 + $3; else print $1*60 + $2 }')
+    rss=$(grep 'Maximum resident' "$log" | awk '{print $NF}')
+    read -r steps ci ps pi < <(/usr/bin/python3 - "$out/2a.h5" <<'PY'
+import sys, h5py
+ts = h5py.File(sys.argv[1], "r")["timeseries"]
+n = len(ts["t"]) - 1
+m = lambda k: ts[k][1:].mean()
+print(n, f"{m('coupling_iterations'):.2f}", f"{m('pressure_solves'):.2f}", f"{m('pressure_iterations'):.1f}")
+PY
+)
+    awk -v g="${nx}x${ny}x${nz}" -v th="$threads" -v c="$cells" -v s="$steps" -v w="$wall" -v r="$rss" -v ci="$ci" -v ps="$ps" -v pi="$pi" \
+      'BEGIN { printf "%-11s %-7s %8d %6d %8.2f %9.2f %12.0f %8s %8s %8s %8.0f\n", g, th, c, s, w, 1e3 * w / s, w * 1e9 / (c * s), ci, ps, pi, r * 1024 / c }'
+    grep -q "run failed" "$log" && echo "  (run failed: $(grep -o 'run failed.*' "$log" | head -c 200))"
+  done
+done
