@@ -146,7 +146,7 @@ TEST(Cli, PresetsListPrintRoundTrip) {
   std::string line;
   std::vector<std::string> names;
   while (std::getline(in, line)) names.push_back(line.substr(0, line.find('\t')));
-  ASSERT_EQ(names.size(), 28u);
+  ASSERT_EQ(names.size(), 30u);  // Van Hooren's 28 and the two draft tests
   ASSERT_EQ(names.size(), sl::config::presets().size());
   for (const auto& n : names) {
     const Result p = run("preset " + n);

@@ -68,9 +68,10 @@ TEST(PresetsLaunch, EveryPresetEntersTheWaterAndFloatsFree) {
   ASSERT_TRUE(fs::exists(exe)) << exe;
   const fs::path root = fs::temp_directory_path() / ("sl_test_presets_" + std::to_string(getpid()));
   fs::create_directories(root);
-  ASSERT_EQ(sl::config::presets().size(), 28u);
+  ASSERT_EQ(sl::config::presets().size(), 30u);
   for (const auto& p : sl::config::presets()) {
     const std::string name(p.name);
+    if (name.rfind("draft", 0) == 0) continue;  // the draft tests start afloat (coupled/draft_test.py)
     SCOPED_TRACE("preset " + name);
     const fs::path out = root / name;
     const std::string cmd = "'" + exe + "' run " + name +

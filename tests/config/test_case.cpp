@@ -121,13 +121,16 @@ TEST(Case, DefaultsAreCase2aWithDerivedValues) {
   EXPECT_EQ(c.origin("vessel.m").kind, sl::config::Origin::Kind::Default);
 }
 
-// 28 presets (1a-12a, 1b-16b), all valid; 2a and 2b carry the values of Tables A.1/A.2 and
-// the case changes of the "Other test cases" table.
+// 30 presets (1a-12a, 1b-16b, then the draft tests draft-2d and draft-3d of thesis 4.1), all
+// valid; 2a and 2b carry the values of Tables A.1/A.2 and the case changes of the "Other test
+// cases" table.
 TEST(Presets, AllValidWithAppendixAValues) {
   const auto& ps = sl::config::presets();
-  ASSERT_EQ(ps.size(), 28u);
+  ASSERT_EQ(ps.size(), 30u);
   EXPECT_EQ(ps.front().name, "1a");
-  EXPECT_EQ(ps.back().name, "16b");
+  EXPECT_EQ(ps[27].name, "16b");
+  EXPECT_EQ(ps[28].name, "draft-2d");
+  EXPECT_EQ(ps.back().name, "draft-3d");
   for (const auto& p : ps) {
     auto r = parse_case(p.text, "preset " + std::string(p.name), std::string(p.name));
     EXPECT_TRUE(r.ok()) << p.name << "\n" << all(r);
