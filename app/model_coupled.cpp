@@ -8,6 +8,7 @@
 // fields; events and verdict as the hydrostatic model's (HDF5 /events, CSV).
 #include "app/case_setup.hpp"
 #include "app/coupled_step.hpp"
+#include "app/model_outputs.hpp"
 #include "app/exit_codes.hpp"
 #include "app/output_docs.hpp"
 #include "app/run_models.hpp"
@@ -140,14 +141,7 @@ CoupledModel::CoupledModel(const config::Case& c, const RunOptions& opt, io::Run
   out.set_timeseries_columns(coupled_columns());
   out.write_attribute("/timeseries", "phase_codes", kPhaseCodes);
   out.write_attribute("/timeseries", "heel_convention", kHeelConvention);
-  out.describe_field("p", "Pa", "pressure (gauge unless fluid.p0 > 0), cell centre");
-  out.describe_field("u", "m/s", "velocity along x, averaged from the two x faces to the cell centre");
-  out.describe_field("v", "m/s", "velocity along y, averaged from the two y faces to the cell centre");
-  out.describe_field("w", "m/s", "velocity along z, averaged from the two z faces to the cell centre");
-  out.describe_field("F_s", "1", "fluid fraction of the cell volume (VOF), 0 <= F_s <= F_b");
-  out.describe_field("F_b", "1", "open volume fraction of the cell (canal and hull exactly clipped, at the hull's pose)");
-  out.describe_field("geometry_labels", "1", std::string("geometry label: ") + kGeometryLabelCodes);
-  out.describe_field("surface_labels", "1", std::string("free-surface label (thesis 3.2.1): ") + kSurfaceLabelCodes);
+  describe_flow_fields(out);
   fields_ = c.strings("output.fields");
 
   V0_ = water_volume(g_, comm_, flow_->vof());
@@ -228,43 +222,15 @@ void CoupledModel::make_row(const FreeSurfaceStats& st, double umax, int solves,
 }
 
 bool CoupledModel::snapshot(io::Snapshot& snap) {
-  const FreeSurfaceFlow& flow = *flow_;
-  const FlowState& s = flow.state();
-  const Apertures& ap = flow.apertures();
-  auto want = [&](const char* n) { return std::find(fields_.begin(), fields_.end(), n) != fields_.end(); };
-  snap = io::Snapshot{snapshots_++, flow.time(), {}, {}};
-  if (want("p")) snap.fields.push_back({"p", &s.p});
-  if (want("u")) snap.fields.push_back({"u", &s.u});
-  if (want("v")) snap.fields.push_back({"v", &s.v});
-  if (want("w")) snap.fields.push_back({"w", &s.w});
-  if (want("F_s")) snap.fields.push_back({"F_s", &flow.vof().Fs});
-  if (want("F_b")) snap.fields.push_back({"F_b", &ap.Fb});
-  if (want("labels")) {
-    snap.labels.push_back({"geometry_labels", &ap.label});
-    snap.labels.push_back({"surface_labels", &flow.vof().cell_label});
-  }
+  flow_snapshot(*flow_, fields_, snapshots_++, snap);
   return true;
 }
 
-void CoupledModel::write_records(io::RunOutput& out) {
-  std::vector<io::EventRow> rows;
-  for (const auto& e : launch_->events()) rows.push_back({e.t, motion::event_name(e.kind), e.value, e.description});
-  out.write_events(rows);
-  std::ofstream ev(events_csv_);
-  motion::write_events_csv(ev, launch_->events());
-}
+void CoupledModel::write_records(io::RunOutput& out) { write_launch_events(out, *launch_, events_csv_); }
 
 RunEnding CoupledModel::conclude(io::RunOutput& out) {
   summary_ = motion::summarise(*launch_, t_end_);
-  const motion::LaunchSummary& sum = *summary_;
-  out.write_attribute("/status", "verdict", sum.ok() ? "launch ok" : "launch failed: " + motion::failure_reasons(sum));
-  const int code = sum.ok() ? kExitOk : kExitLaunchFailed;
-  if (sum.reached_end) return {"completed", "reached run.t_end", code};
-  return {"stopped",
-          sum.risks.empty() ? "stopped early"
-                            : std::string("terminal event ") + motion::event_name(sum.risks.back().kind) + ": " +
-                                  sum.risks.back().description,
-          code};
+  return launch_ending(*summary_, out);
 }
 
 void CoupledModel::print_summary(std::ostream& os) const {

@@ -10,6 +10,7 @@
 // collapsing δt, a CFL number beyond 2 and an unconverged pressure solve are numerical failures.
 #include "app/case_setup.hpp"
 #include "app/exit_codes.hpp"
+#include "app/model_outputs.hpp"
 #include "app/output_docs.hpp"
 #include "app/run_models.hpp"
 #include "motion/harmonic_fit.hpp"
@@ -136,14 +137,7 @@ FlowModel::FlowModel(const config::Case& c, io::RunOutput& out)
   scale_ = g_.is_2d() ? std::max(1.0, (hb.hi.x() - hb.lo.x()) / slice) : 1.0;
 
   out.set_timeseries_columns(forced_ ? forced_columns(probes.size()) : fluid_columns(probes.size()));
-  out.describe_field("p", "Pa", "pressure (gauge unless fluid.p0 > 0), cell centre");
-  out.describe_field("u", "m/s", "velocity along x, averaged from the two x faces to the cell centre");
-  out.describe_field("v", "m/s", "velocity along y, averaged from the two y faces to the cell centre");
-  out.describe_field("w", "m/s", "velocity along z, averaged from the two z faces to the cell centre");
-  out.describe_field("F_s", "1", "fluid fraction of the cell volume (VOF), 0 <= F_s <= F_b");
-  out.describe_field("F_b", "1", "open volume fraction of the cell (canal and hull exactly clipped, at the hull's pose)");
-  out.describe_field("geometry_labels", "1", std::string("geometry label: ") + kGeometryLabelCodes);
-  out.describe_field("surface_labels", "1", std::string("free-surface label (thesis 3.2.1): ") + kSurfaceLabelCodes);
+  describe_flow_fields(out);
   fields_ = c.strings("output.fields");
 
   V0_ = water_volume(g_, comm_, flow.vof());
@@ -238,21 +232,7 @@ void FlowModel::make_row(const FreeSurfaceStats& st, double umax, const Wrench& 
 }
 
 bool FlowModel::snapshot(io::Snapshot& snap) {
-  const FreeSurfaceFlow& flow = *flow_;
-  const FlowState& s = flow.state();
-  const Apertures& ap = flow.apertures();
-  auto want = [&](const char* n) { return std::find(fields_.begin(), fields_.end(), n) != fields_.end(); };
-  snap = io::Snapshot{steps_, flow.time(), {}, {}};
-  if (want("p")) snap.fields.push_back({"p", &s.p});
-  if (want("u")) snap.fields.push_back({"u", &s.u});
-  if (want("v")) snap.fields.push_back({"v", &s.v});
-  if (want("w")) snap.fields.push_back({"w", &s.w});
-  if (want("F_s")) snap.fields.push_back({"F_s", &flow.vof().Fs});
-  if (want("F_b")) snap.fields.push_back({"F_b", &ap.Fb});
-  if (want("labels")) {
-    snap.labels.push_back({"geometry_labels", &ap.label});
-    snap.labels.push_back({"surface_labels", &flow.vof().cell_label});
-  }
+  flow_snapshot(*flow_, fields_, steps_, snap);
   return true;
 }
 

@@ -7,6 +7,7 @@
 // when t_end is reached with no risk event.
 #include "app/case_setup.hpp"
 #include "app/exit_codes.hpp"
+#include "app/model_outputs.hpp"
 #include "app/output_docs.hpp"
 #include "app/run_models.hpp"
 #include "motion/launch_report.hpp"
@@ -76,25 +77,11 @@ class HydrostaticModel final : public RunModel {
     return true;
   }
 
-  void write_records(io::RunOutput& out) override {
-    std::vector<io::EventRow> rows;
-    for (const auto& e : launch_.events()) rows.push_back({e.t, motion::event_name(e.kind), e.value, e.description});
-    out.write_events(rows);
-    std::ofstream ev(events_csv_);
-    motion::write_events_csv(ev, launch_.events());
-  }
+  void write_records(io::RunOutput& out) override { write_launch_events(out, launch_, events_csv_); }
 
   RunEnding conclude(io::RunOutput& out) override {
     summary_ = motion::summarise(launch_, t_end_);
-    const motion::LaunchSummary& sum = *summary_;
-    out.write_attribute("/status", "verdict", sum.ok() ? "launch ok" : "launch failed: " + motion::failure_reasons(sum));
-    const int code = sum.ok() ? kExitOk : kExitLaunchFailed;
-    if (sum.reached_end) return {"completed", "reached run.t_end", code};
-    return {"stopped",
-            sum.risks.empty() ? "stopped early"
-                              : std::string("terminal event ") + motion::event_name(sum.risks.back().kind) + ": " +
-                                    sum.risks.back().description,
-            code};
+    return launch_ending(*summary_, out);
   }
   void print_summary(std::ostream& os) const override { os << motion::format_summary(*summary_, launch_.events()); }
 

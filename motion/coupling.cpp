@@ -13,6 +13,7 @@ bool small_change(const Vec6& dv, const Vec6& v, const CouplingOptions& o) {
 
 CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Vec6& V,
                                    const CouplingOptions& o) {
+  if (o.method == CouplingMethod::aitken) return iterate_preconditioned(G, V, Mat6::Zero(), o);
   CouplingReport rep;
   double omega = o.omega0;
   Vec6 r_prev = Vec6::Zero();
@@ -62,7 +63,7 @@ CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G,
                                       int refresh_after) {
   CouplingReport rep;
   Mat6 P = (Mat6::Identity() - J).inverse();
-  double omega = 1.0;
+  double omega = o.omega0;
   Vec6 r_prev = Vec6::Zero();
   bool have_prev = false, refreshed = false;
   for (int k = 0; k < o.max_iter; ++k) {
@@ -70,7 +71,7 @@ CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G,
       P = (Mat6::Identity() - refresh()).inverse();  // J at the current iterate
       refreshed = true;
       have_prev = false;
-      omega = 1.0;
+      omega = o.omega0;
     }
     const Vec6 r = P * (G(V) - V);
     ++rep.iterations;

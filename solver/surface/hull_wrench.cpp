@@ -133,6 +133,15 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     const bool wet_all = !mixed && (pcell_[c] || cc >= 1.0 - tol);
     return mixed || wet_all;
   };
+  // Is the polygon's centroid inside a static piece (hull surface resting on the sleigh or quay)?
+  auto buried = [&](const std::vector<Vec3>& poly) {
+    Vec3 cen = Vec3::Zero();
+    for (const Vec3& v : poly) cen += v;
+    cen /= static_cast<double>(poly.size());
+    for (std::size_t s = 0; s < n_static; ++s)
+      if (pieces_now_[s].bounds.contains(cen) && pieces_now_[s].inside(cen)) return true;
+    return false;
+  };
   // The hull polygons `polys` (each oriented out of the hull) in wet cell (i,j,k), integrated
   // with the cell's pressure model into W and area.
   std::vector<Vec3> wet;
@@ -178,13 +187,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
         poly = &wet;
       }
       // hull surface inside the static solid (a hull resting on the sleigh) carries no water
-      Vec3 cen = Vec3::Zero();
-      for (const Vec3& v : *poly) cen += v;
-      cen /= static_cast<double>(poly->size());
-      bool buried = false;
-      for (std::size_t s = 0; s < n_static && !buried; ++s)
-        buried = pieces_now_[s].bounds.contains(cen) && pieces_now_[s].inside(cen);
-      if (buried) continue;
+      if (buried(*poly)) continue;
       const Vec3& v0 = (*poly)[0];
       for (std::size_t t = 1; t + 1 < poly->size(); ++t) {
         const Vec3& v1 = (*poly)[t];
@@ -247,13 +250,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     if (!op_.active[c]) return;
     Vec6 G = Vec6::Zero();
     for (const std::vector<Vec3>* poly : polys) {
-      Vec3 cen = Vec3::Zero();
-      for (const Vec3& v : *poly) cen += v;
-      cen /= static_cast<double>(poly->size());
-      bool buried = false;
-      for (std::size_t s = 0; s < n_static && !buried; ++s)
-        buried = pieces_now_[s].bounds.contains(cen) && pieces_now_[s].inside(cen);
-      if (buried) continue;
+      if (buried(*poly)) continue;
       const Vec3& v0 = (*poly)[0];
       for (std::size_t t = 1; t + 1 < poly->size(); ++t) {
         const Vec3& v1 = (*poly)[t];
