@@ -16,19 +16,12 @@ CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Ve
   if (o.method == CouplingMethod::aitken) return iterate_preconditioned(G, V, Mat6::Zero(), o);
   CouplingReport rep;
   double omega = o.omega0;
-  Vec6 r_prev = Vec6::Zero();
-  bool have_prev = false;
   const Vec6 V_start = V;
   double last_change = 1e300;
   int growth = 0;
   for (int k = 0; k < o.max_iter; ++k) {
     const Vec6 r = G(V) - V;  // residual of (3.7): G(V_k) − V_k
     ++rep.iterations;
-    if (o.method == CouplingMethod::aitken && have_prev) {
-      const Vec6 dr = r - r_prev;
-      const double dd = dr.squaredNorm();
-      if (dd > 0.0) omega = -omega * r_prev.dot(dr) / dd;
-    }
     const Vec6 step = omega * r;
     V += step;
     const double change = step.norm();
@@ -51,8 +44,6 @@ CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Ve
       }
     }
     last_change = change;
-    r_prev = r;
-    have_prev = true;
   }
   rep.omega = omega;
   return rep;
@@ -93,7 +84,6 @@ CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G,
     have_prev = true;
   }
   rep.omega = omega;
-  rep.halvings = refreshed ? 1 : 0;  // here: the estimate was refreshed once
   return rep;
 }
 

@@ -61,7 +61,6 @@ void FreeSurfaceFlow::add_carried_volume(double dt) {
 
 void FreeSurfaceFlow::solve_pressure(double dt) {
   solve_pressure_system(dt);
-  coupled_ = true;
   coupled_solves_ = 1;
   coupled_iterations_ = st_.pressure.iterations;
   offset_.setZero();
@@ -154,7 +153,6 @@ void FreeSurfaceFlow::finish_projection(double dt, const RigidState& s) {
   body_.v = s.v;
   body_.omega = s.omega;
   if (opt_.pressure_filter) hull_wrench(s.x, true);  // the filter's history: once per step
-  coupled_ = false;
   extra_map_.clear();
 }
 

@@ -240,7 +240,6 @@ class FreeSurfaceFlow {
   Vec6 offset_ = Vec6::Zero();
   std::vector<std::pair<std::size_t, double>> carried_;  // (cell, m³)
   std::unordered_map<std::size_t, double> extra_map_;  // extra_ by cell for the divergence check
-  bool coupled_ = false;   // solve_pressure was called this step
   int coupled_solves_ = 0;
   long coupled_iterations_ = 0;
   HullWrench wrench0_;     // the wrench of the placed pose (offset 0), about body_.x
