@@ -155,10 +155,12 @@ FreeSurfaceOptions make_free_surface_options(const config::Case& c) {
   o.pressure_filter = c.b("numerics.pressure_filter");
   // a moving hull's slivers of cut cells: the momentum rate of a control volume under 5 % open
   // is that of a 5 % one (MomentumOptions::min_cv_fraction)
-  // and their sliver faces' velocities are not extrapolated onto open dry faces
+  // and their sliver faces' velocities are not extrapolated onto open dry faces; the hull
+  // wrench does not read the pressure of cells under 10 % open (FreeSurfaceOptions::wrench_min_Fb)
   if (c.s("run.model") == "forced" || c.s("run.model") == "coupled") {
     o.momentum.min_cv_fraction = 0.05;
     o.extrapolation_min_aperture = 0.05;
+    o.wrench_min_Fb = 0.1;
   }
   // (2.49) on the canal's cut walls and the hull, as on the domain sides (make_flow_boundary)
   const bool free_slip = c.s("canal.walls") == "free_slip";

@@ -714,7 +714,22 @@ struct CaseLoader {
     // b_s/2 along the slope) still reaches the slope, i.e. G at most (b_s/2) cos(alpha) - JG behind
     // the slope top. (The hull fits the canal then: Y0 + b_v/2 <= b_v/2 < b_c is the check of
     // vessel.b_v against canal.b_c above. A flat quay, h_lk = 0 or b_lk = 0, has no slope top.)
-    if (F("initial.Y0") > 0.0)
+    // A free start (initial.start = "free") puts G at initial.G instead: the upright hull there
+    // must lie between the quay edge and the canal's far side, above the canal bottom.
+    const bool free_start = c.s("initial.start") == "free";
+    const double y_start = free_start ? c.list("initial.G")[0] : F("initial.Y0");
+    const char* y_key = free_start ? "initial.G" : "initial.Y0";
+    if (free_start) {
+      const double gy = c.list("initial.G")[0], gz = c.list("initial.G")[1], half = 0.5 * F("vessel.b_v");
+      if (gy - half < 0.0 || gy + half > F("canal.b_c"))
+        at2(E, file, "initial.G", "canal.b_c",
+            "the hull released at y = " + v(gy) + " m (initial.G) spans y = " + v(gy - half) + ".." + v(gy + half) +
+                " m, outside the canal between the quay edge (y = 0) and its far side (canal.b_c = " + v(F("canal.b_c")) + " m)");
+      if (gz - F("vessel.KG") < -F("canal.h_lc"))
+        at2(E, file, "initial.G", "canal.h_lc",
+            "the hull released at z = " + v(gz) + " m (initial.G) has its keel at z = " + v(gz - F("vessel.KG")) +
+                " m, below the canal bottom (-canal.h_lc = " + v(-F("canal.h_lc")) + " m)");
+    } else if (F("initial.Y0") > 0.0)
       at(E, file, "initial.Y0",
          "G starts past the quay edge, over the water (initial.Y0 = " + v(F("initial.Y0")) +
              " m; y = 0 is the left quay's edge, the slipway spans y = -canal.b_lk..0)");
@@ -855,13 +870,13 @@ struct CaseLoader {
       at2(E, file, "canal.h_w", "grid.z_hi",
           "the water (canal.h_w = " + v(F("canal.h_w")) + " m, surface at z = " + v(water_top) +
               " m) is deeper than the domain (grid.z_hi = " + v(F("grid.z_hi")) + " m)");
-    if (F("grid.y_hi") < F("canal.b_c") - 1e-12 && F("grid.y_hi") <= F("initial.Y0") + 0.5 * F("vessel.b_v"))
+    if (F("grid.y_hi") < F("canal.b_c") - 1e-12 && F("grid.y_hi") <= y_start + 0.5 * F("vessel.b_v"))
       at(E, file, "grid.y_hi", "the domain ends before the vessel's far side");
-    if (F("grid.y_lo") > F("initial.Y0") - 0.5 * F("vessel.b_v") + 1e-12)
-      at2(E, file, "grid.y_lo", "initial.Y0",
-          "the vessel at its start position (initial.Y0 - vessel.b_v/2 = " + v(F("initial.Y0") - 0.5 * F("vessel.b_v")) +
+    if (F("grid.y_lo") > y_start - 0.5 * F("vessel.b_v") + 1e-12)
+      at2(E, file, "grid.y_lo", y_key,
+          std::string("the vessel at its start position (") + y_key + " y - vessel.b_v/2 = " + v(y_start - 0.5 * F("vessel.b_v")) +
               " m) sticks out of the domain (grid.y_lo = " + v(F("grid.y_lo")) + " m)");
-    const double keel = F("canal.h_lk") + F("initial.Z0") - F("vessel.KG");
+    const double keel = free_start ? c.list("initial.G")[1] - F("vessel.KG") : F("canal.h_lk") + F("initial.Z0") - F("vessel.KG");
     if (keel + F("vessel.h_v") > F("grid.z_hi"))
       at(E, file, "grid.z_hi", "the vessel's deck at its start position (z = " + v(keel + F("vessel.h_v")) +
                                    " m) is above the domain top");
@@ -1122,7 +1137,9 @@ struct CaseLoader {
               " m does not fit between the quay edge (y = 0) and the far side of the canal (canal.b_c = " + num(c.f("canal.b_c")) + " m)");
     // The hull's start extent along the axis (upright; a heel widens it a little).
     const bool floating = c.s("run.model") == "forced" && c.s("forced.start") == "floating";
-    const double x_mid = floating ? 0.0 : -c.f("vessel.IG"), y_mid = floating ? c.f("forced.y0") : c.f("initial.Y0");
+    const bool free_start = c.s("run.model") != "forced" && c.s("initial.start") == "free";
+    const double x_mid = floating ? 0.0 : -c.f("vessel.IG"),
+                 y_mid = floating ? c.f("forced.y0") : (free_start ? c.list("initial.G")[0] : c.f("initial.Y0"));
     struct Axis {
       const char* key;
       const char* name;

@@ -53,25 +53,50 @@ CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G,
                                       const CouplingOptions& o, const std::function<Mat6()>& refresh,
                                       int refresh_after) {
   CouplingReport rep;
-  Mat6 P = (Mat6::Identity() - J).inverse();
+  const bool broyden = o.secant_update && o.method == CouplingMethod::quasi_simultaneous;
+  Mat6 A = Mat6::Identity() - J;  // model of ∂(V − G(V))/∂V
+  Eigen::PartialPivLU<Mat6> lu(A);
   double omega = o.omega0;
-  Vec6 r_prev = Vec6::Zero();
+  Vec6 r_prev = Vec6::Zero(), F_prev = Vec6::Zero(), V_prev = V;
   bool have_prev = false, refreshed = false;
   for (int k = 0; k < o.max_iter; ++k) {
     if (refresh && !refreshed && k == refresh_after) {
-      P = (Mat6::Identity() - refresh()).inverse();  // J at the current iterate
+      A = Mat6::Identity() - refresh();  // J at the current iterate
+      lu.compute(A);
       refreshed = true;
       have_prev = false;
       omega = o.omega0;
     }
-    const Vec6 r = P * (G(V) - V);
+    const Vec6 F = G(V) - V;
     ++rep.iterations;
-    if (have_prev) {
-      const Vec6 dr = r - r_prev;
-      const double dd = dr.squaredNorm();
-      if (dd > 0.0) omega = -omega * r_prev.dot(dr) / dd;
+    Vec6 step;
+    if (broyden) {
+      if (have_prev) {
+        // secant A ΔV = −ΔF (F = G(V) − V decreases along the model's Newton direction)
+        const Vec6 dV = V - V_prev;
+        const double dd = dV.squaredNorm();
+        if (dd > 0.0) {
+          const Mat6 A1 = A + (-(F - F_prev) - A * dV) * dV.transpose() / dd;
+          const Eigen::PartialPivLU<Mat6> lu1(A1);
+          if (std::abs(lu1.determinant()) > 1e-12 * std::abs(lu.determinant())) {
+            A = A1;
+            lu = lu1;
+          }
+        }
+      }
+      step = lu.solve(F);
+      F_prev = F;
+      V_prev = V;
+    } else {
+      const Vec6 r = lu.solve(F);
+      if (have_prev) {
+        const Vec6 dr = r - r_prev;
+        const double dd = dr.squaredNorm();
+        if (dd > 0.0) omega = -omega * r_prev.dot(dr) / dd;
+      }
+      step = omega * r;
+      r_prev = r;
     }
-    const Vec6 step = omega * r;
     V += step;
     const double change = step.norm();
     rep.changes.push_back(change);
@@ -80,7 +105,6 @@ CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G,
       rep.converged = true;
       break;
     }
-    r_prev = r;
     have_prev = true;
   }
   rep.omega = omega;

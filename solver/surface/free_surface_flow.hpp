@@ -55,6 +55,13 @@ struct FreeSurfaceOptions {
   // Median of p^{n−1}, p^n, p^{n+1} in the cells the hull touches (thesis 3.2.3) for the hull
   // wrench; the raw wrench is recorded beside the filtered one either way.
   bool pressure_filter = false;
+  // The hull wrench's pressure model does not use the pressure of cut cells with F_b below this
+  // (0: off). A sliver the hull sweeps through in a step must pass its swept volume through faces
+  // in proportion to what is left open, and its pressure grows like (ΔF_b/F_b)²: one such cell
+  // next to the hull, at MPa while its neighbours are at kPa, kicked the 2D 2a hull by 10–30 kN
+  // for one step. Its neighbours' fits leave it out, and the hull surface in it takes the model of
+  // its best-connected face-neighbour, as a merged cell does (hull_wrench.cpp).
+  double wrench_min_Fb = 0.0;
   // Cut cells of a moving solid with F_b below this are not pressure unknowns but merged into
   // their best-connected neighbour (assemble.cpp). Off by default: with convex pieces the open
   // part of a cut cell touches its open faces in proportion to its volume, so its swept-volume

@@ -51,6 +51,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
   const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
   const std::size_t n_static = builder_->static_pieces().size();
   const bool filter = opt_.pressure_filter;
+  const double sliver = opt_.wrench_min_Fb;
 
   // filtered pressure of cell c: median of p^{n−1}, p^n, p^{n+1} once two earlier values exist
   std::unordered_map<std::size_t, std::array<double, 2>> next_hist;
@@ -67,17 +68,30 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
   auto centre = [&](const std::array<int, 3>& q) {
     return Vec3(g_.x().centre(q[0]), g_.y().centre(q[1]), g_.z().centre(q[2]));
   };
-  // linear model of an unknown cell: p_c and gradient G
-  auto fit = [&](const std::array<int, 3>& id, bool filtered, double& pc, Vec3& G) {
+  // Linear model of an unknown cell: p_c, the gradient ρg + dG, and the range [lo, hi] of the
+  // departures from hydrostatics its stencil saw. The fit's weights are 1/d² times the open
+  // fraction of the face a point is seen through (1 for the neighbour cells, the face aperture
+  // for an interface point): an interface a sliver face meets at θ ~ θ_min constrains p_c in the
+  // solve only as much as that face's coefficient A_f/θ does, and at full weight it would set a
+  // gradient ~ p_c/(θ h) that the cell's hull polygons, up to a cell away, turn into spurious
+  // forces of hundreds of times the cell's share (seen as one-step kicks of the 2D 2a hull). The
+  // departure dG·(x − x_c) is then clamped to [lo, hi] (Barth & Jespersen 1989), so the wet
+  // surface never sees a pressure its stencil does not bracket; a linear field, whose in-cell
+  // values its neighbours bracket, is reproduced exactly.
+  auto fit = [&](const std::array<int, 3>& id, bool filtered, double& pc, Vec3& dGout, double& lo, double& hi) {
     const std::size_t c = g_.idx(id[0], id[1], id[2]);
     pc = pressure(c, filtered);
     const Vec3 xc = centre(id);
     Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
     Eigen::Vector3d b = Eigen::Vector3d::Zero();
-    auto add = [&](const Vec3& d, double r) {
-      const double w = 1.0 / d.squaredNorm();
+    lo = 0.0;
+    hi = 0.0;
+    auto add = [&](const Vec3& d, double r, double open) {
+      const double w = open / d.squaredNorm();
       M += w * d * d.transpose();
       b += w * r * d;
+      lo = std::min(lo, r);
+      hi = std::max(hi, r);
     };
     for (int dk = -1; dk <= 1; ++dk)
       for (int dj = -1; dj <= 1; ++dj)
@@ -94,26 +108,54 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
           }
           if (!ok) continue;
           const std::size_t nb = g_.idx(q[0], q[1], q[2]);
-          if (!op_.active[nb]) continue;
+          if (!op_.active[nb] || ap_.Fb[nb] < sliver) continue;
           const Vec3 d = centre(qu) - xc;
-          add(d, pressure(nb, filtered) - pc - rg.dot(d));
+          add(d, pressure(nb, filtered) - pc - rg.dot(d), 1.0);
         }
     for (int d = 0; d < 3; ++d) {
       if (n[static_cast<std::size_t>(d)] == 1) continue;
+      const Field& A = d == 0 ? ap_.Ax : d == 1 ? ap_.Ay : ap_.Az;
       for (int side = 0; side < 2; ++side) {
         std::array<int, 3> f = id;
         if (!side) f[static_cast<std::size_t>(d)] -= 1;
         const double th = dirichlet_theta(d, f[0], f[1], f[2]);
         if (!(th > 0.0)) continue;
+        std::array<int, 3> fw = f;
+        for (std::size_t e = 0; e < 3; ++e) fw[e] = wrap_index(fw[e], n[e], per[e]);
+        const double open = A(fw[0], fw[1], fw[2]);
+        if (!(open > 0.0)) continue;
         Vec3 dv = Vec3::Zero();
         dv[d] = (side ? 1.0 : -1.0) * th * g_.axis(d).dc(f[static_cast<std::size_t>(d)]);
-        add(dv, interface_pressure(c) - pc - rg.dot(dv));
+        add(dv, interface_pressure(c) - pc - rg.dot(dv), open);
       }
     }
     const double tr = M.trace();
     M += (1e-9 * tr + 1e-300) * Eigen::Matrix3d::Identity();  // axes without neighbours: hydrostatic
     const Eigen::Vector3d dG = M.ldlt().solve(b);
-    G = rg + Vec3(dG[0], dG[1], dG[2]);
+    dGout = Vec3(dG[0], dG[1], dG[2]);
+  };
+  // A sliver's stand-in: the active face-neighbour with F_b >= wrench_min_Fb and the largest open
+  // face (-1 if none).
+  auto sliver_target = [&](const std::array<int, 3>& id) -> long {
+    const std::size_t c = g_.idx(id[0], id[1], id[2]);
+    long best = -1;
+    double best_w = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      if (n[static_cast<std::size_t>(d)] == 1) continue;
+      const Field& A = d == 0 ? ap_.Ax : d == 1 ? ap_.Ay : ap_.Az;
+      const std::size_t sd = g_.stride(d);
+      for (int side = 0; side < 2; ++side) {
+        if (side == 0 ? id[static_cast<std::size_t>(d)] == 0 : id[static_cast<std::size_t>(d)] == n[static_cast<std::size_t>(d)] - 1) continue;
+        const std::size_t nb = side ? c + sd : c - sd;
+        if (!op_.active[nb] || ap_.Fb[nb] < sliver) continue;
+        const double w = A[side ? c : c - sd];
+        if (w > best_w) {
+          best_w = w;
+          best = static_cast<long>(nb);
+        }
+      }
+    }
+    return best;
   };
   // pressure at x in cell id, for a wet point: the cell's model
   auto merged_target = [&](std::size_t c) -> long {
@@ -149,15 +191,16 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
                        bool filtered, Wrench& W, double& area) {
     const std::size_t c = g_.idx(i, j, k);
     const std::array<int, 3> id{i, j, k};
-    double pc = interface_pressure(c);
-    Vec3 G = rg, xc = centre(id);
+    double pc = interface_pressure(c), r_lo = 0.0, r_hi = 0.0;
+    Vec3 dG = Vec3::Zero(), xc = centre(id);
     bool hydro_plane = false;
-    const long tgt = op_.active[c] ? -1 : merged_target(c);
-    if (op_.active[c]) {
-      fit(id, filtered, pc, G);
+    long tgt = op_.active[c] ? -1 : merged_target(c);
+    if (op_.active[c] && ap_.Fb[c] < sliver) tgt = sliver_target(id);
+    if (op_.active[c] && tgt < 0) {
+      fit(id, filtered, pc, dG, r_lo, r_hi);
     } else if (tgt >= 0) {
       const std::array<int, 3> t = g_.ijk(static_cast<std::size_t>(tgt));
-      fit(t, filtered, pc, G);
+      fit(t, filtered, pc, dG, r_lo, r_hi);
       xc = centre(t);
     } else if (mixed) {
       hydro_plane = true;
@@ -175,7 +218,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     Vec3 Nphys(pl.n[0] / h[0], pl.n[1] / h[1], pl.n[2] / h[2]);
     const double nup = Nphys.dot(up);
     auto p_at = [&](const Vec3& x) {
-      if (!hydro_plane) return pc + G.dot(x - xc);
+      if (!hydro_plane) return pc + rg.dot(x - xc) + std::clamp(dG.dot(x - xc), r_lo, r_hi);
       const double depth = nup > 0.0 ? -phi(x) / nup : 0.0;  // distance below the plane along up
       return interface_pressure(c) + rho * fluid_.g.norm() * std::max(depth, 0.0);
     };

@@ -473,6 +473,27 @@ TEST(Case, CouplingKeysActInTheCoupledModel) {
   EXPECT_EQ(f.value->list("initial.G"), (std::vector<double>{0.75, 0.24 - 0.246}));
 }
 
+TEST(CaseErrors, FreeStartIsCheckedAtInitialG) {
+  // A free start past the quay edge is what it is for: the slipway's "G past the edge" error is
+  // not raised, and the checks of the hull's place use initial.G.
+  auto ok = parse_case("[initial]\nstart = \"free\"\nY0 = 0.5\n", "f.toml", "f");
+  EXPECT_TRUE(ok.ok()) << all(ok);
+  // the hull (beam 0.47 m) must lie between the quay edge and the far side (canal.b_c = 1.5 m)
+  auto near = parse_case("[initial]\nstart = \"free\"\nG = [0.1, 0.0]\n", "f.toml", "f");
+  ASSERT_FALSE(near.ok());
+  EXPECT_TRUE(has_error(near, "initial.G", 3,
+                        "the hull released at y = 0.1 m (initial.G) spans y = -0.135..0.335 m, outside the canal between "
+                        "the quay edge (y = 0) and its far side (canal.b_c = 1.5 m)"))
+      << all(near);
+  auto deep = parse_case("[initial]\nstart = \"free\"\nG = [0.75, -0.2]\n", "f.toml", "f");
+  ASSERT_FALSE(deep.ok());
+  EXPECT_TRUE(has_error(deep, "initial.G", 3, "has its keel at z = -0.362 m, below the canal bottom")) << all(deep);
+  // the deck above the domain top, from initial.G's height
+  auto high = parse_case("[initial]\nstart = \"free\"\nG = [0.75, 0.4]\n", "f.toml", "f");
+  ASSERT_FALSE(high.ok());
+  EXPECT_TRUE(has_error(high, "grid.z_hi", -1, "the vessel's deck at its start position")) << all(high);
+}
+
 TEST(CaseErrors, SleighHeightAndZ0Agree) {
   {  // both given, contradicting: an error naming both keys and the numbers, at Z0's line
     auto r = parse_case("[sleigh]\nh_s = 0.032\n[initial]\nZ0 = 0.3\n", "z.toml", "z");
