@@ -97,7 +97,7 @@ class CoupledModel final : public RunModel {
   double scale_ = 1.0;  // wrench scale of a 2D slice to the whole hull
   std::vector<std::string> fields_;
   double V0_ = 0.0;
-  double cfl_ = 0.0, dt_floor_ = 0.0, dt_diff_ = 0.0, dt_ = 0.0, dt_cfl_ = 1e300, dt_event_ = 0.0;
+  double cfl_ = 0.0, dt_floor_ = 0.0, dt_diff_ = 0.0, dt_ = 0.0, dt_cfl_ = 1e300;
   TimeStepControl control_;
   std::unique_ptr<CoupledStep> step_;
   // wall time per flow phase, coupling iterations and pressure solves, summed over the run
@@ -149,10 +149,9 @@ CoupledModel::CoupledModel(const config::Case& c, const RunOptions& opt, io::Run
   control_.cfl_max = cfl_;
   control_.cfl_small = 0.4 * cfl_;
   control_.dt_max = c.f("numerics.dt_max");
-  dt_event_ = lp.dt_max;  // the launch's event resolution (make_launch_params)
   dt_floor_ = 1e-9 * std::max(control_.dt_max, 1e-12);
   dt_diff_ = diffusive_dt_limit(g_, c.f("fluid.nu"));
-  dt_ = std::min({c.f("numerics.dt_initial"), control_.dt_max, dt_diff_, dt_event_});
+  dt_ = std::min({c.f("numerics.dt_initial"), control_.dt_max, dt_diff_});
   dt_cfl_ = 1e300;  // at rest
 }
 
@@ -160,9 +159,11 @@ std::string CoupledModel::advance(double t_target, const std::function<bool()>& 
   FreeSurfaceFlow& flow = *flow_;
   motion::Launch& launch = *launch_;
   finite_ = true;
-  // δt: the CFL rule (3.20), the diffusive limit, the launch's event resolution, and at most half
-  // a cell of hull motion.
-  dt_ = step_->hull_dt(std::min({dt_, 0.999 * dt_cfl_, dt_diff_, dt_event_}));
+  // δt: the CFL rule (3.20) with halving and doubling, the diffusive limit, numerics.dt_max, and
+  // at most half a cell of hull motion. Not the hydrostatic model's 2 ms event resolution: heel
+  // extrema are interpolated within a step, and on 2a (2D 160x60) that cap changed the path by
+  // less than the entry's own sensitivity to δt (validation/coupled/time_step.md).
+  dt_ = step_->hull_dt(std::min({dt_, 0.999 * dt_cfl_, dt_diff_}));
   if (dt_ < dt_floor_) return "the time step collapsed (δt = " + std::to_string(dt_) + " s): the flow is diverging";
   // Equal steps up to the output time (as the flow models: no short step before a long one).
   const double remain = t_target - flow.time();

@@ -290,7 +290,7 @@ std::vector<KeyDecl> build() {
        "with omega halving (the thesis)");
   add("numerics.omega", T::Float, "1", 1.0, open_closed(0.0, 1.0), {},
        "first relaxation factor of the coupling iteration (3.7); relaxed: halved while the change grows");
-  add("numerics.coupling_tol", T::Float, "1", 1.0e-6, open(0.0, 1.0), {},
+  add("numerics.coupling_tol", T::Float, "1", 1.0e-4, open(0.0, 1.0), {},
        "the coupling iteration stops when |V_k+1 - V_k| <= coupling_tol (|V_k+1| + 1e-3 m/s)");
   add("numerics.coupling_max_iter", T::Int, "1", std::int64_t{30}, closed(1, 1e6), {},
        "iteration limit of the coupling; a step that does not converge in it stops the run (numerical failure)");

@@ -57,10 +57,12 @@ CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Ve
 // direction, confirmed by the next evaluation); otherwise A_k = A_0/ω_k, ω_k by Aitken Δ² on the
 // preconditioned residuals (1 while J is exact). When
 // `refresh` is given and the iteration has not converged after refresh_after evaluations, J is
-// re-estimated at the current V (refresh returns it) and the relaxation restarts.
+// re-estimated at the current V (refresh returns it) and the relaxation restarts. 6: with the
+// secant update a step that needs 5 or 6 evaluations still converges by itself, and an estimate
+// costs one solve per mode (2a, 2D: 3.65 -> 3.21 solves per step, the path unchanged to 1 mm).
 CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G, Vec6& V, const Mat6& J,
                                       const CouplingOptions& o, const std::function<Mat6()>& refresh = {},
-                                      int refresh_after = 4);
+                                      int refresh_after = 6);
 
 // The body's velocity equation δt⁻¹ M (V − Vⁿ) = W_fluid(V) + W_body(V), solved by the method in o.
 // W_fluid is the expensive (re-evaluated) part, W_body the cheap rest (gravity, gyroscopic, wind).

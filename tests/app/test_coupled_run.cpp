@@ -54,12 +54,13 @@ std::map<std::string, std::vector<double>> read_csv(const std::string& path) {
 constexpr double kMass = 47.8, kRho = 999.63, kL = 1.76, kB = 0.47, kKG = 0.162, kZw = -0.006;
 const double kZeq = kZw - kMass / (kRho * kL * kB) + kKG;
 
-std::string release_case(const char* coupling) {
+std::string release_case(const char* coupling, double tol = 1e-4) {
   char b[512];
   std::snprintf(b, sizeof b,
                 "[run]\nmodel = \"coupled\"\nt_end = 1.4\n[initial]\nstart = \"free\"\nG = [0.75, %.6f]\n"
-                "[grid]\nnx = 1\nny = 80\nnz = 30\n[numerics]\ncoupling = \"%s\"\n[output]\ninterval = 0.7\n",
-                kZeq + 0.01, coupling);
+                "[grid]\nnx = 1\nny = 80\nnz = 30\n[numerics]\ncoupling = \"%s\"\ncoupling_tol = %g\n"
+                "[output]\ninterval = 0.7\n",
+                kZeq + 0.01, coupling, tol);
   return b;
 }
 
@@ -113,7 +114,10 @@ TEST(CoupledRun, LightBoxHeavesWithTheFluidsAddedMass) {
 TEST(CoupledRun, RelaxedIterationFailsForALightBody) {
   const std::string dir = ::testing::TempDir() + "coupled_relaxed";
   std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
-  std::ofstream(dir + "/release.toml") << release_case("relaxed");
+  // At 1e-6 (the quasi-simultaneous iteration meets it in 2-3 evaluations): (3.7) needs ω below
+  // 2/(1 + m_a/m) ≈ 0.3 to contract, and its halvings and slow contraction run past the 30
+  // iterations of numerics.coupling_max_iter.
+  std::ofstream(dir + "/release.toml") << release_case("relaxed", 1e-6);
   int code = -1;
   const std::string out = run("cd " + dir + " && OMP_NUM_THREADS=1 " + kExe + " run release.toml", code);
   EXPECT_EQ(code, 4) << out;
