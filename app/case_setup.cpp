@@ -162,6 +162,8 @@ FreeSurfaceOptions make_free_surface_options(const config::Case& c) {
     o.extrapolation_min_aperture = 0.05;
     o.wrench_min_Fb = 0.1;
   }
+  // the coupled step's loop: its solves to 1e-7, the last finished to numerics.pressure_tol
+  if (c.s("run.model") == "coupled") o.coupling_rel_tol = 1e-7;
   // (2.49) on the canal's cut walls and the hull, as on the domain sides (make_flow_boundary)
   const bool free_slip = c.s("canal.walls") == "free_slip";
   o.momentum.free_slip_solids = free_slip;

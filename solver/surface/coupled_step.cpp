@@ -43,7 +43,7 @@ void FreeSurfaceFlow::set_offset(const Vec6& d, double dt) {
   for (const CellNormal& cn : normals_) rhs_[cn.cell] += s * cn.G.dot(change);
   offset_ = d;
   phase(FreeSurfacePhase::Solve);
-  const SolveStats ss = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
+  const SolveStats ss = solver_->solve(op_, rhs_, s_.p, coupling_solve_options());
   ++coupled_solves_;
   coupled_iterations_ += ss.iterations;
   st_.pressure.iterations += ss.iterations;
@@ -59,8 +59,14 @@ void FreeSurfaceFlow::add_carried_volume(double dt) {
     if (op_.active[c]) rhs_[c] -= s * vol;
 }
 
+SolverOptions FreeSurfaceFlow::coupling_solve_options() const {
+  SolverOptions so = opt_.pressure;
+  so.rel_tol = std::max(so.rel_tol, opt_.coupling_rel_tol);
+  return so;
+}
+
 void FreeSurfaceFlow::solve_pressure(double dt) {
-  solve_pressure_system(dt);
+  solve_pressure_system(dt, coupling_solve_options());
   coupled_solves_ = 1;
   coupled_iterations_ = st_.pressure.iterations;
   offset_.setZero();
@@ -145,6 +151,17 @@ void FreeSurfaceFlow::finish_projection(double dt, const RigidState& s) {
   for (const CellNormal& cn : normals_) extra_map_[cn.cell] -= cn.G.dot(offset_);
   carried_.clear();
   for (const CellNormal& cn : normals_) carried_.push_back({cn.cell, cn.G.dot(offset_)});
+  // the last evaluation's pressure finished to the solver's tolerance (warm-started: a few
+  // iterations from the coupling tolerance's residual)
+  if (coupling_solve_options().rel_tol > opt_.pressure.rel_tol) {
+    phase(FreeSurfacePhase::Solve);
+    const SolveStats ss = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
+    ++coupled_solves_;
+    coupled_iterations_ += ss.iterations;
+    st_.pressure.iterations += ss.iterations;
+    st_.pressure.residual = ss.residual;
+    st_.pressure.converged = st_.pressure.converged && ss.converged;
+  }
   const RigidState placed = body_;
   body_.v = s.v;  // the closed faces' velocity (set_body_face_velocities), about the placed G
   body_.omega = s.omega;

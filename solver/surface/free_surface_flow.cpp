@@ -166,19 +166,19 @@ void FreeSurfaceFlow::predict(double dt) {
 // 3.–5. the pressure system (assemble.cpp), its solve, the correction (3.17) and the velocities
 // of the dry faces next to the water
 void FreeSurfaceFlow::project(double dt) {
-  solve_pressure_system(dt);
+  solve_pressure_system(dt, opt_.pressure);
   correct_and_extrapolate(dt);
 }
 
 // 3. D_h^F G_h p = D_h ũ/δt with p = p0 at the interface: c_f/θ on the diagonal, c_f/θ·p0 in b
-void FreeSurfaceFlow::solve_pressure_system(double dt) {
+void FreeSurfaceFlow::solve_pressure_system(double dt, const SolverOptions& so) {
   phase(FreeSurfacePhase::Operator);
   std::size_t nd = 0;
   const std::size_t unknowns = assemble_system(dt, nd);
   phase(FreeSurfacePhase::Setup);
   solver_->setup(op_);
   phase(FreeSurfacePhase::Solve);
-  st_.pressure = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
+  st_.pressure = solver_->solve(op_, rhs_, s_.p, so);
   st_.unknowns = unknowns;
   st_.dirichlet_faces = nd;
 }

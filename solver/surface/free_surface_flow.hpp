@@ -62,6 +62,11 @@ struct FreeSurfaceOptions {
   // for one step. Its neighbours' fits leave it out, and the hull surface in it takes the model of
   // its best-connected face-neighbour, as a merged cell does (hull_wrench.cpp).
   double wrench_min_Fb = 0.0;
+  // Relative tolerance of the coupled step's solves inside its coupling loop (the placed pose,
+  // each offset, the added-mass estimate's modes), when looser than pressure.rel_tol: the loop
+  // needs the wrench to far less than numerics.coupling_tol, and the pressure the velocity is
+  // corrected with is finished to pressure.rel_tol (finish_projection). 0: pressure.rel_tol.
+  double coupling_rel_tol = 0.0;
   // Cut cells of a moving solid with F_b below this are not pressure unknowns but merged into
   // their best-connected neighbour (assemble.cpp). Off by default: with convex pieces the open
   // part of a cut cell touches its open faces in proportion to its volume, so its swept-volume
@@ -234,7 +239,8 @@ class FreeSurfaceFlow {
   // the step (op_, rhs_); returns the unknowns, n_dirichlet the Dirichlet faces.
   std::size_t assemble_system(double dt, std::size_t& n_dirichlet);
   double interface_pressure(std::size_t c) const;  // p0 + σκ in cell c
-  void solve_pressure_system(double dt);    // project's first half: assemble, setup, solve
+  void solve_pressure_system(double dt, const SolverOptions& so);  // project's first half: assemble, setup, solve
+  SolverOptions coupling_solve_options() const;  // the coupling loop's solves (coupling_rel_tol)
   void correct_and_extrapolate(double dt);  // project's second half: (3.17), extrapolation
   // The coupled step: the hull's generalised normal G_c = ∫_{S_c} (n, (x − x_G) × n) dA of each
   // pressure cell it cuts (collected by hull_wrench), the offset δ the current b is for, and the
