@@ -28,6 +28,8 @@ namespace sl {
 
 namespace {
 
+constexpr double kMaxCoupledStep = 5e-3;  // s, largest coupled time step (CoupledModel::CoupledModel)
+
 std::vector<io::Column> coupled_columns() {
   std::vector<io::Column> c = launch_columns();
   for (io::Column& col : c) {
@@ -148,7 +150,11 @@ CoupledModel::CoupledModel(const config::Case& c, const RunOptions& opt, io::Run
   cfl_ = c.f("numerics.cfl");
   control_.cfl_max = cfl_;
   control_.cfl_small = 0.4 * cfl_;
-  control_.dt_max = c.f("numerics.dt_max");
+  // At most 5 ms: at δt ≈ 10 ms the coupled step's roll response turns unstable, a period-2
+  // oscillation of ω_x that grows from one-step moment kicks (the 2a box's 2D heave decay: ω_x's
+  // odd-even part 0.17 rad/s at numerics.dt_max = 10 ms, 0.02 at 5 ms, 0.012 at 3 ms). Not yet
+  // understood (issue 12's note); 5 ms is above the CFL steps of the 2D launches (<= 4.55 ms).
+  control_.dt_max = std::min(c.f("numerics.dt_max"), kMaxCoupledStep);
   dt_floor_ = 1e-9 * std::max(control_.dt_max, 1e-12);
   dt_diff_ = diffusive_dt_limit(g_, c.f("fluid.nu"));
   dt_ = std::min({c.f("numerics.dt_initial"), control_.dt_max, dt_diff_});
@@ -159,10 +165,10 @@ std::string CoupledModel::advance(double t_target, const std::function<bool()>& 
   FreeSurfaceFlow& flow = *flow_;
   motion::Launch& launch = *launch_;
   finite_ = true;
-  // δt: the CFL rule (3.20) with halving and doubling, the diffusive limit, numerics.dt_max, and
-  // at most half a cell of hull motion. Not the hydrostatic model's 2 ms event resolution: heel
-  // extrema are interpolated within a step, and on 2a (2D 160x60) that cap changed the path by
-  // less than the entry's own sensitivity to δt (validation/coupled/time_step.md).
+  // δt: the CFL rule (3.20) with halving and doubling, the diffusive limit, numerics.dt_max (at
+  // most 5 ms), and at most half a cell of hull motion. Not the hydrostatic model's 2 ms event
+  // resolution: heel extrema are interpolated within a step, and on 2a (2D 160x60) that cap
+  // changed the path by less than the entry's own sensitivity to δt (validation/coupled/time_step.md).
   dt_ = step_->hull_dt(std::min({dt_, 0.999 * dt_cfl_, dt_diff_}));
   if (dt_ < dt_floor_) return "the time step collapsed (δt = " + std::to_string(dt_) + " s): the flow is diverging";
   // Equal steps up to the output time (as the flow models: no short step before a long one).

@@ -271,7 +271,7 @@ std::vector<KeyDecl> build() {
   // Lower bounds: a smaller first step only costs a few steps to grow out of; a smaller largest
   // step would make the step count explode (3600 s / 1e-7 s is already 3.6e10 steps).
   add("numerics.dt_initial", T::Float, "s", 1.0e-4, at_least(1.0e-9), {}, "first time step");
-  add("numerics.dt_max", T::Float, "s", 1.0e-2, at_least(1.0e-7), {}, "largest time step");
+  add("numerics.dt_max", T::Float, "s", 1.0e-2, at_least(1.0e-7), {}, "largest time step (the coupled model: at most 5 ms)");
   add("numerics.convection", T::Enum, "", std::string("upwind"), any(), {"upwind", "central", "blend"},
        "convection discretisation (upwind: first order, as the thesis)");
   add("numerics.blend", T::Float, "1", 0.5, closed(0.0, 1.0), {}, "upwind weight beta of the blend beta*upwind + (1-beta)*central");

@@ -111,6 +111,39 @@ TEST(CoupledRun, LightBoxHeavesWithTheFluidsAddedMass) {
 
 // The thesis' relaxation (3.7) with ω = 1 diverges for this light body; the run stops with the
 // coupling named, exit 4 (numerical failure), the output so far kept.
+// The upright box released 1 cm high in the 2D canal (160 x 60, as the launches) heaves for 3 s
+// at the largest coupled step (5 ms once the water is calm) and stays upright: at 10 ms the step's
+// roll response went unstable after 2 s (a period-2 oscillation of ω_x, |ω_x| up to 0.11 rad/s,
+// moment kicks of 50 N m), the cap keeps |ω_x| near 0.02.
+TEST(CoupledRun, FreeBoxStaysUprightAtTheLargestStep) {
+  const std::string dir = ::testing::TempDir() + "coupled_upright";
+  std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
+  char sets[256];
+  std::snprintf(sets, sizeof sets,
+                " --set run.model=coupled --set initial.start=free --set 'initial.G=[0.75,%.6f]' --set run.t_end=3"
+                " --set output.interval=3 --out out",
+                kZeq + 0.01);
+  int code = -1;
+  const std::string out = run("cd " + dir + " && OMP_NUM_THREADS=1 " + kExe + " run 2a" + sets, code);
+  ASSERT_EQ(code, 0) << out;
+  auto ts = read_csv(dir + "/out/2a.csv");
+  const std::vector<double>& t = ts["t"];
+  ASSERT_GT(t.size(), 300u);
+  EXPECT_NEAR(t.back(), 3.0, 1e-12);
+  double w_max = 0.0, phi_max = 0.0, dt_max = 0.0;
+  for (std::size_t n = 1; n < t.size(); ++n) {
+    w_max = std::max(w_max, std::abs(ts["omega_x"][n]));
+    phi_max = std::max(phi_max, std::abs(ts["phi_G_thesis"][n]));
+    dt_max = std::max(dt_max, t[n] - t[n - 1]);
+  }
+  std::printf("[coupled upright] %zu steps, largest step %.4f s, max |omega_x| %.4f rad/s, max |phi| %.5f rad\n",
+              t.size() - 1, dt_max, w_max, phi_max);
+  EXPECT_GT(dt_max, 4.9e-3);  // the calm water allows the largest step
+  EXPECT_LE(dt_max, 5e-3 + 1e-12);
+  EXPECT_LT(w_max, 0.05);
+  EXPECT_LT(phi_max, 0.005);
+}
+
 TEST(CoupledRun, RelaxedIterationFailsForALightBody) {
   const std::string dir = ::testing::TempDir() + "coupled_relaxed";
   std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());

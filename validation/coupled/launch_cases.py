@@ -24,6 +24,7 @@ import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 GRIDS = {"2d": (1, 160, 60), "3d": (40, 100, 40)}
+FIGURES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "figures")
 
 
 def run(exe, case, model, out, grid, t_end):
@@ -149,7 +150,7 @@ def main():
                 s["max |volume error|"] = vol
                 ok = ok and vol <= 1e-10
             rows[(case, model)] = s
-        plot(case, res["coupled"][0], res["hydrostatic"][0], os.path.join(args.out, f"{case}_{args.grid}.png"))
+        plot(case, res["coupled"][0], res["hydrostatic"][0], os.path.join(FIGURES, f"{case}_{args.grid}.png"))
         rows[(case, "coupled")]["water-level rise, far side, t >= 1 s [m]"] = level_rise(
             os.path.join(args.out, f"{case}_{args.grid}_coupled", f"{case}.h5"))
     keys = []
@@ -168,7 +169,7 @@ def main():
                 f"- date: {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}\n"
                 f"- command: `validation/coupled/launch_cases.py --grid {args.grid} --t-end {args.t_end}`\n"
                 f"- machine: {os.cpu_count()} cores, OMP_NUM_THREADS={os.environ.get('OMP_NUM_THREADS', 'all')}\n"
-                f"- plots: {args.out}/<case>_{args.grid}.png\n\n{table}\n")
+                f"- plots: validation/coupled/figures/<case>_{args.grid}.png\n\n{table}\n")
     print("PASS" if ok else "FAIL")
     return 0 if ok else 1
 
