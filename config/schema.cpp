@@ -120,8 +120,10 @@ std::vector<KeyDecl> build() {
        "hull fixed at its start pose); forced: flow solver with the hull moving on a prescribed path from its start "
        "pose ([forced]); coupled: both, the hull moved by the launch model under the flow's pressure wrench "
        "(2.46)-(2.47)");
-  add("run.damping", T::FloatList, "N s/m, N m s", std::vector<double>{0.0, 20.0, 20.0, 2.0, 0.0, 2.0}, nonneg(), {},
-       "hydrostatic model: linear damping of (v_x, v_y, v_z, omega_x, omega_y, omega_z), a stand-in for wave radiation",
+  add("run.damping", T::FloatList, "N s/m, N m s", std::vector<double>{0.0, 100.0, 980.0, 8.7, 0.0, 2.0}, nonneg(), {},
+       "hydrostatic model: linear damping of (v_x, v_y, v_z, omega_x, omega_y, omega_z), a stand-in for the water's "
+       "radiation and added mass; the default is fitted to the coupled model's 2D free decays of the 2a box (v_z, "
+       "omega_x) and its launch drift (v_y) (validation/coupled/damping_fit.md)",
        nullptr, {}, 6);
   add("run.t_end", T::Float, "s", 3.0, open_closed(0.0, kMaxTEnd), {},
        "simulated time at which the run stops (at most an hour: a launch lasts seconds)");

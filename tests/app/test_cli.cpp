@@ -242,13 +242,16 @@ std::string attr_of(const std::string& obj, const std::string& name) {
 
 }  // namespace
 
-// The verdict tells the truth (item 2): case 2a stops at 1.92 s on contact with the far quay:
+// The verdict tells the truth (item 2): case 2a with the light damping of the first releases
+// (run.damping = [0, 20, 20, 2, 0, 2], before it was fitted to the coupled model) stops at 1.92 s
+// on contact with the far quay:
 // "launch FAILED" naming the event, exit 3, the HDF5 status "stopped" with the verdict; heel
 // extrema are events in phase 2 (tilting) as in phase 3, and the largest one is the time series'
 // largest heel; to t = 1 s the same launch is ok (exit 0, "completed").
 TEST(CliVerdict, FarQuayContactFailsTheLaunch) {
   const fs::path out = scratch_root() / "verdict";
-  const Result r = run("run 2a --set grid.ny=40 --set grid.nz=20 --out '" + out.string() + "'");
+  const Result r = run("run 2a --set grid.ny=40 --set grid.nz=20 --set 'run.damping=[0,20,20,2,0,2]' --out '" +
+                       out.string() + "'");
   EXPECT_EQ(r.rc, 3) << r.out << r.err;
   EXPECT_TRUE(contains(r.out, "launch FAILED: far_contact at t = 1.9")) << r.out;
   EXPECT_FALSE(contains(r.out, "launch ok")) << r.out;

@@ -137,7 +137,7 @@ TEST(Launch, HeadwindCausesQuayContactEvent) {
   const geo::BoxHull hull(geo::BoxHullParams{});
   HydrostaticParams hp;
   hp.z_water = canal.water_level();
-  hp.damping.diagonal() << 0, 20, 20, 2, 0, 2;  // the case schema's default run.damping
+  hp.damping.diagonal() << 0, 20, 20, 2, 0, 2;  // the case schema's first default run.damping
   hp.damping_volume = 47.8 / hp.rho;
   HydrostaticWrench hydro(hull, hp);
   for (double speed : {0.0, 26.0}) {
