@@ -7,6 +7,21 @@
 # and the peak resident memory per cell.
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
+#
+# Measured 2026-12-15 14:20 UTC at 312c4b2 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+#   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
+#   1x160x60    1    995    13.4     1397          3.17      4.33       20.8        3150   (t_end 3: 13.3 s)
+#   1x160x60    2    995    20.3     2119
+#   30x80x30    1    143    73.2     1016          2.71      4.70       18.4        550    (t_end 0.4)
+#   30x80x30    2    143    105.5    1465
+#   40x100x40   1    193    188.8    1180          2.65      4.44       18.7        357
+#   40x100x40   2    193    171.7    1073
+#   50x120x50   1    191    280.8    936           2.57      4.27       17.8        284
+#   50x120x50   2    191    246.2    821
+# One thread: cost per cell-step within -10 %/+13 % of the mean over the three 3D grids. Two
+# threads gain 10-12 % on the larger grids and lose on the small ones: passive waiting wakes the
+# threads at every parallel region (benchmarks/wait_policy.sh). 3D 40x100x40 to 3 s: 170 s (2a).
+# B/cell is the CLI process's peak RSS over the cells (its fixed ~30 MB dominate the 2D grid).
 set -euo pipefail
 build=${1:-build/release}
 t_end=${2:-0.6}
