@@ -236,6 +236,10 @@ struct CaseLoader {
   bool builtin_preset = false;  // the text is a built-in preset (load_case), not the user's file
   std::vector<std::array<double, 7>> forced_rows;  // forced.table, read by forced_checks
 
+  // The hull is released at initial.G (initial.start = "free"), not on the slipway; the forced
+  // model starts from forced.start instead.
+  bool free_start() const { return c.s("run.model") != "forced" && c.s("initial.start") == "free"; }
+
   void init(const std::string& name, const std::string& file, const std::vector<std::string>& overrides) {
     c.name_ = name;
     c.source_ = file;
@@ -716,10 +720,10 @@ struct CaseLoader {
     // vessel.b_v against canal.b_c above. A flat quay, h_lk = 0 or b_lk = 0, has no slope top.)
     // A free start (initial.start = "free") puts G at initial.G instead: the upright hull there
     // must lie between the quay edge and the canal's far side, above the canal bottom.
-    const bool free_start = c.s("initial.start") == "free";
-    const double y_start = free_start ? c.list("initial.G")[0] : F("initial.Y0");
-    const char* y_key = free_start ? "initial.G" : "initial.Y0";
-    if (free_start) {
+    const bool released = free_start();
+    const double y_start = released ? c.list("initial.G")[0] : F("initial.Y0");
+    const char* y_key = released ? "initial.G" : "initial.Y0";
+    if (released) {
       const double gy = c.list("initial.G")[0], gz = c.list("initial.G")[1], half = 0.5 * F("vessel.b_v");
       if (gy - half < 0.0 || gy + half > F("canal.b_c"))
         at2(E, file, "initial.G", "canal.b_c",
@@ -876,7 +880,7 @@ struct CaseLoader {
       at2(E, file, "grid.y_lo", y_key,
           std::string("the vessel at its start position (") + y_key + " y - vessel.b_v/2 = " + v(y_start - 0.5 * F("vessel.b_v")) +
               " m) sticks out of the domain (grid.y_lo = " + v(F("grid.y_lo")) + " m)");
-    const double keel = free_start ? c.list("initial.G")[1] - F("vessel.KG") : F("canal.h_lk") + F("initial.Z0") - F("vessel.KG");
+    const double keel = released ? c.list("initial.G")[1] - F("vessel.KG") : F("canal.h_lk") + F("initial.Z0") - F("vessel.KG");
     if (keel + F("vessel.h_v") > F("grid.z_hi"))
       at(E, file, "grid.z_hi", "the vessel's deck at its start position (z = " + v(keel + F("vessel.h_v")) +
                                    " m) is above the domain top");
@@ -1137,9 +1141,8 @@ struct CaseLoader {
               " m does not fit between the quay edge (y = 0) and the far side of the canal (canal.b_c = " + num(c.f("canal.b_c")) + " m)");
     // The hull's start extent along the axis (upright; a heel widens it a little).
     const bool floating = c.s("run.model") == "forced" && c.s("forced.start") == "floating";
-    const bool free_start = c.s("run.model") != "forced" && c.s("initial.start") == "free";
     const double x_mid = floating ? 0.0 : -c.f("vessel.IG"),
-                 y_mid = floating ? c.f("forced.y0") : (free_start ? c.list("initial.G")[0] : c.f("initial.Y0"));
+                 y_mid = floating ? c.f("forced.y0") : (free_start() ? c.list("initial.G")[0] : c.f("initial.Y0"));
     struct Axis {
       const char* key;
       const char* name;

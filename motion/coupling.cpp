@@ -53,7 +53,7 @@ CouplingReport iterate_preconditioned(const std::function<Vec6(const Vec6&)>& G,
                                       const CouplingOptions& o, const std::function<Mat6()>& refresh,
                                       int refresh_after) {
   CouplingReport rep;
-  const bool broyden = o.secant_update && o.method == CouplingMethod::quasi_simultaneous;
+  const bool broyden = o.method == CouplingMethod::quasi_simultaneous;
   Mat6 A = Mat6::Identity() - J;  // model of ∂(V − G(V))/∂V
   Eigen::PartialPivLU<Mat6> lu(A);
   double omega = o.omega0;

@@ -30,11 +30,6 @@ struct CouplingOptions {
   // Instead of Aitken: a least-squares multi-secant correction of the estimate from all pairs
   // (ΔV_j, ΔW_j) of this step (IQN-ILS-like; exact on their span for a linear fluid response).
   bool multi_secant = false;
-  // iterate_preconditioned with method quasi_simultaneous: Broyden's rank-one secant update of the
-  // model (I − J) of V ↦ V − G(V) after every evaluation (Broyden 1965, the "good" update) instead
-  // of Aitken Δ² on the preconditioned remainder. The fluid's wrench is affine in the pose offset,
-  // so the update makes the model exact along each direction the iteration has moved in.
-  bool secant_update = true;
 };
 
 struct CouplingReport {
@@ -52,10 +47,11 @@ CouplingReport iterate_fixed_point(const std::function<Vec6(const Vec6&)>& G, Ve
                                    const CouplingOptions& o);
 
 // Newton-like iteration of the fixed point V = G(V) with an estimate J of ∂G/∂V: V_{k+1} = V_k +
-// A_k⁻¹ (G(V_k) − V_k), A_0 = I − J. quasi_simultaneous with secant_update: A_k by Broyden's update
-// from the last pair of iterates (a linear G converges in at most one update per independent
-// direction, confirmed by the next evaluation); otherwise A_k = A_0/ω_k, ω_k by Aitken Δ² on the
-// preconditioned residuals (1 while J is exact). When
+// A_k⁻¹ (G(V_k) − V_k), A_0 = I − J. quasi_simultaneous: A_k by Broyden's rank-one secant update
+// from the last pair of iterates (Broyden 1965, the "good" update; the fluid's wrench is affine in
+// the pose offset, so the model becomes exact along each direction the iteration has moved in and
+// a linear G converges in at most one update per independent direction, confirmed by the next
+// evaluation); aitken (J = 0): A_k = A_0/ω_k, ω_k by Aitken Δ² on the residuals. When
 // `refresh` is given and the iteration has not converged after refresh_after evaluations, J is
 // re-estimated at the current V (refresh returns it) and the relaxation restarts. 6: with the
 // secant update a step that needs 5 or 6 evaluations still converges by itself, and an estimate

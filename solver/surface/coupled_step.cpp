@@ -42,8 +42,13 @@ void FreeSurfaceFlow::set_offset(const Vec6& d, double dt) {
   const Vec6 change = d - offset_;
   for (const CellNormal& cn : normals_) rhs_[cn.cell] += s * cn.G.dot(change);
   offset_ = d;
+  coupled_solve(coupling_solve_options());
+}
+
+// A warm-started solve of the step's system (operator and setup kept), counted with the step's.
+void FreeSurfaceFlow::coupled_solve(const SolverOptions& so) {
   phase(FreeSurfacePhase::Solve);
-  const SolveStats ss = solver_->solve(op_, rhs_, s_.p, coupling_solve_options());
+  const SolveStats ss = solver_->solve(op_, rhs_, s_.p, so);
   ++coupled_solves_;
   coupled_iterations_ += ss.iterations;
   st_.pressure.iterations += ss.iterations;
@@ -153,15 +158,7 @@ void FreeSurfaceFlow::finish_projection(double dt, const RigidState& s) {
   for (const CellNormal& cn : normals_) carried_.push_back({cn.cell, cn.G.dot(offset_)});
   // the last evaluation's pressure finished to the solver's tolerance (warm-started: a few
   // iterations from the coupling tolerance's residual)
-  if (coupling_solve_options().rel_tol > opt_.pressure.rel_tol) {
-    phase(FreeSurfacePhase::Solve);
-    const SolveStats ss = solver_->solve(op_, rhs_, s_.p, opt_.pressure);
-    ++coupled_solves_;
-    coupled_iterations_ += ss.iterations;
-    st_.pressure.iterations += ss.iterations;
-    st_.pressure.residual = ss.residual;
-    st_.pressure.converged = st_.pressure.converged && ss.converged;
-  }
+  if (coupling_solve_options().rel_tol > opt_.pressure.rel_tol) coupled_solve(opt_.pressure);
   const RigidState placed = body_;
   body_.v = s.v;  // the closed faces' velocity (set_body_face_velocities), about the placed G
   body_.omega = s.omega;

@@ -114,6 +114,13 @@ void FreeSurfaceFlow::limit_sliver_velocities() {
   if (!builder_ || region_.empty() || !(amin > 0.0)) return;
   const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
   const CellRange r = widen(g_, region_, 1);
+  // fn(i, j, k) for every d-face of the cells of r, both ends included
+  auto for_faces = [&](int d, const auto& fn) {
+    const int hi_d = std::min(r.hi[d], last_face(g_, d));
+    for (int k = (d == 2 ? r.lo[2] - 1 : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
+      for (int j = (d == 1 ? r.lo[1] - 1 : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)
+        for (int i = (d == 0 ? r.lo[0] - 1 : r.lo[0]); i <= (d == 0 ? hi_d : r.hi[0]); ++i) fn(i, j, k);
+  };
   // the bound: the hull's fastest corner and the fastest open wet face near it
   double U = 0.0;
   for (const auto& v : body_geom_.vertices)
@@ -123,23 +130,18 @@ void FreeSurfaceFlow::limit_sliver_velocities() {
     const Field& q = s_.vel(d);
     const Field& Ad = *A[d];
     const LabelField& md = mask_.at(d);
-    const int hi_d = std::min(r.hi[d], last_face(g_, d));
-    for (int k = (d == 2 ? r.lo[2] - 1 : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
-      for (int j = (d == 1 ? r.lo[1] - 1 : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)
-        for (int i = (d == 0 ? r.lo[0] - 1 : r.lo[0]); i <= (d == 0 ? hi_d : r.hi[0]); ++i)
-          if (md(i, j, k) && Ad(i, j, k) >= amin) U = std::max(U, std::abs(q(i, j, k)));
+    for_faces(d, [&](int i, int j, int k) {
+      if (md(i, j, k) && Ad(i, j, k) >= amin) U = std::max(U, std::abs(q(i, j, k)));
+    });
   }
   for (int d = 0; d < 3; ++d) {
     if (g_.n(d) == 1) continue;
     Field& q = s_.vel(d);
     const Field& Ad = *A[d];
-    const int hi_d = std::min(r.hi[d], last_face(g_, d));
-    for (int k = (d == 2 ? r.lo[2] - 1 : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
-      for (int j = (d == 1 ? r.lo[1] - 1 : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)
-        for (int i = (d == 0 ? r.lo[0] - 1 : r.lo[0]); i <= (d == 0 ? hi_d : r.hi[0]); ++i) {
-          const double a = Ad(i, j, k);
-          if (a > 0.0 && a < amin) q(i, j, k) = std::clamp(q(i, j, k), -U, U);
-        }
+    for_faces(d, [&](int i, int j, int k) {
+      const double a = Ad(i, j, k);
+      if (a > 0.0 && a < amin) q(i, j, k) = std::clamp(q(i, j, k), -U, U);
+    });
     comm_.exchange_periodic(q);
   }
 }

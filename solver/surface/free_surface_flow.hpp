@@ -241,6 +241,7 @@ class FreeSurfaceFlow {
   double interface_pressure(std::size_t c) const;  // p0 + σκ in cell c
   void solve_pressure_system(double dt, const SolverOptions& so);  // project's first half: assemble, setup, solve
   SolverOptions coupling_solve_options() const;  // the coupling loop's solves (coupling_rel_tol)
+  void coupled_solve(const SolverOptions& so);     // one more solve of the coupled step's system
   void correct_and_extrapolate(double dt);  // project's second half: (3.17), extrapolation
   // The coupled step: the hull's generalised normal G_c = ∫_{S_c} (n, (x − x_G) × n) dA of each
   // pressure cell it cuts (collected by hull_wrench), the offset δ the current b is for, and the

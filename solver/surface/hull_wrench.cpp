@@ -52,6 +52,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
   const std::size_t n_static = builder_->static_pieces().size();
   const bool filter = opt_.pressure_filter;
   const double sliver = opt_.wrench_min_Fb;
+  const Field* Af[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
 
   // filtered pressure of cell c: median of p^{n−1}, p^n, p^{n+1} once two earlier values exist
   std::unordered_map<std::size_t, std::array<double, 2>> next_hist;
@@ -114,7 +115,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
         }
     for (int d = 0; d < 3; ++d) {
       if (n[static_cast<std::size_t>(d)] == 1) continue;
-      const Field& A = d == 0 ? ap_.Ax : d == 1 ? ap_.Ay : ap_.Az;
+      const Field& A = *Af[d];
       for (int side = 0; side < 2; ++side) {
         std::array<int, 3> f = id;
         if (!side) f[static_cast<std::size_t>(d)] -= 1;
@@ -142,7 +143,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     double best_w = 0.0;
     for (int d = 0; d < 3; ++d) {
       if (n[static_cast<std::size_t>(d)] == 1) continue;
-      const Field& A = d == 0 ? ap_.Ax : d == 1 ? ap_.Ay : ap_.Az;
+      const Field& A = *Af[d];
       const std::size_t sd = g_.stride(d);
       for (int side = 0; side < 2; ++side) {
         if (side == 0 ? id[static_cast<std::size_t>(d)] == 0 : id[static_cast<std::size_t>(d)] == n[static_cast<std::size_t>(d)] - 1) continue;

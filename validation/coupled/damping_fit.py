@@ -41,6 +41,8 @@ import time
 import h5py
 import numpy as np
 
+from run_info import machine
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 FIG = os.path.join(HERE, "figures")
@@ -264,10 +266,6 @@ def round_sig(x, n=2):
         return 0.0
     return float(round(x, -int(math.floor(math.log10(x))) + n - 1))
 
-
-def machine():
-    cpu = subprocess.run("lscpu | grep 'Model name'", shell=True, capture_output=True, text=True).stdout.strip()
-    return f"nproc {len(os.sched_getaffinity(0))}, {' '.join(cpu.split())}"
 
 
 def main():

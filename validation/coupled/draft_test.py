@@ -42,6 +42,8 @@ import tomllib
 import h5py
 import numpy as np
 
+from run_info import binary, machine
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 PRESETS = os.path.join(ROOT, "config", "presets")
@@ -134,18 +136,6 @@ def table(rows):
     return "\n".join(out)
 
 
-def machine():
-    cpu = subprocess.run("lscpu | grep 'Model name'", shell=True, capture_output=True, text=True).stdout.strip()
-    nproc = subprocess.run(["nproc"], capture_output=True, text=True).stdout.strip()
-    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())   # wall times grow on a busy shared machine
-    return f"nproc {nproc}, {' '.join(cpu.split())}, load average at the end {load}"
-
-
-def binary(exe):
-    """Version line and build time of the binary, to tell which build the table is from."""
-    v = subprocess.run([exe, "--version"], capture_output=True, text=True).stdout.strip()
-    built = datetime.datetime.fromtimestamp(os.path.getmtime(exe), datetime.timezone.utc)
-    return f"{v}, built {built:%Y-%m-%d %H:%M:%S} UTC"
 
 
 def main():
@@ -192,7 +182,7 @@ def main():
     cmds = "\n".join(f"  - {x['name']}: `OMP_NUM_THREADS=1 sidelaunch {x['cmd']}`" for x in rows)
     with open(os.path.join(HERE, "draft_test.md"), "w") as f:
         f.write(f"# Draft test (thesis 4.1), coupled model, closed tank\n\n"
-                f"- date: {started}\n- command: `{command}`\n- machine: {machine()}, OMP_NUM_THREADS=1\n- binary: {build}\n"
+                f"- date: {started}\n- command: `{command}`\n- machine: {machine(load=True)}, OMP_NUM_THREADS=1\n- binary: {build}\n"
                 f"- runs:\n{cmds}\n"
                 f"- z_eq: exact closed-tank equilibrium from the water volume at t = 0 (see the script's docstring); "
                 f"z = z_G in the internal frame (z up from the quay top); the thesis frame: z − (h_w − h_lc), "

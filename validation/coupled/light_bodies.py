@@ -29,6 +29,8 @@ import time
 import h5py
 import numpy as np
 
+from run_info import binary, machine
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 
@@ -132,16 +134,6 @@ def table(rows):
     return "\n".join(out)
 
 
-def machine():
-    cpu = subprocess.run("lscpu | grep 'Model name'", shell=True, capture_output=True, text=True).stdout.strip()
-    return f"nproc {len(os.sched_getaffinity(0))}, {' '.join(cpu.split())}"   # as nproc: the usable cores
-
-
-def binary(exe):
-    """Version line and build time of the binary, to tell which build the table is from."""
-    v = subprocess.run([exe, "--version"], capture_output=True, text=True).stdout.strip()
-    built = datetime.datetime.fromtimestamp(os.path.getmtime(exe), datetime.timezone.utc)
-    return f"{v}, built {built:%Y-%m-%d %H:%M:%S} UTC"
 
 
 def main():
