@@ -362,6 +362,43 @@ Aabb Polyhedron::bounds() const {
   return b;
 }
 
+int face_plane(const ConvexPiece& piece, int tag, const std::vector<Vec3>& face) {
+  const int np = static_cast<int>(piece.planes.size());
+  if (tag >= 0) return tag < np ? tag : -1;
+  if (face.size() < 3) return -1;
+  Vec3 a = Vec3::Zero();
+  for (std::size_t i = 1; i + 1 < face.size(); ++i) a += (face[i] - face[0]).cross(face[i + 1] - face[0]);
+  const double scale = std::max(1.0, max_abs_coord({face}));
+  for (int i = 0; i < np; ++i) {
+    const Plane& p = piece.planes[static_cast<std::size_t>(i)];
+    const double nn = p.n.norm();
+    if (nn == 0.0 || p.n.dot(a) <= 0.0) continue;
+    bool on = true;
+    for (const Vec3& v : face)
+      if (std::abs(p.eval(v)) > 1e-12 * nn * scale) { on = false; break; }
+    if (on) return i;
+  }
+  return -1;
+}
+
+double area_on_plane(const Polyhedron& P, const Plane& p, int cap_tag) {
+  double a = 0.0;
+  const double nn = p.n.norm();
+  for (std::size_t f = 0; f < P.faces.size(); ++f) {
+    const Vec3 av = P.area_vector(f);
+    if (P.tags[f] == cap_tag) {
+      a += av.norm();
+      continue;
+    }
+    if (av.dot(p.n) <= 0.0) continue;
+    const double tol = 1e-12 * nn * std::max(1.0, max_abs_coord({P.faces[f]}));
+    bool on = true;
+    for (const Vec3& v : P.faces[f]) on = on && std::abs(p.eval(v)) <= tol;
+    if (on) a += av.norm();
+  }
+  return a;
+}
+
 Polyhedron clip(const ConvexPiece& piece, const std::vector<Plane>& extra_planes) {
   Polyhedron P = Polyhedron::box(piece.bounds);
   for (std::size_t i = 0; i < piece.planes.size() && !P.empty(); ++i) P.clip(piece.planes[i], static_cast<int>(i));

@@ -3,6 +3,7 @@
 // Exact for planar faces; continuous (hence smooth in time) as a piece moves.
 #pragma once
 #include "geometry/aabb.hpp"
+#include <cstdint>
 #include <vector>
 
 namespace sl::geo {
@@ -15,9 +16,16 @@ struct Plane {
 };
 
 // A bounded convex piece of solid: the intersection of its planes. `bounds` encloses it.
+// A solid made of several pieces (a sectioned hull) marks the planes it shares between its own
+// pieces in `interior` (bit i: planes[i]): faces on them are inside the solid, not its surface,
+// so the wind's shadow and the pressure integral skip them.
 struct ConvexPiece {
   std::vector<Plane> planes;
   Aabb bounds;
+  std::uint64_t interior = 0;
+  // Is a face with this clip tag (plane index; >= planes.size() for an extra clipping plane such
+  // as the water level) part of the solid's surface? Cell faces (tag < 0) are not.
+  bool surface(int tag) const { return tag >= 0 && (tag >= 64 || ((interior >> tag) & 1u) == 0); }
   bool inside(const Vec3& x) const {
     for (const auto& p : planes)
       if (p.eval(x) > 0.0) return false;
@@ -61,6 +69,17 @@ struct Polyhedron {
   // Intersect in place with the half-space p (n·x <= d); the new cap face gets `tag`.
   void clip(const Plane& p, int tag);
 };
+
+// The plane of `piece` a face of clip(piece, …) lies on: its tag if that names one of the piece's
+// planes, else (a face of the bounds box, tag < 0, that a plane touches without cutting) the first
+// plane on which every vertex lies, outward normal along the face's; −1 if none does (then the face
+// is a cap of an extra clipping plane or of the box the clip started from).
+int face_plane(const ConvexPiece& piece, int tag, const std::vector<Vec3>& face);
+
+// The faces of a clipped piece on the plane p with their outward normal along p.n: the cap a
+// clip by p made (tag `cap_tag`), or, where p only touched the piece (a water level at one of a
+// sectioned hull's waterlines), the piece's own face lying on p. Σ of their areas.
+double area_on_plane(const Polyhedron& P, const Plane& p, int cap_tag);
 
 // The piece (built from its bounds box clipped by its planes) intersected with the extra
 // half-spaces, e.g. {z <= h} for the submerged part of a hull below a flat water level.

@@ -8,6 +8,7 @@ namespace sl::geo {
 ConvexPiece transform_piece(const ConvexPiece& body, const std::vector<Vec3>& body_vertices, const Vec3& x_cog,
                             const Quat& q) {
   ConvexPiece w;
+  w.interior = body.interior;
   const Mat3 R = q.normalized().toRotationMatrix();
   w.planes.reserve(body.planes.size());
   // n·x_b <= d with x_b = Rᵀ(x − x_G)  ⇔  (R n)·x <= d + (R n)·x_G
@@ -70,7 +71,7 @@ HullCut Hull::cut_at(const Vec3& x_cog, const Quat& q, double z_w, bool below) c
     const double v = P.volume();
     c.volume += v;
     m += v * P.centroid();
-    c.waterplane_area += P.tagged_area_vector(static_cast<int>(p.planes.size())).norm();
+    c.waterplane_area += area_on_plane(P, level, static_cast<int>(p.planes.size()));
   }
   if (c.volume > 0.0) c.centroid = m / c.volume;
   return c;
@@ -79,8 +80,18 @@ HullCut Hull::cut_at(const Vec3& x_cog, const Quat& q, double z_w, bool below) c
 double Hull::dry_projected_area(const Vec3& x_cog, const Quat& q, double z_w, const Vec3& dir) const {
   std::vector<ConvexPiece> ps;
   pieces_at(x_cog, q, ps);
+  // Half the sum of |A_f·d| over the dry part's surface faces (the faces two pieces share are
+  // inside the hull): exact when every line along d meets that surface at most twice.
+  const Vec3 d = dir.normalized();
   double a = 0.0;
-  for (const auto& p : ps) a += clip(p, {Plane{-Vec3::UnitZ(), -z_w}}).projected_area(dir);
+  for (const auto& p : ps) {
+    const Polyhedron P = clip(p, {Plane{-Vec3::UnitZ(), -z_w}});
+    for (std::size_t f = 0; f < P.faces.size(); ++f) {
+      const int on = face_plane(p, P.tags[f], P.faces[f]);
+      if (on >= 0 && !p.surface(on)) continue;
+      a += 0.5 * std::abs(P.area_vector(f).dot(d));
+    }
+  }
   return a;
 }
 

@@ -46,7 +46,8 @@ class Hull : public Solid {
 
   // Submerged part {z <= z_w} (below = true) or dry part {z >= z_w} at the pose.
   HullCut cut_at(const Vec3& x_cog, const Quat& q, double z_w, bool below = true) const;
-  // Shadow area of the dry part {z >= z_w} on the plane normal to dir (sum over pieces).
+  // Shadow area of the dry part {z >= z_w} on the plane normal to dir (exact when every line
+  // along dir meets the hull's surface at most twice: a convex hull, a ship's sections).
   double dry_projected_area(const Vec3& x_cog, const Quat& q, double z_w, const Vec3& dir) const;
 
  protected:

@@ -1,6 +1,8 @@
 // Aerodynamic force and moment (thesis (2.53)–(2.62)), generalised by the shadow of the dry hull:
-// the windward faces of the dry convex pieces tile the shadow, so its area and centroid are the
-// sums over those faces of |A_f·e| and |A_f·e| c_f (exact for convex pieces).
+// the windward faces of the dry hull's surface tile the shadow, so its area and centroid are the
+// sums over those faces of |A_f·e| and |A_f·e| c_f (exact when every line along e meets the
+// surface at most twice: a convex piece, or a sectioned hull whose sections and waterlines are
+// convex toward the air along that axis).
 #include "motion/wind.hpp"
 #include <cmath>
 
@@ -36,8 +38,17 @@ WindLoad wind_load(const geo::Hull& hull, const RigidState& s, double z_water, c
   const Vec3 rel = wind_velocity(w) - s.v;  // (2.54)–(2.55)
   std::vector<geo::ConvexPiece> ps;
   hull.pieces_at(s.x, s.q, ps);
-  std::vector<geo::Polyhedron> dry;
-  for (const auto& p : ps) dry.push_back(geo::clip(p, {geo::Plane{-Vec3::UnitZ(), -z_water}}));
+  // The dry parts' faces on the hull's surface: a face a sectioned hull's pieces share (an
+  // interior plane, geo::ConvexPiece::interior) is no surface the air meets.
+  std::vector<std::vector<Vec3>> faces;
+  for (const auto& p : ps) {
+    const geo::Polyhedron P = geo::clip(p, {geo::Plane{-Vec3::UnitZ(), -z_water}});
+    for (std::size_t f = 0; f < P.faces.size(); ++f) {
+      const int on = geo::face_plane(p, P.tags[f], P.faces[f]);
+      if (on >= 0 && !p.surface(on)) continue;
+      faces.push_back(P.faces[f]);
+    }
+  }
   for (int i = 0; i < 3; ++i) {
     const Vec3 e = R.col(i);
     const double Vi = rel.dot(e);  // (2.56)–(2.57)
@@ -46,16 +57,15 @@ WindLoad wind_load(const geo::Hull& hull, const RigidState& s, double z_water, c
     const Vec3 u = Vi > 0.0 ? e : Vec3(-e);  // direction the air moves along e
     double area = 0.0;
     Vec3 m = Vec3::Zero();
-    for (const auto& P : dry)
-      for (const auto& f : P.faces) {
-        Vec3 av, c;
-        polygon_props(f, av, c);
-        const double proj = av.dot(u);
-        if (proj < 0.0) {  // faces the incoming air
-          area -= proj;
-          m -= proj * c;
-        }
+    for (const auto& f : faces) {
+      Vec3 av, c;
+      polygon_props(f, av, c);
+      const double proj = av.dot(u);
+      if (proj < 0.0) {  // faces the incoming air
+        area -= proj;
+        m -= proj * c;
       }
+    }
     L.area[i] = area;
     if (area <= 0.0) continue;
     L.centre[static_cast<std::size_t>(i)] = m / area;

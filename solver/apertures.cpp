@@ -30,6 +30,37 @@ struct PreparedPieces {
   };
   std::vector<CellRange> cells;  // cells overlapping each piece's bounds
   std::vector<PiecePair> pairs;
+  // Bins of kBin³ cells (and their faces): the pieces and pairs whose ranges reach into each, in
+  // ascending order, so that a cell or face scans only its bin's candidates — a sectioned hull
+  // has hundreds of pieces — and sums them in the same order as a scan of all of them.
+  static constexpr int kBin = 8;
+  std::array<int, 3> nbin{1, 1, 1};
+  std::vector<std::vector<int>> bin_pieces, bin_pairs;
+  // Bin of cell or face index idx (a face index runs from −1 to n−1 along its axis).
+  std::size_t bin_of(const std::array<int, 3>& idx) const {
+    std::size_t b = 0;
+    for (int d = 2; d >= 0; --d) {
+      const int i = std::clamp((idx[static_cast<std::size_t>(d)] + 1) / kBin, 0, nbin[static_cast<std::size_t>(d)] - 1);
+      b = b * static_cast<std::size_t>(nbin[static_cast<std::size_t>(d)]) + static_cast<std::size_t>(i);
+    }
+    return b;
+  }
+  // Register item `id` of a range (its cells, and the faces one below them) in its bins.
+  void register_range(const CellRange& r, int id, std::vector<std::vector<int>>& bins) const {
+    if (r.empty()) return;
+    std::array<int, 3> lo{}, hi{};
+    for (std::size_t d = 0; d < 3; ++d) {
+      lo[d] = std::clamp(r.lo[d] / kBin, 0, nbin[d] - 1);  // face r.lo − 1 maps to (r.lo − 1 + 1)/kBin
+      hi[d] = std::clamp((r.hi[d] + 1) / kBin, 0, nbin[d] - 1);
+    }
+    for (int k = lo[2]; k <= hi[2]; ++k)
+      for (int j = lo[1]; j <= hi[1]; ++j)
+        for (int i = lo[0]; i <= hi[0]; ++i)
+          bins[(static_cast<std::size_t>(k) * static_cast<std::size_t>(nbin[1]) + static_cast<std::size_t>(j)) *
+                   static_cast<std::size_t>(nbin[0]) +
+               static_cast<std::size_t>(i)]
+              .push_back(id);
+  }
 };
 
 namespace {
@@ -56,6 +87,15 @@ Prepared prepare(const Grid& g, const std::vector<ConvexPiece>& pieces) {
       pp.volume = I.volume() > 1e-13 * std::max(pp.both.bounds.volume(), 0.0) && I.volume() > 0.0;
       P.pairs.push_back(std::move(pp));
     }
+  std::size_t nb = 1;
+  for (int d = 0; d < 3; ++d) {
+    P.nbin[static_cast<std::size_t>(d)] = g.n(d) / Prepared::kBin + 1;  // face indices −1 … n−1
+    nb *= static_cast<std::size_t>(P.nbin[static_cast<std::size_t>(d)]);
+  }
+  P.bin_pieces.assign(nb, {});
+  P.bin_pairs.assign(nb, {});
+  for (std::size_t p = 0; p < pieces.size(); ++p) P.register_range(P.cells[p], static_cast<int>(p), P.bin_pieces);
+  for (std::size_t q = 0; q < P.pairs.size(); ++q) P.register_range(P.pairs[q].cells, static_cast<int>(q), P.bin_pairs);
   return P;
 }
 
@@ -79,7 +119,9 @@ double solid_measure(const Aabb& box, int axis, const std::array<int, 3>& idx, c
   if (val.size() < pieces.size()) val.assign(pieces.size(), 0.0);
   touched.clear();
   double s = 0.0;
-  for (std::size_t p = 0; p < pieces.size(); ++p) {
+  const std::size_t bin = P.bin_of(idx);
+  for (const int pi : P.bin_pieces[bin]) {
+    const auto p = static_cast<std::size_t>(pi);
     if (!in_range(P.cells[p], idx, axis)) continue;
     const double v = axis < 0 ? geo::clipped_volume(box, pieces[p]) : geo::clipped_area(axis, box, pieces[p]);
     if (v > 0.0) {
@@ -89,7 +131,8 @@ double solid_measure(const Aabb& box, int axis, const std::array<int, 3>& idx, c
     }
   }
   if (touched.size() > 1) {
-    for (const auto& pp : P.pairs) {
+    for (const int qi : P.bin_pairs[bin]) {
+      const auto& pp = P.pairs[static_cast<std::size_t>(qi)];
       if (axis < 0 && !pp.volume) continue;
       if (val[static_cast<std::size_t>(pp.a)] <= 0.0 || val[static_cast<std::size_t>(pp.b)] <= 0.0) continue;
       if (!in_range(pp.cells, idx, axis)) continue;

@@ -332,6 +332,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
           for (std::size_t f = 0; f < P.faces.size(); ++f) {
             const int tag = P.tags[f];
             if (tag < 0 || tag >= static_cast<int>(piece.planes.size())) continue;  // a face of the cell
+            if (!piece.surface(tag)) continue;  // shared with another piece of the hull: inside it
             if (on_grid[static_cast<std::size_t>(tag)].axis >= 0) continue;          // on a grid plane: below
             polys.push_back(&P.faces[f]);
           }
@@ -340,7 +341,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     // the planes on grid planes: each cell face of the piece's extent, clipped by its other planes
     for (std::size_t q = 0; q < on_grid.size(); ++q) {
       const GridPlane& gp = on_grid[q];
-      if (gp.axis < 0) continue;
+      if (gp.axis < 0 || !piece.surface(static_cast<int>(q))) continue;
       const int a = gp.axis, b = (a + 1) % 3, e = (a + 2) % 3;
       const double xa = g_.axis(a).face(gp.face);
       for (int ib = r.lo[static_cast<std::size_t>(b)]; ib <= r.hi[static_cast<std::size_t>(b)]; ++ib)
