@@ -1,6 +1,7 @@
 # sidelaunch: one build, a library per folder (geometry, solver, motion, io, config)
 # and the `sidelaunch` executable in app/. Dependencies point one way:
-# app -> {solver, motion, io, config}; solver -> geometry; motion -> geometry; io -> {solver, geometry}.
+# app -> {solver, motion, io, config}; solver -> geometry; motion -> geometry; io -> {solver, geometry};
+# config -> geometry (the hull a case describes).
 cmake_minimum_required(VERSION 3.20)
 project(sidelaunch VERSION 0.1.0 LANGUAGES C CXX)
 

@@ -3,6 +3,7 @@
 #include "app/case_setup.hpp"
 
 #include "config/forced_table.hpp"
+#include "config/hull_case.hpp"
 #include "motion/case_setup.hpp"
 
 #include <algorithm>
@@ -65,10 +66,7 @@ geo::Canal make_canal(const config::Case& c, const Grid& g) {
   return geo::Canal(p);
 }
 
-std::unique_ptr<geo::Hull> make_hull(const config::Case& c) {
-  // vessel.hull has the single choice "box" (the schema refuses anything else).
-  return std::make_unique<geo::BoxHull>(hull_params(c));
-}
+std::unique_ptr<geo::Hull> make_hull(const config::Case& c) { return config::hull_from_case(c); }
 
 motion::LaunchParams make_launch_params(const config::Case& c) {
   motion::VesselMass vm;

@@ -5,6 +5,7 @@
 
 #include "app/case_setup.hpp"
 #include "app/exit_codes.hpp"
+#include "app/hydrostatics_cmd.hpp"
 #include "app/interrupt.hpp"
 #include "app/run_case.hpp"
 #include "app/version.hpp"
@@ -118,6 +119,16 @@ int cli_main(int argc, char** argv) {
   show->add_option("NAME", preset_name, "preset name, e.g. 2a")->required();
   show->add_flag("--resolved", resolved_preset, "print it resolved (every key, defaults filled)");
   auto* keys = app.add_subcommand("keys", "list every case-file key with type, unit, default, range and help");
+  HydrostaticsOptions hyd;
+  auto* hydro = app.add_subcommand("hydrostatics", "the hull's floating draft, trim, KB, BM, GM and GZ curve (prints them; "
+                                                   "writes hydrostatics.txt, gz.csv, gz.png)");
+  hydro->add_option("CASE", case_arg, "case file or preset name")->required();
+  hydro->add_option("--set", sets, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
+  hydro->add_option("--out", out_dir, "output directory (default: out/<case name>)");
+  hydro->add_option("--heel-max", hyd.heel_max_deg, "largest heel of the GZ curve, degrees (default 60)")
+      ->check(CLI::Range(1.0, 180.0));
+  hydro->add_option("--heel-step", hyd.heel_step_deg, "heel step of the GZ curve, degrees (default 2)")
+      ->check(CLI::Range(0.01, 90.0));
 
   try {
     app.parse(argc, argv);
@@ -160,6 +171,12 @@ int cli_main(int argc, char** argv) {
     const config::Case& c = *r.value;
     if (!placement_ok(c)) return kExitInput;
 
+    if (hydro->parsed()) {
+      const bool out_given = hydro->count("--out") > 0;
+      hyd.out_dir = out_given ? out_dir : (std::filesystem::path("out") / c.name()).string();
+      if (!output_dir_ok(hyd.out_dir, out_given)) return kExitInput;
+      return run_hydrostatics(c, hyd);
+    }
     print_memory(c);
     if (check->parsed()) {
       if (print_resolved) std::cout << c.canonical_toml();

@@ -1,4 +1,4 @@
-sidelaunch_module(NAME config DEPS tomlplusplus::tomlplusplus)
+sidelaunch_module(NAME config DEPS tomlplusplus::tomlplusplus sidelaunch_geometry)
 
 # Embed the preset case files (config/presets/*.toml) into the library as raw string literals.
 file(GLOB sidelaunch_preset_files CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/presets/*.toml")

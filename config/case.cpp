@@ -4,6 +4,7 @@
 #include "config/case.hpp"
 
 #include "config/forced_table.hpp"
+#include "config/hull_case.hpp"
 #include "config/presets.hpp"
 #include "config/resources.hpp"
 
@@ -683,6 +684,7 @@ struct CaseLoader {
            "has no effect with numerics.convection = \"" + c.s("numerics.convection") + "\" (only \"blend\" uses it)");
     }
     if (model == "forced") forced_checks(file);
+    const double hull_volume = hull_checks(file);
     if (F("initial.Z0") < F("vessel.KG"))
       at2(E, file, "initial.Z0", "vessel.KG",
           "G starts Z0 = " + v(F("initial.Z0")) + " m above the slope, less than its height above the keel (vessel.KG = " +
@@ -745,8 +747,8 @@ struct CaseLoader {
                 " m): the sleigh would not reach the slope, which spans y = " + v(-F("canal.b_lk")) +
                 "..0 m; the sleigh's half width (sleigh.b_s/2) allows Y0 >= " + v(y_min) + " m");
     }
-    const double displaced = F("fluid.rho") * F("vessel.l_v") * F("vessel.b_v") * F("vessel.h_v");
-    if (F("vessel.m") >= displaced)
+    const double displaced = F("fluid.rho") * hull_volume;
+    if (hull_volume > 0.0 && F("vessel.m") >= displaced)
       at(W, file, "vessel.m",
          "the vessel (" + v(F("vessel.m")) + " kg) is heavier than the water its hull can displace (" + v(displaced) +
              " kg): it will sink");
@@ -944,6 +946,75 @@ struct CaseLoader {
     char b[32];
     std::snprintf(b, sizeof b, "%.6g", x);
     return b;
+  }
+
+  // vessel.hull: the keys of the forms not chosen, the offsets file (its path made absolute, as
+  // forced.table's), the form built as the run will build it (config/hull_case.hpp), an offsets
+  // table against l_v, b_v, h_v, and a 2D slice of a fine-ended hull. Returns the hull's volume
+  // (0 if it cannot be built).
+  double hull_checks(const std::string& file) {
+    using L = Diagnostic::Level;
+    const auto E = L::Error, W = L::Warning;
+    const std::string& form = c.s("vessel.hull");
+    for (const HullKey& k : kHullFormKeys)
+      if (user_gave(k.key, file) && !hull_reads(k, form))
+        at(W, file, std::string(k.key),
+           "has no effect with vessel.hull = \"" + form + "\" (only " + std::string(k.forms) + " use" +
+               (std::string(k.forms).find(',') == std::string::npos ? "s" : "") + " it)");
+    if (form == "offsets") {
+      const std::string& written = c.s("vessel.offsets");
+      if (written.empty()) {
+        at2(E, file, "vessel.offsets", "vessel.hull",
+            "vessel.hull = \"offsets\" needs vessel.offsets, the path of a CSV table of half-breadths");
+        return 0.0;
+      }
+      namespace fs = std::filesystem;
+      const Origin o = c.origin("vessel.offsets");
+      std::string path = written;
+      if (written.find('\0') == std::string::npos && fs::path(written).is_relative()) {
+        const fs::path base = o.kind == Origin::Kind::File && !builtin_preset ? fs::path(o.file).parent_path() : fs::path();
+        std::error_code ec;
+        const fs::path abs = fs::absolute(base / written, ec);
+        if (!ec) path = abs.lexically_normal().string();
+      }
+      c.set("vessel.offsets", path, o);
+    }
+    std::unique_ptr<geo::Hull> hull;
+    try {
+      hull = hull_from_case(c);
+    } catch (const std::exception& e) {
+      // the key the form's refusal names (geometry/hull_forms.cpp words them by their symbols)
+      std::string key = form == "offsets" ? "vessel.offsets" : "vessel.hull";
+      const std::string what = e.what();
+      const std::pair<const char*, const char*> named[] = {
+          {"C_B", "vessel.C_B"}, {"C_M", "vessel.C_M"}, {"LCB", "vessel.lcb"}, {"middle body", "vessel.midbody"},
+          {"bilge radius", "vessel.bilge_radius"}, {"rake length", "vessel.rake_length"},
+          {"rake height", "vessel.rake_height"}, {"design draft", "vessel.T"}};
+      if (form != "offsets")
+        for (const auto& [word, k] : named)
+          if (what.find(word) != std::string::npos) {
+            key = k;
+            break;
+          }
+      at2(E, file, key, "vessel.hull", what);
+      return 0.0;
+    }
+    if (form == "offsets") {
+      // the table's extents: length between the end stations, beam, top waterline
+      const geo::Aabb b = hull->body_bounds();
+      const std::pair<const char*, double> dims[] = {
+          {"vessel.l_v", b.hi.x() - b.lo.x()}, {"vessel.b_v", b.hi.y() - b.lo.y()}, {"vessel.h_v", b.hi.z() - b.lo.z()}};
+      for (const auto& [k, table] : dims)
+        if (std::abs(c.f(k) - table) > 5e-3 * table)
+          at2(E, file, k, "vessel.offsets",
+              std::string(k) + " = " + num(c.f(k)) + " m, but the offsets table gives " + num(table) +
+                  " m (the main dimensions must match the hull; they set the derived defaults)");
+    }
+    if (c.is_2d() && model_bit(c.s("run.model")) != kHydrostatic && !hull_is_prismatic(form))
+      at2(E, file, "vessel.hull", "grid.nx",
+          "a 2D grid (grid.nx = 1) holds one slice of the hull, scaled to its length: that is the hull only for a box or "
+          "a barge; run vessel.hull = \"" + form + "\" in 3D (grid.nx > 1) or with run.model = \"hydrostatic\"");
+    return hull->volume();
   }
 
   // run.model = "forced": keys of the kinds not chosen, a motion that does not move, the table

@@ -42,6 +42,7 @@ Value derive_iy(const Case& c) {
   const double l = c.f("vessel.l_v"), h = c.f("vessel.h_v");
   return std::sqrt((l * l + h * h) / 12.0);
 }
+Value derive_design_draft(const Case& c) { return 0.5 * c.f("vessel.h_v"); }
 Value derive_iz(const Case& c) {
   const double l = c.f("vessel.l_v"), b = c.f("vessel.b_v");
   return std::sqrt((l * l + b * b) / 12.0);
@@ -133,10 +134,37 @@ std::vector<KeyDecl> build() {
        derive_heel_limit, "atan((vessel.h_v - T) / (vessel.b_v/2)), T = vessel.m / (fluid.rho vessel.l_v vessel.b_v)");
   add("run.title", T::String, "", std::string(""), any(), {}, "free text describing the case");
   // [vessel] (Figure A.1, Table A.1)
-  add("vessel.hull", T::Enum, "", std::string("box"), any(), {"box"}, "hull shape (box: l_v x b_v x h_v)");
+  add("vessel.hull", T::Enum, "", std::string("box"), any(), {"box", "wigley", "barge", "ship", "offsets"},
+       "hull shape: box (l_v x b_v x h_v); wigley (y = +-b_v/2 (1 - (2x/l_v)^2)(1 - (zeta/T)^2) below the design "
+       "waterline, wall-sided above it); barge (box section with vessel.bilge_radius, raked ends); ship (coaster-like "
+       "form from vessel.C_B, C_M, midbody, lcb at the design draft vessel.T); offsets (a table of half-breadths, "
+       "vessel.offsets). Every form but the box is cut into convex pieces between its sections (geometry/section_hull.hpp)");
   add("vessel.l_v", T::Float, "m", 1.76, positive(), {}, "length of the vessel (along x)");
   add("vessel.b_v", T::Float, "m", 0.47, positive(), {}, "beam (width) of the vessel (along y)");
   add("vessel.h_v", T::Float, "m", 0.228, positive(), {}, "height of the vessel, keel to deck");
+  add("vessel.T", T::Float, "m", 0.0, positive(), {},
+       "wigley, ship: design draft, to which the form and its coefficients refer (the floating draft follows from "
+       "vessel.m); wall-sided above it to the deck", derive_design_draft, "vessel.h_v / 2");
+  add("vessel.C_B", T::Float, "1", 0.70, open_closed(0.0, 1.0), {}, "ship: block coefficient at the design draft vessel.T");
+  add("vessel.C_M", T::Float, "1", 0.97, open_closed(0.0, 1.0), {},
+       "ship: midship-section coefficient (sets the bilge radius sqrt(2 b_v T (1 - C_M)/(4 - pi)))");
+  add("vessel.midbody", T::Float, "1", 0.3, {0.0, 1.0, false, true}, {}, "ship: length of the parallel middle body / l_v");
+  add("vessel.lcb", T::Float, "1", 0.0, closed(-0.1, 0.1), {},
+       "ship: longitudinal centre of buoyancy at the design draft, forward of midship / l_v (shares the fullness "
+       "between entrance and run)");
+  add("vessel.bilge_radius", T::Float, "m", 0.0, nonneg(), {}, "barge: bilge radius (0: a chined, square bilge)");
+  add("vessel.rake_length", T::Float, "m", 0.0, nonneg(), {}, "barge: length of the raked ends (the bottom rises over it)");
+  add("vessel.rake_height", T::Float, "m", 0.0, nonneg(), {}, "barge: rise of the bottom at the ends");
+  add("vessel.offsets", T::String, "", std::string(""), any(), {},
+       "offsets: CSV file of half-breadths (a relative path from the case file's folder): '#' comments, a header "
+       "\"x, z_0, z_1, ...\" naming the waterlines (m above the keel), then one line per station: x (m, increasing), "
+       "then its half-breadths (m); l_v, b_v and h_v must match the table's length, beam and top waterline");
+  add("vessel.refine", T::Int, "1", std::int64_t{4}, closed(1, 16), {},
+       "offsets: the table refined this many times in each direction by natural cubic splines");
+  add("vessel.stations", T::Int, "1", std::int64_t{41}, closed(3, 401), {},
+       "wigley, barge, ship: number of sections along the hull (the resolution of its pieces)");
+  add("vessel.section_points", T::Int, "1", std::int64_t{9}, closed(2, 101), {},
+       "wigley: waterlines from the keel to vessel.T; barge, ship: points on the bilge arc");
   add("vessel.m", T::Float, "kg", 47.8, positive(), {}, "mass of the vessel");
   add("vessel.KG", T::Float, "m", 0.162, positive(), {}, "height of the centre of gravity G above the keel");
   add("vessel.IG", T::Float, "m", 0.0, any(), {}, "x-offset of G from the middle of the hull");

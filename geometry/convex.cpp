@@ -381,6 +381,56 @@ int face_plane(const ConvexPiece& piece, int tag, const std::vector<Vec3>& face)
   return -1;
 }
 
+HalfSpaceCut cut_by_plane(const Polyhedron& P, const Vec3& x, const Mat3& R, const Plane& p) {
+  HalfSpaceCut c;
+  const double nn = p.n.norm();
+  if (nn == 0.0 || P.faces.empty()) return c;
+  const Vec3 o = p.n * (p.d / (nn * nn));  // a point of the plane: the fans' apex
+  double scale = std::abs(p.d) / nn;
+  for (const auto& f : P.faces)
+    for (const Vec3& v : f) scale = std::max(scale, (x + R * v).cwiseAbs().maxCoeff());
+  const double eps = 1e-14 * nn * scale;
+  constexpr std::size_t kMax = 64;
+  std::array<Vec3, kMax> w, q;
+  std::array<double, kMax> sv;
+  Vec3 area = Vec3::Zero();  // Σ of the kept faces' area vectors (not those on p)
+  double v6 = 0.0;
+  Vec3 m24 = Vec3::Zero();
+  for (const auto& f : P.faces) {
+    const std::size_t n = std::min(f.size(), kMax);
+    bool on = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      w[i] = x + R * f[i];
+      sv[i] = p.eval(w[i]);
+      on = on && std::abs(sv[i]) <= eps;
+    }
+    if (on) continue;  // on the plane: part of the cap (if outward along n) or outside it
+    // Sutherland–Hodgman against n·x <= d
+    std::size_t nq = 0;
+    for (std::size_t i = 0; i < n && nq + 2 < kMax; ++i) {
+      const std::size_t j = (i + 1) % n;
+      const bool in_i = sv[i] <= eps, in_j = sv[j] <= eps;
+      if (in_i) q[nq++] = w[i];
+      if (in_i != in_j && std::abs(sv[i]) > eps && std::abs(sv[j]) > eps) {
+        const double t = sv[i] / (sv[i] - sv[j]);
+        q[nq++] = w[i] + t * (w[j] - w[i]);
+      }
+    }
+    if (nq < 3) continue;
+    for (std::size_t i = 1; i + 1 < nq; ++i) {
+      const Vec3 a = q[0] - o, b = q[i] - o, d = q[i + 1] - o;
+      const double t6 = a.dot(b.cross(d));
+      v6 += t6;
+      m24 += t6 * (a + b + d);  // 6V (centroid − o)·4, the apex o at the origin of a, b, d
+      area += 0.5 * (q[i] - q[0]).cross(q[i + 1] - q[0]);
+    }
+  }
+  c.volume = v6 / 6.0;
+  c.moment = c.volume * o + m24 / 24.0;
+  c.cap_area = c.volume > 0.0 ? area.norm() : 0.0;
+  return c;
+}
+
 double area_on_plane(const Polyhedron& P, const Plane& p, int cap_tag) {
   double a = 0.0;
   const double nn = p.n.norm();
@@ -503,12 +553,26 @@ double intersection_volume(const std::vector<ConvexPiece>& a, const std::vector<
   return v;
 }
 
+namespace {
+// Does a plane of `o` leave the whole box b on its outer side (then b ∩ o has no volume)?
+bool separated(const Aabb& b, const ConvexPiece& o) {
+  for (const Plane& p : o.planes) {
+    // the box's corner deepest into the half-space n·x <= d
+    Vec3 c;
+    for (int a = 0; a < 3; ++a) c[a] = p.n[a] > 0.0 ? b.lo[a] : b.hi[a];
+    if (p.eval(c) >= 0.0) return true;
+  }
+  return false;
+}
+}  // namespace
+
 std::vector<Overlap> overlaps(const std::vector<ConvexPiece>& solid, const std::vector<ConvexPiece>& other,
                               double vol_tol) {
   std::vector<Overlap> out;
   for (const auto& o : other)
     for (const auto& p : solid) {
       if (!p.bounds.overlaps(o.bounds)) continue;
+      if (separated(p.bounds, o)) continue;
       const Polyhedron P = clip(p, o.planes);
       const double v = P.volume();
       if (v > vol_tol) out.push_back({v, P.centroid()});

@@ -76,6 +76,20 @@ struct Polyhedron {
 // is a cap of an extra clipping plane or of the box the clip started from).
 int face_plane(const ConvexPiece& piece, int tag, const std::vector<Vec3>& face);
 
+// The part of a convex polyhedron (given in its own frame, placed at x + R·v) inside the half-space
+// p: its volume, first moment ∫x dV and the area of its cap on p, without building it — every face
+// clipped on the fly and fanned into tetrahedra from a point of p, on which the cap's tetrahedra
+// vanish; the cap's area vector is minus the sum of the clipped faces' (closure). A face lying on
+// p with its outward normal along p.n is part of the cap (a level at one of a sectioned hull's
+// waterlines). The same numbers as Polyhedron::clip then volume(), centroid(), area_on_plane, to
+// round-off; no allocation.
+struct HalfSpaceCut {
+  double volume = 0.0;
+  Vec3 moment = Vec3::Zero();
+  double cap_area = 0.0;
+};
+HalfSpaceCut cut_by_plane(const Polyhedron& P, const Vec3& x, const Mat3& R, const Plane& p);
+
 // The faces of a clipped piece on the plane p with their outward normal along p.n: the cap a
 // clip by p made (tag `cap_tag`), or, where p only touched the piece (a water level at one of a
 // sectioned hull's waterlines), the piece's own face lying on p. Σ of their areas.

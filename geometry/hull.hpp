@@ -38,13 +38,17 @@ class Hull : public Solid {
   double volume() const;  // displaced volume when fully submerged, m³
   Aabb body_bounds() const;
 
+  // Piece i as a polyhedron at the pose (rotation R = q's matrix): its body-frame polyhedron
+  // (clip(body_pieces()[i]), kept from construction) moved rigidly, faces tagged as there.
+  Polyhedron piece_polyhedron_at(std::size_t i, const Vec3& x_cog, const Mat3& R) const;
   // Pieces at the pose (x_G, q): appended to out.
   void pieces_at(const Vec3& x_cog, const Quat& q, std::vector<ConvexPiece>& out) const;
   // Solid interface: the pieces at the pose set by set_pose (identity at the origin by default).
   void set_pose(const Vec3& x_cog, const Quat& q) { x_ = x_cog; q_ = q; }
   void pieces(std::vector<ConvexPiece>& out) const override { pieces_at(x_, q_, out); }
 
-  // Submerged part {z <= z_w} (below = true) or dry part {z >= z_w} at the pose.
+  // Submerged part {z <= z_w} (below = true) or dry part {z >= z_w} at the pose. Pieces wholly
+  // on one side of the level are counted whole or not at all; only those it cuts are clipped.
   HullCut cut_at(const Vec3& x_cog, const Quat& q, double z_w, bool below = true) const;
   // Shadow area of the dry part {z >= z_w} on the plane normal to dir (exact when every line
   // along dir meets the hull's surface at most twice: a convex hull, a ship's sections).
@@ -55,7 +59,11 @@ class Hull : public Solid {
   void finish_pieces();
 
  private:
+  // The pieces' corners at the pose, and the z-range they span.
   std::vector<std::vector<Vec3>> vertices_;
+  std::vector<double> piece_volume_;  // body frame, each piece's volume and centre
+  std::vector<Vec3> piece_centroid_;
+  std::vector<Polyhedron> piece_poly_;
   Vec3 x_ = Vec3::Zero();
   Quat q_ = Quat::Identity();
 };

@@ -194,10 +194,10 @@ double midship_half_breadth(const ShipParams& p, double r, double z) {
 }
 }  // namespace
 
-double ship_half_breadth(const ShipParams& p, double x, double z) {
-  const ShipEnds e = ship_ends(p);
+double ship_half_breadth(const ShipParams& p, const ShipEnds& e, double x, double z) {
   return ship_area_ratio(p, e, x) * midship_half_breadth(p, e.r_bilge, z);
 }
+double ship_half_breadth(const ShipParams& p, double x, double z) { return ship_half_breadth(p, ship_ends(p), x, z); }
 
 Sections ship_sections(const ShipParams& p) {
   const ShipEnds e = ship_ends(p);
@@ -292,7 +292,7 @@ OffsetTable read_offsets_csv(const std::string& path) {
       if (t.z.size() < 2) fail("the header needs x and at least 2 waterlines");
       for (std::size_t j = 1; j < t.z.size(); ++j)
         if (!(t.z[j] > t.z[j - 1])) fail("the waterlines must increase");
-      if (t.z.front() < 0.0) fail("the waterlines are heights above the keel (>= 0)");
+      if (t.z.front() != 0.0) fail("the first waterline must be the keel, z = 0 (the waterlines are heights above it)");
       continue;
     }
     std::vector<double> row = split(line);

@@ -56,6 +56,7 @@ struct ShipEnds {
 ShipEnds ship_ends(const ShipParams& p);
 Sections ship_sections(const ShipParams& p);
 double ship_half_breadth(const ShipParams& p, double x, double z);
+double ship_half_breadth(const ShipParams& p, const ShipEnds& e, double x, double z);  // with ship_ends(p)
 
 // A table of offsets: half-breadths y[i][j] at stations x[i] (from aft, any origin) and
 // waterlines z[j] (above the keel); refined `refine` times in each direction by natural cubic

@@ -124,14 +124,34 @@ Upright upright_at(const Hull& hull, const Vec3& g_hull, double T) {
   return u;
 }
 
+namespace {
+// The root of V(s) = volume for a volume V increasing in s on [lo, hi], dV/ds = the waterplane
+// area: Newton steps, bisection where a step leaves the bracket (or the waterplane vanishes).
+template <class Cut>
+double solve_volume(Cut cut, double lo, double hi, double volume) {
+  double s = 0.5 * (lo + hi);
+  const double tol = 1e-14 * std::max({1.0, std::abs(lo), std::abs(hi)});
+  for (int it = 0; it < 200 && hi - lo > tol; ++it) {
+    const auto [v, a] = cut(s);
+    if (v == volume) return s;
+    (v < volume ? lo : hi) = s;
+    const double next = a > 0.0 ? s + (volume - v) / a : 0.5 * (lo + hi);
+    const double step = std::abs(next - s);
+    s = next > lo && next < hi ? next : 0.5 * (lo + hi);
+    if (step < 1e-3 * tol) break;
+  }
+  return s;
+}
+}  // namespace
+
 double draft_for_volume(const Hull& hull, const Vec3& g_hull, double volume) {
   const Aabb b = hull_bounds(hull, g_hull);
-  double lo = b.lo.z(), hi = b.hi.z();
-  for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (upright_at(hull, g_hull, mid).volume < volume ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  return solve_volume(
+      [&](double T) {
+        const Upright u = upright_at(hull, g_hull, T);
+        return std::pair{u.volume, u.waterplane_area};
+      },
+      b.lo.z(), b.hi.z(), volume);
 }
 
 Floating float_at(const Hull& hull, const Vec3& g_hull, double volume) {
@@ -172,14 +192,16 @@ GzPoint gz_at(const Hull& hull, double volume, double trim, double phi) {
   const Quat q = Quat(Eigen::AngleAxisd(phi, Vec3::UnitX())) * Quat(Eigen::AngleAxisd(trim, Vec3::UnitY()));
   const Aabb b = hull.body_bounds();
   const double r = std::max(b.lo.norm(), b.hi.norm());
-  double lo = -r, hi = r;  // z_G: from fully submerged to fully dry
-  for (int it = 0; it < 200 && hi - lo > 1e-15 * std::max(1.0, r); ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (hull.cut_at(Vec3(0.0, 0.0, mid), q, 0.0, true).volume > volume ? lo : hi) = mid;
-  }
+  // the depth of G below the water, −z_G: from fully dry (−r) to fully submerged (r)
+  const double depth = solve_volume(
+      [&](double d) {
+        const HullCut c = hull.cut_at(Vec3(0.0, 0.0, -d), q, 0.0, true);
+        return std::pair{c.volume, c.waterplane_area};
+      },
+      -r, r, volume);
   GzPoint p;
   p.phi = phi;
-  p.z_G = 0.5 * (lo + hi);
+  p.z_G = -depth;
   const HullCut c = hull.cut_at(Vec3(0.0, 0.0, p.z_G), q, 0.0, true);
   p.GZ = -c.centroid.y();
   return p;

@@ -41,8 +41,11 @@ WindLoad wind_load(const geo::Hull& hull, const RigidState& s, double z_water, c
   // The dry parts' faces on the hull's surface: a face a sectioned hull's pieces share (an
   // interior plane, geo::ConvexPiece::interior) is no surface the air meets.
   std::vector<std::vector<Vec3>> faces;
-  for (const auto& p : ps) {
-    const geo::Polyhedron P = geo::clip(p, {geo::Plane{-Vec3::UnitZ(), -z_water}});
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const geo::ConvexPiece& p = ps[i];
+    if (p.bounds.hi.z() <= z_water) continue;  // wholly under water
+    geo::Polyhedron P = hull.piece_polyhedron_at(i, s.x, R);
+    P.clip(geo::Plane{-Vec3::UnitZ(), -z_water}, static_cast<int>(p.planes.size()));
     for (std::size_t f = 0; f < P.faces.size(); ++f) {
       const int on = geo::face_plane(p, P.tags[f], P.faces[f]);
       if (on >= 0 && !p.surface(on)) continue;

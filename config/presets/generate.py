@@ -11,6 +11,9 @@ base = {
 canal = dict(l_c=8.5, b_c=1.5, h_lc=0.246, h_rc=0.246, b_lwt=0.0, h_lwt=0.0, b_rwt=0.0, h_rwt=0.0, h_w=0.24,
              b_lk=0.3, h_lk=0.021, b_rk=0.0, h_rk=0.0, b_rkt=0.0, h_rkt=0.0)
 star = dict(m=58.8, KG=0.156, i_x=0.18)
+# The estimate of the Flynderborg model's form for the 'b' cases (see the comment written into them).
+SHIP_ESTIMATE = {'T': '0.16', 'C_B': '0.7', 'C_M': '0.98', 'midbody': '0.25', 'lcb': '0.0', 'stations': '31',
+                 'section_points': '7'}
 # The table's "hlc" of 7a (0.042 m), 5b (0.032 m) and 6b (0.042 m) is read as the slope height
 # h_lk (standard 0.021 m), not the quay height h_lc (standard 0.246 m): as h_lc these would put the
 # quay top 0.2 m below the 0.24 m water, so the hull would float off the submerged slipway at
@@ -43,7 +46,12 @@ for letter, table in cases.items():
         L.append(f"# Van Hooren case {name}: {vessel}, {changes} (thesis Appendix A)")
         L.append(f"# Standard values of case 2{letter} (Tables A.1/A.2, Figure A.2), changed: {changes}.")
         if letter == 'b':
-            L.append("# The Flynderborg hull shape is not available yet: a box with its main dimensions stands in.")
+            L.append("# The hull is an ESTIMATE: the thesis used a form SASTECH supplied (section 4.4), of which only the")
+            L.append("# main dimensions l_v, b_v, h_v, m, KG, i_x are known (Table A.1). vessel.hull = \"ship\" builds a")
+            L.append("# coaster-like form on them (geometry/hull_forms.hpp); estimated: the design draft T = 0.16 m (4 m")
+            L.append("# at 1:25, draft/depth 0.7), C_B = 0.70 and C_M = 0.98 (a general-cargo coaster), a parallel middle")
+            L.append("# body of 0.25 l_v and the LCB at midship. 31 sections keep the volume within 0.3 % of the form's.")
+            L.append("# The flow models need a 3D grid for it, e.g. --set grid.nx=40 --set grid.ny=100 --set grid.nz=40.")
         L.append("# sleigh.h_s: the table prints 0.32 m; 0.032 m is used, since Z0 = KG + h_s = 0.194 m (2a)")
         L.append("# and 0.196 m (2b) are printed too. initial.Z0 is left to its derived default KG + h_s.")
         if name in SLOPE_NOT_QUAY:
@@ -65,9 +73,12 @@ for letter, table in cases.items():
         L.append(f'title = "Van Hooren {name}"')
         L.append("")
         L.append("[vessel]")
-        L.append('hull = "box"')
+        L.append('hull = "box"' if letter == 'a' else 'hull = "ship"')
         for k in ['l_v', 'b_v', 'h_v', 'm', 'KG', 'IG', 'JG', 'i_x']:
             L.append(f"{k} = {f(v[k])}")
+        if letter == 'b':
+            for k, x in SHIP_ESTIMATE.items():
+                L.append(f"{k} = {x}")
         L.append("")
         L.append("[sleigh]")
         L.append(f"b_s = {f(v['b_s'])}")
