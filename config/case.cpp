@@ -990,12 +990,19 @@ struct CaseLoader {
           {"C_B", "vessel.C_B"}, {"C_M", "vessel.C_M"}, {"LCB", "vessel.lcb"}, {"middle body", "vessel.midbody"},
           {"bilge radius", "vessel.bilge_radius"}, {"rake length", "vessel.rake_length"},
           {"rake height", "vessel.rake_height"}, {"design draft", "vessel.T"}};
+      // the first named key the user gave, else the first named
+      std::string first;
       if (form != "offsets")
         for (const auto& [word, k] : named)
           if (what.find(word) != std::string::npos) {
-            key = k;
-            break;
+            if (first.empty()) first = k;
+            if (user_gave(k, file)) {
+              key = k;
+              first.clear();
+              break;
+            }
           }
+      if (!first.empty()) key = first;
       at2(E, file, key, "vessel.hull", what);
       return 0.0;
     }

@@ -451,3 +451,42 @@ TEST(CliOutput, HydrostaticHonoursOutputFields) {
                     out / "2a.h5"));
   fs::remove_all(scratch_root());
 }
+
+// `sidelaunch hydrostatics`: the 2a box's GM = KB + BM_T − KG (T = m/(ρ l b)) in the table, the
+// GZ curve against the wall-sided formula below the bilge emergence, the three files; a bad case
+// exits 2 and writes nothing.
+TEST(CliHydrostatics, BoxTableGzCurveAndFiles) {
+  const fs::path out = scratch_root() / "hyd";
+  const Result r = run("hydrostatics 2a --set fluid.rho=1000 --heel-max 30 --heel-step 5 --out '" + out.string() + "'");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const double T = 47.8 / (1000.0 * 1.76 * 0.47), GM = T / 2 + 0.47 * 0.47 / (12 * T) - 0.162;
+  char want[64];
+  std::snprintf(want, sizeof want, "%s%14.6f m", "GM_T = KB + BM_T - KG   ", GM);
+  EXPECT_TRUE(contains(r.out, want)) << want << "\n" << r.out;
+  std::snprintf(want, sizeof want, "%s%14.6f", "C_B = V / (L B T)       ", 1.0);
+  EXPECT_TRUE(contains(r.out, want)) << want << "\n" << r.out;
+  for (const char* f : {"hydrostatics.txt", "gz.csv", "gz.png"}) EXPECT_TRUE(fs::exists(out / f)) << f;
+  // gz.csv: phi 0, 5, ..., 30; below 13.8 deg GZ equals the wall-sided formula
+  std::ifstream csv(out / "gz.csv");
+  std::string line;
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'p') continue;
+    double phi = 0, gz = 0, ws = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%lf,%lf,%lf", &phi, &gz, &ws), 3) << line;
+    if (phi < 13.0) {
+      EXPECT_NEAR(gz, ws, 1e-9) << line;
+    }
+    if (phi > 20.0) {
+      EXPECT_LT(gz, ws) << line;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, 7);
+  const fs::path bad = scratch_root() / "hyd_bad";
+  const Result b = run("hydrostatics 2b --set vessel.C_B=0.99 --out '" + bad.string() + "'");
+  EXPECT_EQ(b.rc, 2);
+  EXPECT_TRUE(contains(b.err, "vessel.C_B")) << b.err;
+  EXPECT_FALSE(fs::exists(bad));
+  fs::remove_all(scratch_root());
+}

@@ -1,0 +1,121 @@
+// The hull forms' keys in config/ (issue 14): vessel.hull's choices; a form's refusal at the key
+// it names; the keys of the forms not chosen warn; the offsets table read relative to the case
+// file, checked against l_v, b_v, h_v, its errors with file and line; a fine-ended form refused
+// for the 2D flow models; the built hull's volume in the sink warning.
+#include "config/case.hpp"
+#include "config/hull_case.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fs = std::filesystem;
+using sl::config::Diagnostic;
+using sl::config::LoadResult;
+
+namespace {
+
+bool has(const LoadResult& r, Diagnostic::Level level, const std::string& key, const std::string& text) {
+  for (const auto& d : r.diagnostics)
+    if (d.level == level && d.key == key && d.message.find(text) != std::string::npos) return true;
+  return false;
+}
+
+struct Scratch {
+  fs::path dir = fs::temp_directory_path() / ("sl_test_hull_" + std::to_string(::getpid()));
+  Scratch() { fs::create_directories(dir); }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path p = dir / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p.string();
+  }
+};
+
+// A 2 m barge-like table: 3 stations x 3 waterlines, beam 0.4 m, top waterline 0.2 m.
+const char* kTable =
+    "# stations x (m), waterlines 0, 0.1, 0.2 m above the keel\n"
+    "x, 0, 0.1, 0.2\n"
+    "0, 0.1, 0.15, 0.2\n"
+    "1, 0.2, 0.2, 0.2\n"
+    "2, 0.1, 0.15, 0.2\r\n";
+
+}  // namespace
+
+TEST(HullCase, FormsBuildAndRefuseAtTheirKeys) {
+  for (const char* form : {"box", "wigley", "barge", "ship"}) {
+    auto r = sl::config::load_case("2a", {std::string("vessel.hull=") + form});
+    ASSERT_TRUE(r.ok()) << form << "\n" << r.report();
+    const auto hull = sl::config::hull_from_case(*r.value);
+    EXPECT_EQ(hull->name(), form);
+    EXPECT_GT(hull->volume(), 0.0);
+    EXPECT_LE(hull->volume(), 1.76 * 0.47 * 0.228 * (1 + 1e-12));
+  }
+  auto bad = sl::config::load_case("2b", {"vessel.C_B=0.99"});
+  EXPECT_FALSE(bad.ok());
+  EXPECT_TRUE(has(bad, Diagnostic::Level::Error, "vessel.C_B", "must lie in (0, C_M]")) << bad.report();
+  auto mid = sl::config::load_case("2b", {"vessel.midbody=0.8"});  // the ends' prismatic coefficient < 0
+  EXPECT_TRUE(has(mid, Diagnostic::Level::Error, "vessel.midbody", "leaves the ends a prismatic coefficient")) << mid.report();
+  auto rake = sl::config::load_case("2a", {"vessel.hull=barge", "vessel.rake_height=0.3"});
+  EXPECT_TRUE(has(rake, Diagnostic::Level::Error, "vessel.rake_height", "depth")) << rake.report();
+  auto choice = sl::config::load_case("2a", {"vessel.hull=stl"});
+  EXPECT_FALSE(choice.ok());
+}
+
+TEST(HullCase, KeysOfOtherFormsWarn) {
+  auto r = sl::config::load_case("2a", {"vessel.C_B=0.6", "vessel.bilge_radius=0.02"});
+  ASSERT_TRUE(r.ok()) << r.report();
+  EXPECT_TRUE(has(r, Diagnostic::Level::Warning, "vessel.C_B", "has no effect with vessel.hull = \"box\" (only ship uses it)"))
+      << r.report();
+  EXPECT_TRUE(has(r, Diagnostic::Level::Warning, "vessel.bilge_radius", "only barge uses it")) << r.report();
+  auto w = sl::config::load_case("2a", {"vessel.hull=barge", "vessel.T=0.1"});
+  EXPECT_TRUE(has(w, Diagnostic::Level::Warning, "vessel.T", "(only wigley, ship use it)")) << w.report();
+}
+
+TEST(HullCase, TwoDimensionalFlowNeedsAPrismaticHull) {
+  auto r = sl::config::load_case("2b", {"run.model=coupled"});
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(has(r, Diagnostic::Level::Error, "vessel.hull", "run vessel.hull = \"ship\" in 3D")) << r.report();
+  EXPECT_TRUE(sl::config::load_case("2b", {"run.model=coupled", "grid.nx=8"}).ok());
+  EXPECT_TRUE(sl::config::load_case("2a", {"run.model=coupled", "vessel.hull=barge", "vessel.bilge_radius=0.03"}).ok());
+}
+
+TEST(HullCase, OffsetsTableReadCheckedAndResolved) {
+  Scratch s;
+  s.write("lines.csv", kTable);
+  const std::string base = "[vessel]\nhull = \"offsets\"\noffsets = \"lines.csv\"\nl_v = 2.0\nb_v = 0.4\nh_v = 0.2\nm = 40.0\nKG = 0.1\n"
+                           "[sleigh]\nb_s = 0.4\n";
+  auto r = sl::config::load_case(s.write("c.toml", base));
+  ASSERT_TRUE(r.ok()) << r.report();
+  EXPECT_EQ(r.value->s("vessel.offsets"), (s.dir / "lines.csv").lexically_normal().string());
+  const auto hull = sl::config::hull_from_case(*r.value);
+  EXPECT_NEAR(hull->body_bounds().hi.x() - hull->body_bounds().lo.x(), 2.0, 1e-12);
+  // the main dimensions must match the table
+  auto m = sl::config::load_case(s.write("m.toml", base), {"vessel.b_v=0.47"});
+  EXPECT_TRUE(has(m, Diagnostic::Level::Error, "vessel.b_v", "the offsets table gives 0.4 m")) << m.report();
+  // a missing file, a missing key, a bad row: each named
+  auto none = sl::config::load_case(s.write("n.toml", base), {"vessel.offsets=nothere.csv"});
+  EXPECT_TRUE(has(none, Diagnostic::Level::Error, "vessel.offsets", "cannot open the offsets file")) << none.report();
+  auto empty = sl::config::load_case("2a", {"vessel.hull=offsets"});
+  EXPECT_TRUE(has(empty, Diagnostic::Level::Error, "vessel.hull", "needs vessel.offsets")) << empty.report();
+  s.write("lines.csv", "x, 0, 0.1, 0.2\n0, 0.1, 0.15, 0.2\n1, 0.2, -0.2, 0.2\n");
+  auto neg = sl::config::load_case(s.write("c.toml", base));
+  EXPECT_TRUE(has(neg, Diagnostic::Level::Error, "vessel.offsets", "lines.csv:3: negative half-breadth")) << neg.report();
+}
+
+TEST(HullCase, SinkWarningUsesTheHullsVolume) {
+  // The 2a Wigley hull holds 4/9 of its box at the design draft and less above it: 47.8 kg
+  // floats in the box (188 kg displaced) but the Wigley of T = 0.03 m holds 0.00904 m3 below T
+  // plus the wall-sided part above (2/3 l_v b_v (h_v - T) = 0.109 m3): 0.120 m3, 120 kg in all.
+  auto ok = sl::config::load_case("2a", {"vessel.hull=wigley", "vessel.T=0.03"});
+  EXPECT_FALSE(has(ok, Diagnostic::Level::Warning, "vessel.m", "it will sink")) << ok.report();
+  auto sink = sl::config::load_case("2a", {"vessel.hull=wigley", "vessel.T=0.03", "vessel.m=130", "vessel.KG=0.1"});
+  EXPECT_TRUE(has(sink, Diagnostic::Level::Warning, "vessel.m", "it will sink")) << sink.report();
+}
