@@ -6,10 +6,13 @@
 #include "config/schema.hpp"
 
 #include "config/case.hpp"
+#include "config/hull_case.hpp"
+#include "geometry/hydrostatics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <numbers>
 #include <sstream>
 
@@ -65,7 +68,20 @@ Value derive_hs(const Case& c) {
 // Deck-edge immersion angle of the box at its free-floating draft T = m / (rho l_v b_v): the
 // heel at which the deck edge reaches the water, atan((h_v - T) / (b_v/2)).
 Value derive_heel_limit(const Case& c) {
-  const double T = c.f("vessel.m") / (c.f("fluid.rho") * c.f("vessel.l_v") * c.f("vessel.b_v"));
+  // The floating draft: m/(rho l_v b_v) for a box; the hull's own for the wigley, barge and ship
+  // forms (an offsets table is read only later, by the checks: the box's draft stands in).
+  double T = c.f("vessel.m") / (c.f("fluid.rho") * c.f("vessel.l_v") * c.f("vessel.b_v"));
+  const std::string& form = c.s("vessel.hull");
+  if (form != "box" && form != "offsets") {
+    try {
+      const auto hull = hull_from_case(c);
+      const Vec3 g(c.f("vessel.IG"), c.f("vessel.JG"), c.f("vessel.KG"));
+      if (c.f("vessel.m") < c.f("fluid.rho") * hull->volume())
+        T = geo::draft_for_volume(*hull, g, c.f("vessel.m") / c.f("fluid.rho"));
+    } catch (const std::exception&) {
+      // a form the checks refuse (they report it): keep the box's draft
+    }
+  }
   const double freeboard = c.f("vessel.h_v") - T;
   if (!(freeboard > 0.0)) return kMinHeelLimit;
   return std::max(kMinHeelLimit, std::atan2(freeboard, 0.5 * c.f("vessel.b_v")));
@@ -131,7 +147,7 @@ std::vector<KeyDecl> build() {
   add("run.heel_limit", T::Float, "rad", 0.0, open_closed(0.0, kPi / 2.0), {},
        "heel beyond which the launch counts as failed (risk event); default: deck-edge immersion angle at the "
        "floating draft",
-       derive_heel_limit, "atan((vessel.h_v - T) / (vessel.b_v/2)), T = vessel.m / (fluid.rho vessel.l_v vessel.b_v)");
+       derive_heel_limit, "atan((vessel.h_v - T) / (vessel.b_v/2)), T the floating draft at vessel.m (a box, or an offsets table: vessel.m / (fluid.rho vessel.l_v vessel.b_v))");
   add("run.title", T::String, "", std::string(""), any(), {}, "free text describing the case");
   // [vessel] (Figure A.1, Table A.1)
   add("vessel.hull", T::Enum, "", std::string("box"), any(), {"box", "wigley", "barge", "ship", "offsets"},

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <utility>
 
 namespace sl {
@@ -67,6 +68,25 @@ namespace {
 
 using Prepared = PreparedPieces;
 
+// Do a and b lie on opposite sides of one plane (a plane of a's equal to the reverse of one of
+// b's), not normal to an axis?
+bool share_oblique_plane(const ConvexPiece& a, const ConvexPiece& b) {
+  for (const geo::Plane& p : a.planes) {
+    const double n = p.n.norm();
+    if (n == 0.0) continue;
+    const Vec3 u = p.n / n;
+    int zeros = 0;
+    for (int k = 0; k < 3; ++k) zeros += std::abs(u[k]) <= 1e-14 ? 1 : 0;
+    if (zeros >= 2) continue;  // a grid plane's orientation: keep the pair (faces may lie in it)
+    for (const geo::Plane& q : b.planes) {
+      const double m = q.n.norm();
+      if (m == 0.0 || (q.n / m + u).norm() > 1e-12) continue;
+      if (std::abs(q.d / m + p.d / n) <= 1e-12 * (1.0 + std::abs(p.d / n))) return true;
+    }
+  }
+  return false;
+}
+
 Prepared prepare(const Grid& g, const std::vector<ConvexPiece>& pieces) {
   Prepared P;
   P.cells.reserve(pieces.size());
@@ -74,6 +94,9 @@ Prepared prepare(const Grid& g, const std::vector<ConvexPiece>& pieces) {
   for (std::size_t a = 0; a < pieces.size(); ++a)
     for (std::size_t b = a + 1; b < pieces.size(); ++b) {
       if (P.cells[a].empty() || P.cells[b].empty() || !pieces[a].bounds.overlaps(pieces[b].bounds)) continue;
+      // Neighbours across a plane that is not a grid plane (a sectioned hull's pieces) meet in a
+      // polygon of that plane, which no grid face (axis-aligned) holds an area of: no pair.
+      if (share_oblique_plane(pieces[a], pieces[b])) continue;
       Prepared::PiecePair pp;
       pp.a = static_cast<int>(a);
       pp.b = static_cast<int>(b);

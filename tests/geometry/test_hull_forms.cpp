@@ -152,7 +152,7 @@ TEST(HullForms, ShipFormHasItsCoefficients) {
   p.lcb = -0.01;
   const ShipEnds e = ship_ends(p);
   const double xf = 0.5 * p.midbody * p.L;
-  const Upright form = upright_form([&](double x, double z) { return ship_half_breadth(p, x, z); }, -0.5 * p.L, 0.5 * p.L,
+  const Upright form = upright_form([&](double x, double z) { return ship_half_breadth(p, e, x, z); }, -0.5 * p.L, 0.5 * p.L,
                                     p.T, {-xf, xf}, {e.r_bilge}, 16);
   const double CB = form.volume / (p.L * p.B * p.T);
   std::printf("ship form: C_PE %.4f C_PR %.4f, r_bilge %.4f m; C_B %.10f (%.2f), LCB %.8f L (%.3f)\n", e.C_PE, e.C_PR, e.r_bilge,
@@ -162,7 +162,7 @@ TEST(HullForms, ShipFormHasItsCoefficients) {
   // midship area: the section's integral
   double Am = 0.0;
   const int n = 20000;
-  for (int k = 0; k < n; ++k) Am += 2.0 * ship_half_breadth(p, 0.0, (k + 0.5) * p.T / n) * p.T / n;
+  for (int k = 0; k < n; ++k) Am += 2.0 * ship_half_breadth(p, e, 0.0, (k + 0.5) * p.T / n) * p.T / n;
   EXPECT_NEAR(Am / (p.B * p.T), p.C_M, 1e-6);
   // the sectioned hull converges to the form
   double prev = 0.0;

@@ -3,6 +3,8 @@
 // A_ξ = l_v (dry side length) = l_v (z_top − z_w)/cos φ, A_ζ = l_v b_v (the dry deck) and the lever
 // arms of the centres of those areas.
 #include "geometry/box_hull.hpp"
+#include "geometry/hull_forms.hpp"
+#include "geometry/section_hull.hpp"
 #include "motion/thesis_frame.hpp"
 #include "motion/wind.hpp"
 #include <cmath>
@@ -87,4 +89,47 @@ TEST(Wind, DryAreaOfUprightBox) {
   EXPECT_NEAR(L.wrench.force.y(), 0.5 * 1.225 * 1.76 * (0.228 - 0.058) * 100.0, 1e-9);
   s.x.z() = -1.0;
   EXPECT_EQ(wind_load(hull, s, 0.0, w).wrench.force.norm(), 0.0);
+}
+
+// Any hull: the sectioned box's wind load equals the box's at a heeled, yawed pose (the plane its
+// two pieces share is inside the hull, not a windward face); the ship form's dry shadows are its
+// dry profile l_v (h_v − z_w) across and the midship section's dry part b_v (h_v − z_w) ahead
+// (every section spans keel to deck; the midbody holds the largest one), with the water above
+// the bilge.
+TEST(Wind, AnyHullSectionedBoxAndShip) {
+  const geo::BoxHullParams bp;
+  const geo::BoxHull box(bp);
+  geo::Sections sec;
+  sec.x = {-0.5 * bp.l_v, 0.5 * bp.l_v};
+  sec.z = {{0.0, bp.h_v}, {0.0, bp.h_v}};
+  sec.h = {{0.5 * bp.b_v, 0.5 * bp.b_v}, {0.5 * bp.b_v, 0.5 * bp.b_v}};
+  const geo::SectionHull sbox("box", sec, Vec3(bp.IG, bp.JG, bp.KG));
+  WindParams w;
+  w.speed = 12.0;
+  w.gamma_a = 1.2;
+  w.gamma_b = 0.3;
+  RigidState s;
+  s.x = Vec3(0.0, 0.5, 0.1);
+  s.q = Quat(Eigen::AngleAxisd(0.25, Vec3::UnitX())) * Quat(Eigen::AngleAxisd(0.1, Vec3::UnitZ()));
+  s.v = Vec3(0.1, 0.3, 0.0);
+  const WindLoad a = wind_load(box, s, 0.0, w), b = wind_load(sbox, s, 0.0, w);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(a.area[i], b.area[i], 1e-14) << i;
+  EXPECT_LT((a.wrench.force - b.wrench.force).norm(), 1e-12);
+  EXPECT_LT((a.wrench.torque - b.wrench.torque).norm(), 1e-12);
+
+  geo::ShipParams p;  // 2.85 x 0.472 x 0.228, T 0.15: bilge radius 0.07 m
+  const geo::SectionHull ship("ship", geo::ship_sections(p), Vec3(0.0, 0.0, 0.164));
+  RigidState u;
+  u.x = Vec3(0.0, 0.0, 0.164 - 0.1);  // keel at z = -0.1: the water 0.1 m above the keel
+  WindParams beam;
+  beam.speed = 10.0;
+  beam.gamma_a = 0.5 * std::acos(-1.0);  // across (+y)
+  const WindLoad L = wind_load(ship, u, 0.0, beam);
+  EXPECT_NEAR(L.area[1], p.L * (p.D - 0.1), 1e-12);
+  WindParams head;
+  head.speed = 10.0;  // gamma_a = 0: along x
+  const WindLoad H = wind_load(ship, u, 0.0, head);
+  EXPECT_NEAR(H.area[0], p.B * (p.D - 0.1), 1e-12);
+  std::printf("ship dry shadows: across %.6f m2 (l_v (h_v - 0.1) = %.6f), ahead %.6f m2 (b_v (h_v - 0.1) = %.6f)\n", L.area[1],
+              p.L * (p.D - 0.1), H.area[0], p.B * (p.D - 0.1));
 }
