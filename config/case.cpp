@@ -961,15 +961,17 @@ struct CaseLoader {
         at(W, file, std::string(k.key),
            "has no effect with vessel.hull = \"" + form + "\" (only " + std::string(k.forms) + " use" +
                (std::string(k.forms).find(',') == std::string::npos ? "s" : "") + " it)");
-    if (form == "offsets") {
-      const std::string& written = c.s("vessel.offsets");
+    const std::string file_key = form == "offsets" ? "vessel.offsets" : form == "stl" ? "vessel.stl" : "";
+    if (!file_key.empty()) {
+      const std::string& written = c.s(file_key);
       if (written.empty()) {
-        at2(E, file, "vessel.offsets", "vessel.hull",
-            "vessel.hull = \"offsets\" needs vessel.offsets, the path of a CSV table of half-breadths");
+        at2(E, file, file_key, "vessel.hull",
+            "vessel.hull = \"" + form + "\" needs " + file_key +
+                (form == "stl" ? ", the path of a closed triangle mesh (STL)" : ", the path of a CSV table of half-breadths"));
         return 0.0;
       }
       namespace fs = std::filesystem;
-      const Origin o = c.origin("vessel.offsets");
+      const Origin o = c.origin(file_key);
       std::string path = written;
       if (written.find('\0') == std::string::npos && fs::path(written).is_relative()) {
         const fs::path base = o.kind == Origin::Kind::File && !builtin_preset ? fs::path(o.file).parent_path() : fs::path();
@@ -977,14 +979,14 @@ struct CaseLoader {
         const fs::path abs = fs::absolute(base / written, ec);
         if (!ec) path = abs.lexically_normal().string();
       }
-      c.set("vessel.offsets", path, o);
+      c.set(file_key, path, o);
     }
     std::unique_ptr<geo::Hull> hull;
     try {
       hull = hull_from_case(c);
     } catch (const std::exception& e) {
       // the key the form's refusal names (geometry/hull_forms.cpp words them by their symbols)
-      std::string key = form == "offsets" ? "vessel.offsets" : "vessel.hull";
+      std::string key = !file_key.empty() ? file_key : "vessel.hull";
       const std::string what = e.what();
       const std::pair<const char*, const char*> named[] = {
           {"C_B", "vessel.C_B"}, {"C_M", "vessel.C_M"}, {"LCB", "vessel.lcb"}, {"middle body", "vessel.midbody"},
@@ -992,7 +994,7 @@ struct CaseLoader {
           {"rake height", "vessel.rake_height"}, {"design draft", "vessel.T"}};
       // the first named key the user gave, else the first named
       std::string first;
-      if (form != "offsets")
+      if (file_key.empty())
         for (const auto& [word, k] : named)
           if (what.find(word) != std::string::npos) {
             if (first.empty()) first = k;
@@ -1006,15 +1008,15 @@ struct CaseLoader {
       at2(E, file, key, "vessel.hull", what);
       return 0.0;
     }
-    if (form == "offsets") {
-      // the table's extents: length between the end stations, beam, top waterline
+    if (!file_key.empty()) {
+      // the table's or the mesh's extents: length, beam, keel to the top
       const geo::Aabb b = hull->body_bounds();
       const std::pair<const char*, double> dims[] = {
           {"vessel.l_v", b.hi.x() - b.lo.x()}, {"vessel.b_v", b.hi.y() - b.lo.y()}, {"vessel.h_v", b.hi.z() - b.lo.z()}};
       for (const auto& [k, table] : dims)
         if (std::abs(c.f(k) - table) > 5e-3 * table)
-          at2(E, file, k, "vessel.offsets",
-              std::string(k) + " = " + num(c.f(k)) + " m, but the offsets table gives " + num(table) +
+          at2(E, file, k, file_key,
+              std::string(k) + " = " + num(c.f(k)) + " m, but the " + (form == "stl" ? "mesh" : "offsets table") + " gives " + num(table) +
                   " m (the main dimensions must match the hull; they set the derived defaults)");
     }
     if (c.is_2d() && model_bit(c.s("run.model")) != kHydrostatic && !hull_is_prismatic(form))

@@ -3,6 +3,7 @@
 
 #include "geometry/box_hull.hpp"
 #include "geometry/hull_forms.hpp"
+#include "geometry/mesh_hull.hpp"
 #include "geometry/section_hull.hpp"
 
 #include <string>
@@ -73,6 +74,16 @@ std::unique_ptr<geo::Hull> hull_from_case(const Case& c) {
     s = geo::ship_sections(p);
   } else if (form == "offsets") {
     s = geo::offset_sections(geo::read_offsets_csv(c.s("vessel.offsets")), static_cast<int>(c.i("vessel.refine")));
+  } else if (form == "stl") {
+    const std::string& u = c.s("vessel.stl_units");
+    const double scale = u == "mm" ? 1e-3 : u == "cm" ? 1e-2 : u == "in" ? 0.0254 : u == "ft" ? 0.3048 : 1.0;
+    geo::TriMesh m = geo::read_stl(c.s("vessel.stl"), scale);
+    if (c.s("vessel.stl_origin") == "auto") {
+      const geo::Aabb b = m.bounds();
+      const Vec3 o(0.5 * (b.lo.x() + b.hi.x()), 0.5 * (b.lo.y() + b.hi.y()), b.lo.z());
+      for (Vec3& v : m.v) v -= o;
+    }
+    return std::make_unique<geo::MeshHull>("stl", std::move(m), G);
   } else {
     throw std::invalid_argument("vessel.hull = \"" + form + "\" is not a hull form");
   }

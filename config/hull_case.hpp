@@ -17,7 +17,10 @@ struct HullKey {
   std::string_view key;
   std::string_view forms;  // e.g. "wigley, ship"
 };
-inline constexpr std::array<HullKey, 12> kHullFormKeys = {{
+inline constexpr std::array<HullKey, 15> kHullFormKeys = {{
+    {"vessel.stl", "stl"},
+    {"vessel.stl_units", "stl"},
+    {"vessel.stl_origin", "stl"},
     {"vessel.T", "wigley, ship"},
     {"vessel.C_B", "ship"},
     {"vessel.C_M", "ship"},
@@ -35,8 +38,8 @@ inline constexpr std::array<HullKey, 12> kHullFormKeys = {{
 bool hull_reads(const HullKey& k, std::string_view hull);
 
 // The hull of vessel.hull with G at (vessel.IG, vessel.JG, vessel.KG) from midship, centreline and
-// keel. vessel.offsets must be an absolute path or relative to the working directory (the checks
-// make it absolute). Throws std::invalid_argument (a form's parameters) or std::runtime_error (the
+// keel. vessel.offsets and vessel.stl must be absolute paths or relative to the working directory
+// (the checks make them absolute). Throws std::invalid_argument (a form's parameters) or std::runtime_error (the
 // offsets file) with the reason.
 std::unique_ptr<geo::Hull> hull_from_case(const Case& c);
 

@@ -69,10 +69,10 @@ Value derive_hs(const Case& c) {
 // heel at which the deck edge reaches the water, atan((h_v - T) / (b_v/2)).
 Value derive_heel_limit(const Case& c) {
   // The floating draft: m/(rho l_v b_v) for a box; the hull's own for the wigley, barge and ship
-  // forms (an offsets table is read only later, by the checks: the box's draft stands in).
+  // forms (an offsets table or a mesh is read only later, by the checks: the box's draft stands in).
   double T = c.f("vessel.m") / (c.f("fluid.rho") * c.f("vessel.l_v") * c.f("vessel.b_v"));
   const std::string& form = c.s("vessel.hull");
-  if (form != "box" && form != "offsets") {
+  if (form != "box" && form != "offsets" && form != "stl") {
     try {
       const auto hull = hull_from_case(c);
       const Vec3 g(c.f("vessel.IG"), c.f("vessel.JG"), c.f("vessel.KG"));
@@ -147,14 +147,15 @@ std::vector<KeyDecl> build() {
   add("run.heel_limit", T::Float, "rad", 0.0, open_closed(0.0, kPi / 2.0), {},
        "heel beyond which the launch counts as failed (risk event); default: deck-edge immersion angle at the "
        "floating draft",
-       derive_heel_limit, "atan((vessel.h_v - T) / (vessel.b_v/2)), T the floating draft at vessel.m (a box, or an offsets table: vessel.m / (fluid.rho vessel.l_v vessel.b_v))");
+       derive_heel_limit, "atan((vessel.h_v - T) / (vessel.b_v/2)), T the floating draft at vessel.m (a box, an offsets table or a mesh: vessel.m / (fluid.rho vessel.l_v vessel.b_v))");
   add("run.title", T::String, "", std::string(""), any(), {}, "free text describing the case");
   // [vessel] (Figure A.1, Table A.1)
-  add("vessel.hull", T::Enum, "", std::string("box"), any(), {"box", "wigley", "barge", "ship", "offsets"},
+  add("vessel.hull", T::Enum, "", std::string("box"), any(), {"box", "wigley", "barge", "ship", "offsets", "stl"},
        "hull shape: box (l_v x b_v x h_v); wigley (y = +-b_v/2 (1 - (2x/l_v)^2)(1 - (zeta/T)^2) below the design "
        "waterline, wall-sided above it); barge (box section with vessel.bilge_radius, raked ends); ship (coaster-like "
        "form from vessel.C_B, C_M, midbody, lcb at the design draft vessel.T); offsets (a table of half-breadths, "
-       "vessel.offsets). Every form but the box is cut into convex pieces between its sections (geometry/section_hull.hpp)");
+       "vessel.offsets); stl (a closed triangle mesh, vessel.stl). The sectioned forms are cut into convex pieces "
+       "between their sections (geometry/section_hull.hpp), a mesh by a BSP tree of its planes (geometry/mesh_hull.hpp)");
   add("vessel.l_v", T::Float, "m", 1.76, positive(), {}, "length of the vessel (along x)");
   add("vessel.b_v", T::Float, "m", 0.47, positive(), {}, "beam (width) of the vessel (along y)");
   add("vessel.h_v", T::Float, "m", 0.228, positive(), {}, "height of the vessel, keel to deck");
@@ -175,6 +176,14 @@ std::vector<KeyDecl> build() {
        "offsets: CSV file of half-breadths (a relative path from the case file's folder): '#' comments, a header "
        "\"x, z_0, z_1, ...\" naming the waterlines (m above the keel), then one line per station: x (m, increasing), "
        "then its half-breadths (m); l_v, b_v and h_v must match the table's length, beam and top waterline");
+  add("vessel.stl", T::String, "", std::string(""), any(), {},
+       "stl: a closed triangle mesh of the hull, ASCII or binary STL (a relative path from the case file's folder), x "
+       "forward, y to starboard, z up; l_v, b_v and h_v must match its extents");
+  add("vessel.stl_units", T::Enum, "", std::string("m"), any(), {"m", "mm", "cm", "in", "ft"},
+       "stl: the unit of the file's coordinates");
+  add("vessel.stl_origin", T::Enum, "", std::string("auto"), any(), {"auto", "file"},
+       "stl: where the hull's origin (midship, centreline, keel: IG, JG, KG are measured from it) is: auto = the middle of "
+       "the mesh's length and beam at its lowest point; file = the file's own origin");
   add("vessel.refine", T::Int, "1", std::int64_t{4}, closed(1, 16), {},
        "offsets: the table refined this many times in each direction by natural cubic splines");
   add("vessel.stations", T::Int, "1", std::int64_t{41}, closed(3, 401), {},

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -487,6 +488,46 @@ TEST(CliHydrostatics, BoxTableGzCurveAndFiles) {
   const Result b = run("hydrostatics 2b --set vessel.C_B=0.99 --out '" + bad.string() + "'");
   EXPECT_EQ(b.rc, 2);
   EXPECT_TRUE(contains(b.err, "vessel.C_B")) << b.err;
+  EXPECT_FALSE(fs::exists(bad));
+  fs::remove_all(scratch_root());
+}
+
+// vessel.hull = "stl": a box mesh in millimetres runs the 2a launch as the box does; a mesh with
+// an open edge is refused with exit 2, the triangles named, nothing written.
+TEST(CliStl, BoxMeshLaunchesAndBadMeshIsRefused) {
+  const fs::path dir = scratch_root();
+  auto write_box = [&](const fs::path& p, bool drop_one) {
+    std::ofstream o(p);
+    o << "solid box\n";
+    const double lo[3] = {-880, -235, 0}, hi[3] = {880, 235, 228};
+    const int q[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+    int n = 0;
+    for (const auto& f : q)
+      for (const auto& t : {std::array<int, 3>{f[0], f[1], f[2]}, std::array<int, 3>{f[0], f[2], f[3]}}) {
+        if (drop_one && n++ == 3) continue;
+        o << "facet normal 0 0 0\nouter loop\n";
+        for (int k : t) o << "vertex " << (k & 1 ? hi[0] : lo[0]) << " " << (k & 2 ? hi[1] : lo[1]) << " " << (k & 4 ? hi[2] : lo[2]) << "\n";
+        o << "endloop\nendfacet\n";
+      }
+    o << "endsolid box\n";
+  };
+  write_box(dir / "box.stl", false);
+  write_box(dir / "open.stl", true);
+  const fs::path out = dir / "stl_out", box_out = dir / "box_out";
+  const std::string common = " --set run.t_end=1.0 --set grid.ny=40 --set grid.nz=20 --threads 1";
+  const Result a = run("run 2a --set vessel.hull=stl --set vessel.stl=box.stl --set vessel.stl_units=mm" + common + " --out '" +
+                       out.string() + "'");
+  ASSERT_EQ(a.rc, 0) << a.err;
+  const Result b = run("run 2a" + common + " --out '" + box_out.string() + "'");
+  ASSERT_EQ(b.rc, 0) << b.err;
+  // the same launch: the verdict line's heel extrema and y_G agree
+  auto summary = [](const std::string& s) { return s.substr(s.find("tilt at")); };
+  EXPECT_EQ(summary(a.out).substr(0, 160), summary(b.out).substr(0, 160));
+  const fs::path bad = dir / "bad_out";
+  const Result c = run("run 2a --set vessel.hull=stl --set vessel.stl=open.stl --set vessel.stl_units=mm --out '" + bad.string() + "'");
+  EXPECT_EQ(c.rc, 2);
+  EXPECT_TRUE(contains(c.err, "vessel.stl")) << c.err;
+  EXPECT_TRUE(contains(c.err, "open edges (3 edges): triangles")) << c.err;
   EXPECT_FALSE(fs::exists(bad));
   fs::remove_all(scratch_root());
 }

@@ -1,7 +1,8 @@
-// Apertures of sectioned hulls (geometry/section_hull.hpp) in the canal: the box given as
-// sections gives the box's apertures; Σ of the solid volume over the cells equals the hull's
-// volume; every cut cell closes (discrete divergence theorem) with the ship form's many pieces;
-// the apertures change continuously as it moves.
+// Apertures of sectioned hulls (geometry/section_hull.hpp) and mesh hulls (geometry/mesh_hull.hpp)
+// in the canal: the box given as sections or as a mesh gives the box's apertures; Σ of the solid
+// volume over the cells equals the hull's volume; every cut cell closes (discrete divergence
+// theorem) with the ship form's and a torus' many pieces; the apertures change continuously as
+// they move.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,7 +12,9 @@
 #include "geometry/box_hull.hpp"
 #include "geometry/canal.hpp"
 #include "geometry/hull_forms.hpp"
+#include "geometry/mesh_hull.hpp"
 #include "geometry/section_hull.hpp"
+#include "../geometry/mesh_fixtures.hpp"
 #include "solver/apertures.hpp"
 #include "solver/apertures_builder.hpp"
 
@@ -151,4 +154,128 @@ TEST(SectionHullApertures, ShipVolumeClosureAndContinuity) {
               d3 / 1e-9);
   EXPECT_NEAR(d1 / d2, 2.0, 0.04);
   EXPECT_NEAR((d3 / 1e-9) / (d2 / 1e-3), 1.0, 0.02);
+}
+
+TEST(MeshHullApertures, BoxMeshGivesTheBoxApertures) {
+  const Canal canal(canal_2a());
+  const Grid g = grid_3d(24);
+  const Comm comm(g);
+  const BoxHullParams bp;
+  const BoxHull box(bp);
+  const MeshHull mh("stl", fixtures::box_mesh(Vec3(-0.5 * bp.l_v, -0.5 * bp.b_v, 0.0), Vec3(0.5 * bp.l_v, 0.5 * bp.b_v, bp.h_v)),
+                    Vec3(bp.IG, bp.JG, bp.KG));
+  for (const auto& [x, q] : {std::pair{Vec3(0.05, 0.75, 0.0), Quat(Eigen::AngleAxisd(0.2, Vec3::UnitX())) *
+                                                               Quat(Eigen::AngleAxisd(0.05, Vec3::UnitY()))},
+                             std::pair{Vec3(0.0, 0.75, 0.1), Quat::Identity()}}) {
+    std::vector<ConvexPiece> a, b;
+    canal.pieces(a);
+    canal.pieces(b);
+    box.pieces_at(x, q, a);
+    mh.pieces_at(x, q, b);
+    Apertures apa(g), apb(g);
+    compute_apertures(g, comm, a, apa);
+    compute_apertures(g, comm, b, apb);
+    double worst = 0.0;
+    for (std::size_t c = 0; c < g.size(); ++c)
+      worst = std::max({worst, std::abs(apa.Fb[c] - apb.Fb[c]), std::abs(apa.Ax[c] - apb.Ax[c]), std::abs(apa.Ay[c] - apb.Ay[c]),
+                        std::abs(apa.Az[c] - apb.Az[c])});
+    std::printf("box as a mesh (%zu pieces): max |apertures - box's| = %.2e\n", mh.body_pieces().size(), worst);
+    EXPECT_LT(worst, 1e-12);
+  }
+}
+
+TEST(MeshHullApertures, TorusVolumeClosureAndContinuity) {
+  const Grid g = grid_3d(64);
+  const Comm comm(g);
+  const MeshHull torus("torus", fixtures::torus_mesh(Vec3::Zero(), 0.3, 0.1, 24, 12), Vec3::Zero());
+  const Quat q = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitX())) * Quat(Eigen::AngleAxisd(0.1, Vec3::UnitY()));
+  const Vec3 x0(0.013, 0.71, -0.03);  // wholly inside the grid (z from -0.246 to 0.2)
+  std::vector<ConvexPiece> ps;
+  torus.pieces_at(x0, q, ps);
+  Apertures ap(g);
+  compute_apertures(g, comm, ps, ap);
+  const double solid = comm.sum_cells([&](int i, int j, int k) { return (1.0 - ap.Fb(i, j, k)) * g.cell_volume(i, j, k); });
+  std::printf("torus (%zu pieces): Σ (1 - F_b) V = %.15g, mesh volume %.15g, relative difference %.2e\n", ps.size(), solid,
+              torus.mesh().volume(), solid / torus.mesh().volume() - 1.0);
+  EXPECT_NEAR(solid / torus.mesh().volume(), 1.0, 1e-12);
+  double worst = 0.0;
+  int cut = 0;
+  for (int k = 1; k < g.nz() - 1; ++k)
+    for (int j = 1; j < g.ny() - 1; ++j)
+      for (int i = 1; i < g.nx() - 1; ++i) {
+        const double F = ap.Fb(i, j, k);
+        if (F <= 0.0 || F >= 1.0) continue;
+        ++cut;
+        const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
+        const Vec3 lhs((ap.Ax(i, j, k) - ap.Ax(i - 1, j, k)) * hy * hz, (ap.Ay(i, j, k) - ap.Ay(i, j - 1, k)) * hx * hz,
+                       (ap.Az(i, j, k) - ap.Az(i, j, k - 1)) * hx * hy);
+        const Aabb cell{Vec3(g.x().face(i), g.y().face(j), g.z().face(k)),
+                        Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1))};
+        Vec3 rhs = Vec3::Zero();  // the pieces' faces: shared ones cancel, the mesh's surface is left
+        for (const auto& p : ps) {
+          const Polyhedron P = clip_box(cell, p);
+          for (std::size_t f = 0; f < P.faces.size(); ++f)
+            if (P.tags[f] >= 0) rhs += P.area_vector(f);
+        }
+        worst = std::max(worst, (lhs - rhs).norm() / std::max({hy * hz, hx * hz, hx * hy}));
+      }
+  std::printf("torus closure: %d cut cells, max |Σ ±A S e − ∮ n dS| / face area = %.2e\n", cut, worst);
+  EXPECT_GT(cut, 300);
+  EXPECT_LT(worst, 1e-12);
+  ApertureBuilder builder(g, comm, {});
+  const Vec3 dir = Vec3(0.2, 1.0, -0.6).normalized();
+  auto fb_at = [&](double s) {
+    std::vector<ConvexPiece> mv;
+    torus.pieces_at(x0 + s * dir, Quat(Eigen::AngleAxisd(0.5 * s, Vec3::UnitX())) * q, mv);
+    return builder.update(mv).Fb;
+  };
+  const Field f0 = fb_at(0.0);
+  auto change = [&](double s) {
+    const Field f1 = fb_at(s);
+    return comm.sum_cells([&](int i, int j, int k) { return std::abs(f1(i, j, k) - f0(i, j, k)) * g.cell_volume(i, j, k); });
+  };
+  const double d1 = change(2e-3), d2 = change(1e-3), d3 = change(1e-9);
+  std::printf("torus continuity: D(2e-3)/2e-3 = %.6f, D(1e-3)/1e-3 = %.6f, D(1e-9)/1e-9 = %.6f m^2 (surface %.4f m^2)\n", d1 / 2e-3,
+              d2 / 1e-3, d3 / 1e-9, 4.0 * std::pow(std::acos(-1.0), 2) * 0.3 * 0.1);
+  EXPECT_NEAR(d1 / d2, 2.0, 0.04);
+  EXPECT_NEAR((d3 / 1e-9) / (d2 / 1e-3), 1.0, 0.02);
+  EXPECT_LT(d2 / 1e-3, 4.0 * std::pow(std::acos(-1.0), 2) * 0.3 * 0.1);  // at most the surface (|dir·n| <= 1)
+  // Every aperture, step by step. A move in which no point of the hull travels more than δ changes
+  // a cell's solid volume by at most δ times the hull's surface in it, below the cell's own surface
+  // 2(h_x h_y + h_y h_z + h_z h_x) for a hull curved on scales above the cell; a face's solid area
+  // by δ times the cut's length over sin θ (θ: the angle at which the surface meets the face; near
+  // a tangency the area grows linearly with a rate set by the curvature): the bound stated here is
+  // 10 δ times the face's perimeter. Steps of 0.2 mm and of 2 µm: a jump would break the bound at
+  // the small step by orders of magnitude.
+  const double r_max = 0.4;  // the torus' points lie within 0.4 m of its centre
+  for (const double step : {2e-4, 2e-6}) {
+    double worst_cell = 0.0, worst_face = 0.0;
+    std::vector<ConvexPiece> mv0;
+    torus.pieces_at(x0, q, mv0);
+    Apertures prev = builder.update(mv0);
+    const double delta = step * (1.0 + 0.5 * (r_max + 0.05));  // translation + rotation·radius
+    for (int n = 1; n <= 20; ++n) {
+      const double s1 = step * n;
+      std::vector<ConvexPiece> mv;
+      torus.pieces_at(x0 + s1 * dir, Quat(Eigen::AngleAxisd(0.5 * s1, Vec3::UnitX())) * q, mv);
+      const Apertures& now = builder.update(mv);
+      for (int k = 0; k < g.nz(); ++k)
+        for (int j = 0; j < g.ny(); ++j)
+          for (int i = 0; i < g.nx(); ++i) {
+            const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
+            const double dV = std::abs(now.Fb(i, j, k) - prev.Fb(i, j, k)) * hx * hy * hz;
+            worst_cell = std::max(worst_cell, dV / (delta * 2.0 * (hx * hy + hy * hz + hz * hx)));
+            const double dA[3] = {std::abs(now.Ax(i, j, k) - prev.Ax(i, j, k)) * hy * hz,
+                                  std::abs(now.Ay(i, j, k) - prev.Ay(i, j, k)) * hx * hz,
+                                  std::abs(now.Az(i, j, k) - prev.Az(i, j, k)) * hx * hy};
+            const double perim[3] = {2 * (hy + hz), 2 * (hx + hz), 2 * (hx + hy)};
+            for (int a = 0; a < 3; ++a) worst_face = std::max(worst_face, dA[a] / (10.0 * delta * perim[a]));
+          }
+      prev = now;
+    }
+    std::printf("torus, 20 steps of %.0e m: largest change / bound: cells %.3f, faces %.3f\n", step, worst_cell, worst_face);
+    EXPECT_LT(worst_cell, 1.0);
+    EXPECT_LT(worst_face, 1.0);
+    EXPECT_GT(worst_cell, 0.01);  // the bound is not vacuous
+  }
 }
