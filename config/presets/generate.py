@@ -50,7 +50,7 @@ for letter, table in cases.items():
             L.append("# main dimensions l_v, b_v, h_v, m, KG, i_x are known (Table A.1). vessel.hull = \"ship\" builds a")
             L.append("# coaster-like form on them (geometry/hull_forms.hpp); estimated: the design draft T = 0.16 m (4 m")
             L.append("# at 1:25, draft/depth 0.7), C_B = 0.70 and C_M = 0.98 (a general-cargo coaster), a parallel middle")
-            L.append("# body of 0.25 l_v and the LCB at midship. 31 sections keep the volume within 0.3 % of the form's.")
+            L.append("# body of 0.25 l_v and the LCB at midship. 31 sections keep the volume within 0.4 % of the form's.")
             L.append("# The flow models need a 3D grid for it, e.g. --set grid.nx=40 --set grid.ny=100 --set grid.nz=40.")
         L.append("# sleigh.h_s: the table prints 0.32 m; 0.032 m is used, since Z0 = KG + h_s = 0.194 m (2a)")
         L.append("# and 0.196 m (2b) are printed too. initial.Z0 is left to its derived default KG + h_s.")
