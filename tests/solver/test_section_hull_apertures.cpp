@@ -184,6 +184,46 @@ TEST(MeshHullApertures, BoxMeshGivesTheBoxApertures) {
   }
 }
 
+TEST(MeshHullApertures, TunnelHullVolumeAndClosure) {
+  // A hull whose tunnel runs along its bottom, 8 cm high at the stern and 2 cm at the bow, heeled
+  // and trimmed in the grid: its non-convex pieces sum to its volume and every cut cell closes.
+  const Grid g = grid_3d(64);
+  const Comm comm(g);
+  const MeshHull hull("tunnel", fixtures::tunnel_mesh(2.0, 0.4, 0.2, 0.15, 0.08, 0.02), Vec3(0.0, 0.0, 0.1));
+  std::vector<ConvexPiece> ps;
+  hull.pieces_at(Vec3(0.021, 0.74, -0.013), Quat(Eigen::AngleAxisd(0.15, Vec3::UnitX())) * Quat(Eigen::AngleAxisd(0.04, Vec3::UnitY())), ps);
+  Apertures ap(g);
+  compute_apertures(g, comm, ps, ap);
+  const double solid = comm.sum_cells([&](int i, int j, int k) { return (1.0 - ap.Fb(i, j, k)) * g.cell_volume(i, j, k); });
+  std::printf("tunnel hull (%zu pieces): Σ (1 - F_b) V = %.15g, mesh volume %.15g, relative difference %.2e\n", ps.size(), solid,
+              hull.mesh().volume(), solid / hull.mesh().volume() - 1.0);
+  EXPECT_NEAR(solid / hull.mesh().volume(), 1.0, 1e-12);
+  double worst = 0.0;
+  int cut = 0;
+  for (int k = 1; k < g.nz() - 1; ++k)
+    for (int j = 1; j < g.ny() - 1; ++j)
+      for (int i = 1; i < g.nx() - 1; ++i) {
+        const double F = ap.Fb(i, j, k);
+        if (F <= 0.0 || F >= 1.0) continue;
+        ++cut;
+        const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
+        const Vec3 lhs((ap.Ax(i, j, k) - ap.Ax(i - 1, j, k)) * hy * hz, (ap.Ay(i, j, k) - ap.Ay(i, j - 1, k)) * hx * hz,
+                       (ap.Az(i, j, k) - ap.Az(i, j, k - 1)) * hx * hy);
+        const Aabb cell{Vec3(g.x().face(i), g.y().face(j), g.z().face(k)),
+                        Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1))};
+        Vec3 rhs = Vec3::Zero();
+        for (const auto& p : ps) {
+          const Polyhedron P = clip_box(cell, p);
+          for (std::size_t f = 0; f < P.faces.size(); ++f)
+            if (P.tags[f] >= 0) rhs += P.area_vector(f);
+        }
+        worst = std::max(worst, (lhs - rhs).norm() / std::max({hy * hz, hx * hz, hx * hy}));
+      }
+  std::printf("tunnel hull closure: %d cut cells, max |Σ ±A S e − ∮ n dS| / face area = %.2e\n", cut, worst);
+  EXPECT_GT(cut, 1000);
+  EXPECT_LT(worst, 1e-12);
+}
+
 TEST(MeshHullApertures, TorusVolumeClosureAndContinuity) {
   const Grid g = grid_3d(64);
   const Comm comm(g);
