@@ -109,17 +109,45 @@ void equivalent_fraction(const Grid& g, const Field& open_fraction, Vof& vof) {
           if (cf <= tol || cf >= 1.0 - tol || Fb - Fs <= tol || Fs <= tol) {
             c = Fb - Fs <= tol ? 1.0 : (Fs <= tol ? 0.0 : cf);
           } else {
-            // level η in [z_lo, z_hi] with |open ∩ {z <= η}| = F_s V (monotone; bisection)
+            // level η in [z_lo, z_hi] with |open ∩ {z <= η}| = F_s V: the open volume below η is
+            // monotone and piecewise cubic in η, so false position with the Illinois halving
+            // (bracketing, superlinear) finds it in ~10 clips of the cell instead of bisection's
+            // 50; against the pieces that reach into the cell only (a sectioned hull has hundreds)
             const geo::Aabb cb = cell_box(g, i, j, k);
-            const double target = Fs * g.cell_volume(i, j, k);
-            double lo = cb.lo.z(), hi = cb.hi.z();
-            for (int it = 0; it < 60 && hi - lo > 1e-15 * (1.0 + std::abs(hi)); ++it) {
-              const double mid = 0.5 * (lo + hi);
+            thread_local std::vector<const geo::ConvexPiece*> near;
+            near.clear();
+            for (const auto& p : *pieces)
+              if (p.bounds.overlaps(cb)) near.push_back(&p);
+            const double V = g.cell_volume(i, j, k), target = Fs * V;
+            auto below = [&](double eta) {
               geo::Aabb sub = cb;
-              sub.hi.z() = mid;
-              if (open_volume(sub, *pieces) < target) lo = mid; else hi = mid;
+              sub.hi.z() = eta;
+              double v = sub.volume();
+              for (const geo::ConvexPiece* p : near)
+                if (p->bounds.overlaps(sub)) v -= geo::clipped_volume(sub, *p);
+              return std::max(v, 0.0) - target;
+            };
+            double lo = cb.lo.z(), hi = cb.hi.z(), flo = -target, fhi = Fb * V - target, eta = 0.5 * (lo + hi);
+            int side = 0;
+            for (int it = 0; it < 100 && hi - lo > 1e-15 * (1.0 + std::abs(hi)); ++it) {
+              eta = fhi > flo ? (lo * fhi - hi * flo) / (fhi - flo) : 0.5 * (lo + hi);
+              if (!(eta > lo && eta < hi)) eta = 0.5 * (lo + hi);
+              const double f = below(eta);
+              if (std::abs(f) <= 1e-15 * V) break;
+              if (f < 0.0) {
+                lo = eta;
+                flo = f;
+                if (side == -1) fhi *= 0.5;
+                side = -1;
+              } else {
+                hi = eta;
+                fhi = f;
+                if (side == 1) flo *= 0.5;
+                side = 1;
+              }
+              eta = 0.5 * (lo + hi);
             }
-            c = (0.5 * (lo + hi) - cb.lo.z()) / (cb.hi.z() - cb.lo.z());
+            c = (eta - cb.lo.z()) / (cb.hi.z() - cb.lo.z());
           }
         }
         vof.c(i, j, k) = std::clamp(c, 0.0, 1.0);
