@@ -702,9 +702,12 @@ struct CaseLoader {
       at2(E, file, "vessel.KG", "vessel.h_v",
           "the centre of gravity (vessel.KG = " + v(F("vessel.KG")) + " m) must lie below the deck (vessel.h_v = " +
               v(F("vessel.h_v")) + " m)");
-    if (std::abs(F("vessel.IG")) >= 0.5 * F("vessel.l_v"))
+    // (IG and JG are measured from midship and the centreline, except for a mesh placed by its
+    // file's own origin, for which hull_checks tests G against the mesh's extent)
+    const bool file_origin = c.s("vessel.hull") == "stl" && c.s("vessel.stl_origin") == "file";
+    if (!file_origin && std::abs(F("vessel.IG")) >= 0.5 * F("vessel.l_v"))
       at2(E, file, "vessel.IG", "vessel.l_v", "|vessel.IG| must be less than half the vessel length vessel.l_v");
-    if (std::abs(F("vessel.JG")) >= 0.5 * F("vessel.b_v"))
+    if (!file_origin && std::abs(F("vessel.JG")) >= 0.5 * F("vessel.b_v"))
       at2(E, file, "vessel.JG", "vessel.b_v", "|vessel.JG| must be less than half the beam vessel.b_v");
     // Vessel in the canal.
     if (F("vessel.b_v") >= F("canal.b_c"))
@@ -1018,6 +1021,12 @@ struct CaseLoader {
           at2(E, file, k, file_key,
               std::string(k) + " = " + num(c.f(k)) + " m, but the " + (form == "stl" ? "mesh" : "offsets table") + " gives " + num(table) +
                   " m (the main dimensions must match the hull; they set the derived defaults)");
+    }
+    if (form == "stl" && c.s("vessel.stl_origin") == "file") {
+      const geo::Aabb b = hull->body_bounds();  // body frame: G at the origin
+      if (!(b.lo.x() < 0.0 && b.hi.x() > 0.0 && b.lo.y() < 0.0 && b.hi.y() > 0.0))
+        at2(E, file, "vessel.IG", "vessel.stl_origin",
+            "G (vessel.IG, JG from the file's origin) lies outside the mesh's length or beam");
     }
     if (c.is_2d() && model_bit(c.s("run.model")) != kHydrostatic && !hull_is_prismatic(form))
       at2(E, file, "vessel.hull", "grid.nx",

@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -118,4 +119,47 @@ TEST(HullCase, SinkWarningUsesTheHullsVolume) {
   EXPECT_FALSE(has(ok, Diagnostic::Level::Warning, "vessel.m", "it will sink")) << ok.report();
   auto sink = sl::config::load_case("2a", {"vessel.hull=wigley", "vessel.T=0.03", "vessel.m=130", "vessel.KG=0.1"});
   EXPECT_TRUE(has(sink, Diagnostic::Level::Warning, "vessel.m", "it will sink")) << sink.report();
+}
+
+TEST(HullCase, StlUnitsOriginAndExtents) {
+  Scratch s;
+  // a 1.76 x 0.47 x 0.228 box in millimetres, its corner at the file's origin
+  std::string stl = "solid box\n";
+  const double hi[3] = {1760, 470, 228};
+  const int q[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& f : q)
+    for (const auto& t : {std::array<int, 3>{f[0], f[1], f[2]}, std::array<int, 3>{f[0], f[2], f[3]}}) {
+      stl += "facet normal 0 0 0\nouter loop\n";
+      for (int k : t)
+        stl += "vertex " + std::to_string(k & 1 ? hi[0] : 0.0) + " " + std::to_string(k & 2 ? hi[1] : 0.0) + " " +
+               std::to_string(k & 4 ? hi[2] : 0.0) + "\n";
+      stl += "endloop\nendfacet\n";
+    }
+  stl += "endsolid box\n";
+  s.write("box.stl", stl);
+  const std::string base = "[vessel]\nhull = \"stl\"\nstl = \"box.stl\"\nstl_units = \"mm\"\n";
+  auto r = sl::config::load_case(s.write("c.toml", base));
+  ASSERT_TRUE(r.ok()) << r.report();
+  EXPECT_EQ(r.value->s("vessel.stl"), (s.dir / "box.stl").lexically_normal().string());
+  // auto: midship, centreline, keel at the hull origin; G = (IG, JG, KG) = (0, 0, 0.162) from it
+  const auto h = sl::config::hull_from_case(*r.value);
+  EXPECT_NEAR(h->body_bounds().lo.x(), -0.88, 1e-12);
+  EXPECT_NEAR(h->body_bounds().lo.y(), -0.235, 1e-12);
+  EXPECT_NEAR(h->body_bounds().lo.z(), -0.162, 1e-12);
+  EXPECT_NEAR(h->volume(), 1.76 * 0.47 * 0.228, 1e-12);
+  // file: the file's origin is the hull origin (here the box's corner)
+  auto f = sl::config::load_case(s.write("f.toml", base + "stl_origin = \"file\"\nIG = 0.9\nJG = 0.2\n"));
+  ASSERT_TRUE(f.ok()) << f.report();
+  const auto hf = sl::config::hull_from_case(*f.value);
+  EXPECT_NEAR(hf->body_bounds().lo.x(), -0.9, 1e-12);
+  EXPECT_NEAR(hf->body_bounds().lo.y(), -0.2, 1e-12);
+  auto out = sl::config::load_case(s.write("o.toml", base + "stl_origin = \"file\"\nIG = -0.1\n"));
+  EXPECT_TRUE(has(out, Diagnostic::Level::Error, "vessel.IG", "outside the mesh's length or beam")) << out.report();
+  // metres: 1000 times too big for l_v etc., each named
+  auto m = sl::config::load_case(s.write("m.toml", "[vessel]\nhull = \"stl\"\nstl = \"box.stl\"\n"));
+  // (at vessel.stl: the user gave it, not l_v)
+  EXPECT_TRUE(has(m, Diagnostic::Level::Error, "vessel.stl", "vessel.l_v = 1.76 m, but the mesh gives 1760 m")) << m.report();
+  EXPECT_TRUE(has(m, Diagnostic::Level::Error, "vessel.stl", "vessel.h_v = 0.228 m, but the mesh gives 228 m")) << m.report();
+  auto none = sl::config::load_case("2a", {"vessel.hull=stl"});
+  EXPECT_TRUE(has(none, Diagnostic::Level::Error, "vessel.hull", "needs vessel.stl")) << none.report();
 }

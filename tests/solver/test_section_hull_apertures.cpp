@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <filesystem>
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 
@@ -162,8 +164,26 @@ TEST(MeshHullApertures, BoxMeshGivesTheBoxApertures) {
   const Comm comm(g);
   const BoxHullParams bp;
   const BoxHull box(bp);
-  const MeshHull mh("stl", fixtures::box_mesh(Vec3(-0.5 * bp.l_v, -0.5 * bp.b_v, 0.0), Vec3(0.5 * bp.l_v, 0.5 * bp.b_v, bp.h_v)),
-                    Vec3(bp.IG, bp.JG, bp.KG));
+  // the box as an ASCII STL file (17 digits: the coordinates read back exactly)
+  const TriMesh box_mesh = fixtures::box_mesh(Vec3(-0.5 * bp.l_v, -0.5 * bp.b_v, 0.0), Vec3(0.5 * bp.l_v, 0.5 * bp.b_v, bp.h_v));
+  const auto path = std::filesystem::temp_directory_path() / ("sl_box_apertures_" + std::to_string(::getpid()) + ".stl");
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fprintf(f, "solid box\n");
+    for (const auto& t : box_mesh.t) {
+      std::fprintf(f, "facet normal 0 0 0\nouter loop\n");
+      for (int c : t) {
+        const Vec3& v = box_mesh.v[static_cast<std::size_t>(c)];
+        std::fprintf(f, "vertex %.17g %.17g %.17g\n", v.x(), v.y(), v.z());
+      }
+      std::fprintf(f, "endloop\nendfacet\n");
+    }
+    std::fprintf(f, "endsolid box\n");
+    std::fclose(f);
+  }
+  const MeshHull mh("stl", read_stl(path.string()), Vec3(bp.IG, bp.JG, bp.KG));
+  std::filesystem::remove(path);
   for (const auto& [x, q] : {std::pair{Vec3(0.05, 0.75, 0.0), Quat(Eigen::AngleAxisd(0.2, Vec3::UnitX())) *
                                                                Quat(Eigen::AngleAxisd(0.05, Vec3::UnitY()))},
                              std::pair{Vec3(0.0, 0.75, 0.1), Quat::Identity()}}) {
