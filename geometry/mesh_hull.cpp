@@ -368,57 +368,105 @@ class Bsp {
     std::vector<Plane> extra;
     add_piece(P, path, extra);
   }
-  void add_piece(const Polyhedron& P, const std::vector<int>& path, std::vector<Plane>& axis_planes) {
-    // distinct planes among the faces (tags: path index, or path.size() + j for axis plane j)
+  // Area of the triangle (a, b, c) inside the convex polygon f, both in the plane of unit normal n.
+  static double overlap_area(const std::vector<Vec3>& f, Vec3 a, Vec3 b, Vec3 c, const Vec3& n) {
+    if ((b - a).cross(c - a).dot(n) < 0.0) std::swap(b, c);
+    std::vector<Vec3> poly{a, b, c}, next;
+    const bool ccw = [&] {
+      Vec3 s = Vec3::Zero();
+      for (std::size_t i = 1; i + 1 < f.size(); ++i) s += (f[i] - f[0]).cross(f[i + 1] - f[0]);
+      return s.dot(n) > 0.0;
+    }();
+    for (std::size_t i = 0; i < f.size() && poly.size() >= 3; ++i) {
+      const Vec3& p = f[i];
+      const Vec3 e = ccw ? Vec3(f[(i + 1) % f.size()] - p) : Vec3(p - f[(i + 1) % f.size()]);
+      auto side = [&](const Vec3& x) { return e.cross(x - p).dot(n); };  // >= 0: inside
+      next.clear();
+      for (std::size_t k = 0; k < poly.size(); ++k) {
+        const Vec3& u = poly[k];
+        const Vec3& w = poly[(k + 1) % poly.size()];
+        const double su = side(u), sw = side(w);
+        if (su >= 0.0) next.push_back(u);
+        if ((su >= 0.0) != (sw >= 0.0)) next.push_back(u + (su / (su - sw)) * (w - u));
+      }
+      poly.swap(next);
+    }
+    double a2 = 0.0;
+    for (std::size_t i = 1; i + 1 < poly.size(); ++i) a2 += (poly[i] - poly[0]).cross(poly[i + 1] - poly[0]).dot(n);
+    return 0.5 * std::abs(a2);
+  }
+
+  // A piece of the tiling: its faces' planes, with the shared ones marked interior. Split by axis
+  // planes while it has more than max_planes; split along an edge of the mesh's triangles where a
+  // face on a mesh plane is covered by them only in part (a concave edge's plane extended inside
+  // the hull), so that every face is wholly surface or wholly interior.
+  void add_piece(const Polyhedron& P, const std::vector<int>& path, std::vector<Plane>& cuts, int depth = 0) {
+    // distinct planes among the faces (tags: path index, or path.size() + j for cut plane j)
     std::vector<int> tags;
     for (int t : P.tags)
       if (std::find(tags.begin(), tags.end(), t) == tags.end()) tags.push_back(t);
+    auto split = [&](const Plane& cut) {
+      for (int side = 0; side < 2; ++side) {
+        const Plane h = side == 0 ? cut : Plane{-cut.n, -cut.d};
+        Polyhedron half = P;
+        half.clip(h, static_cast<int>(path.size() + cuts.size()));
+        if (half.empty() || !(half.volume() > 1e-15 * size_ * size_ * size_)) continue;
+        cuts.push_back(h);
+        add_piece(half, path, cuts, depth + 1);
+        cuts.pop_back();
+      }
+    };
     if (static_cast<int>(tags.size()) > max_planes_) {
       const Aabb b = P.bounds();
       int a = 0;
       for (int k = 1; k < 3; ++k)
         if (b.hi[k] - b.lo[k] > b.hi[a] - b.lo[a]) a = k;
-      const Vec3 c = P.centroid();
-      for (int side = 0; side < 2; ++side) {
-        const Plane cut = side == 0 ? Plane{Vec3::Unit(a), c[a]} : Plane{-Vec3::Unit(a), -c[a]};
-        Polyhedron half = P;
-        half.clip(cut, static_cast<int>(path.size() + axis_planes.size()));
-        if (half.empty() || !(half.volume() > 1e-15 * size_ * size_ * size_)) continue;
-        axis_planes.push_back(cut);
-        add_piece(half, path, axis_planes);
-        axis_planes.pop_back();
-      }
+      split(Plane{Vec3::Unit(a), P.centroid()[a]});
       return;
     }
     ConvexPiece piece;
     for (int t : tags) {
       if (t < 0) continue;  // a face of the starting box: only for an open mesh, which check_mesh refuses
-      const bool axis = t >= static_cast<int>(path.size());
-      const Plane pl = axis ? axis_planes[static_cast<std::size_t>(t) - path.size()] : path_plane(path[static_cast<std::size_t>(t)]);
+      const bool cut = t >= static_cast<int>(path.size());
+      const Plane pl = cut ? cuts[static_cast<std::size_t>(t) - path.size()] : path_plane(path[static_cast<std::size_t>(t)]);
       bool surface = false;
-      if (!axis && path[static_cast<std::size_t>(t)] >= 0) {
-        // a face on a mesh plane, inside the mesh behind it: surface where mesh triangles of that
-        // plane cover it (tested at the face's centroid)
-        Vec3 cen = Vec3::Zero();
-        double area = 0.0;
-        for (std::size_t f = 0; f < P.faces.size(); ++f)
-          if (P.tags[f] == t) {
-            const Vec3 av = P.area_vector(f);
-            Vec3 c = Vec3::Zero();
-            for (const Vec3& v : P.faces[f]) c += v;
-            cen += av.norm() * c / static_cast<double>(P.faces[f].size());
-            area += av.norm();
+      // A face on a mesh plane with the mesh behind it (a face on the reverse of one, or on a cut,
+      // has the hull on both sides): surface where the plane's triangles cover it.
+      if (!cut && path[static_cast<std::size_t>(t)] >= 0) {
+        const int id = path[static_cast<std::size_t>(t)];
+        const Vec3& n = planes_[static_cast<std::size_t>(id)].n;
+        double area = 0.0, covered = 0.0;
+        for (std::size_t f = 0; f < P.faces.size(); ++f) {
+          if (P.tags[f] != t) continue;
+          area += P.area_vector(f).norm();
+          for (int k : on_plane_[static_cast<std::size_t>(id)]) {
+            const auto& tr = m_.t[static_cast<std::size_t>(k)];
+            covered += overlap_area(P.faces[f], m_.v[static_cast<std::size_t>(tr[0])], m_.v[static_cast<std::size_t>(tr[1])],
+                                    m_.v[static_cast<std::size_t>(tr[2])], n);
           }
-        if (area > 0.0) cen /= area;
-        for (int k : on_plane_[static_cast<std::size_t>(path[static_cast<std::size_t>(t)])]) {
-          const auto& tr = m_.t[static_cast<std::size_t>(k)];
-          const Vec3 &a = m_.v[static_cast<std::size_t>(tr[0])], &b = m_.v[static_cast<std::size_t>(tr[1])],
-                     &c = m_.v[static_cast<std::size_t>(tr[2])];
-          const Vec3 n = (b - a).cross(c - a);
-          const double e = -1e-9 * n.squaredNorm();
-          if (n.dot((b - a).cross(cen - a)) >= e && n.dot((c - b).cross(cen - b)) >= e && n.dot((a - c).cross(cen - c)) >= e) {
-            surface = true;
-            break;
+        }
+        surface = covered > 0.5 * area;
+        if (covered > 1e-9 * area && covered < (1.0 - 1e-9) * area && depth < 48) {
+          // in part: cut along an edge of a covering triangle whose line crosses the face
+          for (std::size_t f = 0; f < P.faces.size(); ++f) {
+            if (P.tags[f] != t) continue;
+            for (int k : on_plane_[static_cast<std::size_t>(id)]) {
+              const auto& tr = m_.t[static_cast<std::size_t>(k)];
+              for (int e = 0; e < 3; ++e) {
+                const Vec3& p = m_.v[static_cast<std::size_t>(tr[static_cast<std::size_t>(e)])];
+                const Vec3& q = m_.v[static_cast<std::size_t>(tr[static_cast<std::size_t>((e + 1) % 3)])];
+                const Vec3 mn = (q - p).cross(n).normalized();
+                double lo = 0.0, hi = 0.0;
+                for (const Vec3& v : P.faces[f]) {
+                  lo = std::min(lo, mn.dot(v - p));
+                  hi = std::max(hi, mn.dot(v - p));
+                }
+                if (lo < -eps_ && hi > eps_) {
+                  split(Plane{mn, mn.dot(p)});
+                  return;
+                }
+              }
+            }
           }
         }
       }

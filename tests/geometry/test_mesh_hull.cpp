@@ -43,6 +43,23 @@ TEST(MeshHull, NonConvexMeshesAreTiledExactly) {
                 c.m.t.size(), ps.size(), most, V, Vp, Vp / V - 1.0);
     EXPECT_NEAR(Vp / V, 1.0, 1e-12) << c.name;
     EXPECT_LE(most, 24u);
+    // The faces marked surface are the mesh's surface, no more, no less: their area equals the
+    // triangles' (a face half inside the hull — a concave edge's plane extended — would break it).
+    double mesh_area = 0.0, surface = 0.0;
+    for (const auto& t : c.m.t)
+      mesh_area += 0.5 * (c.m.v[static_cast<std::size_t>(t[1])] - c.m.v[static_cast<std::size_t>(t[0])])
+                             .cross(c.m.v[static_cast<std::size_t>(t[2])] - c.m.v[static_cast<std::size_t>(t[0])])
+                             .norm();
+    for (const auto& p : ps) {
+      const Polyhedron P = clip(p);
+      for (std::size_t f = 0; f < P.faces.size(); ++f) {
+        const int on = face_plane(p, P.tags[f], P.faces[f]);
+        if (on >= 0 && p.surface(on)) surface += P.area_vector(f).norm();
+      }
+    }
+    std::printf("%s: surface-marked faces %.15g m2, the mesh's triangles %.15g m2, rel. diff %.2e\n", c.name, surface, mesh_area,
+                surface / mesh_area - 1.0);
+    EXPECT_NEAR(surface / mesh_area, 1.0, 1e-12) << c.name;
   }
   const TriMesh t = tunnel_mesh(2.0, 0.4, 0.2, 0.15, 0.08, 0.02);
   EXPECT_NEAR(t.volume(), 2.0 * (0.4 * 0.2 - 0.15 * 0.05), 1e-15);

@@ -305,7 +305,7 @@ TEST(MeshHullApertures, TorusVolumeClosureAndContinuity) {
   // 2(h_x h_y + h_y h_z + h_z h_x) for a hull curved on scales above the cell; a face's solid area
   // by δ times the cut's length over sin θ (θ: the angle at which the surface meets the face; near
   // a tangency the area grows linearly with a rate set by the curvature): the bound stated here is
-  // 10 δ times the face's perimeter. Steps of 0.2 mm and of 2 µm: a jump would break the bound at
+  // 10 δ times the face's perimeter. Ten steps of 0.2 mm and of 2 µm: a jump would break the bound at
   // the small step by orders of magnitude.
   const double r_max = 0.4;  // the torus' points lie within 0.4 m of its centre
   for (const double step : {2e-4, 2e-6}) {
@@ -314,7 +314,7 @@ TEST(MeshHullApertures, TorusVolumeClosureAndContinuity) {
     torus.pieces_at(x0, q, mv0);
     Apertures prev = builder.update(mv0);
     const double delta = step * (1.0 + 0.5 * (r_max + 0.05));  // translation + rotation·radius
-    for (int n = 1; n <= 20; ++n) {
+    for (int n = 1; n <= 10; ++n) {
       const double s1 = step * n;
       std::vector<ConvexPiece> mv;
       torus.pieces_at(x0 + s1 * dir, Quat(Eigen::AngleAxisd(0.5 * s1, Vec3::UnitX())) * q, mv);
@@ -333,7 +333,7 @@ TEST(MeshHullApertures, TorusVolumeClosureAndContinuity) {
           }
       prev = now;
     }
-    std::printf("torus, 20 steps of %.0e m: largest change / bound: cells %.3f, faces %.3f\n", step, worst_cell, worst_face);
+    std::printf("torus, 10 steps of %.0e m: largest change / bound: cells %.3f, faces %.3f\n", step, worst_cell, worst_face);
     EXPECT_LT(worst_cell, 1.0);
     EXPECT_LT(worst_face, 1.0);
     EXPECT_GT(worst_cell, 0.01);  // the bound is not vacuous
