@@ -951,6 +951,20 @@ struct CaseLoader {
     return b;
   }
 
+  // The file a path key names: a relative path is relative to the folder of the case file that
+  // gives it (to the working directory for --set); made absolute so that the resolved case reads
+  // it from anywhere.
+  std::string resolved_path(const std::string& key) const {
+    namespace fs = std::filesystem;
+    const std::string& written = c.s(key);
+    const Origin o = c.origin(key);
+    if (written.find('\0') != std::string::npos || !fs::path(written).is_relative()) return written;
+    const fs::path base = o.kind == Origin::Kind::File && !builtin_preset ? fs::path(o.file).parent_path() : fs::path();
+    std::error_code ec;
+    const fs::path abs = fs::absolute(base / written, ec);
+    return ec ? written : abs.lexically_normal().string();
+  }
+
   // vessel.hull: the keys of the forms not chosen, the offsets file (its path made absolute, as
   // forced.table's), the form built as the run will build it (config/hull_case.hpp), an offsets
   // table against l_v, b_v, h_v, and a 2D slice of a fine-ended hull. Returns the hull's volume
@@ -973,16 +987,7 @@ struct CaseLoader {
                 (form == "stl" ? ", the path of a closed triangle mesh (STL)" : ", the path of a CSV table of half-breadths"));
         return 0.0;
       }
-      namespace fs = std::filesystem;
-      const Origin o = c.origin(file_key);
-      std::string path = written;
-      if (written.find('\0') == std::string::npos && fs::path(written).is_relative()) {
-        const fs::path base = o.kind == Origin::Kind::File && !builtin_preset ? fs::path(o.file).parent_path() : fs::path();
-        std::error_code ec;
-        const fs::path abs = fs::absolute(base / written, ec);
-        if (!ec) path = abs.lexically_normal().string();
-      }
-      c.set(file_key, path, o);
+      c.set(file_key, resolved_path(file_key), c.origin(file_key));
     }
     std::unique_ptr<geo::Hull> hull;
     try {
@@ -1088,17 +1093,8 @@ struct CaseLoader {
           "yaw");
       return;
     }
-    // A relative path is relative to the folder of the case file that gives it (to the working
-    // directory for --set).
-    namespace fs = std::filesystem;
     const Origin o = c.origin("forced.table");
-    std::string path = written;
-    if (written.find('\0') == std::string::npos && fs::path(written).is_relative()) {
-      const fs::path base = o.kind == Origin::Kind::File && !builtin_preset ? fs::path(o.file).parent_path() : fs::path();
-      std::error_code ec;
-      const fs::path abs = fs::absolute(base / written, ec);
-      if (!ec) path = abs.lexically_normal().string();
-    }
+    const std::string path = resolved_path("forced.table");
     const ForcedTable t = read_forced_table(path);
     for (const TableProblem& p : t.problems) {
       if (p.line == 0)

@@ -22,6 +22,33 @@ bool hull_reads(const HullKey& k, std::string_view hull) {
   return false;
 }
 
+namespace {
+geo::WigleyParams wigley_params(const Case& c) {
+  geo::WigleyParams p;
+  p.L = c.f("vessel.l_v");
+  p.B = c.f("vessel.b_v");
+  p.D = c.f("vessel.h_v");
+  p.T = c.f("vessel.T");
+  p.stations = static_cast<int>(c.i("vessel.stations"));
+  p.waterlines = static_cast<int>(c.i("vessel.section_points"));
+  return p;
+}
+geo::ShipParams ship_params(const Case& c) {
+  geo::ShipParams p;
+  p.L = c.f("vessel.l_v");
+  p.B = c.f("vessel.b_v");
+  p.D = c.f("vessel.h_v");
+  p.T = c.f("vessel.T");
+  p.C_B = c.f("vessel.C_B");
+  p.C_M = c.f("vessel.C_M");
+  p.midbody = c.f("vessel.midbody");
+  p.lcb = c.f("vessel.lcb");
+  p.stations = static_cast<int>(c.i("vessel.stations"));
+  p.arc_points = static_cast<int>(c.i("vessel.section_points"));
+  return p;
+}
+}  // namespace
+
 std::unique_ptr<geo::Hull> hull_from_case(const Case& c) {
   const std::string& form = c.s("vessel.hull");
   const double L = c.f("vessel.l_v"), B = c.f("vessel.b_v"), D = c.f("vessel.h_v");
@@ -40,14 +67,7 @@ std::unique_ptr<geo::Hull> hull_from_case(const Case& c) {
   }
   geo::Sections s;
   if (form == "wigley") {
-    geo::WigleyParams p;
-    p.L = L;
-    p.B = B;
-    p.D = D;
-    p.T = c.f("vessel.T");
-    p.stations = stations;
-    p.waterlines = points;
-    s = geo::wigley_sections(p);
+    s = geo::wigley_sections(wigley_params(c));
   } else if (form == "barge") {
     geo::BargeParams p;
     p.L = L;
@@ -60,18 +80,7 @@ std::unique_ptr<geo::Hull> hull_from_case(const Case& c) {
     p.arc_points = points;
     s = geo::barge_sections(p);
   } else if (form == "ship") {
-    geo::ShipParams p;
-    p.L = L;
-    p.B = B;
-    p.D = D;
-    p.T = c.f("vessel.T");
-    p.C_B = c.f("vessel.C_B");
-    p.C_M = c.f("vessel.C_M");
-    p.midbody = c.f("vessel.midbody");
-    p.lcb = c.f("vessel.lcb");
-    p.stations = stations;
-    p.arc_points = points;
-    s = geo::ship_sections(p);
+    s = geo::ship_sections(ship_params(c));
   } else if (form == "offsets") {
     s = geo::offset_sections(geo::read_offsets_csv(c.s("vessel.offsets")), static_cast<int>(c.i("vessel.refine")));
   } else if (form == "stl") {
@@ -97,23 +106,11 @@ HullForm hull_form(const Case& c) {
   f.x_lo = -0.5 * L;
   f.x_hi = 0.5 * L;
   if (form == "wigley") {
-    geo::WigleyParams p;
-    p.L = L;
-    p.B = c.f("vessel.b_v");
-    p.D = c.f("vessel.h_v");
-    p.T = c.f("vessel.T");
+    const geo::WigleyParams p = wigley_params(c);
     f.h = [p](double x, double z) { return geo::wigley_half_breadth(p, x, z); };
     f.z_breaks = {p.T};
   } else if (form == "ship") {
-    geo::ShipParams p;
-    p.L = L;
-    p.B = c.f("vessel.b_v");
-    p.D = c.f("vessel.h_v");
-    p.T = c.f("vessel.T");
-    p.C_B = c.f("vessel.C_B");
-    p.C_M = c.f("vessel.C_M");
-    p.midbody = c.f("vessel.midbody");
-    p.lcb = c.f("vessel.lcb");
+    const geo::ShipParams p = ship_params(c);
     const geo::ShipEnds e = geo::ship_ends(p);
     f.h = [p, e](double x, double z) { return geo::ship_half_breadth(p, e, x, z); };
     f.x_breaks = {-0.5 * p.midbody * L, 0.5 * p.midbody * L};

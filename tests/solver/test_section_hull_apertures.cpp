@@ -47,6 +47,35 @@ SectionHull ship_hull() {
   return SectionHull("ship", ship_sections(p), Vec3(0.0, 0.0, 0.164));
 }
 
+// The largest |Σ ±A S e − ∮ n dS| / face area over the interior cut cells (discrete divergence
+// theorem; the pieces' faces inside a cell: faces two pieces share cancel, the surface is left;
+// faces of pieces >= n_static only where marked surface, if surface_only), and the count of cells.
+std::pair<double, int> closure(const Grid& g, const Apertures& ap, const std::vector<ConvexPiece>& ps, std::size_t n_static = 0,
+                               bool surface_only = false) {
+  double worst = 0.0;
+  int cut = 0;
+  for (int k = 1; k < g.nz() - 1; ++k)
+    for (int j = 1; j < g.ny() - 1; ++j)
+      for (int i = 1; i < g.nx() - 1; ++i) {
+        const double F = ap.Fb(i, j, k);
+        if (F <= 0.0 || F >= 1.0) continue;
+        ++cut;
+        const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
+        const Vec3 lhs((ap.Ax(i, j, k) - ap.Ax(i - 1, j, k)) * hy * hz, (ap.Ay(i, j, k) - ap.Ay(i, j - 1, k)) * hx * hz,
+                       (ap.Az(i, j, k) - ap.Az(i, j, k - 1)) * hx * hy);
+        const Aabb cell{Vec3(g.x().face(i), g.y().face(j), g.z().face(k)),
+                        Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1))};
+        Vec3 rhs = Vec3::Zero();
+        for (std::size_t p = 0; p < ps.size(); ++p) {
+          const Polyhedron P = clip_box(cell, ps[p]);
+          for (std::size_t f = 0; f < P.faces.size(); ++f)
+            if (P.tags[f] >= 0 && (!surface_only || p < n_static || ps[p].surface(P.tags[f]))) rhs += P.area_vector(f);
+        }
+        worst = std::max(worst, (lhs - rhs).norm() / std::max({hy * hz, hx * hz, hx * hy}));
+      }
+  return {worst, cut};
+}
+
 }  // namespace
 
 TEST(SectionHullApertures, SectionedBoxGivesTheBoxApertures) {
@@ -109,30 +138,7 @@ TEST(SectionHullApertures, ShipVolumeClosureAndContinuity) {
   ship.pieces_at(Vec3(0.0, 0.75, -0.02), q, pieces);
   Apertures ap(g);
   compute_apertures(g, comm, pieces, ap);
-  double worst = 0.0;
-  int cut = 0;
-  for (int k = 1; k < g.nz() - 1; ++k)
-    for (int j = 1; j < g.ny() - 1; ++j)
-      for (int i = 1; i < g.nx() - 1; ++i) {
-        const double F = ap.Fb(i, j, k);
-        if (F <= 0.0 || F >= 1.0) continue;
-        ++cut;
-        const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
-        const Vec3 lhs((ap.Ax(i, j, k) - ap.Ax(i - 1, j, k)) * hy * hz, (ap.Ay(i, j, k) - ap.Ay(i, j - 1, k)) * hx * hz,
-                       (ap.Az(i, j, k) - ap.Az(i, j, k - 1)) * hx * hy);
-        const Aabb cell{Vec3(g.x().face(i), g.y().face(j), g.z().face(k)),
-                        Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1))};
-        // the solid's surface in the cell: the pieces' faces on the surface, minus the hull's
-        // surface inside the quay (the union's boundary) — here the hull does not reach the canal
-        Vec3 rhs = Vec3::Zero();
-        for (std::size_t p = 0; p < pieces.size(); ++p) {
-          const Polyhedron P = clip_box(cell, pieces[p]);
-          for (std::size_t f = 0; f < P.faces.size(); ++f)
-            if (P.tags[f] >= 0 && (p < n_static || pieces[p].surface(P.tags[f]))) rhs += P.area_vector(f);
-        }
-        const double scale = std::max({hy * hz, hx * hz, hx * hy});
-        worst = std::max(worst, (lhs - rhs).norm() / scale);
-      }
+  const auto [worst, cut] = closure(g, ap, pieces, n_static, true);
   std::printf("ship closure: %d cut cells, max |Σ ±A S e − ∮ n dS| / face area = %.2e\n", cut, worst);
   EXPECT_GT(cut, 500);
   EXPECT_LT(worst, 1e-12);
@@ -218,27 +224,7 @@ TEST(MeshHullApertures, TunnelHullVolumeAndClosure) {
   std::printf("tunnel hull (%zu pieces): Σ (1 - F_b) V = %.15g, mesh volume %.15g, relative difference %.2e\n", ps.size(), solid,
               hull.mesh().volume(), solid / hull.mesh().volume() - 1.0);
   EXPECT_NEAR(solid / hull.mesh().volume(), 1.0, 1e-12);
-  double worst = 0.0;
-  int cut = 0;
-  for (int k = 1; k < g.nz() - 1; ++k)
-    for (int j = 1; j < g.ny() - 1; ++j)
-      for (int i = 1; i < g.nx() - 1; ++i) {
-        const double F = ap.Fb(i, j, k);
-        if (F <= 0.0 || F >= 1.0) continue;
-        ++cut;
-        const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
-        const Vec3 lhs((ap.Ax(i, j, k) - ap.Ax(i - 1, j, k)) * hy * hz, (ap.Ay(i, j, k) - ap.Ay(i, j - 1, k)) * hx * hz,
-                       (ap.Az(i, j, k) - ap.Az(i, j, k - 1)) * hx * hy);
-        const Aabb cell{Vec3(g.x().face(i), g.y().face(j), g.z().face(k)),
-                        Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1))};
-        Vec3 rhs = Vec3::Zero();
-        for (const auto& p : ps) {
-          const Polyhedron P = clip_box(cell, p);
-          for (std::size_t f = 0; f < P.faces.size(); ++f)
-            if (P.tags[f] >= 0) rhs += P.area_vector(f);
-        }
-        worst = std::max(worst, (lhs - rhs).norm() / std::max({hy * hz, hx * hz, hx * hy}));
-      }
+  const auto [worst, cut] = closure(g, ap, ps);
   std::printf("tunnel hull closure: %d cut cells, max |Σ ±A S e − ∮ n dS| / face area = %.2e\n", cut, worst);
   EXPECT_GT(cut, 1000);
   EXPECT_LT(worst, 1e-12);
@@ -258,27 +244,7 @@ TEST(MeshHullApertures, TorusVolumeClosureAndContinuity) {
   std::printf("torus (%zu pieces): Σ (1 - F_b) V = %.15g, mesh volume %.15g, relative difference %.2e\n", ps.size(), solid,
               torus.mesh().volume(), solid / torus.mesh().volume() - 1.0);
   EXPECT_NEAR(solid / torus.mesh().volume(), 1.0, 1e-12);
-  double worst = 0.0;
-  int cut = 0;
-  for (int k = 1; k < g.nz() - 1; ++k)
-    for (int j = 1; j < g.ny() - 1; ++j)
-      for (int i = 1; i < g.nx() - 1; ++i) {
-        const double F = ap.Fb(i, j, k);
-        if (F <= 0.0 || F >= 1.0) continue;
-        ++cut;
-        const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
-        const Vec3 lhs((ap.Ax(i, j, k) - ap.Ax(i - 1, j, k)) * hy * hz, (ap.Ay(i, j, k) - ap.Ay(i, j - 1, k)) * hx * hz,
-                       (ap.Az(i, j, k) - ap.Az(i, j, k - 1)) * hx * hy);
-        const Aabb cell{Vec3(g.x().face(i), g.y().face(j), g.z().face(k)),
-                        Vec3(g.x().face(i + 1), g.y().face(j + 1), g.z().face(k + 1))};
-        Vec3 rhs = Vec3::Zero();  // the pieces' faces: shared ones cancel, the mesh's surface is left
-        for (const auto& p : ps) {
-          const Polyhedron P = clip_box(cell, p);
-          for (std::size_t f = 0; f < P.faces.size(); ++f)
-            if (P.tags[f] >= 0) rhs += P.area_vector(f);
-        }
-        worst = std::max(worst, (lhs - rhs).norm() / std::max({hy * hz, hx * hz, hx * hy}));
-      }
+  const auto [worst, cut] = closure(g, ap, ps);
   std::printf("torus closure: %d cut cells, max |Σ ±A S e − ∮ n dS| / face area = %.2e\n", cut, worst);
   EXPECT_GT(cut, 300);
   EXPECT_LT(worst, 1e-12);
