@@ -6,6 +6,8 @@
 #include "geometry/mesh_hull.hpp"
 #include "geometry/section_hull.hpp"
 
+#include <cstdio>
+#include <filesystem>
 #include <string>
 
 namespace sl::config {
@@ -49,7 +51,59 @@ geo::ShipParams ship_params(const Case& c) {
 }
 }  // namespace
 
+namespace {
+std::unique_ptr<geo::Hull> build_hull(const Case& c);
+
+// What the hull depends on: its keys' values, and a file's size and time for offsets and stl.
+std::string hull_key(const Case& c) {
+  std::string k = c.s("vessel.hull");
+  auto num = [&](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "|%.17g", v);
+    k += b;
+  };
+  for (const char* f : {"vessel.l_v", "vessel.b_v", "vessel.h_v", "vessel.IG", "vessel.JG", "vessel.KG"}) num(c.f(f));
+  for (const HullKey& h : kHullFormKeys) {
+    if (!hull_reads(h, c.s("vessel.hull"))) continue;
+    const KeyDecl* d = find_decl(h.key);
+    if (!d) continue;
+    if (d->type == Type::Float) {
+      num(c.f(h.key));
+    } else if (d->type == Type::Int) {
+      num(static_cast<double>(c.i(h.key)));
+    } else {
+      const std::string& v = c.s(h.key);
+      k.push_back('|');
+      k.append(v);
+      if (h.key == std::string_view("vessel.offsets") || h.key == std::string_view("vessel.stl")) {
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(v, ec);
+        num(ec ? 0.0 : static_cast<double>(size));
+        const auto time = std::filesystem::last_write_time(v, ec);
+        num(ec ? 0.0 : static_cast<double>(time.time_since_epoch().count()));
+      }
+    }
+  }
+  return k;
+}
+}  // namespace
+
 std::unique_ptr<geo::Hull> hull_from_case(const Case& c) {
+  // The checks, the derived defaults and the run each ask for the hull of a case: the last one
+  // built (per thread) is kept and copied while its keys are unchanged.
+  thread_local std::string last_key;
+  thread_local std::unique_ptr<geo::Hull> last;
+  const std::string key = hull_key(c);
+  if (!last || key != last_key) {
+    last.reset();
+    last = build_hull(c);
+    last_key = key;
+  }
+  return last->clone();
+}
+
+namespace {
+std::unique_ptr<geo::Hull> build_hull(const Case& c) {
   const std::string& form = c.s("vessel.hull");
   const double L = c.f("vessel.l_v"), B = c.f("vessel.b_v"), D = c.f("vessel.h_v");
   const Vec3 G(c.f("vessel.IG"), c.f("vessel.JG"), c.f("vessel.KG"));
@@ -98,6 +152,8 @@ std::unique_ptr<geo::Hull> hull_from_case(const Case& c) {
   }
   return std::make_unique<geo::SectionHull>(form, std::move(s), G);
 }
+
+}  // namespace
 
 HullForm hull_form(const Case& c) {
   HullForm f;

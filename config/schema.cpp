@@ -186,9 +186,9 @@ std::vector<KeyDecl> build() {
        "the mesh's length and beam at its lowest point; file = the file's own origin");
   add("vessel.refine", T::Int, "1", std::int64_t{4}, closed(1, 16), {},
        "offsets: the table refined this many times in each direction by natural cubic splines");
-  add("vessel.stations", T::Int, "1", std::int64_t{41}, closed(3, 401), {},
+  add("vessel.stations", T::Int, "1", std::int64_t{41}, closed(3, 121), {},
        "wigley, barge, ship: number of sections along the hull (the resolution of its pieces)");
-  add("vessel.section_points", T::Int, "1", std::int64_t{9}, closed(2, 101), {},
+  add("vessel.section_points", T::Int, "1", std::int64_t{9}, closed(2, 33), {},
        "wigley: waterlines from the keel to vessel.T; barge, ship: points on the bilge arc");
   add("vessel.m", T::Float, "kg", 47.8, positive(), {}, "mass of the vessel");
   add("vessel.KG", T::Float, "m", 0.162, positive(), {}, "height of the centre of gravity G above the keel");

@@ -19,6 +19,7 @@ class BoxHull : public Hull {
  public:
   explicit BoxHull(const BoxHullParams& p);
   const BoxHullParams& params() const { return p_; }
+  std::unique_ptr<Hull> clone() const override { return std::make_unique<BoxHull>(*this); }
   std::string name() const override { return "box"; }
   const std::vector<ConvexPiece>& body_pieces() const override { return body_; }
   // The box at the pose (G at x_cog, body-to-internal rotation q).

@@ -5,6 +5,7 @@
 #include "geometry/convex.hpp"
 #include "geometry/solid.hpp"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@ struct HullCut {
 
 class Hull : public Solid {
  public:
+  // A copy (the same pieces, pose and all): a hull is built once and copied where it is needed.
+  virtual std::unique_ptr<Hull> clone() const = 0;
   // Convex pieces in body coordinates (disjoint interiors), and the corners of each.
   virtual const std::vector<ConvexPiece>& body_pieces() const = 0;
   const std::vector<std::vector<Vec3>>& body_piece_vertices() const { return vertices_; }

@@ -146,10 +146,12 @@ double solve_volume(Cut cut, double lo, double hi, double volume) {
 
 double draft_for_volume(const Hull& hull, const Vec3& g_hull, double volume) {
   const Aabb b = hull_bounds(hull, g_hull);
+  // the hull placed with its frame on the world's (x = g_hull), the level at z = T: Hull::cut_at
+  // (clips only the pieces the level cuts) gives the volume and the waterplane area
   return solve_volume(
       [&](double T) {
-        const Upright u = upright_at(hull, g_hull, T);
-        return std::pair{u.volume, u.waterplane_area};
+        const HullCut c = hull.cut_at(g_hull, Quat::Identity(), T, true);
+        return std::pair{c.volume, c.waterplane_area};
       },
       b.lo.z(), b.hi.z(), volume);
 }

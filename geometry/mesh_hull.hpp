@@ -49,6 +49,7 @@ class MeshHull : public Hull {
   // The mesh in hull coordinates (x forward, y across, z up, keel at z = 0 if placed so), G at
   // g_hull. Throws std::invalid_argument with check_mesh's problems if the mesh is no solid.
   MeshHull(std::string name, TriMesh mesh, const Vec3& g_hull);
+  std::unique_ptr<Hull> clone() const override { return std::make_unique<MeshHull>(*this); }
   std::string name() const override { return name_; }
   const std::vector<ConvexPiece>& body_pieces() const override { return body_; }
   const TriMesh& mesh() const { return mesh_; }  // hull coordinates

@@ -10,6 +10,7 @@ class PrismHull : public Hull {
  public:
   // `sides` sides (flats facing ±y and ±z when sides % 4 == 0), vertex radius R, |x| <= half_len.
   PrismHull(int sides, double R, double half_len);
+  std::unique_ptr<Hull> clone() const override { return std::make_unique<PrismHull>(*this); }
   std::string name() const override { return "prism"; }
   const std::vector<ConvexPiece>& body_pieces() const override { return body_; }
   // The lowest corners (the bottom flat's, at both ends when sides % 4 == 0).

@@ -30,6 +30,7 @@ class SectionHull : public Hull {
  public:
   // G at hull coordinates g_hull; the body frame is the hull frame moved to G.
   SectionHull(std::string name, Sections s, const Vec3& g_hull);
+  std::unique_ptr<Hull> clone() const override { return std::make_unique<SectionHull>(*this); }
   std::string name() const override { return name_; }
   const std::vector<ConvexPiece>& body_pieces() const override { return body_; }
   const Sections& sections() const { return s_; }
