@@ -36,13 +36,35 @@ Vec6 FreeSurfaceFlow::offset_of(const RigidState& s) const {
   return d;
 }
 
+// A solve of the loop changes b by Δb (the cut cells' ρ/δt² G_c·Δδ) from a pressure that solved
+// the previous b: the pressure changes by the response A⁻¹Δb, affine in Δδ, and the solve stops
+// when the residual has fallen to kResponseTol |Δb| (the response then accurate to about 0.1 %),
+// or to coupling_rel_tol |b| if that is larger. The error of an evaluation so shrinks with the
+// iteration's own steps, and the last one is finished to pressure_tol anyway (finish_projection).
+// A solve to coupling_rel_tol |b| regardless took 5.1 MG-PCG iterations per loop solve on 2a
+// (2D), where the change needs about 3.
+namespace {
+constexpr double kResponseTol = 1e-3;
+}
+
+SolverOptions FreeSurfaceFlow::response_solve_options(double db_norm) const {
+  SolverOptions so = coupling_solve_options();
+  if (rhs_norm_ > 0.0) so.rel_tol = std::max(so.rel_tol, kResponseTol * db_norm / rhs_norm_);
+  return so;
+}
+
 // b over the pressure cells for offset d, then the solve warm-started from the last pressure.
 void FreeSurfaceFlow::set_offset(const Vec6& d, double dt) {
   const double s = fluid_.rho / (dt * dt);
   const Vec6 change = d - offset_;
-  for (const CellNormal& cn : normals_) rhs_[cn.cell] += s * cn.G.dot(change);
+  double db2 = 0.0;
+  for (const CellNormal& cn : normals_) {
+    const double db = s * cn.G.dot(change);
+    rhs_[cn.cell] += db;
+    if (op_.active[cn.cell]) db2 += db * db;
+  }
   offset_ = d;
-  coupled_solve(coupling_solve_options());
+  coupled_solve(response_solve_options(std::sqrt(db2)));
 }
 
 // A warm-started solve of the step's system (operator and setup kept), counted with the step's.
@@ -72,6 +94,7 @@ SolverOptions FreeSurfaceFlow::coupling_solve_options() const {
 
 void FreeSurfaceFlow::solve_pressure(double dt) {
   solve_pressure_system(dt, coupling_solve_options());
+  rhs_norm_ = std::sqrt(op_.dot(rhs_, rhs_));
   coupled_solves_ = 1;
   coupled_iterations_ = st_.pressure.iterations;
   offset_.setZero();
@@ -99,6 +122,14 @@ HullWrench FreeSurfaceFlow::pressure_wrench(const RigidState& s) {
   return hull_wrench(s.x, false);
 }
 
+// Each column is one solve for the response to a perturbation ε_m of offset component m. The
+// pressure is affine in δ, so the column is exact whatever the solve starts from; each starts from
+// the pressure p₀ at d0 (its initial residual is the perturbation's Δb_m = ρ/δt² G_{c,m} ε_m plus
+// p₀'s own, at most coupling_rel_tol |b|) and stops as the loop's solves do
+// (response_solve_options): the column is then accurate to about 0.1 %, ample for the
+// quasi-Newton iteration's J (the secant update corrects the rest). A solve to coupling_rel_tol |b|
+// took 67 MG-PCG iterations in a 3D step with the estimate against 38 now (2a, 40x100x40). After the columns, p₀, the offset and the right-hand
+// side of d0 are put back as they were (no solve).
 Mat6 FreeSurfaceFlow::wrench_sensitivity() {
   Mat6 K = Mat6::Zero();
   if (normals_.empty()) return K;
@@ -121,31 +152,53 @@ Mat6 FreeSurfaceFlow::wrench_sensitivity() {
     v << w.force, w.torque;
     return v;
   };
-  // the wrench at d0 about G at d0
-  RigidState s0 = base;
-  s0.x += d0.head<3>();
-  const Vec3 r0 = d0.tail<3>();
-  if (r0.norm() > 0.0) s0.q = Quat(Eigen::AngleAxisd(r0.norm(), r0.normalized())) * base.q;
+  auto pose_at = [&](const Vec6& d) {
+    RigidState s = base;
+    s.x += d.head<3>();
+    const Vec3 r = d.tail<3>();
+    if (r.norm() > 0.0) s.q = Quat(Eigen::AngleAxisd(r.norm(), r.normalized())) * base.q;
+    return s;
+  };
+  // the wrench at d0 about G at d0: the pressure is that of d0 already (no solve)
+  const RigidState s0 = pose_at(d0);
   const HullWrench w0 = pressure_wrench(s0);
+  const Wrench& w0w = opt_.pressure_filter ? w0.filtered : w0.raw;
+  // what the columns change: p, the cut cells' right-hand side, the offset, the solve's record
+  const std::vector<double> p0(s_.p.data(), s_.p.data() + s_.p.size());
+  std::vector<double> rhs0(normals_.size());
+  for (std::size_t n = 0; n < normals_.size(); ++n) rhs0[n] = rhs_[normals_[n].cell];
+  const double residual0 = st_.pressure.residual;
+  const double s = fluid_.rho / (st_.dt * st_.dt);
   for (int m = 0; m < 6; ++m) {
     const double scale = m < 3 ? 1.0 : std::max(reach, h);
     if (!(mag[m] * scale > 1e-12 * mref * std::max(reach, h))) continue;
     const double eps = m < 3 ? 0.1 * h : 0.1 * h / std::max(reach, h);
     Vec6 d = d0;
     d[m] += eps;
-    RigidState sm = base;
-    sm.x += d.head<3>();
-    const Vec3 r = d.tail<3>();
-    if (r.norm() > 0.0) sm.q = Quat(Eigen::AngleAxisd(r.norm(), r.normalized())) * base.q;
-    const HullWrench wm = pressure_wrench(sm);
+    const RigidState sm = pose_at(d);
+    // b of d = d0 + ε_m e_m, and |Δb_m| over the unknowns
+    double db2 = 0.0;
+    for (std::size_t n = 0; n < normals_.size(); ++n) {
+      const std::size_t c = normals_[n].cell;
+      const double db = s * normals_[n].G[m] * eps;
+      rhs_[c] = rhs0[n] + db;
+      if (op_.active[c]) db2 += db * db;
+    }
+    offset_ = d;
+    std::copy(p0.begin(), p0.end(), s_.p.data());
+    coupled_solve(response_solve_options(std::sqrt(db2)));
+    const HullWrench wm = hull_wrench(sm.x, false);
     // about the same point for every column: the torque of wm is about sm.x
     Wrench wm0 = opt_.pressure_filter ? wm.filtered : wm.raw;
     wm0.torque += (sm.x - s0.x).cross(wm0.force);
-    const Wrench& w0w = opt_.pressure_filter ? w0.filtered : w0.raw;
     K.col(m) = (wrench6(wm0) - wrench6(w0w)) / eps;
   }
-  // back to d0's pressure for the caller's iteration
-  pressure_wrench(s0);
+  // back to d0 as it was, for the caller's iteration
+  for (std::size_t n = 0; n < normals_.size(); ++n) rhs_[normals_[n].cell] = rhs0[n];
+  std::copy(p0.begin(), p0.end(), s_.p.data());
+  offset_ = d0;
+  st_.pressure.residual = residual0;
+  st_.wrench = w0;
   return K;
 }
 

@@ -262,6 +262,8 @@ class FreeSurfaceFlow {
   };
   std::vector<CellNormal> normals_;
   Vec6 offset_ = Vec6::Zero();
+  double rhs_norm_ = 0.0;  // |b| of the placed pose's system (the scale of the loop's tolerances)
+  SolverOptions response_solve_options(double db_norm) const;  // a solve for a change Δb of b
   std::vector<std::pair<std::size_t, double>> carried_;  // (cell, m³)
   std::unordered_map<std::size_t, double> extra_map_;  // extra_ by cell for the divergence check
   int coupled_solves_ = 0;

@@ -114,7 +114,11 @@ TEST(CoupledRun, LightBoxHeavesWithTheFluidsAddedMass) {
 // The upright box released 1 cm high in the 2D canal (160 x 60, as the launches) heaves for 3 s
 // at the largest coupled step (5 ms once the water is calm) and stays upright: at 10 ms the step's
 // roll response went unstable after 2 s (a period-2 oscillation of ω_x, |ω_x| up to 0.11 rad/s,
-// moment kicks of 50 N m), the cap keeps |ω_x| near 0.02.
+// moment kicks of 50 N m). At the 5 ms cap the symmetric box still rolls a little from round-off
+// asymmetry (red-black order, PLIC), and how much is chaotic in the last bits of the solves: over
+// seven release heights (0.1082-0.1085 m) and two builds whose solves differ at 1e-7, max |ω_x|
+// ranged over 0.020-0.062 rad/s and max |φ| over 0.0013-0.0052 rad; the limits sit above that
+// spread and below the unstable step's.
 TEST(CoupledRun, FreeBoxStaysUprightAtTheLargestStep) {
   const std::string dir = ::testing::TempDir() + "coupled_upright";
   std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str());
@@ -140,8 +144,8 @@ TEST(CoupledRun, FreeBoxStaysUprightAtTheLargestStep) {
               t.size() - 1, dt_max, w_max, phi_max);
   EXPECT_GT(dt_max, 4.9e-3);  // the calm water allows the largest step
   EXPECT_LE(dt_max, 5e-3 + 1e-12);
-  EXPECT_LT(w_max, 0.05);
-  EXPECT_LT(phi_max, 0.005);
+  EXPECT_LT(w_max, 0.08);
+  EXPECT_LT(phi_max, 0.008);
 }
 
 TEST(CoupledRun, RelaxedIterationFailsForALightBody) {
