@@ -13,20 +13,20 @@
 
 namespace sl {
 
-// CHOLMOD's C interface directly (supernodal LLᵀ, AMD/METIS ordering chosen by CHOLMOD). The
-// symbolic analysis is kept while the matrix pattern stays the same (a multigrid coarsest level
-// changes only when the free surface crosses a coarse cell), and the solve reuses its dense
-// work arrays (cholmod_solve2): the multigrid cycle solves the coarsest level many times per
-// factorisation.
+// CHOLMOD's C interface directly (LLᵀ, supernodal or simplicial, AMD/METIS ordering chosen by
+// CHOLMOD). The symbolic analysis is kept while the matrix pattern stays the same (a multigrid
+// coarsest level changes only when the free surface crosses a coarse cell), and the solve reuses
+// its dense work arrays (cholmod_solve2): the multigrid cycle solves the coarsest level many
+// times per factorisation.
 struct SparseCholesky::Impl {
   cholmod_common cc{};
   cholmod_factor* L = nullptr;
   cholmod_dense *X = nullptr, *Y = nullptr, *E = nullptr;
   std::vector<int> rows, cols;  // pattern of the current analysis
   int n = -1;
-  Impl() {
+  explicit Impl(CholeskyKind kind) {
     cholmod_start(&cc);
-    cc.supernodal = CHOLMOD_SUPERNODAL;
+    cc.supernodal = kind == CholeskyKind::simplicial ? CHOLMOD_SIMPLICIAL : CHOLMOD_SUPERNODAL;
     cc.print = 0;
   }
   ~Impl() {
@@ -41,7 +41,7 @@ struct SparseCholesky::Impl {
   }
 };
 
-SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
+SparseCholesky::SparseCholesky(CholeskyKind kind) : impl_(std::make_unique<Impl>(kind)) {}
 SparseCholesky::~SparseCholesky() = default;
 
 bool SparseCholesky::ok() const { return impl_->L != nullptr && impl_->cc.status == CHOLMOD_OK; }

@@ -85,7 +85,7 @@ class MgPcg final : public PressureSolver {
   BigVector<double> c_p_, c_b_, c_d_;  // CG vectors in that layout (r, z: level 0's b, x)
   std::vector<Level> lv_;
   std::vector<Level> spare_;  // the previous hierarchy during setup (buffer reuse)
-  SparseCholesky coarse_;
+  SparseCholesky coarse_{CholeskyKind::simplicial};
   std::vector<std::int32_t> coarse_index_;  // coarsest storage index -> unknown, -1 if none
   std::vector<std::size_t> coarse_cell_;
   std::vector<std::size_t> coarse_pins_;

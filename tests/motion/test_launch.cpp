@@ -201,7 +201,8 @@ TEST(Launch, CoupledPositionUpdateUsesNewVelocity) {
 // The coupled step (velocity iteration + Cash–Karp positions) through all three phases of case 2a
 // with the hydrostatic provider converges to the explicit Cash–Karp solution at first order
 // (implicit Euler in the velocity, transitions at step resolution): the error in (y_G, z_G, φ_G)
-// at t = 0.6 s (phase 3) halves with δt (ratio 2 ± 0.5 between δt = 1e-3 and 5e-4).
+// at t = 0.6 s (phase 3) halves with δt (ratio 2 ± 0.5 between δt = 1e-3 and 5e-4), and so does
+// the moment contact is lost (0.3296, 0.3289, 0.3285 s against the explicit run's 0.3281 s).
 TEST(Launch, CoupledStepConvergesToExplicitAtFirstOrder) {
   const geo::Canal canal(geo::CanalParams{});
   const geo::BoxHull hull(geo::BoxHullParams{});
@@ -214,6 +215,9 @@ TEST(Launch, CoupledStepConvergesToExplicitAtFirstOrder) {
   Launch ref(p, hull, hydro, &canal);
   ref.run(T);
   const LaunchSample r = ref.samples().back();
+  double t_lost_ref = -1;
+  for (const auto& e : ref.events())
+    if (e.kind == EventKind::contact_lost) t_lost_ref = e.t;
   double prev = 0.0;
   for (double dt : {1e-3, 5e-4, 2.5e-4}) {
     Launch L(p, hull, hydro, &canal);
@@ -227,9 +231,10 @@ TEST(Launch, CoupledStepConvergesToExplicitAtFirstOrder) {
     double t_lost = -1;
     for (const auto& e : L.events())
       if (e.kind == EventKind::contact_lost) t_lost = e.t;
-    for (const auto& e : L.events()) if (e.kind == EventKind::contact_lost) std::printf("   %s N_prev=%.4f\n", e.description.c_str(), e.value);
-    std::printf("[coupled 2a] dt=%.2e t=%.4f err=%.3e (ratio %.2f) contact lost %.4f, max iterations %d\n",
-                dt, c.t, err, prev > 0 ? prev / err : 0.0, t_lost, itmax);
+    std::printf("[coupled 2a] dt=%.2e t=%.4f err=%.3e (ratio %.2f) contact lost %.4f (explicit %.4f), max iterations %d\n",
+                dt, c.t, err, prev > 0 ? prev / err : 0.0, t_lost, t_lost_ref, itmax);
+    // the end of the tilt (N through zero, dated within the step) converges with the path
+    EXPECT_NEAR(t_lost, t_lost_ref, 2.0 * dt);
     EXPECT_NEAR(c.t, T, 1e-9);
     EXPECT_EQ(c.phase, LaunchPhase::free);
     if (prev > 0) {
