@@ -8,20 +8,29 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
-# Measured 2026-12-15 14:20 UTC at 312c4b2 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+# Measured 2026-12-23 23:10 UTC at 23ad27c (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
-#   1x160x60    1    995    13.4     1397          3.17      4.33       20.8        3150   (t_end 3: 13.3 s)
-#   1x160x60    2    995    20.3     2119
-#   30x80x30    1    143    73.2     1016          2.71      4.70       18.4        550    (t_end 0.4)
-#   30x80x30    2    143    105.5    1465
-#   40x100x40   1    193    188.8    1180          2.65      4.44       18.7        357
-#   40x100x40   2    193    171.7    1073
-#   50x120x50   1    191    280.8    936           2.57      4.27       17.8        284
-#   50x120x50   2    191    246.2    821
-# One thread: cost per cell-step within -10 %/+13 % of the mean over the three 3D grids. Two
-# threads gain 10-12 % on the larger grids and lose on the small ones: passive waiting wakes the
-# threads at every parallel region (benchmarks/wait_policy.sh). 3D 40x100x40 to 3 s: 170 s (2a).
-# B/cell is the CLI process's peak RSS over the cells (its fixed ~30 MB dominate the 2D grid).
+#   1x160x60    1    1003   8.18     852           3.29      4.40       18.5        3161   (t_end 3: 8.2 s)
+#   1x160x60    2    1003   11.35    1182
+#   30x80x30    1    143    46.2     642           2.71      4.55       13.1        553    (t_end 0.4)
+#   30x80x30    2    143    54.5     757
+#   40x100x40   1    193    98.9     618           2.65      4.33       14.0        355
+#   40x100x40   2    193    96.2     601
+#   50x120x50   1    191    181.0    603           2.57      4.17       13.6        283
+#   50x120x50   2    191    146.0    487
+#   40x100x40   1    813    117.5    734           3.06      4.39       18.1        361    (t_end 3: 95.5 s)
+#   40x100x40   2    813    116.2    726                                                   (t_end 3: 94.5 s)
+# One thread: cost per cell-step within -1.6 %/+2.5 % of the mean over the three 3D grids (to
+# 0.4 s). Against 312c4b2 (2026-12-15): 2D 13.3 -> 8.2 s to 3 s, 3D 40x100x40 170 -> 95.5 s, from
+# fewer MG-PCG iterations per step (the coupling loop's solves and the added-mass columns stop at
+# a tolerance scaled to their change of b: 18.7 -> 14.0 in 3D to 0.4 s) and the simplicial
+# factorisation of the MG coarsest level (2D setup 18 % -> 6 % of a step). Two threads gain
+# 0-20 % and lose on the small grids: passive waiting wakes the threads at every parallel region
+# (benchmarks/wait_policy.sh), and on this VM the second vCPU's speed varies from run to run (the
+# same 40x100x40 case to 0.4 s took 19.0 s and 23.5 s on two threads within 20 minutes).
+# B/cell is the CLI process's peak RSS over the cells. Its slope between 50x120x50 and 80x200x80
+# (83.3 and 267.6 MB) is 193 B per cell over 27 MB fixed (15 MB of which a 160-cell run holds:
+# binary, libraries); 214 B/cell in all at 80x200x80 (1.28 M cells), 283 at 50x120x50.
 set -euo pipefail
 build=${1:-build/release}
 t_end=${2:-0.6}

@@ -172,6 +172,31 @@ void Launch::record(double dt, int iterations, const Wrench* hydro) {
   samples_.push_back(smp);
 }
 
+// A turning point of the heel: the pending extremum if there is none; of the pending one's kind,
+// it replaces it when beyond it (the higher of two maxima with a wiggle between); of the other
+// kind, it is a wiggle unless the heel swung kExtremumSwing back from the pending one, which the
+// sample test in check_events has then usually confirmed already.
+void Launch::turning_point(double t, double phi, int kind) {
+  if (ext_kind_ != 0 && kind != ext_kind_) {
+    if (ext_kind_ * (ext_phi_ - phi) < kExtremumSwing) return;  // a wiggle
+    confirm_extremum();
+  }
+  if (ext_kind_ == 0 || kind * (phi - ext_phi_) > 0.0) ext_t_ = t, ext_phi_ = phi, ext_kind_ = kind;
+}
+
+void Launch::confirm_extremum() {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "heel %s %.4f rad", ext_kind_ > 0 ? "maximum" : "minimum", ext_phi_);
+  push_event({ext_t_, EventKind::heel_extremum, buf, ext_phi_});
+  ext_kind_ = 0;
+}
+
+void Launch::push_event(LaunchEvent e) {
+  const auto at = std::upper_bound(events_.begin(), events_.end(), e.t,
+                                   [](double t, const LaunchEvent& x) { return t < x.t; });
+  events_.insert(at, std::move(e));
+}
+
 void Launch::check_events(const LaunchSample& prev) {
   const LaunchSample& cur = samples_.back();
   const Mat3 R = cur.state.q.toRotationMatrix();
@@ -189,11 +214,9 @@ void Launch::check_events(const LaunchSample& prev) {
     const double pd0 = -prev.state.omega.x(), pd1 = -cur.state.omega.x();
     if ((pd0 > 0.0 && pd1 <= 0.0) || (pd0 < 0.0 && pd1 >= 0.0)) {
       const double tau = pd0 / (pd0 - pd1) * (cur.t - prev.t);
-      const double phi = prev.phi_G + 0.5 * pd0 * tau;
-      char buf[96];
-      std::snprintf(buf, sizeof buf, "heel %s %.4f rad", pd0 > 0.0 ? "maximum" : "minimum", phi);
-      events_.push_back({prev.t + tau, EventKind::heel_extremum, buf, phi});
+      turning_point(prev.t + tau, prev.phi_G + 0.5 * pd0 * tau, pd0 > 0.0 ? 1 : -1);
     }
+    if (ext_kind_ != 0 && ext_kind_ * (ext_phi_ - cur.phi_G) >= kExtremumSwing) confirm_extremum();
   }
   if (!heel_limit_ && std::abs(cur.phi_G) > p_.heel_limit) {
     heel_limit_ = true;
@@ -503,10 +526,11 @@ void Launch::save(Archive& a, const std::string& prefix) const {
   std::vector<double> st;
   put_state(st, s_);
   a.num[prefix + "state"] = st;
-  a.num[prefix + "scalars"] = {t_, dt_next_, qs_scale_, last_coupling_.omega, last_coupling_.scale, g_last_, t_g_last_};
+  a.num[prefix + "scalars"] = {t_, dt_next_, qs_scale_, last_coupling_.omega, last_coupling_.scale, g_last_, t_g_last_,
+                               ext_t_, ext_phi_};
   a.ints[prefix + "flags"] = {static_cast<std::int64_t>(phase_), finished_, wet_, quay_contact_, bottom_contact_,
                               far_contact_, heel_limit_, last_coupling_.iterations, last_coupling_.converged,
-                              last_coupling_.halvings};
+                              last_coupling_.halvings, ext_kind_};
   a.num[prefix + "coupling_changes"] = last_coupling_.changes;
   a.text[prefix + "failure"] = failure_;
   std::vector<double> smp;
@@ -542,9 +566,10 @@ void Launch::load(const Archive& a, const std::string& prefix) {
   s_ = get_state(st.data());
   const std::vector<double>& sc = a.get_num(prefix + "scalars");
   const std::vector<std::int64_t>& fl = a.get_ints(prefix + "flags");
-  if (sc.size() != 7 || fl.size() != 10) throw std::runtime_error("checkpoint: launch scalars of the wrong size");
+  if (sc.size() != 9 || fl.size() != 11) throw std::runtime_error("checkpoint: launch scalars of the wrong size");
   t_ = sc[0], dt_next_ = sc[1], qs_scale_ = sc[2], last_coupling_.omega = sc[3], last_coupling_.scale = sc[4];
-  g_last_ = sc[5], t_g_last_ = sc[6];
+  g_last_ = sc[5], t_g_last_ = sc[6], ext_t_ = sc[7], ext_phi_ = sc[8];
+  ext_kind_ = static_cast<int>(fl[10]);
   phase_ = static_cast<LaunchPhase>(fl[0]);
   finished_ = fl[1] != 0, wet_ = fl[2] != 0, quay_contact_ = fl[3] != 0, bottom_contact_ = fl[4] != 0;
   far_contact_ = fl[5] != 0, heel_limit_ = fl[6] != 0;

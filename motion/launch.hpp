@@ -97,12 +97,15 @@ enum class EventKind {
   quay_contact,    // hull touches the launching quay again (failed launch)
   bottom_contact,  // hull (keel) touches the canal bottom (or an underwater talus)
   far_contact,     // hull touches the opposite quay / another wall of the canal
-  heel_extremum,   // dφ_G/dt changes sign (phases 2 and 3)
+  heel_extremum,   // dφ_G/dt changes sign (phases 2 and 3) and φ_G then swings kExtremumSwing back
   capsize,         // |φ_G| > capsize_angle
   water_entry,     // hull first touches the water
   heel_limit       // |φ_G| first exceeds heel_limit (a risk; the run goes on)
 };
 const char* event_name(EventKind k);
+// The swing back a heel turning point needs to be an extremum (rad, 0.06°): far below any heel
+// the launch cares about, far above the wiggles of a flat crest (1e-6-3e-4 rad on 2a coupled).
+inline constexpr double kExtremumSwing = 1e-3;
 // The events that make a launch fail: quay re-contact, far-side or bottom contact, capsize,
 // heel beyond the limit.
 bool is_risk(EventKind k);
@@ -195,6 +198,14 @@ class Launch {
   // The coupled mode's transition function at the last step start (and when), to date a
   // transition between two starts (enter_pending_phases); 1 (no bracket) after a transition.
   double g_last_ = 1.0, t_g_last_ = 0.0;
+  // A heel turning point (ω_x through zero) becomes a heel_extremum event once the heel has moved
+  // kExtremumSwing away from it: the wiggles of a flat crest (round-off in a coupled run's roll,
+  // 1e-6-3e-4 rad) are no extrema. The pending one: its time, heel, +1 maximum / −1 minimum / 0.
+  double ext_t_ = 0.0, ext_phi_ = 0.0;
+  int ext_kind_ = 0;
+  void turning_point(double t, double phi, int kind);
+  void confirm_extremum();
+  void push_event(LaunchEvent e);  // in time order (a confirmed extremum may be older than the last event)
   bool finished_ = false, wet_ = false;
   bool quay_contact_ = false, bottom_contact_ = false, far_contact_ = false, heel_limit_ = false;
   std::vector<LaunchSample> samples_;

@@ -195,6 +195,25 @@ TEST(CoupledRun, Case2aThroughThePhasesDeterministic) {
     const std::string events = slurp(out_dir + "/2a.events.csv");
     for (const char* e : {"slide_to_tilt", "water_entry", "contact_lost", "heel_extremum"})
       EXPECT_NE(events.find(e), std::string::npos) << e << "\n" << events;
+    // Heel extrema alternate, each kExtremumSwing (1e-3 rad) or more from the one before: the flat
+    // crest after contact loss (its wiggles of 1e-6 rad gave a maximum, a minimum and a maximum
+    // within 6 ms) is one maximum.
+    {
+      std::istringstream ev(events);
+      std::string line;
+      std::vector<std::pair<double, double>> ext;  // (t, heel)
+      int maxima_after_entry = 0;
+      while (std::getline(ev, line)) {
+        if (line.find(",heel_extremum,") == std::string::npos) continue;
+        const double te = std::stod(line.substr(0, line.find(',')));
+        const std::size_t v0 = line.find(",heel_extremum,") + 15;
+        ext.emplace_back(te, std::stod(line.substr(v0, line.find(',', v0) - v0)));
+        if (te > 0.2 && line.find("maximum") != std::string::npos) ++maxima_after_entry;
+      }
+      for (std::size_t n = 1; n < ext.size(); ++n)
+        EXPECT_GE(std::abs(ext[n].second - ext[n - 1].second), 1e-3) << events;
+      EXPECT_EQ(maxima_after_entry, 1) << events;
+    }
     auto ts = read_csv(out_dir + "/2a.csv");
     const std::vector<double>& t = ts["t"];
     ASSERT_GT(t.size(), 100u);
