@@ -14,8 +14,8 @@ namespace sl {
 // (row, col, value) with row >= col (lower triangle, duplicates summed).
 // Kind: supernodal (dense BLAS blocks; the whole-grid direct solve) or simplicial (column by
 // column; the multigrid's coarsest level of at most a few thousand cells, refactored every time
-// step and solved once per cycle, where the supernodal blocks are too small to pay: on 2a coupled,
-// 2D 160x60, the MG setup fell from 18 % to 6 % of the step, 10.4 -> 8.7 s to 3 s).
+// step and solved once per cycle, where the supernodal blocks are too small to pay for their BLAS
+// calls; benchmarks/coupled_cost.sh).
 enum class CholeskyKind { supernodal, simplicial };
 class SparseCholesky {
  public:

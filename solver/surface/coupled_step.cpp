@@ -40,9 +40,9 @@ Vec6 FreeSurfaceFlow::offset_of(const RigidState& s) const {
 // the previous b: the pressure changes by the response A⁻¹Δb, affine in Δδ, and the solve stops
 // when the residual has fallen to kResponseTol |Δb| (the response then accurate to about 0.1 %),
 // or to coupling_rel_tol |b| if that is larger. The error of an evaluation so shrinks with the
-// iteration's own steps, and the last one is finished to pressure_tol anyway (finish_projection).
-// A solve to coupling_rel_tol |b| regardless took 5.1 MG-PCG iterations per loop solve on 2a
-// (2D), where the change needs about 3.
+// iteration's own steps (a fixed 1e-7 |b| would reduce a small change's residual by more orders
+// than the iteration can use), and the last one is finished to pressure_tol anyway
+// (finish_projection).
 namespace {
 constexpr double kResponseTol = 1e-3;
 }
@@ -127,9 +127,9 @@ HullWrench FreeSurfaceFlow::pressure_wrench(const RigidState& s) {
 // the pressure p₀ at d0 (its initial residual is the perturbation's Δb_m = ρ/δt² G_{c,m} ε_m plus
 // p₀'s own, at most coupling_rel_tol |b|) and stops as the loop's solves do
 // (response_solve_options): the column is then accurate to about 0.1 %, ample for the
-// quasi-Newton iteration's J (the secant update corrects the rest). A solve to coupling_rel_tol |b|
-// took 67 MG-PCG iterations in a 3D step with the estimate against 38 now (2a, 40x100x40). After the columns, p₀, the offset and the right-hand
-// side of d0 are put back as they were (no solve).
+// quasi-Newton iteration's J (the secant update corrects the rest). After the columns, p₀, the
+// offset and the right-hand side of d0 are put back as they were (no solve back to d0). p₀ is a
+// temporary copy of one grid field, held only while the columns are solved.
 Mat6 FreeSurfaceFlow::wrench_sensitivity() {
   Mat6 K = Mat6::Zero();
   if (normals_.empty()) return K;
