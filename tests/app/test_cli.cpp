@@ -2,8 +2,10 @@
 // exits with 2, names the key, the file and the line on stderr, and creates no output;
 // presets list/print round-trip; `run` writes an HDF5/XDMF pair that check_h5.py accepts.
 #include "config/presets.hpp"
+#include "tests/app/cli_test_util.hpp"
 
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,7 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBinary = SIDELAUNCH_BINARY_DIR "/sidelaunch";
+using sl::test::kBinary;
+using sl::test::slurp;
 
 struct Result {
   int rc = -1;
@@ -29,27 +32,15 @@ struct Result {
 };
 
 // A scratch folder of this process (created on demand; each test removes it when done).
-fs::path scratch_root() {
-  const fs::path q = fs::temp_directory_path() / ("sl_test_cli_" + std::to_string(getpid()));
-  fs::create_directories(q);
-  return q;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+fs::path scratch_root() { return sl::test::scratch_dir("sl_test_cli"); }
 
 // Run `sidelaunch ARGS` (arguments already shell-quoted where needed) from the scratch folder.
 Result run(const std::string& args) {
   const fs::path o = scratch_root() / "stdout.txt", e = scratch_root() / "stderr.txt";
   const std::string cmd = "cd '" + scratch_root().string() + "' && '" + kBinary + "' " + args + " >'" + o.string() +
                           "' 2>'" + e.string() + "' </dev/null";
-  const int st = std::system(cmd.c_str());
   Result r;
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : 128;
+  r.rc = sl::test::exit_code(std::system(cmd.c_str()));
   r.out = slurp(o);
   r.err = slurp(e);
   return r;

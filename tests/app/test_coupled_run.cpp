@@ -5,6 +5,8 @@
 // at a 1 s period (tests/app/test_forced_run.cpp) —, the water volume is kept to round-off, the
 // quasi-simultaneous coupling needs a few fluid evaluations per step, and the thesis' relaxed
 // iteration (3.7) does not converge for so light a body (ω < 2/(1 + m_a/m) ≈ 0.3 would be needed).
+#include "tests/app/cli_test_util.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -19,7 +21,8 @@
 
 namespace {
 
-const std::string kExe = SIDELAUNCH_BINARY_DIR "/sidelaunch";
+const std::string& kExe = sl::test::kBinary;
+using sl::test::slurp;
 
 std::string run(const std::string& cmd, int& code) {
   std::string out;
@@ -27,7 +30,7 @@ std::string run(const std::string& cmd, int& code) {
   char buf[4096];
   while (p && std::fgets(buf, sizeof buf, p)) out += buf;
   const int st = p ? pclose(p) : -1;
-  code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  code = p ? sl::test::exit_code(st) : -1;
   return out;
 }
 
@@ -164,16 +167,6 @@ TEST(CoupledRun, RelaxedIterationFailsForALightBody) {
 
 }  // namespace
 
-namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 // Case 2a coupled (2D 160 x 60) through the three phases to t = 0.5 s: sliding and tilting dry,
 // water entry while tilting, contact lost, free motion; the water volume kept to round-off, a few

@@ -3,7 +3,10 @@
 // and fields bitwise equal to the uninterrupted run; a run killed (SIGKILL) at 20 random moments
 // leaves files that h5py and ParaView open, and every restart from the last checkpoint equals the
 // uninterrupted run.
+#include "tests/app/cli_test_util.hpp"
+
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,26 +26,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kBinary = SIDELAUNCH_BINARY_DIR "/sidelaunch";
+using sl::test::kBinary;
+using sl::test::slurp;
 const std::string kScripts = SIDELAUNCH_SOURCE_DIR "/tests/app/";
 
-fs::path scratch() {
-  const fs::path q = fs::temp_directory_path() / ("sl_test_restart_" + std::to_string(getpid()));
-  fs::create_directories(q);
-  return q;
-}
+fs::path scratch() { return sl::test::scratch_dir("sl_test_restart"); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int sh(const std::string& cmd) {
-  const int st = std::system(cmd.c_str());
-  return WIFEXITED(st) ? WEXITSTATUS(st) : 128;
-}
+int sh(const std::string& cmd) { return sl::test::exit_code(std::system(cmd.c_str())); }
 
 // `sidelaunch run 2a` with checkpoints, as a child process (stdout/stderr to files in dir).
 pid_t start_run(const fs::path& dir, const std::vector<std::string>& extra) {
@@ -132,7 +122,7 @@ TEST(Restart, KilledAtTwentyRandomMomentsFilesOpenAndRestartsEqualTheUninterrupt
   // first checkpoint (each must restart).
   std::mt19937 rng(20261215);
   std::uniform_real_distribution<double> any_time(0.0, wall), after(first + 0.05 * (wall - first), first + 0.95 * (wall - first));
-  int expect_checkpoints = 0;
+  int expect_checkpoints = 0, torn_first = 0;
   std::vector<std::string> h5s, xmfs;
   std::vector<fs::path> with_checkpoint;
   for (int k = 0; k < 20; ++k) {
@@ -143,7 +133,15 @@ TEST(Restart, KilledAtTwentyRandomMomentsFilesOpenAndRestartsEqualTheUninterrupt
     std::this_thread::sleep_for(std::chrono::duration<double>(late ? after(rng) : any_time(rng)));
     kill(pid, SIGKILL);
     wait_exit(pid);
-    EXPECT_FALSE(fs::exists(dir / "2a.checkpoint.h5.tmp") && !fs::exists(dir / "2a.checkpoint.h5")) << dir;
+    // A kill while the first checkpoint is written leaves its .tmp and no checkpoint (the
+    // rename has not happened): restart must refuse the folder, not read the torn file. Only an
+    // early kill can land there (the late ones come after the first checkpoint).
+    if (fs::exists(dir / "2a.checkpoint.h5.tmp") && !fs::exists(dir / "2a.checkpoint.h5")) {
+      EXPECT_FALSE(late) << dir;
+      EXPECT_EQ(sh(kBinary + " restart '" + dir.string() + "' >'" + (dir / "restart.txt").string() + "' 2>&1"), 2) << dir;
+      EXPECT_NE(slurp(dir / "restart.txt").find("no checkpoint"), std::string::npos) << slurp(dir / "restart.txt");
+      ++torn_first;
+    }
     for (const char* f : {"2a.h5", "2a.checkpoint.h5"})
       if (fs::exists(dir / f)) h5s.push_back((dir / f).string());
     if (fs::exists(dir / "2a.xmf")) xmfs.push_back((dir / "2a.xmf").string());
@@ -170,8 +168,9 @@ TEST(Restart, KilledAtTwentyRandomMomentsFilesOpenAndRestartsEqualTheUninterrupt
         << dir << "\n" << slurp(dir / "restart.txt");
     expect_same(full, dir);
   }
-  std::printf("restart: %zu of 20 kills left a checkpoint; %zu HDF5 files and %zu XDMF files opened\n",
-              with_checkpoint.size(), h5s.size(), xmfs.size());
+  std::printf("restart: %zu of 20 kills left a checkpoint, %d a torn first one (refused); %zu HDF5 files and %zu XDMF "
+              "files opened\n",
+              with_checkpoint.size(), torn_first, h5s.size(), xmfs.size());
   fs::remove_all(scratch());
 }
 
