@@ -3,6 +3,8 @@
 // of buoyancy for the launch model, thesis 2.1; dry shadow areas for the wind, eqs. 2.53–2.62).
 #include "geometry/hull.hpp"
 
+#include <algorithm>
+
 namespace sl::geo {
 
 ConvexPiece transform_piece(const ConvexPiece& body, const std::vector<Vec3>& body_vertices, const Vec3& x_cog,
@@ -18,6 +20,19 @@ ConvexPiece transform_piece(const ConvexPiece& body, const std::vector<Vec3>& bo
   }
   for (const auto& v : body_vertices) w.bounds.expand(x_cog + R * v);
   return w;
+}
+
+std::vector<Vec3> lowest_points(const std::vector<Vec3>& pts, double tol) {
+  double zmin = 1e300;
+  for (const Vec3& v : pts) zmin = std::min(zmin, v.z());
+  std::vector<Vec3> low;
+  for (const Vec3& v : pts) {
+    if (v.z() > zmin + tol) continue;
+    bool dup = false;
+    for (const Vec3& u : low) dup = dup || (u - v).squaredNorm() < tol * tol;
+    if (!dup) low.push_back(v);
+  }
+  return low;
 }
 
 std::vector<Vec3> Hull::body_vertices() const {

@@ -24,6 +24,10 @@ struct HullCut {
   double waterplane_area = 0.0;  // area of the cut plane inside the hull, m²
 };
 
+// The points of pts within tol of their lowest z, each once (points closer than tol count as
+// one): the keel of a hull form, for keel_points().
+std::vector<Vec3> lowest_points(const std::vector<Vec3>& pts, double tol);
+
 class Hull : public Solid {
  public:
   // A copy (the same pieces, pose and all): a hull is built once and copied where it is needed.

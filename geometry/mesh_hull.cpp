@@ -512,13 +512,10 @@ MeshHull::MeshHull(std::string name, TriMesh mesh, const Vec3& g_hull) : name_(s
 }
 
 std::vector<Vec3> MeshHull::keel_points() const {
-  double zmin = 1e300;
-  for (const Vec3& v : mesh_.v) zmin = std::min(zmin, v.z());
-  const double tol = 1e-9 * std::max(1.0, (mesh_.bounds().hi - mesh_.bounds().lo).maxCoeff());
-  std::vector<Vec3> keel;
-  for (const Vec3& v : mesh_.v)
-    if (v.z() <= zmin + tol) keel.push_back(v - g_);
-  return keel;
+  std::vector<Vec3> body;
+  body.reserve(mesh_.v.size());
+  for (const Vec3& v : mesh_.v) body.push_back(v - g_);
+  return lowest_points(body, 1e-9 * std::max(1.0, (mesh_.bounds().hi - mesh_.bounds().lo).maxCoeff()));
 }
 
 Vec3 MeshHull::chine(double side) const {

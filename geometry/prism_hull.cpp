@@ -19,12 +19,9 @@ PrismHull::PrismHull(int sides, double R, double half_len) {
 }
 
 std::vector<Vec3> PrismHull::keel_points() const {
-  double zmin = 0.0;
+  double zmin = 1e300;
   for (const Vec3& v : corners_) zmin = std::min(zmin, v.z());
-  std::vector<Vec3> keel;
-  for (const Vec3& v : corners_)
-    if (v.z() <= zmin + 1e-12 * (1.0 + std::abs(zmin))) keel.push_back(v);
-  return keel;
+  return lowest_points(corners_, 1e-12 * (1.0 + std::abs(zmin)));
 }
 
 }  // namespace sl::geo

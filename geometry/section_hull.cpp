@@ -99,19 +99,9 @@ SectionHull::SectionHull(std::string name, Sections s, const Vec3& g_hull)
 
 std::vector<Vec3> SectionHull::keel_points() const {
   const std::vector<Vec3> all = body_vertices();
-  double zmin = 1e300, scale = 1.0;
-  for (const Vec3& v : all) {
-    zmin = std::min(zmin, v.z());
-    scale = std::max(scale, v.cwiseAbs().maxCoeff());
-  }
-  std::vector<Vec3> keel;
-  for (const Vec3& v : all) {
-    if (v.z() > zmin + 1e-12 * scale) continue;
-    bool dup = false;
-    for (const Vec3& u : keel) dup = dup || (u - v).squaredNorm() < 1e-24 * scale * scale;
-    if (!dup) keel.push_back(v);
-  }
-  return keel;
+  double scale = 1.0;
+  for (const Vec3& v : all) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  return lowest_points(all, 1e-12 * scale);
 }
 
 Vec3 SectionHull::chine(double side) const {
