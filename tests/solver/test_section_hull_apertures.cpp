@@ -5,7 +5,9 @@
 // they move.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
+#include <functional>
 #include <filesystem>
 #include <unistd.h>
 #include <cmath>
@@ -74,6 +76,26 @@ std::pair<double, int> closure(const Grid& g, const Apertures& ap, const std::ve
         worst = std::max(worst, (lhs - rhs).norm() / std::max({hy * hz, hx * hz, hx * hy}));
       }
   return {worst, cut};
+}
+
+// Continuity of a moving hull's apertures: D(s) = Σ |F_b(s) − F_b(0)| V over the cells, the
+// hull moved by s along a path (pieces_at), for s = 2e-3, 1e-3 and 1e-9 m in that order. D is
+// linear in s down to round-off when F_b follows the geometry exactly.
+std::array<double, 3> swept_changes(const Grid& g, const Comm& comm, ApertureBuilder& builder,
+                                    const std::function<void(double, std::vector<ConvexPiece>&)>& pieces_at) {
+  auto fb_at = [&](double s) {
+    std::vector<ConvexPiece> mv;
+    pieces_at(s, mv);
+    return builder.update(mv).Fb;
+  };
+  const Field f0 = fb_at(0.0);
+  std::array<double, 3> d{};
+  const double s[3] = {2e-3, 1e-3, 1e-9};
+  for (std::size_t n = 0; n < 3; ++n) {
+    const Field f1 = fb_at(s[n]);
+    d[n] = comm.sum_cells([&](int i, int j, int k) { return std::abs(f1(i, j, k) - f0(i, j, k)) * g.cell_volume(i, j, k); });
+  }
+  return d;
 }
 
 }  // namespace
@@ -147,17 +169,9 @@ TEST(SectionHullApertures, ShipVolumeClosureAndContinuity) {
   canal.pieces(stat);
   ApertureBuilder builder(g, comm, stat);
   const Vec3 x0(0.0, 0.72, 0.0), dir = Vec3(0.2, 1.0, -0.6).normalized();
-  auto fb_at = [&](double s) {
-    std::vector<ConvexPiece> mv;
+  const auto [d1, d2, d3] = swept_changes(g, comm, builder, [&](double s, std::vector<ConvexPiece>& mv) {
     ship.pieces_at(x0 + s * dir, Quat(Eigen::AngleAxisd(0.1 + 0.5 * s, Vec3::UnitX())), mv);
-    return builder.update(mv).Fb;
-  };
-  const Field f0 = fb_at(0.0);
-  auto change = [&](double s) {
-    const Field f1 = fb_at(s);
-    return comm.sum_cells([&](int i, int j, int k) { return std::abs(f1(i, j, k) - f0(i, j, k)) * g.cell_volume(i, j, k); });
-  };
-  const double d1 = change(2e-3), d2 = change(1e-3), d3 = change(1e-9);
+  });
   std::printf("ship continuity: D(2e-3)/2e-3 = %.6f, D(1e-3)/1e-3 = %.6f, D(1e-9)/1e-9 = %.6f m^2\n", d1 / 2e-3, d2 / 1e-3,
               d3 / 1e-9);
   EXPECT_NEAR(d1 / d2, 2.0, 0.04);
@@ -250,17 +264,9 @@ TEST(MeshHullApertures, TorusVolumeClosureAndContinuity) {
   EXPECT_LT(worst, 1e-12);
   ApertureBuilder builder(g, comm, {});
   const Vec3 dir = Vec3(0.2, 1.0, -0.6).normalized();
-  auto fb_at = [&](double s) {
-    std::vector<ConvexPiece> mv;
+  const auto [d1, d2, d3] = swept_changes(g, comm, builder, [&](double s, std::vector<ConvexPiece>& mv) {
     torus.pieces_at(x0 + s * dir, Quat(Eigen::AngleAxisd(0.5 * s, Vec3::UnitX())) * q, mv);
-    return builder.update(mv).Fb;
-  };
-  const Field f0 = fb_at(0.0);
-  auto change = [&](double s) {
-    const Field f1 = fb_at(s);
-    return comm.sum_cells([&](int i, int j, int k) { return std::abs(f1(i, j, k) - f0(i, j, k)) * g.cell_volume(i, j, k); });
-  };
-  const double d1 = change(2e-3), d2 = change(1e-3), d3 = change(1e-9);
+  });
   std::printf("torus continuity: D(2e-3)/2e-3 = %.6f, D(1e-3)/1e-3 = %.6f, D(1e-9)/1e-9 = %.6f m^2 (surface %.4f m^2)\n", d1 / 2e-3,
               d2 / 1e-3, d3 / 1e-9, 4.0 * std::pow(std::acos(-1.0), 2) * 0.3 * 0.1);
   EXPECT_NEAR(d1 / d2, 2.0, 0.04);
