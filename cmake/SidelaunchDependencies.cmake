@@ -32,9 +32,36 @@ if(SIDELAUNCH_HYPRE_BENCH)
 endif()
 
 # HDF5 as an imported target (Debian's FindHDF5 gives variables).
+# Debian's serial libhdf5.so needs libcurl and a TLS stack (its read-only S3 driver, which
+# sidelaunch never uses): 52 shared libraries in the process instead of 22, and about 6 MB more
+# resident memory in every run (measured: peak RSS of 2a coupled 40x100x40 55.2 -> 48.9 MB), a
+# fixed cost that weighs on the memory budget per cell of the small grids. The static archive
+# brings only the object files sidelaunch calls; the wrapper's other libraries (sz, z, dl, m and
+# the unused curl, crypto) are then linked as needed only.
+option(SIDELAUNCH_STATIC_HDF5 "Link HDF5's static archive when it is installed" ON)
+set(SIDELAUNCH_HDF5_LIBRARIES ${HDF5_C_LIBRARIES})
+set(SIDELAUNCH_HDF5_STATIC OFF)
+if(SIDELAUNCH_STATIC_HDF5)
+  set(_libs)
+  foreach(_lib IN LISTS HDF5_C_LIBRARIES)
+    if(_lib MATCHES "/libhdf5(_serial)?\\.so$")
+      string(REGEX REPLACE "\\.so$" ".a" _archive "${_lib}")
+      if(EXISTS "${_archive}")
+        set(_lib "${_archive}")
+        set(SIDELAUNCH_HDF5_STATIC ON)
+      endif()
+    endif()
+    list(APPEND _libs "${_lib}")
+  endforeach()
+  set(SIDELAUNCH_HDF5_LIBRARIES ${_libs})
+endif()
+message(STATUS "HDF5: ${HDF5_VERSION}, static archive: ${SIDELAUNCH_HDF5_STATIC}")
 if(NOT TARGET sidelaunch_hdf5)
   add_library(sidelaunch_hdf5 INTERFACE)
   target_include_directories(sidelaunch_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
-  target_link_libraries(sidelaunch_hdf5 INTERFACE ${HDF5_C_LIBRARIES} ${HDF5_LIBRARIES})
+  if(SIDELAUNCH_HDF5_STATIC)
+    target_link_options(sidelaunch_hdf5 INTERFACE "LINKER:--as-needed")
+  endif()
+  target_link_libraries(sidelaunch_hdf5 INTERFACE ${SIDELAUNCH_HDF5_LIBRARIES})
   target_compile_definitions(sidelaunch_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 endif()

@@ -31,12 +31,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -169,18 +171,41 @@ void write_strings(hid_t loc, const std::string& name, const std::vector<std::st
 }
 
 // A 3D (nz, ny, nx) dataset, chunked and compressed.
-void write_3d(hid_t loc, const std::string& name, const Grid& g, hid_t file_type, hid_t mem_type, const void* data,
-              const std::string& unit, const std::string& description) {
+// The chunk of a (nz, ny, nx) field: at most 64 Ki cells (0.5 MiB of doubles), whole x-rows up to
+// 128 cells and whole planes where they are small, and at least 4 planes deep where the grid has
+// them. The chunk's depth is also the slab write_3d fills and writes at a time.
+std::array<hsize_t, 3> field_chunk(const Grid& g) {
+  const hsize_t nx = static_cast<hsize_t>(g.nx()), ny = static_cast<hsize_t>(g.ny()), nz = static_cast<hsize_t>(g.nz());
+  const hsize_t cx = std::min<hsize_t>(nx, 128);
+  const hsize_t cy = std::min<hsize_t>(ny, std::max<hsize_t>(32, 8192 / cx));
+  const hsize_t cz = std::min<hsize_t>(nz, std::max<hsize_t>(4, 65536 / (cx * cy)));
+  return {cz, cy, cx};
+}
+
+// A (nz, ny, nx) dataset written one slab of chunk-deep planes at a time: fill(k0, k1, buf) puts
+// planes k0 <= k < k1 into buf (x fastest, elem bytes per value). The staging buffer is a slab,
+// not the field: at a snapshot write it costs a few planes instead of 8 bytes per cell (the whole
+// field staged put the run's peak memory there), and every chunk is complete in one H5Dwrite, so
+// HDF5 never reads one back.
+void write_3d(hid_t loc, const std::string& name, const Grid& g, hid_t file_type, hid_t mem_type, std::size_t elem,
+              const std::function<void(int, int, void*)>& fill, const std::string& unit, const std::string& description) {
   const hsize_t dims[3] = {static_cast<hsize_t>(g.nz()), static_cast<hsize_t>(g.ny()), static_cast<hsize_t>(g.nx())};
-  // Chunks of at most 32 x 32 x 64 cells (0.5 MiB of doubles).
-  const hsize_t chunk[3] = {std::min<hsize_t>(dims[0], 32), std::min<hsize_t>(dims[1], 32), std::min<hsize_t>(dims[2], 64)};
+  const std::array<hsize_t, 3> chunk = field_chunk(g);
   H space(H5Screate_simple(3, dims, nullptr), H5Sclose, "dataspace");
   H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list");
-  check(H5Pset_chunk(dcpl, 3, chunk), "set chunk");
+  check(H5Pset_chunk(dcpl, 3, chunk.data()), "set chunk");
   check(H5Pset_shuffle(dcpl), "set shuffle");
   check(H5Pset_deflate(dcpl, 4), "set deflate");
   H ds(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose, "dataset create");
-  check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "dataset write");
+  std::vector<unsigned char> buf(static_cast<std::size_t>(chunk[0] * dims[1] * dims[2]) * elem);
+  for (hsize_t k0 = 0; k0 < dims[0]; k0 += chunk[0]) {
+    const hsize_t nk = std::min(chunk[0], dims[0] - k0);
+    fill(static_cast<int>(k0), static_cast<int>(k0 + nk), buf.data());
+    const hsize_t start[3] = {k0, 0, 0}, count[3] = {nk, dims[1], dims[2]};
+    check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr), "slab select");
+    H mem(H5Screate_simple(3, count, nullptr), H5Sclose, "dataspace");
+    check(H5Dwrite(ds, mem_type, mem, space, H5P_DEFAULT, buf.data()), "dataset write");
+  }
   describe(ds, unit, description);
 }
 
@@ -325,22 +350,26 @@ std::string step_name(long step) {
   return b;
 }
 
-std::vector<double> cell_centred(const Field& f) {
+void cell_centred_planes(const Field& f, int k0, int k1, double* out) {
   const Grid& g = f.grid();
-  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  std::vector<double> out(g.cells());
+  const int nx = g.nx(), ny = g.ny();
   // (di, dj, dk): the offset of the cell's lower face in the face family (u(i) is the x-face i+1).
   const int di = f.where() == Where::FaceX ? 1 : 0, dj = f.where() == Where::FaceY ? 1 : 0,
             dk = f.where() == Where::FaceZ ? 1 : 0;
   const bool face = f.where() != Where::Cell;
 #pragma omp parallel for
-  for (int k = 0; k < nz; ++k)
+  for (int k = k0; k < k1; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t o = static_cast<std::size_t>(i) +
-                              static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k));
+                              static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k - k0));
         out[o] = face ? 0.5 * (f(i - di, j - dj, k - dk) + f(i, j, k)) : f(i, j, k);
       }
+}
+
+std::vector<double> cell_centred(const Field& f) {
+  std::vector<double> out(f.grid().cells());
+  cell_centred_planes(f, 0, f.grid().nz(), out.data());
   return out;
 }
 
@@ -623,22 +652,26 @@ void RunOutput::write_snapshot(const Snapshot& s) {
     for (const auto& [fname, f] : s.fields) {
       if (&f->grid() != g_ && f->grid().cells() != g.cells())
         throw std::invalid_argument("RunOutput: field " + fname + " is on another grid");
-      const std::vector<double> c = cell_centred(*f);
       const auto [unit, description] = doc(fname);
-      write_3d(grp, fname, g, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, c.data(), unit, description);
+      write_3d(
+          grp, fname, g, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sizeof(double),
+          [&](int k0, int k1, void* buf) { cell_centred_planes(*f, k0, k1, static_cast<double*>(buf)); }, unit,
+          description);
       info.names.push_back(fname);
     }
     for (const auto& [lname, l] : s.labels) {
-      std::vector<std::uint8_t> c(g.cells());
-      const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+      const int nx = g.nx(), ny = g.ny();
+      auto planes = [&](int k0, int k1, void* buf) {
+        auto* c = static_cast<std::uint8_t*>(buf);
 #pragma omp parallel for
-      for (int k = 0; k < nz; ++k)
-        for (int j = 0; j < ny; ++j)
-          for (int i = 0; i < nx; ++i)
-            c[static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k))] =
-                (*l)(i, j, k);
+        for (int k = k0; k < k1; ++k)
+          for (int j = 0; j < ny; ++j)
+            for (int i = 0; i < nx; ++i)
+              c[static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k - k0))] =
+                  (*l)(i, j, k);
+      };
       const auto [unit, description] = doc(lname);
-      write_3d(grp, lname, g, H5T_STD_U8LE, H5T_NATIVE_UINT8, c.data(), unit, description);
+      write_3d(grp, lname, g, H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, planes, unit, description);
       info.u8_names.push_back(lname);
     }
     flush_file();
