@@ -127,6 +127,7 @@ CoupledModel::CoupledModel(const config::Case& c, const RunOptions& opt, io::Run
       events_csv_(opt.out_dir + "/" + (opt.stem.empty() ? c.name() : opt.stem) + ".events.csv") {
   motion::LaunchParams lp = make_launch_params(c);
   lp.position_update = motion::PositionUpdate::new_velocity;  // the hull sweeps with V^{n+1} (launch.hpp)
+  lp.planar = g_.is_2d();  // a slab of the section: plane motion (launch.hpp)
   const RigidState start = start_state(lp);
   // Before the first step the hull's water wrench is that of still water (Archimedes, no
   // damping): the first predictor of a hull released in the water starts from it.

@@ -92,6 +92,11 @@ Acceleration Launch::accelerate(LaunchPhase ph, const RigidState& s, const Wrenc
     }
     case LaunchPhase::free:
       a = free_acceleration(p_.body, s, external, Vec3(0.0, 0.0, -p_.gravity));
+      if (p_.planar) {  // the yz plane motion of a 2D run: surge, pitch and yaw stay at rest
+        a.v_dot.x() = 0.0;
+        a.omega_dot.y() = 0.0;
+        a.omega_dot.z() = 0.0;
+      }
       break;
   }
   if (N) *N = n;

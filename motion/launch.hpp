@@ -61,6 +61,12 @@ struct LaunchParams {
   double heel_limit = 1.5707963267948966;     // rad, |φ_G| beyond this = a risk event (not terminal)
   bool stop_on_contact = true;    // quay re-contact / keel on bottom end the run
   bool project_constraint = true; // phase 2: project onto (2.38) after every step
+  // Plane motion (a 2D run: the flow is a slab of the hull's section): the free phase keeps the
+  // body in the yz plane, with x, v_x, ω_y and ω_z at their initial values (zero), as the slide
+  // and the tilt do. The slab's loads along x and about y and z are round-off, but nothing
+  // restores those degrees of freedom: in the 2D draft test they grew from 1e-16 to a surge of
+  // 0.3 m and a pitch of 0.16 rad between t = 12 and 14 s until the hull hit the tank's bottom.
+  bool planar = false;
   // Start in phase 3 from `free_start` instead of on the slipway (e.g. the thesis' draft test 4.1).
   bool start_free = false;
   RigidState free_start;

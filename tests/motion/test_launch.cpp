@@ -198,6 +198,47 @@ TEST(Launch, CoupledPositionUpdateUsesNewVelocity) {
   }
 }
 
+// LaunchParams::planar (a 2D run): a free body under a wrench with every component non-zero
+// keeps x, v_x, ω_y, ω_z and the pose's pitch and yaw exactly at zero, while y, z and the roll
+// respond as without the constraint (the same values to 1e-12 as the unconstrained run's when
+// that run's wrench has no out-of-plane part). Without it the out-of-plane loads move the body.
+TEST(Launch, PlanarFreeMotionStaysInThePlane) {
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  auto run = [&](bool planar, bool out_of_plane) {
+    LaunchParams p;
+    p.body = BodyProperties::from_gyration(47.8, 0.170, 0.44, 0.44);
+    p.start_free = true;
+    p.free_start.x = Vec3(0.0, 1.0, 10.0);
+    p.z_water = -100.0;
+    p.planar = planar;
+    p.position_update = PositionUpdate::new_velocity;
+    const WrenchFn fluid = [&](const RigidState&) {
+      Wrench w;
+      w.force = Vec3(out_of_plane ? 3.0 : 0.0, 2.0, 400.0);
+      w.torque = Vec3(5.0, out_of_plane ? -4.0 : 0.0, out_of_plane ? 1.5 : 0.0);
+      return w;
+    };
+    Launch L(p, hull, fluid);
+    for (int n = 0; n < 50; ++n) L.step_coupled(0.01, fluid);
+    return L.state();
+  };
+  const RigidState pl = run(true, true), ref = run(false, false), free = run(false, true);
+  std::printf("[planar] x %.3e v_x %.3e w_y %.3e w_z %.3e q_y %.3e q_z %.3e; unconstrained x %.3e w_y %.3e\n",
+              pl.x.x(), pl.v.x(), pl.omega.y(), pl.omega.z(), pl.q.y(), pl.q.z(), free.x.x(), free.omega.y());
+  EXPECT_EQ(pl.x.x(), 0.0);
+  EXPECT_EQ(pl.v.x(), 0.0);
+  EXPECT_EQ(pl.omega.y(), 0.0);
+  EXPECT_EQ(pl.omega.z(), 0.0);
+  EXPECT_EQ(pl.q.y(), 0.0);
+  EXPECT_EQ(pl.q.z(), 0.0);
+  EXPECT_NEAR(pl.x.y(), ref.x.y(), 1e-12);
+  EXPECT_NEAR(pl.x.z(), ref.x.z(), 1e-12);
+  EXPECT_NEAR(pl.omega.x(), ref.omega.x(), 1e-12);
+  EXPECT_GT(std::abs(pl.x.y() - 1.0), 1e-3);   // the in-plane motion is there
+  EXPECT_GT(std::abs(free.x.x()), 1e-3);        // and the out-of-plane loads act without the constraint
+  EXPECT_GT(std::abs(free.omega.y()), 1e-3);
+}
+
 // The coupled step (velocity iteration + Cash–Karp positions) through all three phases of case 2a
 // with the hydrostatic provider converges to the explicit Cash–Karp solution at first order
 // (implicit Euler in the velocity, transitions at step resolution): the error in (y_G, z_G, φ_G)

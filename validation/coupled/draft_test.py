@@ -21,8 +21,11 @@ Gate (exit 0, else 1): every run reaches t_end; |mean z_G - z_eq| <= 1 mm on the
 the heave (the walls reflect its waves): at 6 s z_G still swings by centimetres, so the last-2 s mean
 depends on where the window cuts it; the table also gives the swing and the mean over t >= 1 s.
 
-Usage: validation/coupled/draft_test.py [--3d] [--t-end-3d S] [--jobs N] [--build DIR] [--out DIR]
+Usage: validation/coupled/draft_test.py [--3d] [--t-end S] [--t-end-3d S] [--jobs N] [--build DIR] [--out DIR]
   --3d         also run config/presets/draft-3d.toml (base grid; several minutes)
+  --t-end      run.t_end of every run (default: the presets' 6 s); the heave decays slowly
+               (swing 55 mm at 6 s, 28 mm at 16 s in 2D), so the last-2 s mean swings by mm
+               with where the window ends, and the mean over t >= 1 s is the steadier measure
   --t-end-3d   shorter 3D run (the mean is then over its last 2 s, and it may not be at rest)
   --jobs       runs at a time (default 1)
   --out        keep the output there (default: a temporary directory, removed)
@@ -141,7 +144,8 @@ def table(rows):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--3d", dest="three_d", action="store_true", help="also run the 3D preset")
-    ap.add_argument("--t-end-3d", type=float, help="run.t_end of the 3D run (default: the preset's)")
+    ap.add_argument("--t-end", type=float, help="run.t_end of every run (default: the presets')")
+    ap.add_argument("--t-end-3d", type=float, help="run.t_end of the 3D run (default: --t-end or the preset's)")
     ap.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1: the machine is shared)")
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
     ap.add_argument("--out", help="keep the output here (default: a temporary directory)")
@@ -159,10 +163,11 @@ def main():
     p2, p3 = os.path.join(PRESETS, "draft-2d.toml"), os.path.join(PRESETS, "draft-3d.toml")
     with open(p2, "rb") as f:
         g = tomllib.load(f)["grid"]
-    runs = [("2d base", p2, [], 1.0),
-            ("2d fine", p2, [f"grid.ny={2 * g['ny']}", f"grid.nz={2 * g['nz']}"], 0.5)]
+    t_all = [f"run.t_end={args.t_end:g}"] if args.t_end else []
+    runs = [("2d base", p2, t_all, 1.0),
+            ("2d fine", p2, t_all + [f"grid.ny={2 * g['ny']}", f"grid.nz={2 * g['nz']}"], 0.5)]
     if args.three_d:
-        runs.append(("3d base", p3, [f"run.t_end={args.t_end_3d}"] if args.t_end_3d else [], 1.0))
+        runs.append(("3d base", p3, [f"run.t_end={args.t_end_3d:g}"] if args.t_end_3d else t_all, 1.0))
     def one(r):   # one core each (OMP_NUM_THREADS=1); --jobs of them at a time
         name, preset, sets, gate = r
         x = run_one(exe, name.replace(" ", "_"), preset, sets, gate, work)
@@ -188,7 +193,7 @@ def main():
                 f"z = z_G in the internal frame (z up from the quay top); the thesis frame: z − (h_w − h_lc), "
                 f"up from the initial water level; z̄_G: time-weighted mean over the last {TAIL:g} s\n"
                 f"- z̄_G − z_eq, t ≥ {SKIP:g} s: the mean from the first rise on, less sensitive to where the window cuts "
-                f"the heave, which has not died out by 6 s (swing column)\n"
+                f"the heave, which decays slowly in the closed tank (swing column)\n"
                 f"- gate: t_end reached, |z̄_G − z_eq| <= gate, max |volume_error_rel| <= {VOL_MAX:g}\n"
                 f"- result: {'PASS' if ok else 'FAIL'}\n\n{md}\n")
     print(f"\n{'PASS' if ok else 'FAIL'}: wrote {os.path.join(HERE, 'draft_test.md')}")
