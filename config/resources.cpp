@@ -6,7 +6,8 @@
 //        + bytes_per_step * steps                                              (hydrostatic only)
 // times 1.25 (the margin). Stored cells count the ghost layer: (nx + 2)(ny + 2)(nz + 2) in 3D,
 // 3 (ny + 2)(nz + 2) in 2D (solver/grid.hpp keeps three x-layers for nx = 1), which is why a 2D
-// cell costs about three times a 3D one. The fit is within 2.5 % of every measured point.
+// cell costs about three times a 3D one. The fit is within 3 % of every measured point but the
+// smallest 2D flow grid's (10 % below it).
 #include "config/resources.hpp"
 
 #include "config/case.hpp"
@@ -32,15 +33,15 @@ struct Fit {
   double bytes_per_cell;   // slope, per stored cell
 };
 // Least-squares fits of 4 grid sizes each (config/README.md "Memory").
-constexpr Fit kHydrostatic2D{18.2, 70.1};
-constexpr Fit kHydrostatic3D{18.7, 73.9};
-constexpr Fit kFluid2D{19.6, 211.5};
-constexpr Fit kFluid3D{21.9, 203.4};
+constexpr Fit kHydrostatic2D{16.0, 33.4};
+constexpr Fit kHydrostatic3D{16.3, 33.5};
+constexpr Fit kFluid2D{15.6, 189.7};
+constexpr Fit kFluid3D{17.9, 175.0};
 // The sparse Cholesky factor (CHOLMOD, nested dissection) beyond the mgpcg fields: its fill
 // grows like N log N in 2D and N^(4/3) in 3D (N = cells); the coefficients cover the measured
-// extras (2D 5.9-9.2 B N log2 N at 0.15-2.5 M cells, 3D 11.3-12.8 B N^(4/3) at 0.15-0.36 M).
-constexpr double kCholmod2D = 10.0;  // bytes per N log2 N
-constexpr double kCholmod3D = 13.0;  // bytes per N^(4/3)
+// extras (2D 6.5-10.4 B N log2 N at 0.15-2.5 M cells, 3D 11.8-13.2 B N^(4/3) at 0.15-0.36 M).
+constexpr double kCholmod2D = 10.5;  // bytes per N log2 N
+constexpr double kCholmod3D = 13.5;  // bytes per N^(4/3)
 // The hydrostatic launch keeps every step's LaunchSample (about 330 B) in a std::vector, which
 // doubles its capacity as it grows: measured 600 B per step at 150k and 300k steps; 1000 B covers
 // the peak just after a doubling. Its step is at most min(numerics.dt_max, 2e-3 s): app/

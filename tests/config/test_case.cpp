@@ -413,14 +413,14 @@ TEST(CaseErrors, MemoryEstimateAndMachineLimit) {
     double mib;  // "Maximum resident set size" of `sidelaunch run 2a --set ... --set run.t_end=0.001`
   };
   const std::vector<Measured> measured = {
-      {{"grid.ny=160", "grid.nz=60"}, 20.1},                                         // hydrostatic 2D
-      {{"grid.ny=2560", "grid.nz=960"}, 512.3},                                      // hydrostatic 2D
-      {{"grid.nx=64", "grid.ny=320", "grid.nz=120"}, 201.4},                         // hydrostatic 3D
-      {{"run.model=fluid", "grid.ny=1280", "grid.nz=480"}, 393.9},                   // fluid 2D
-      {{"run.model=fluid", "grid.nx=64", "grid.ny=160", "grid.nz=60"}, 150.5},      // fluid 3D
-      {{"run.model=fluid", "grid.nx=64", "grid.ny=320", "grid.nz=120"}, 523.8},     // fluid 3D
-      {{"run.model=fluid", "grid.ny=2560", "grid.nz=960", "numerics.pressure_solver=cholmod"}, 1970.1},
-      {{"run.model=fluid", "grid.nx=32", "grid.ny=160", "grid.nz=60", "numerics.pressure_solver=cholmod"}, 341.9},
+      {{"grid.ny=160", "grid.nz=60"}, 16.5},                                         // hydrostatic 2D
+      {{"grid.ny=2560", "grid.nz=960"}, 251.3},                                      // hydrostatic 2D
+      {{"grid.nx=64", "grid.ny=320", "grid.nz=120"}, 98.9},                         // hydrostatic 3D
+      {{"run.model=fluid", "grid.ny=1280", "grid.nz=480"}, 352.0},                   // fluid 2D
+      {{"run.model=fluid", "grid.nx=64", "grid.ny=160", "grid.nz=60"}, 128.2},      // fluid 3D
+      {{"run.model=fluid", "grid.nx=64", "grid.ny=320", "grid.nz=120"}, 449.5},     // fluid 3D
+      {{"run.model=fluid", "grid.ny=2560", "grid.nz=960", "numerics.pressure_solver=cholmod"}, 1872.1},
+      {{"run.model=fluid", "grid.nx=32", "grid.ny=160", "grid.nz=60", "numerics.pressure_solver=cholmod"}, 333.9},
   };
   for (const auto& m : measured) {
     auto set = m.set;
@@ -437,12 +437,12 @@ TEST(CaseErrors, MemoryEstimateAndMachineLimit) {
   EXPECT_EQ(sl::config::format_bytes(std::uint64_t{51650000000}), "48.1 GiB");
   EXPECT_EQ(sl::config::format_bytes(std::uint64_t{300} << 20), "300 MiB");
 
-  // 1024^3 cells of the flow: about 256 GiB (1026^3 stored cells of 203 B, plus 25 %).
+  // 1024^3 cells of the flow: about 220 GiB (1026^3 stored cells of 175 B, plus 25 %).
   if (mm.physical > (std::uint64_t{256} << 30)) GTEST_SKIP() << "this machine has " << sl::config::format_bytes(mm.physical);
   auto r = parse_case("[run]\nmodel = \"fluid\"\n[grid]\nny = 1024\nnz = 1024\n", "big.toml", "big", {"grid.nx=1024"});
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.errors(), 1) << all(r);
-  EXPECT_TRUE(has_error(r, "grid.nx", -1, "the run needs about 255.8 GiB (run.model = \"fluid\", 3D grid of 1.07374e+09 "
+  EXPECT_TRUE(has_error(r, "grid.nx", -1, "the run needs about 220.1 GiB (run.model = \"fluid\", 3D grid of 1.07374e+09 "
                                           "cells); this machine has " + sl::config::format_bytes(mm.physical)))
       << all(r);
   EXPECT_EQ(r.diagnostics[0].file, "--set grid.nx=1024");  // the first grid size given
