@@ -11,6 +11,8 @@
 #include "io/checkpoint.hpp"
 #include "io/h5_output.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -25,6 +27,19 @@
 namespace sl {
 
 namespace {
+// The default thread count (neither --threads nor OMP_NUM_THREADS given): one thread per
+// kCellsPerThread cells, at least one, at most the cores. With passive waiting (app/main.cpp) a
+// second thread is woken at every parallel region, which costs more than it gains on small grids.
+// Measured, case 2a coupled, benchmarks/coupled_cost.sh (2-vCPU AMD EPYC VM, idle): two threads
+// took 1.60 times one thread's wall time at 9600 cells (2D 160 x 60, 12.8 s against 8.0 s to 3 s),
+// 1.22 times at 72k cells, 1.03 at 160k and 0.98 at 300k.
+constexpr double kCellsPerThread = 150000.0;
+
+int default_threads(double cells, int cores) {
+  const double n = std::floor(cells / kCellsPerThread);
+  return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(std::max(1, cores))));
+}
+
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -37,7 +52,19 @@ std::string utc_now() {
 
 int run_case(const config::Case& c, const RunOptions& opt) {
 #ifdef _OPENMP
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  if (opt.threads > 0) {
+    omp_set_num_threads(opt.threads);
+  } else if (std::getenv("OMP_NUM_THREADS") == nullptr) {
+    const int cores = omp_get_max_threads();
+    const double cells = static_cast<double>(c.i("grid.nx")) * static_cast<double>(c.i("grid.ny")) *
+                         static_cast<double>(c.i("grid.nz"));
+    const int n = default_threads(cells, cores);
+    omp_set_num_threads(n);
+    if (n < cores)
+      std::cerr << "sidelaunch: " << n << (n == 1 ? " thread" : " threads") << " of " << cores << " cores for "
+                << static_cast<long long>(cells) << " cells (one per " << static_cast<long long>(kCellsPerThread)
+                << " cells: more are slower on smaller grids); --threads N or OMP_NUM_THREADS sets it\n";
+  }
   const int threads = omp_get_max_threads();
 #else
   const int threads = 1;

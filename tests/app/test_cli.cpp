@@ -6,10 +6,12 @@
 
 #include <gtest/gtest.h>
 
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -97,6 +99,40 @@ TEST(CliBadInput, ExitTwoNamesKeyFileLineAndWritesNothing) {
   EXPECT_TRUE(contains(r.err, "many.toml:3:1: error: vessel.b_v")) << r.err;
   EXPECT_TRUE(contains(r.err, "many.toml:5:1: error: grid.ny")) << r.err;
   EXPECT_TRUE(contains(r.err, "3 errors")) << r.err;
+  fs::remove_all(scratch_root());
+}
+
+// Without --threads or OMP_NUM_THREADS a run takes one thread per 150000 cells, at least one and
+// at most the cores (app/run_case.cpp: two threads were 1.6 times slower than one on the 2D preset
+// grid): the 2D preset grid (9600 cells) runs on one thread and says so when there are more
+// cores; a 3D grid of 614400 cells (the hydrostatic model, one step) on min(4, cores) threads;
+// OMP_NUM_THREADS and --threads still choose.
+TEST(Cli, DefaultThreadCountFollowsTheGridSize) {
+  cpu_set_t set;
+  ASSERT_EQ(sched_getaffinity(0, sizeof set, &set), 0);
+  const int cores = CPU_COUNT(&set);
+  const fs::path out = scratch_root() / "out_default_threads";
+  auto threads_of = [&](const std::string& env, const std::string& args, std::string& err) {
+    const fs::path e = scratch_root() / "stderr_threads.txt";
+    const std::string cmd = "cd '" + scratch_root().string() + "' && env -u OMP_NUM_THREADS " + env + " '" + kBinary +
+                            "' run 2a --set run.t_end=0.001 " + args + " --out '" + out.string() + "' >/dev/null 2>'" +
+                            e.string() + "' </dev/null";
+    EXPECT_EQ(sl::test::exit_code(std::system(cmd.c_str())), 0) << cmd;
+    err = slurp(e);
+    const std::string csv = slurp(out / "2a.summary.csv");
+    const std::size_t at = csv.find("\nthreads,");
+    return at == std::string::npos ? -1 : std::atoi(csv.c_str() + at + 9);
+  };
+  std::string err;
+  EXPECT_EQ(threads_of("", "", err), 1) << err;
+  EXPECT_EQ(contains(err, "1 thread of " + std::to_string(cores) + " cores for 9600 cells"), cores > 1) << err;
+  EXPECT_EQ(threads_of("", "--set grid.nx=64 --set grid.ny=160 --set grid.nz=60", err), std::min(4, cores)) << err;
+  EXPECT_FALSE(contains(err, "cores for")) << err;
+  if (cores > 1) {
+    EXPECT_EQ(threads_of("OMP_NUM_THREADS=2", "", err), 2) << err;
+    EXPECT_EQ(threads_of("", "--threads 2", err), 2) << err;
+    EXPECT_FALSE(contains(err, "cores for")) << err;
+  }
   fs::remove_all(scratch_root());
 }
 
