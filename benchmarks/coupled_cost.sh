@@ -8,29 +8,33 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
-# Measured 2026-12-23 23:10 UTC at 23ad27c (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+# Measured 2026-12-24 02:00 UTC at 7d0851d (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
-#   1x160x60    1    1003   8.18     852           3.29      4.40       18.5        3161   (t_end 3: 8.2 s)
-#   1x160x60    2    1003   11.35    1182
-#   30x80x30    1    143    46.2     642           2.71      4.55       13.1        553    (t_end 0.4)
-#   30x80x30    2    143    54.5     757
-#   40x100x40   1    193    98.9     618           2.65      4.33       14.0        355
-#   40x100x40   2    193    96.2     601
-#   50x120x50   1    191    181.0    603           2.57      4.17       13.6        283
-#   50x120x50   2    191    146.0    487
-#   40x100x40   1    813    117.5    734           3.06      4.39       18.1        361    (t_end 3: 95.5 s)
-#   40x100x40   2    813    116.2    726                                                   (t_end 3: 94.5 s)
-# One thread: cost per cell-step within -1.6 %/+2.5 % of the mean over the three 3D grids (to
-# 0.4 s). Against 312c4b2 (2026-12-15): 2D 13.3 -> 8.2 s to 3 s, 3D 40x100x40 170 -> 95.5 s, from
+#   1x160x60    1    1003   7.95     828           3.29      4.40       18.5        2460   (t_end 3: 8.0 s)
+#   1x160x60    2    1003   12.73    1326                                             (t_end 3: 12.8 s)
+#   30x80x30    1    143    43.9     610           2.71      4.55       13.1        452    (t_end 0.4)
+#   30x80x30    2    143    53.5     743
+#   40x100x40   1    193    94.0     587           2.65      4.33       14.0        315
+#   40x100x40   2    193    96.8     605
+#   50x120x50   1    191    177.4    591           2.57      4.17       13.6        256
+#   50x120x50   2    191    174.1    580
+# The day before (23ad27c, 2026-12-23 23:10 UTC): 3D 40x100x40 to 3 s 95.5 s (1 thread, 813 steps,
+# 734 ns/cell-step, 361 B/cell), 94.5 s with 2 threads.
+# One thread: cost per cell-step within -1.5 %/+2.3 % of the mean over the three 3D grids (to
+# 0.4 s). Against 312c4b2 (2026-12-15): 2D 13.3 -> 8.0 s to 3 s, 3D 40x100x40 170 -> 95.5 s, from
 # fewer MG-PCG iterations per step (the coupling loop's solves and the added-mass columns stop at
 # a tolerance scaled to their change of b: 18.7 -> 14.0 in 3D to 0.4 s) and the simplicial
 # factorisation of the MG coarsest level (2D setup 18 % -> 6 % of a step). Two threads gain
-# 0-20 % and lose on the small grids: passive waiting wakes the threads at every parallel region
-# (benchmarks/wait_policy.sh), and on this VM the second vCPU's speed varies from run to run (the
-# same 40x100x40 case to 0.4 s took 19.0 s and 23.5 s on two threads within 20 minutes).
-# B/cell is the CLI process's peak RSS over the cells. Its slope between 50x120x50 and 80x200x80
-# (83.3 and 267.6 MB) is 193 B per cell over 27 MB fixed (15 MB of which a 160-cell run holds:
-# binary, libraries); 214 B/cell in all at 80x200x80 (1.28 M cells), 283 at 50x120x50.
+# at most 2 % here and lose on the small grids (60 % in 2D): passive waiting wakes the threads at
+# every parallel region (benchmarks/wait_policy.sh), and on this VM the second vCPU's speed varies
+# from run to run. So a run without --threads or OMP_NUM_THREADS takes one thread per 150000 cells
+# (app/run_case.cpp); this script sets OMP_NUM_THREADS.
+# B/cell is the CLI process's peak RSS (KiB x 1024) over the cells. At 7d0851d HDF5 is linked
+# static (Debian's libhdf5.so pulls in libcurl and a TLS stack: 6.3 MB) and the snapshot fields are
+# staged slab by slab: 40x100x40 361 -> 315, 50x120x50 283 -> 256, 30x80x30 553 -> 452 B/cell. The
+# slope between 30x80x30 and 50x120x50 is 193 B per cell over 19 MB fixed (a 12.8k-cell run holds
+# 23 MB: binary and libraries 10 MB, the rest heap), so the budget of 250 B/cell holds from about
+# 330k cells on, not on the thesis' grids.
 set -euo pipefail
 build=${1:-build/release}
 t_end=${2:-0.6}
