@@ -164,14 +164,22 @@ TEST(Launch, HeadwindCausesQuayContactEvent) {
 // exact (< 1e-10 m after 50 steps of 0.01 s); with the thesis' old velocity it lags by
 // g t δt / 2 (asserted to 1 %). The same for a constant angular acceleration about a principal
 // axis: the heel angle from the linear-ω update is exact to the Cash–Karp tolerance (1e-9 rad).
+namespace {
+// The 2a box released at rest 10 m up in air (phase 3, no water below): the free-motion tests.
+LaunchParams released_in_air() {
+  LaunchParams p;
+  p.body = BodyProperties::from_gyration(47.8, 0.170, 0.44, 0.44);
+  p.start_free = true;
+  p.free_start.x = Vec3(0.0, 1.0, 10.0);
+  p.z_water = -100.0;
+  return p;
+}
+}  // namespace
+
 TEST(Launch, CoupledPositionUpdateUsesNewVelocity) {
   const geo::BoxHull hull(geo::BoxHullParams{});
   for (PositionUpdate pu : {PositionUpdate::linear, PositionUpdate::old_velocity}) {
-    LaunchParams p;
-    p.body = BodyProperties::from_gyration(47.8, 0.170, 0.44, 0.44);
-    p.start_free = true;
-    p.free_start.x = Vec3(0.0, 1.0, 10.0);
-    p.z_water = -100.0;
+    LaunchParams p = released_in_air();
     p.position_update = pu;
     p.rk.tol_abs = p.rk.tol_rel = 1e-12;
     const double torque = 5.0, alpha = torque / p.body.inertia_body(0, 0);
@@ -205,11 +213,7 @@ TEST(Launch, CoupledPositionUpdateUsesNewVelocity) {
 TEST(Launch, PlanarFreeMotionStaysInThePlane) {
   const geo::BoxHull hull(geo::BoxHullParams{});
   auto run = [&](bool planar, bool out_of_plane) {
-    LaunchParams p;
-    p.body = BodyProperties::from_gyration(47.8, 0.170, 0.44, 0.44);
-    p.start_free = true;
-    p.free_start.x = Vec3(0.0, 1.0, 10.0);
-    p.z_water = -100.0;
+    LaunchParams p = released_in_air();
     p.planar = planar;
     p.position_update = PositionUpdate::new_velocity;
     const WrenchFn fluid = [&](const RigidState&) {
