@@ -18,6 +18,8 @@
 #   40x100x40   2    193    96.8     605
 #   50x120x50   1    191    177.4    591           2.57      4.17       13.6        256
 #   50x120x50   2    191    174.1    580
+#   40x100x40   1    813    118.5    741           3.06      4.39       18.1        320    (t_end 3: 96.3 s, at 261970c)
+#   40x100x40   2    813    117.2    733                                                   (t_end 3: 95.3 s)
 # The day before (23ad27c, 2026-12-23 23:10 UTC): 3D 40x100x40 to 3 s 95.5 s (1 thread, 813 steps,
 # 734 ns/cell-step, 361 B/cell), 94.5 s with 2 threads.
 # One thread: cost per cell-step within -1.5 %/+2.3 % of the mean over the three 3D grids (to
