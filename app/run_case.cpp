@@ -55,7 +55,9 @@ int run_case(const config::Case& c, const RunOptions& opt) {
   if (opt.threads > 0) {
     omp_set_num_threads(opt.threads);
   } else if (std::getenv("OMP_NUM_THREADS") == nullptr) {
-    const int cores = omp_get_max_threads();
+    // the processors, not omp_get_max_threads(): a study runs its members in this process, and an
+    // earlier member's default must not cap a later, larger one's
+    const int cores = omp_get_num_procs();
     const double cells = static_cast<double>(c.i("grid.nx")) * static_cast<double>(c.i("grid.ny")) *
                          static_cast<double>(c.i("grid.nz"));
     const int n = default_threads(cells, cores);

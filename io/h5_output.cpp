@@ -170,7 +170,6 @@ void write_strings(hid_t loc, const std::string& name, const std::vector<std::st
   describe(ds, unit, description);
 }
 
-// A 3D (nz, ny, nx) dataset, chunked and compressed.
 // The chunk of a (nz, ny, nx) field: at most 64 Ki cells (0.5 MiB of doubles), whole x-rows up to
 // 128 cells and whole planes where they are small, and at least 4 planes deep where the grid has
 // them. The chunk's depth is also the slab write_3d fills and writes at a time.
@@ -350,7 +349,8 @@ std::string step_name(long step) {
   return b;
 }
 
-void cell_centred_planes(const Field& f, int k0, int k1, double* out) {
+template <class T>
+void cell_centred_planes(const BasicField<T>& f, int k0, int k1, T* out) {
   const Grid& g = f.grid();
   const int nx = g.nx(), ny = g.ny();
   // (di, dj, dk): the offset of the cell's lower face in the face family (u(i) is the x-face i+1).
@@ -363,9 +363,11 @@ void cell_centred_planes(const Field& f, int k0, int k1, double* out) {
       for (int i = 0; i < nx; ++i) {
         const std::size_t o = static_cast<std::size_t>(i) +
                               static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k - k0));
-        out[o] = face ? 0.5 * (f(i - di, j - dj, k - dk) + f(i, j, k)) : f(i, j, k);
+        out[o] = face ? static_cast<T>(0.5 * (f(i - di, j - dj, k - dk) + f(i, j, k))) : f(i, j, k);
       }
 }
+template void cell_centred_planes(const Field&, int, int, double*);
+template void cell_centred_planes(const LabelField&, int, int, std::uint8_t*);
 
 std::vector<double> cell_centred(const Field& f) {
   std::vector<double> out(f.grid().cells());
@@ -660,18 +662,11 @@ void RunOutput::write_snapshot(const Snapshot& s) {
       info.names.push_back(fname);
     }
     for (const auto& [lname, l] : s.labels) {
-      const int nx = g.nx(), ny = g.ny();
-      auto planes = [&](int k0, int k1, void* buf) {
-        auto* c = static_cast<std::uint8_t*>(buf);
-#pragma omp parallel for
-        for (int k = k0; k < k1; ++k)
-          for (int j = 0; j < ny; ++j)
-            for (int i = 0; i < nx; ++i)
-              c[static_cast<std::size_t>(i) + static_cast<std::size_t>(nx) * (static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k - k0))] =
-                  (*l)(i, j, k);
-      };
       const auto [unit, description] = doc(lname);
-      write_3d(grp, lname, g, H5T_STD_U8LE, H5T_NATIVE_UINT8, 1, planes, unit, description);
+      write_3d(
+          grp, lname, g, H5T_STD_U8LE, H5T_NATIVE_UINT8, 1,
+          [&](int k0, int k1, void* buf) { cell_centred_planes(*l, k0, k1, static_cast<std::uint8_t*>(buf)); }, unit,
+          description);
       info.u8_names.push_back(lname);
     }
     flush_file();

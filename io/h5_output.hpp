@@ -177,8 +177,10 @@ class RunOutput {
 // Cell-centred copy of a field's interior, x fastest (size nx*ny*nz): face fields are averaged
 // from the two faces of each cell.
 std::vector<double> cell_centred(const Field& f);
-// The same for planes k0 <= k < k1 only, into out (size nx*ny*(k1 - k0)).
-void cell_centred_planes(const Field& f, int k0, int k1, double* out);
+// The same for planes k0 <= k < k1 only, into out (size nx*ny*(k1 - k0)); also for label fields
+// (cell-centred: copied as they are). Instantiated for Field and LabelField.
+template <class T>
+void cell_centred_planes(const BasicField<T>& f, int k0, int k1, T* out);
 
 // The XDMF 3 text for a temporal collection of 3DRectMesh grids over `h5_name`'s datasets.
 std::string xdmf_text(const Grid& g, const std::string& h5_name,
