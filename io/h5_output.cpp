@@ -155,6 +155,20 @@ void write_1d(hid_t loc, const std::string& name, const std::vector<double>& v, 
   describe(ds, unit, description);
 }
 
+// The transfer property list of the writes that convert types (variable-length strings): a 64 KiB
+// conversion buffer instead of HDF5's 1 MiB default. HDF5 takes that buffer (and a background
+// buffer) from its free lists at every such write and keeps them for the rest of the run: the
+// events' two string datasets, rewritten at every snapshot, held 5.6 MB (heaptrack, a 640-cell
+// 2a coupled run: the largest part of its heap). A strip of 64 KiB converts 4096 strings at a time.
+hid_t string_transfer() {
+  static const hid_t dxpl = [] {
+    const hid_t p = H5Pcreate(H5P_DATASET_XFER);
+    if (p < 0 || H5Pset_buffer(p, 64 * 1024, nullptr, nullptr) < 0) throw std::runtime_error("HDF5: transfer property list");
+    return p;
+  }();
+  return dxpl;
+}
+
 // A 1D variable-length UTF-8 string dataset.
 void write_strings(hid_t loc, const std::string& name, const std::vector<std::string>& v, const std::string& unit,
                    const std::string& description) {
@@ -166,7 +180,7 @@ void write_strings(hid_t loc, const std::string& name, const std::vector<std::st
   H ds(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "dataset create");
   std::vector<const char*> p;
   for (const auto& s : v) p.push_back(s.c_str());
-  if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "dataset write");
+  if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, string_transfer(), p.data()), "dataset write");
   describe(ds, unit, description);
 }
 
@@ -401,6 +415,11 @@ RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid
 #if H5_VERSION_GE(1, 10, 7)
   check(H5Pset_file_locking(fapl, 0, 1), "file locking off");
 #endif
+  // No raw-data chunk cache (HDF5 keeps 1 MiB per open dataset by default): the 3D fields are
+  // written in whole chunks, which bypass it, and the time-series columns are opened, appended to
+  // and closed once per batch. The cache held a column's last chunk (8 KiB) each from its write
+  // to the next flush: 1 MB at the peak of a 40x100x40 run (heaptrack).
+  check(H5Pset_cache(fapl, 0, 0, 0, 0.75), "chunk cache off");
   // Symbol-table nodes of 128 entries instead of 8: /fields splits a node (a new allocation that
   // the flush references before it declares it, see the top of this file) every 64 snapshots
   // instead of every 4. Costs 5 KiB per group. The B-tree rank stays the default 16.

@@ -16,6 +16,11 @@
 #include <stdexcept>
 #include <utility>
 
+// The coarse levels are float and level 0 is double (Level::single); their kernels are templates
+// over the level's precision, and the promotions of float values to double in them are the
+// intent (sums and residuals in double), not an accident: -Wdouble-promotion is off here.
+#pragma GCC diagnostic ignored "-Wdouble-promotion"
+
 namespace sl {
 
 namespace {
@@ -81,7 +86,7 @@ void for_my_planes(const std::vector<double>& kw, int nz, bool streaming, Fn&& f
 template <class RowFn>
 double slab_sum(const std::vector<double>& kw, int nz, bool streaming, RowFn&& row) {
   std::vector<double> part(static_cast<std::size_t>(nz), 0.0);
-#pragma omp parallel
+#pragma omp parallel if (kw.back() > kParallelCells)
   for_my_planes(kw, nz, streaming, [&](int k) { part[static_cast<std::size_t>(k)] = row(k); });
   double s = 0.0;
   for (double v : part) s += v;
@@ -92,10 +97,22 @@ double slab_sum(const std::vector<double>& kw, int nz, bool streaming, RowFn&& r
 // cells alone). The smoother computes it from the coefficients it streams anyway (plus the
 // Dirichlet term) instead of reading a stored inverse: 8 bytes per cell and level less, and the
 // sweeps are bound by memory traffic, not by the division.
-inline double inverse_diagonal(const double* CX, const double* CY, const double* CZ, const double* D, const std::uint8_t* act,
-                               std::ptrdiff_t c, std::ptrdiff_t sy, std::ptrdiff_t sz) {
-  const double dg = CX[c - 1] + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+// T: the precision of the level's coefficients (summed in double).
+template <class T>
+inline double inverse_diagonal(const T* CX, const T* CY, const T* CZ, const T* D, const std::uint8_t* act, std::ptrdiff_t c,
+                               std::ptrdiff_t sy, std::ptrdiff_t sz) {
+  const double dg = static_cast<double>(CX[c - 1]) + CX[c] + CY[c - sy] + CY[c] + CZ[c - sz] + CZ[c] + D[c];
   return (act[c] && dg > 0.0) ? 1.0 / dg : 0.0;
+}
+
+// (A x)_c of a level with coefficients of precision T, in double: for T = double the expression
+// of stencil_apply (poisson_operator.hpp), term for term.
+template <class T>
+inline double level_stencil(const T* cx, const T* cy, const T* cz, const T* dd, const double* x, std::ptrdiff_t c, std::ptrdiff_t sy,
+                            std::ptrdiff_t sz) {
+  const double xc = x[c];
+  return cx[c - 1] * (xc - x[c - 1]) + cx[c] * (xc - x[c + 1]) + cy[c - sy] * (xc - x[c - sy]) + cy[c] * (xc - x[c + sy]) +
+         cz[c - sz] * (xc - x[c - sz]) + cz[c] * (xc - x[c + sz]) + dd[c] * xc;
 }
 
 template <class T>
@@ -144,6 +161,14 @@ void MgPcg::exchange(const Level& L, double* a) const {
     return;
   }
   wrap_level(L.n, L.periodic, L.sy, L.sz, L.off, a);
+}
+
+void MgPcg::Level::bind_storage() {
+  if (single)
+    cx32 = f_cx.data(), cy32 = f_cy.data(), cz32 = f_cz.data(), dd32 = f_dd.data();
+  else
+    cx = s_cx.data(), cy = s_cy.data(), cz = s_cz.data(), dd = s_dd.data();
+  x = s_x.data(), b = s_b.data(), act = s_act.data();
 }
 
 void MgPcg::setup(const PoissonOperator& A) {
@@ -266,7 +291,16 @@ void MgPcg::bind_work_vectors(const Grid& g) {
 
 // The prefix sums of a level's work per plane, from which every kernel takes its slabs.
 void MgPcg::compute_plane_work(Level& L) {
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd;
+  if (L.single)
+    compute_plane_work_t<float>(L);
+  else
+    compute_plane_work_t<double>(L);
+}
+
+template <class T>
+void MgPcg::compute_plane_work_t(Level& L) {
+  const auto A = L.arrays<T>();
+  const T *CX = A.cx, *CY = A.cy, *CZ = A.cz, *D = A.dd;
   const std::uint8_t* act = L.act;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool par = cells_of(L.n) > kParallelCells;
@@ -286,14 +320,25 @@ void MgPcg::compute_plane_work(Level& L) {
 }
 
 void MgPcg::build_coarse(std::size_t l) {
+  if (lv_[l].single)
+    build_coarse_t<float>(l);
+  else
+    build_coarse_t<double>(l);
+}
+
+// Level l + 1 (float) from level l (of precision T): face sums in double, stored in float.
+template <class T>
+void MgPcg::build_coarse_t(std::size_t l) {
   Level C;
+  C.single = true;
   if (l + 1 < spare_.size()) {  // reuse the previous setup's buffers (assign keeps capacity)
     Level& S = spare_[l + 1];
-    C.s_cx = std::move(S.s_cx), C.s_cy = std::move(S.s_cy), C.s_cz = std::move(S.s_cz), C.s_dd = std::move(S.s_dd);
+    C.f_cx = std::move(S.f_cx), C.f_cy = std::move(S.f_cy), C.f_cz = std::move(S.f_cz), C.f_dd = std::move(S.f_dd);
     C.s_x = std::move(S.s_x), C.s_b = std::move(S.s_b), C.s_act = std::move(S.s_act);
   }
   {
     const Level& F = lv_[l];
+    const auto FA = F.arrays<T>();
     for (std::size_t d = 0; d < 3; ++d) {
       C.n[d] = F.coarsen[d] ? (F.n[d] + 1) / 2 : F.n[d];
       C.h[d] = F.h[d] * (F.coarsen[d] ? 2.0 : 1.0);
@@ -309,7 +354,7 @@ void MgPcg::build_coarse(std::size_t l) {
       C.off = 1 + C.sy + C.sz;
     }
     C.size = static_cast<std::size_t>(C.sz) * static_cast<std::size_t>(C.n[2] + 2);
-    C.s_cx.assign(C.size, 0.0), C.s_cy.assign(C.size, 0.0), C.s_cz.assign(C.size, 0.0), C.s_dd.assign(C.size, 0.0);
+    C.f_cx.assign(C.size, 0.0f), C.f_cy.assign(C.size, 0.0f), C.f_cz.assign(C.size, 0.0f), C.f_dd.assign(C.size, 0.0f);
     C.s_x.assign(C.size, 0.0), C.s_b.assign(C.size, 0.0);
     C.s_act.assign(C.size, 0);
     const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
@@ -330,38 +375,43 @@ void MgPcg::build_coarse(std::size_t l) {
               for (int i = i0; i <= i1; ++i) {
                 const std::size_t f = F.idx(i, j, k);
                 a = static_cast<std::uint8_t>(a | F.act[f]);
-                sd += F.dd[f];
-                if (i == i1) sx += F.cx[f];
-                if (j == j1) sy += F.cy[f];
-                if (k == k1) sz += F.cz[f];
+                sd += FA.dd[f];
+                if (i == i1) sx += FA.cx[f];
+                if (j == j1) sy += FA.cy[f];
+                if (k == k1) sz += FA.cz[f];
               }
           const std::size_t c = C.idx(I, J, K);
           C.s_act[c] = a;
-          C.s_cx[c] = w0 * sx, C.s_cy[c] = w1 * sy, C.s_cz[c] = w2 * sz, C.s_dd[c] = a ? wd * sd : 0.0;
+          C.f_cx[c] = static_cast<float>(w0 * sx), C.f_cy[c] = static_cast<float>(w1 * sy);
+          C.f_cz[c] = static_cast<float>(w2 * sz), C.f_dd[c] = a ? static_cast<float>(wd * sd) : 0.0f;
         }
   }
   // Ghost faces: zero toward non-periodic edges (already), wrapped otherwise.
-  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_cx.data());
-  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_cy.data());
-  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_cz.data());
+  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.f_cx.data());
+  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.f_cy.data());
+  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.f_cz.data());
   wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_act.data());
-  C.cx = C.s_cx.data(), C.cy = C.s_cy.data(), C.cz = C.s_cz.data(), C.dd = C.s_dd.data(), C.act = C.s_act.data();
-  C.x = C.s_x.data(), C.b = C.s_b.data();
   lv_.push_back(std::move(C));
-  // vector moves keep their buffers, but re-point to be safe
-  Level& B = lv_.back();
-  B.cx = B.s_cx.data(), B.cy = B.s_cy.data(), B.cz = B.s_cz.data(), B.dd = B.s_dd.data(), B.act = B.s_act.data();
-  B.x = B.s_x.data(), B.b = B.s_b.data();
+  lv_.back().bind_storage();  // after the move (vector moves keep their buffers, but re-point to be safe)
 }
 
 void MgPcg::setup_coarsest() {
+  if (lv_.back().single)
+    setup_coarsest_t<float>();
+  else
+    setup_coarsest_t<double>();
+}
+
+template <class T>
+void MgPcg::setup_coarsest_t() {
   const Level& L = lv_.back();
+  const auto A = L.arrays<T>();
   coarse_index_.assign(L.size, -1);
   coarse_cell_.clear();
   coarse_pins_.clear();
   auto dg = [&](std::size_t c) {
-    return L.cx[c - 1] + L.cx[c] + L.cy[c - static_cast<std::size_t>(L.sy)] + L.cy[c] + L.cz[c - static_cast<std::size_t>(L.sz)] +
-           L.cz[c] + L.dd[c];
+    return static_cast<double>(A.cx[c - 1]) + A.cx[c] + A.cy[c - static_cast<std::size_t>(L.sy)] + A.cy[c] +
+           A.cz[c - static_cast<std::size_t>(L.sz)] + A.cz[c] + A.dd[c];
   };
   for (int k = 0; k < L.n[2]; ++k)
     for (int j = 0; j < L.n[1]; ++j)
@@ -388,7 +438,7 @@ void MgPcg::setup_coarsest() {
     if (L.periodic[static_cast<std::size_t>(d)]) q[static_cast<std::size_t>(d)] = (q[static_cast<std::size_t>(d)] + nd) % nd;
     return L.idx(q[0], q[1], q[2]);
   };
-  const double* coef[3] = {L.cx, L.cy, L.cz};
+  const T* coef[3] = {A.cx, A.cy, A.cz};
   const std::ptrdiff_t stride[3] = {1, L.sy, L.sz};
   // components without a Dirichlet term get one pinned cell (the constant null space)
   std::vector<char> seen(coarse_cell_.size(), 0), pinned(coarse_cell_.size(), 0);
@@ -402,7 +452,7 @@ void MgPcg::setup_coarsest() {
       const std::size_t u = stack.back();
       stack.pop_back();
       const std::size_t c = coarse_cell_[u];
-      if (L.dd[c] > 0.0) has_d = true;
+      if (A.dd[c] > 0) has_d = true;
       for (int d = 0; d < 3; ++d)
         for (int dir = -1; dir <= 1; dir += 2) {
           const double cf = dir > 0 ? coef[d][c] : coef[d][static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) - stride[d])];
@@ -441,10 +491,13 @@ void MgPcg::setup_coarsest() {
 }
 
 // x = half-sweep of `colour` from x = 0: its cells b/diag, the others 0.
-void MgPcg::smooth_init_colour(const Level& L, int colour) {
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+template <class T>
+void MgPcg::smooth_init_colour_t(const Level& L, int colour) {
+  const auto A = L.arrays<T>();
+  const T *CX = A.cx, *CY = A.cy, *CZ = A.cz, *D = A.dd;
+  const double* B = A.b;
   const std::uint8_t* act = L.act;
-  double* X = L.x;
+  double* X = A.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool par = cells_of(L.n) > kParallelCells;
 #pragma omp parallel for collapse(2) schedule(static) if (par)
@@ -458,11 +511,14 @@ void MgPcg::smooth_init_colour(const Level& L, int colour) {
     }
 }
 
-void MgPcg::smooth_colour(const Level& L, int colour) {
-  exchange(L, L.x);
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+template <class T>
+void MgPcg::smooth_colour_t(const Level& L, int colour) {
+  const auto A = L.arrays<T>();
+  exchange(L, A.x);
+  const T *CX = A.cx, *CY = A.cy, *CZ = A.cz, *D = A.dd;
+  const double* B = A.b;
   const std::uint8_t* act = L.act;
-  double* X = L.x;
+  double* X = A.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool par = cells_of(L.n) > kParallelCells;
 #pragma omp parallel for collapse(2) schedule(static) if (par)
@@ -483,10 +539,13 @@ void MgPcg::smooth_colour(const Level& L, int colour) {
 // One plane k of a colour (or of the zero-guess initialisation: colour cells b/diag, the others 0).
 // The plane is walked in lines along x, or in 2D (one x cell) as one line along y: lines of one
 // cell would cost more than their work.
-void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
-  const double *CX = L.cx, *CY = L.cy, *CZ = L.cz, *D = L.dd, *B = L.b;
+template <class T>
+void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
+  const auto A = L.arrays<T>();
+  const T *CX = A.cx, *CY = A.cy, *CZ = A.cz, *D = A.dd;
+  const double* B = A.b;
   const std::uint8_t* act = L.act;
-  double* X = L.x;
+  double* X = A.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool y_line = L.n[0] == 1;
   const int lines = y_line ? 1 : L.n[1], len = y_line ? L.n[1] : L.n[0];
@@ -517,12 +576,20 @@ void MgPcg::relax_plane(const Level& L, int k, int colour, bool init) const {
 // two half-sweeps. Threads own slabs of planes; the second colour of each slab's two edge planes
 // (which need the neighbour slab's first colour) is done after a barrier.
 void MgPcg::smooth_sweep(const Level& L, int first, bool zero_guess) {
+  if (L.single)
+    smooth_sweep_t<float>(L, first, zero_guess);
+  else
+    smooth_sweep_t<double>(L, first, zero_guess);
+}
+
+template <class T>
+void MgPcg::smooth_sweep_t(const Level& L, int first, bool zero_guess) {
   if (!mo_.fused_sweeps || L.periodic[0] || L.periodic[1] || L.periodic[2]) {  // periodic: wrap between colours
     if (zero_guess)
-      smooth_init_colour(L, first);
+      smooth_init_colour_t<T>(L, first);
     else
-      smooth_colour(L, first);
-    smooth_colour(L, 1 - first);
+      smooth_colour_t<T>(L, first);
+    smooth_colour_t<T>(L, 1 - first);
     return;
   }
   const int second = 1 - first, nz = L.n[2];
@@ -532,28 +599,38 @@ void MgPcg::smooth_sweep(const Level& L, int first, bool zero_guess) {
     // slab [k0, k1) of about 1/nt of the work (any split gives the same result)
     const auto [k0, k1] = slab_bounds(L.kw, nz, thread_id(), thread_count());
     for (int k = k0; k < k1; ++k) {
-      relax_plane(L, k, first, zero_guess);
-      if (k - 1 > k0) relax_plane(L, k - 1, second, false);
+      relax_plane_t<T>(L, k, first, zero_guess);
+      if (k - 1 > k0) relax_plane_t<T>(L, k - 1, second, false);
     }
 #pragma omp barrier
     if (k1 > k0) {
-      relax_plane(L, k0, second, false);
-      if (k1 - 1 > k0) relax_plane(L, k1 - 1, second, false);
+      relax_plane_t<T>(L, k0, second, false);
+      if (k1 - 1 > k0) relax_plane_t<T>(L, k1 - 1, second, false);
     }
   }
 }
 
-// b_c = Pᵀ (b_f − A_f x_f): each coarse cell sums its children's residuals (computed on the fly).
 void MgPcg::restrict_residual(const Level& F, Level& C) {
-  exchange(F, F.x);
-  const double *CX = F.cx, *CY = F.cy, *CZ = F.cz, *D = F.dd, *B = F.b, *X = F.x;
+  if (F.single)
+    restrict_residual_t<float>(F, C);
+  else
+    restrict_residual_t<double>(F, C);
+}
+
+// b_c = Pᵀ (b_f − A_f x_f): each coarse cell sums its children's residuals (computed on the fly).
+template <class T>
+void MgPcg::restrict_residual_t(const Level& F, Level& C) {
+  const auto FA = F.arrays<T>();
+  exchange(F, FA.x);
+  const T *CX = FA.cx, *CY = FA.cy, *CZ = FA.cz, *D = FA.dd;
+  const double *B = FA.b, *X = FA.x;
   const std::uint8_t* act = F.act;
   const std::ptrdiff_t sy = F.sy, sz = F.sz;
   const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
   const int n0 = F.n[0], N0 = C.n[0];
   double* BC = C.b;
   const bool par = cells_of(F.n) > kParallelCells;
-  auto residual_at = [&](std::ptrdiff_t c) { return B[c] - stencil_apply(CX, CY, CZ, D, X, c, sy, sz); };
+  auto residual_at = [&](std::ptrdiff_t c) { return B[c] - level_stencil(CX, CY, CZ, D, X, c, sy, sz); };
   // this thread's coarse planes: round-robin for a streaming level, else those whose first child
   // plane is in its fine slab
   const bool streaming = round_robin_planes(F.n[0]);
@@ -565,6 +642,42 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
     const auto [k0, k1] = slab_bounds(F.kw, F.n[2], thread_id(), thread_count());
     for (int K = (k0 + c2) >> c2; K < ((k1 + c2) >> c2); ++K) f(K);
   };
+  if (n0 == 1 && F.sy == 1) {
+    // 2D layout (one x cell, rows along y contiguous): a plane's fine residuals are one
+    // streaming row, folded pairwise into the coarse row; the sums run over the children in the
+    // same (k, j) order as cell by cell
+#pragma omp parallel if (par)
+    {
+      thread_local std::vector<double> scratch, acc;
+      const std::size_t n1 = static_cast<std::size_t>(F.n[1]), N1 = static_cast<std::size_t>(C.n[1]);
+      if (scratch.size() < n1) scratch.resize(n1);
+      if (acc.size() < N1) acc.resize(N1);
+      double *r = scratch.data(), *a = acc.data();
+      for_coarse_planes([&](int K) {
+        const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
+        for (int J = 0; J < C.n[1]; ++J) a[J] = 0.0;
+        for (int k = k0; k <= k1; ++k) {
+          const std::ptrdiff_t row = F.off + sz * k;
+#pragma omp simd
+          for (int j = 0; j < F.n[1]; ++j) {
+            const double res = residual_at(row + j);
+            r[j] = act[row + j] ? res : 0.0;
+          }
+          if (c1) {
+            for (int J = 0; J < C.n[1]; ++J) {
+              a[J] += r[2 * J];
+              if (2 * J + 1 < F.n[1]) a[J] += r[2 * J + 1];
+            }
+          } else {
+            for (int J = 0; J < C.n[1]; ++J) a[J] += r[J];
+          }
+        }
+        double* bc = BC + C.idx(0, 0, K);
+        for (int J = 0; J < C.n[1]; ++J) bc[J] = a[J];
+      });
+    }
+    return;
+  }
   if (n0 == 1) {  // 2D: coarse cell by coarse cell (rows of one cell would cost more than the work)
 #pragma omp parallel if (par)
     for_coarse_planes([&](int K) {
@@ -587,15 +700,15 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
   // same (k, j, i) order as cell by cell, so the result does not depend on the thread count.
 #pragma omp parallel if (par)
   {
-    thread_local std::vector<double> scratch;
+    thread_local std::vector<double> scratch, acc;
     if (scratch.size() < static_cast<std::size_t>(n0)) scratch.resize(static_cast<std::size_t>(n0));
-    double* r = scratch.data();
+    if (acc.size() < static_cast<std::size_t>(N0)) acc.resize(static_cast<std::size_t>(N0));
+    double *r = scratch.data(), *a = acc.data();
     for_coarse_planes([&](int K) {
       const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
       for (int J = 0; J < C.n[1]; ++J) {
         const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
-        double* bc = BC + C.idx(0, J, K);
-        for (int I = 0; I < N0; ++I) bc[I] = 0.0;
+        for (int I = 0; I < N0; ++I) a[I] = 0.0;
         for (int k = k0; k <= k1; ++k)
           for (int j = j0; j <= j1; ++j) {
             const std::ptrdiff_t row = F.off + sy * j + sz * k;
@@ -606,25 +719,44 @@ void MgPcg::restrict_residual(const Level& F, Level& C) {
             }
             if (c0) {
               for (int I = 0; I < N0; ++I) {
-                bc[I] += r[2 * I];
-                if (2 * I + 1 < n0) bc[I] += r[2 * I + 1];
+                a[I] += r[2 * I];
+                if (2 * I + 1 < n0) a[I] += r[2 * I + 1];
               }
             } else {
-              for (int I = 0; I < N0; ++I) bc[I] += r[I];
+              for (int I = 0; I < N0; ++I) a[I] += r[I];
             }
           }
+        double* bc = BC + C.idx(0, J, K);
+        for (int I = 0; I < N0; ++I) bc[I] = a[I];
       }
     });
   }
 }
 
-// x_f += P x_c on active fine cells.
 void MgPcg::prolong_add(const Level& C, const Level& F) {
+  if (F.single)
+    prolong_add_t<float>(C, F);
+  else
+    prolong_add_t<double>(C, F);
+}
+
+// x_f += P x_c on active fine cells.
+template <class T>
+void MgPcg::prolong_add_t(const Level& C, const Level& F) {
   const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
   const double* XC = C.x;
   double* X = F.x;
   const std::uint8_t* act = F.act;
   const bool par = cells_of(F.n) > kParallelCells;
+  if (F.n[0] == 1 && F.sy == 1) {  // 2D layout: a plane is one contiguous row along y
+#pragma omp parallel if (par)
+    for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
+      const std::ptrdiff_t row = F.off + F.sz * k, crow = C.off + C.sz * (k >> c2);
+      for (int j = 0; j < F.n[1]; ++j)
+        if (act[row + j]) X[row + j] += XC[crow + (j >> c1)];
+    });
+    return;
+  }
 #pragma omp parallel if (par)
   for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
     for (int j = 0; j < F.n[1]; ++j) {
@@ -636,15 +768,25 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   });
 }
 
+// The coarsest level: CHOLMOD in double on the level's right-hand side.
+template <class T>
+void MgPcg::coarsest_solve_t(Level& L, bool zero_guess) {
+  const auto A = L.arrays<T>();
+  const std::size_t n = coarse_cell_.size();
+  for (std::size_t u = 0; u < n; ++u) coarse_rhs_[u] = A.b[coarse_cell_[u]];
+  for (std::size_t u : coarse_pins_) coarse_rhs_[u] = 0.0;
+  coarse_.solve(coarse_rhs_.data(), coarse_rhs_.data());
+  if (zero_guess) std::fill(A.x, A.x + L.size, 0.0);
+  for (std::size_t u = 0; u < n; ++u) A.x[coarse_cell_[u]] = coarse_rhs_[u];  // exact: guess irrelevant
+}
+
 void MgPcg::vcycle(std::size_t l, bool zero_guess) {
   Level& L = lv_[l];
   if (l + 1 == lv_.size()) {
-    const std::size_t n = coarse_cell_.size();
-    for (std::size_t u = 0; u < n; ++u) coarse_rhs_[u] = L.b[coarse_cell_[u]];
-    for (std::size_t u : coarse_pins_) coarse_rhs_[u] = 0.0;
-    coarse_.solve(coarse_rhs_.data(), coarse_rhs_.data());
-    if (zero_guess) std::fill(L.x, L.x + L.size, 0.0);
-    for (std::size_t u = 0; u < n; ++u) L.x[coarse_cell_[u]] = coarse_rhs_[u];  // exact: guess irrelevant
+    if (L.single)
+      coarsest_solve_t<float>(L, zero_guess);
+    else
+      coarsest_solve_t<double>(L, zero_guess);
     return;
   }
   for (int s = 0; s < mo_.pre_sweeps; ++s) smooth_sweep(L, 0, zero_guess && s == 0);
@@ -731,14 +873,19 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
   }
   auto row0 = [&](int j, int k) { return off + sy * j + sz * k; };
+  // The CG passes walk each plane in rows along x. In the 2D layout (one x cell, sy = 1) a plane
+  // is one contiguous row of ny cells: walked as such (the same cells in the same order, so the
+  // same sums) instead of ny rows of one cell, whose loop overhead cost more than their work.
+  const bool plane_row = cmp && nx == 1 && sy == 1;
+  const int nxr = plane_row ? ny : nx, nyr = plane_row ? 1 : ny;
   const bool cg_streaming = round_robin_planes(nx);
   // u·v over the active cells: per-plane partials summed in plane order (as PoissonOperator::dot)
   auto dot = [&](const double* U, const double* V) {
     return slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
       double s = 0.0;
-      for (int j = 0; j < ny; ++j) {
+      for (int j = 0; j < nyr; ++j) {
         const std::ptrdiff_t row = row0(j, k);
-        for (int i = 0; i < nx; ++i) s += act[row + i] ? U[row + i] * V[row + i] : 0.0;
+        for (int i = 0; i < nxr; ++i) s += act[row + i] ? U[row + i] * V[row + i] : 0.0;
       }
       return s;
     });
@@ -755,9 +902,9 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     }
     const double s = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
       double acc = 0.0;
-      for (int j = 0; j < ny; ++j) {
+      for (int j = 0; j < nyr; ++j) {
         const std::ptrdiff_t row = row0(j, k);
-        for (int i = 0; i < nx; ++i) {
+        for (int i = 0; i < nxr; ++i) {
           const std::ptrdiff_t c = row + i;
           if (!act[c]) continue;
           const double rc = B[c] - stencil_apply(CX, CY, CZ, DD, P, c, sy, sz);
@@ -793,9 +940,9 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       if (!cmp) op_->comm->exchange_periodic(*d_);
       const double dq = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
         double s = 0.0;
-        for (int j = 0; j < ny; ++j) {
+        for (int j = 0; j < nyr; ++j) {
           const std::ptrdiff_t row = row0(j, k);
-          for (int i = 0; i < nx; ++i) {
+          for (int i = 0; i < nxr; ++i) {
             const std::ptrdiff_t c = row + i;
             const double v = stencil_apply(CX, CY, CZ, DD, D, c, sy, sz);
             const double qc = act[c] ? v : 0.0;
@@ -807,9 +954,9 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       const double alpha = rz / dq;
       const double rr = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
         double s = 0.0;
-        for (int j = 0; j < ny; ++j) {
+        for (int j = 0; j < nyr; ++j) {
           const std::ptrdiff_t row = row0(j, k);
-          for (int i = 0; i < nx; ++i) {
+          for (int i = 0; i < nxr; ++i) {
             const std::ptrdiff_t c = row + i;
             if (!act[c]) continue;
             P[c] += alpha * D[c];
@@ -828,9 +975,9 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       rz = rz_new;
 #pragma omp parallel
       for_my_planes(L0.kw, nz, cg_streaming, [&](int k) {
-        for (int j = 0; j < ny; ++j) {
+        for (int j = 0; j < nyr; ++j) {
           const std::ptrdiff_t row = row0(j, k);
-          for (int i = 0; i < nx; ++i) D[row + i] = Z[row + i] + beta * D[row + i];
+          for (int i = 0; i < nxr; ++i) D[row + i] = Z[row + i] + beta * D[row + i];
         }
       });
     }
@@ -846,13 +993,14 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
 double MgPcg::vcycle_bytes() const {
   // Per cell of a level: a (fused red-black) sweep streams 4 coefficient arrays (cx, cy, cz and
   // the Dirichlet term, from which it computes the inverse diagonal), act, b and x
-  // once (read) and writes x (8·4 + 1 + 8 + 8 + 8); the restriction reads coefficients, act, b,
-  // x; the prolongation reads act and x_c and updates x. Non-periodic grids (periodic ones use
-  // two half-sweeps, twice the sweep traffic).
-  const double sweep = 57, restr = 49, prol = 17;
+  // once (read) and writes x (4w + 1 + 8 + 8 + 8, w = 8 bytes on level 0, 4 on the float
+  // levels); the restriction reads coefficients, act, b, x (4w + 17); the prolongation reads act
+  // and x_c and updates x (17). Non-periodic grids (periodic ones use two half-sweeps, twice the
+  // sweep traffic).
   double bytes = 0.0, visits = 1.0;
   for (std::size_t l = 0; l + 1 < lv_.size(); ++l) {
     const Level& L = lv_[l];
+    const double w = L.single ? 4.0 : 8.0, sweep = 4 * w + 25, restr = 4 * w + 17, prol = 17;
     const double cells = static_cast<double>(L.n[0]) * L.n[1] * L.n[2];
     bytes += visits * cells * ((mo_.pre_sweeps + mo_.post_sweeps) * sweep + restr + prol);
     if (l + 2 < lv_.size()) visits *= std::max(1, mo_.gamma);
@@ -863,7 +1011,7 @@ double MgPcg::vcycle_bytes() const {
 double MgPcg::memory_bytes() const {
   double b = 0.0;
   for (const Field& f : own_) b += static_cast<double>(f.size()) * sizeof(double);  // CG vectors not lent
-  for (std::size_t l = 1; l < lv_.size(); ++l) b += static_cast<double>(lv_[l].size) * (6 * sizeof(double) + 1);
+  for (std::size_t l = 1; l < lv_.size(); ++l) b += static_cast<double>(lv_[l].size) * (4 * sizeof(float) + 2 * sizeof(double) + 1);
   if (compact_ && !lv_.empty()) b += static_cast<double>(lv_[0].size) * (9 * sizeof(double) + 1);  // 2D copy of level 0, CG vectors
   return b;
 }

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace sl {
@@ -52,18 +53,53 @@ class MgPcg final : public PressureSolver {
     std::array<double, 3> h{};         // mean spacing (for the coarsening rule)
     std::ptrdiff_t sy = 0, sz = 0, off = 0;  // storage index = off + i + sy j + sz k
     std::size_t size = 0;              // storage size
+    // Level 0's coefficients are the operator's own (double), or their 2D copy; the coarse
+    // levels store theirs in float (single = true): 16 bytes a coarse cell less, and a third less
+    // traffic in the coarse sweeps. The coarse operator is then the float-rounded Galerkin sum,
+    // still exactly symmetric, and x and b stay double on every level, so the cycle stays a
+    // linear, symmetric preconditioner to double round-off (float x and b made it asymmetric
+    // by 1e-3 on ill-conditioned test problems: their rounding errors, amplified by the coarsest
+    // solve's 1/λ_min, are not symmetric).
+    bool single = false;
     const double *cx = nullptr, *cy = nullptr, *cz = nullptr, *dd = nullptr;
-    const std::uint8_t* act = nullptr;
+    const float *cx32 = nullptr, *cy32 = nullptr, *cz32 = nullptr, *dd32 = nullptr;
     double* x = nullptr;               // correction (level 0: z)
     double* b = nullptr;               // right-hand side (level 0: r)
+    const std::uint8_t* act = nullptr;
     Field* fx = nullptr;               // level 0: the Field behind x (periodic exchange)
-    BigVector<double> s_cx, s_cy, s_cz, s_dd, s_x, s_b;  // coarse-level storage
+    BigVector<double> s_cx, s_cy, s_cz, s_dd;  // level 0's coefficients in the 2D layout
+    BigVector<float> f_cx, f_cy, f_cz, f_dd;   // coarse-level coefficients
+    BigVector<double> s_x, s_b;                // x and b of the coarse levels and the 2D level 0
     std::vector<double> kw;            // prefix sums of per-plane work (active cells) for balanced slabs
     BigVector<std::uint8_t> s_act;
     std::size_t idx(int i, int j, int k) const {
       return static_cast<std::size_t>(off + i + sy * j + sz * k);
     }
+    // The coefficients of the level's precision T (double: level 0, float: the coarse levels).
+    template <class T>
+    struct Arrays {
+      const T *cx, *cy, *cz, *dd;
+      double *x, *b;
+    };
+    template <class T>
+    Arrays<T> arrays() const {
+      if constexpr (std::is_same_v<T, float>) return {cx32, cy32, cz32, dd32, x, b};
+      else return {cx, cy, cz, dd, x, b};
+    }
+    void bind_storage();  // point the arrays at the level's own storage
   };
+  // Each kernel: a template over the level's precision, called through a dispatch on L.single.
+  template <class T> void build_coarse_t(std::size_t l);
+  template <class T> static void compute_plane_work_t(Level& L);
+  template <class T> void setup_coarsest_t();
+  void exchange(const Level& L, double* a) const;
+  template <class T> void smooth_init_colour_t(const Level& L, int colour);
+  template <class T> void smooth_colour_t(const Level& L, int colour);
+  template <class T> void relax_plane_t(const Level& L, int k, int colour, bool init) const;
+  template <class T> void smooth_sweep_t(const Level& L, int first, bool zero_guess);
+  template <class T> void restrict_residual_t(const Level& f, Level& c);
+  template <class T> void prolong_add_t(const Level& c, const Level& f);
+  template <class T> void coarsest_solve_t(Level& L, bool zero_guess);
   bool compact_layout_possible(const PoissonOperator& A) const;
   void copy_level0(const double* from, double* to, bool to_level0) const;
   void build_coarse(std::size_t l);
@@ -71,10 +107,6 @@ class MgPcg final : public PressureSolver {
   void setup_coarsest();
   void bind_work_vectors(const Grid& g);
   void vcycle(std::size_t l, bool zero_guess);
-  void exchange(const Level& L, double* a) const;
-  void smooth_init_colour(const Level& L, int colour);
-  void smooth_colour(const Level& L, int colour);
-  void relax_plane(const Level& L, int k, int colour, bool init) const;
   void smooth_sweep(const Level& L, int first, bool zero_guess);
   void restrict_residual(const Level& f, Level& c);
   void prolong_add(const Level& c, const Level& f);
