@@ -8,7 +8,24 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
-# Measured 2026-12-24 02:00 UTC at 7d0851d (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+# Measured 2026-12-24 05:40 UTC at 6d464dc (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+#   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
+#   1x160x60    1    1002   7.22     752           3.28      4.39       18.4        2194   (t_end 3: 7.2 s)
+#   1x160x60    2    1002   12.14    1264                                             (t_end 3: 12.2 s)
+#   30x80x30    1    143    45.5     632           2.71      4.55       13.1        426    (t_end 0.4)
+#   30x80x30    2    143    52.4     727                                             428
+#   40x100x40   1    193    97.0     606           2.65      4.33       14.0        295
+#   40x100x40   2    193    79.3     495                                             297
+#   50x120x50   1    191    187.1    624           2.57      4.17       13.6        247
+#   50x120x50   2    191    175.1    584                                             246
+# 6d464dc: the MG coarse levels hold their coefficients in float (16 B a coarse cell less), HDF5's
+# string-conversion buffer is 64 KiB and its raw-data chunk cache off; the 2D CG passes walk a
+# plane as one row (2D 8.0 -> 7.2 s). 1-thread cost per cell-step within -2.4 %/+1.8 % of the mean
+# over the three 3D grids. 50x120x50 is within the 250 B/cell budget; 30x80x30 and 40x100x40 are
+# not (about 19 MB are fixed: code and libraries 10 MB). 40x100x40 to 3 s with 2 threads and
+# OMP_WAIT_POLICY=active (the fastest setting on an idle machine of one's own): 69.2 s.
+#
+# The run before, 2026-12-24 02:00 UTC at 7d0851d:
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
 #   1x160x60    1    1003   7.95     828           3.29      4.40       18.5        2460   (t_end 3: 8.0 s)
 #   1x160x60    2    1003   12.73    1326                                             (t_end 3: 12.8 s)
