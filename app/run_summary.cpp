@@ -24,7 +24,7 @@ void launch_summary_rows(const motion::LaunchSummary& s, std::vector<SummaryRow>
   rows.push_back({"verdict", s.ok() ? "ok" : "failed", "", "launch ok: t_end reached with no risk event"});
   rows.push_back({"risk_events", std::to_string(s.risks.size()), "1", "risk events (quay, bottom, far side, capsize, heel limit)"});
   rows.push_back({"t_slide_to_tilt", t(s.t_slide_to_tilt), "s", "CoG past the quay edge (phase 1 -> 2)"});
-  rows.push_back({"t_contact_lost", t(s.t_contact_lost), "s", "contact with the quay lost (phase 2 -> 3)"});
+  rows.push_back({"t_contact_lost", t(s.t_contact_lost), "s", "contact with the quay edge lost for good (the last phase 2 -> 3)"});
   rows.push_back({"max_heel", summary_number(s.max_heel), "rad", "largest heel toward the water (thesis sign)"});
   rows.push_back({"t_max_heel", summary_number(s.t_max_heel), "s", "time of max_heel"});
   rows.push_back({"min_heel", summary_number(s.min_heel), "rad", "largest heel toward the quay (most negative)"});

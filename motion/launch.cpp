@@ -15,6 +15,7 @@ const char* event_name(EventKind k) {
   switch (k) {
     case EventKind::slide_to_tilt: return "slide_to_tilt";
     case EventKind::contact_lost: return "contact_lost";
+    case EventKind::contact_regained: return "contact_regained";
     case EventKind::quay_contact: return "quay_contact";
     case EventKind::bottom_contact: return "bottom_contact";
     case EventKind::far_contact: return "far_contact";
@@ -140,10 +141,28 @@ double Launch::transition_function(LaunchPhase ph, const RigidState& s, double* 
   return -1.0;
 }
 
+// Phase 3 → 2 (LaunchParams::regain_contact): the state is put back on the edge, z and ż from
+// (2.38) with y, φ and their rates kept (the sleigh's velocity into the edge is lost: an
+// inelastic contact), as the tilt's own projection does after every step.
+bool Launch::regain_contact() {
+  if (!p_.regain_contact || phase_ != LaunchPhase::free || p_.start_free) return false;
+  const TiltGeometry tg = tilt_geometry();
+  PlanarState ps = to_thesis(s_, p_.edge);
+  const double l_back = (0.5 * p_.sleigh.b_s + p_.JG - p_.sleigh.offset_y) / std::cos(p_.alpha - p_.beta);
+  const double depth = tilt_constraint(tg, ps);  // > 0: the edge above the sleigh bottom (thesis z down)
+  if (!(depth > 0.0) || !(tilt_chi(tg, ps) - l_back < 0.0)) return false;
+  project_tilt(tg, ps);
+  s_ = from_thesis(ps, p_.edge, p_.x0);
+  enter_phase(LaunchPhase::tilt, t_, "sleigh back on the quay edge", depth);
+  g_last_ = 1.0;  // no bracket from the phase left
+  return true;
+}
+
 void Launch::enter_phase(LaunchPhase ph, double t, const std::string& why, double value) {
   LaunchEvent e;
   e.t = t;
-  e.kind = ph == LaunchPhase::tilt ? EventKind::slide_to_tilt : EventKind::contact_lost;
+  e.kind = ph == LaunchPhase::tilt ? (phase_ == LaunchPhase::free ? EventKind::contact_regained : EventKind::slide_to_tilt)
+                                    : EventKind::contact_lost;
   e.description = why;
   e.value = value;
   events_.push_back(e);
@@ -323,6 +342,7 @@ bool Launch::step() {
   } else {
     s_ = s_new;
     t_ = t;
+    if (ph == LaunchPhase::free) regain_contact();
     record(rep.dt_taken, rep.evaluations, nullptr);
   }
   check_events(prev);
@@ -492,6 +512,7 @@ bool Launch::step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW, cons
   last_coupling_ = rep;
   s_ = state_of(V);
   t_ += dt;
+  if (ph == LaunchPhase::free) regain_contact();
   record(dt, rep.iterations, &last_fluid);
   double which = 0.0;
   const double g_end = ph != LaunchPhase::free ? transition_function(ph, s_, &which) : -1.0;

@@ -61,6 +61,11 @@ struct LaunchParams {
   double heel_limit = 1.5707963267948966;     // rad, |φ_G| beyond this = a risk event (not terminal)
   bool stop_on_contact = true;    // quay re-contact / keel on bottom end the run
   bool project_constraint = true; // phase 2: project onto (2.38) after every step
+  // The contact of the sleigh with the quay edge is unilateral: N <= 0 (2.43) ends the tilt, and
+  // a free motion that carries the sleigh back into the edge (the edge above the sleigh bottom,
+  // (2.38) violated toward the hull, while the sleigh's end is not yet past the edge) puts it back
+  // on the edge and resumes the tilt. Off: the thesis' phases, 3 never returns to 2.
+  bool regain_contact = true;
   // Plane motion (a 2D run: the flow is a slab of the hull's section): the free phase keeps the
   // body in the yz plane, with x, v_x, ω_y and ω_z at their initial values (zero), as the slide
   // and the tilt do. The slab's loads along x and about y and z are round-off, but nothing
@@ -106,7 +111,8 @@ enum class EventKind {
   heel_extremum,   // dφ_G/dt changes sign (phases 2 and 3) and φ_G then swings kExtremumSwing back
   capsize,         // |φ_G| > capsize_angle
   water_entry,     // hull first touches the water
-  heel_limit       // |φ_G| first exceeds heel_limit (a risk; the run goes on)
+  heel_limit,      // |φ_G| first exceeds heel_limit (a risk; the run goes on)
+  contact_regained // the sleigh back on the quay edge: phase 3 → 2 (LaunchParams::regain_contact)
 };
 const char* event_name(EventKind k);
 // The swing back a heel turning point needs to be an extremum (rad, 0.06°): far below any heel
@@ -187,6 +193,7 @@ class Launch {
   void record(double dt, int iterations, const Wrench* hydro);
   void check_events(const LaunchSample& prev);
   void enter_phase(LaunchPhase ph, double t, const std::string& why, double value);
+  bool regain_contact();  // phase 3 → 2 if the sleigh is back on the edge (LaunchParams::regain_contact)
   RigidState advance_pose(const RigidState& sn, const Vec6& Vn, const Vec6& V, double dt) const;
   void enter_pending_phases();
   Vec6 predicted_velocity(double dt) const;

@@ -52,7 +52,7 @@ LaunchSummary summarise(const Launch& launch, double t_requested) {
   s.reached_end = !launch.finished() && s.t_end >= t_requested - 1e-9;
   for (const auto& e : launch.events()) {
     if (e.kind == EventKind::slide_to_tilt && s.t_slide_to_tilt < 0) s.t_slide_to_tilt = e.t;
-    if (e.kind == EventKind::contact_lost && s.t_contact_lost < 0) s.t_contact_lost = e.t;
+    if (e.kind == EventKind::contact_lost) s.t_contact_lost = e.t;  // the last: contact may be regained
     if (is_risk(e.kind)) s.risks.push_back(e);
   }
   for (const auto& x : smp) {

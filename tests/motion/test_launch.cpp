@@ -390,3 +390,68 @@ TEST(Launch, UnreachableToleranceFailsAtOnce) {
   EXPECT_LE(L.samples().size(), 2u);
   EXPECT_FALSE(summarise(L, 0.05).ok());
 }
+
+// The unilateral contact of the sleigh with the quay edge (LaunchParams::regain_contact). Case 2a
+// with the hydrostatic wrench, coupled steps of 1 ms; an upward force of 3 m g for two steps at
+// t = 0.1 s (a one-step spike of the hydrodynamic lift, as the coupled model's waterline cells
+// give) takes N (2.43) through zero and ends the tilt. After the spike gravity carries the sleigh
+// back into the edge: with regain_contact it is put back on the edge (2.38 to round-off) and
+// tilts on until the real end of the tilt; without it the free body sinks through the edge, the
+// edge rising above the sleigh bottom by millimetres while the sleigh's end is still on the quay.
+TEST(Launch, SleighRegainsTheEdgeAfterASpuriousLoss) {
+  const geo::Canal canal(geo::CanalParams{});
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  HydrostaticParams hp;
+  hp.z_water = canal.water_level();
+  HydrostaticWrench hydro(hull, hp);
+  const double dt = 1e-3, T = 0.6;
+  const int n = static_cast<int>(std::lround(T / dt)), spike0 = 100;
+  double lost_ref = -1.0;
+  {
+    Launch ref(case2a(canal), hull, hydro, &canal);
+    for (int i = 0; i < n; ++i) ref.step_coupled(dt, hydro);
+    for (const auto& e : ref.events())
+      if (e.kind == EventKind::contact_lost) lost_ref = e.t;
+  }
+  ASSERT_GT(lost_ref, 0.2);
+  for (const bool regain : {true, false}) {
+    LaunchParams p = case2a(canal);
+    p.regain_contact = regain;
+    int step = 0;
+    const double lift = 3.0 * p.body.mass * p.gravity;
+    const WrenchFn spiky = [&](const RigidState& s) {
+      Wrench w = hydro(s);
+      if (step >= spike0 && step < spike0 + 2) w.force.z() += lift;
+      return w;
+    };
+    Launch L(p, hull, spiky, &canal);
+    const TiltGeometry tg = L.tilt_geometry();
+    const double l_back = (0.5 * p.sleigh.b_s + p.JG - p.sleigh.offset_y) / std::cos(p.alpha - p.beta);
+    double worst = 0.0;  // largest edge height above the sleigh bottom while the sleigh's end is on the quay
+    for (step = 0; step < n; ++step) {
+      L.step_coupled(dt, spiky);
+      const PlanarState ps = to_thesis(L.state(), p.edge);
+      if (L.time() > 0.1 && tilt_chi(tg, ps) - l_back < 0.0) worst = std::max(worst, tilt_constraint(tg, ps));
+    }
+    double first_lost = -1.0, last_lost = -1.0, regained = -1.0;
+    for (const auto& e : L.events()) {
+      if (e.kind == EventKind::contact_lost) {
+        if (first_lost < 0.0) first_lost = e.t;
+        last_lost = e.t;
+      }
+      if (e.kind == EventKind::contact_regained && regained < 0.0) regained = e.t;
+    }
+    std::printf("[regain %d] contact lost first %.4f last %.4f (no spike %.4f), regained %.4f, edge above sleigh "
+                "bottom at most %.3g m\n", regain, first_lost, last_lost, lost_ref, regained, worst);
+    EXPECT_NEAR(first_lost, 0.1, 3.0 * dt);  // the spike ends the tilt
+    if (regain) {
+      EXPECT_GT(regained, first_lost);
+      EXPECT_LT(regained, first_lost + 0.05);
+      EXPECT_LT(worst, 1e-4);                      // never more than a step's sinking into the edge
+      EXPECT_NEAR(last_lost, lost_ref, 0.02);      // the tilt then ends where it ends without the spike
+    } else {
+      EXPECT_EQ(regained, -1.0);
+      EXPECT_GT(worst, 1e-3);  // the thesis' phases: the free body sinks through the edge
+    }
+  }
+}

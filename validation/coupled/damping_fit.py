@@ -166,11 +166,12 @@ def launch_summary(d, coupled=None):
     """Side-by-side quantities of a launch run; the RMS differences from the coupled run if given."""
     t, phi = d["t"], d["phi_G_thesis"]
     first = lambda kind: next((te for te, k in d["events"] if k == kind), float("nan"))
+    last = lambda kind: next((te for te, k in reversed(d["events"]) if k == kind), float("nan"))
     free = d["phase"] == 3
     i_mx, i_mn = int(np.argmax(phi)), int(np.argmin(phi))
     i1 = int(np.argmax(np.where(t < 1.0, phi, -np.inf)))   # the first heel maximum, off the quay
     s = {"water entry [s]": f"{first('water_entry'):.3f}",
-         "contact lost [s]": f"{first('contact_lost'):.3f}",
+         "contact lost [s]": f"{last('contact_lost'):.3f}",
          "heel max [rad] (t [s])": f"{phi[i_mx]:.3f} ({t[i_mx]:.2f})",
          "heel min [rad] (t [s])": f"{phi[i_mn]:.3f} ({t[i_mn]:.2f})",
          "first heel max, t < 1 s [rad] (t [s])": f"{phi[i1]:.3f} ({t[i1]:.2f})",
@@ -179,7 +180,7 @@ def launch_summary(d, coupled=None):
          "reached t [s]": f"{t[-1]:.3f}",
          "verdict": d["verdict"].replace("|", "/")}
     if coupled is not None:
-        t0 = next((te for te, k in coupled["events"] if k == "contact_lost"), 0.0)
+        t0 = next((te for te, k in reversed(coupled["events"]) if k == "contact_lost"), 0.0)
         tg = np.linspace(t0, coupled["t"][-1], 500)
         for k, lab, sc in (("y_G_thesis", "y_G", 1e3), ("z_G_thesis", "z_G", 1e3), ("phi_G_thesis", "heel", 1.0)):
             r = rms(np.interp(tg, d["t"], d[k]), np.interp(tg, coupled["t"], coupled[k])) * sc
@@ -326,7 +327,7 @@ def main():
     launch = [f"run.t_end={args.t_end:g}"]
     c2a = R.run("2a", "launch_2a_coupled", launch, coupled=True)
     c8a = R.run("8a", "launch_8a_coupled", launch, coupled=True)
-    t_cl = next(te for te, k in c2a["events"] if k == "contact_lost")
+    t_cl = next(te for te, k in reversed(c2a["events"]) if k == "contact_lost")
     tw = np.linspace(t_cl, c2a["t"][-1], 500)
     yw = np.interp(tw, c2a["t"], c2a["y_G_thesis"])
     base = with_(with_(OLD, 2, dec["heave"]["d_fit"]), 3, dec["roll"]["d_fit"])

@@ -53,7 +53,10 @@ def events_summary(d, ev, z_bottom):
     out = {}
     first = lambda kind: next((t for t, k, _ in ev if k == kind), float("nan"))
     out["water entry [s]"] = first("water_entry")
-    out["contact lost [s]"] = first("contact_lost")
+    # the last loss: the sleigh may come back onto the edge (contact_regained) and tilt on
+    last = lambda kind: next((t for t, k, _ in reversed(ev) if k == kind), float("nan"))
+    out["contact lost [s]"] = last("contact_lost")
+    out["contact regained (times)"] = sum(1 for _, k, _ in ev if k == "contact_regained")
     ext = [(t, v) for t, k, v in ev if k == "heel_extremum"]
     mx = max(ext, key=lambda e: e[1]) if ext else (float("nan"), float("nan"))
     mn = min(ext, key=lambda e: e[1]) if ext else (float("nan"), float("nan"))

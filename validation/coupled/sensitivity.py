@@ -98,8 +98,9 @@ def measure(res):
                            [x.decode() for x in e["description"][:]]))
     ev = [x[:3] for x in ev4]
     first = lambda kind: next((float(te) for te, k, _ in ev if k == kind), float("nan"))
+    last = lambda kind: next((float(te) for te, k, _ in reversed(ev) if k == kind), float("nan"))
     m.update(t=t, phi=phi, yG=yg, t_reached=float(t[-1]), t_tilt=first("slide_to_tilt"),
-             t_lost=first("contact_lost"), phi0=float(phi[0]), max_yG=float(yg.max()),
+             t_lost=last("contact_lost"), phi0=float(phi[0]), max_yG=float(yg.max()),
              min_chine_y=float(chy[phase == 3].min()) if (phase == 3).any() else float("nan"),
              risks=sorted({k for _, k, _ in ev if k in RISKS}))
     # heel extrema (the binary's heel_extremum events, "heel maximum/minimum") from the first
