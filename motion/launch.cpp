@@ -131,9 +131,7 @@ double Launch::transition_function(LaunchPhase ph, const RigidState& s, double* 
     double N = 0.0;
     accelerate(ph, s, hydro_(s) + wind_at(ph, s), &N, nullptr);
     const PlanarState ps = to_thesis(s, p_.edge);
-    const double l_back =
-        (0.5 * p_.sleigh.b_s + p_.JG - p_.sleigh.offset_y) / std::cos(p_.alpha - p_.beta);
-    const double g_end = tilt_chi(tilt_geometry(), ps) - l_back;  // sleigh's end past the edge
+    const double g_end = tilt_chi(tilt_geometry(), ps) - sleigh_back_length();  // sleigh's end past the edge
     const double g_N = -N / (p_.body.mass * p_.gravity);          // N <= 0
     if (which) *which = g_N >= g_end ? 1.0 : 2.0;
     return std::max(g_N, g_end);
@@ -144,13 +142,16 @@ double Launch::transition_function(LaunchPhase ph, const RigidState& s, double* 
 // Phase 3 → 2 (LaunchParams::regain_contact): the state is put back on the edge, z and ż from
 // (2.38) with y, φ and their rates kept (the sleigh's velocity into the edge is lost: an
 // inelastic contact), as the tilt's own projection does after every step.
+double Launch::sleigh_back_length() const {
+  return (0.5 * p_.sleigh.b_s + p_.JG - p_.sleigh.offset_y) / std::cos(p_.alpha - p_.beta);
+}
+
 bool Launch::regain_contact() {
   if (!p_.regain_contact || phase_ != LaunchPhase::free || p_.start_free) return false;
   const TiltGeometry tg = tilt_geometry();
   PlanarState ps = to_thesis(s_, p_.edge);
-  const double l_back = (0.5 * p_.sleigh.b_s + p_.JG - p_.sleigh.offset_y) / std::cos(p_.alpha - p_.beta);
   const double depth = tilt_constraint(tg, ps);  // > 0: the edge above the sleigh bottom (thesis z down)
-  if (!(depth > 0.0) || !(tilt_chi(tg, ps) - l_back < 0.0)) return false;
+  if (!(depth > 0.0) || !(tilt_chi(tg, ps) - sleigh_back_length() < 0.0)) return false;
   project_tilt(tg, ps);
   s_ = from_thesis(ps, p_.edge, p_.x0);
   enter_phase(LaunchPhase::tilt, t_, "sleigh back on the quay edge", depth);
@@ -342,7 +343,7 @@ bool Launch::step() {
   } else {
     s_ = s_new;
     t_ = t;
-    if (ph == LaunchPhase::free) regain_contact();
+    regain_contact();  // phase 3 only
     record(rep.dt_taken, rep.evaluations, nullptr);
   }
   check_events(prev);
@@ -512,7 +513,7 @@ bool Launch::step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW, cons
   last_coupling_ = rep;
   s_ = state_of(V);
   t_ += dt;
-  if (ph == LaunchPhase::free) regain_contact();
+  regain_contact();  // phase 3 only
   record(dt, rep.iterations, &last_fluid);
   double which = 0.0;
   const double g_end = ph != LaunchPhase::free ? transition_function(ph, s_, &which) : -1.0;

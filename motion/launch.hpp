@@ -172,6 +172,9 @@ class Launch {
   const std::vector<LaunchEvent>& events() const { return events_; }
   const LaunchParams& params() const { return p_; }
   TiltGeometry tilt_geometry() const;
+  // The sleigh's quay-side end behind G' along the sleigh bottom (m): the tilt ends when χ (2.36)
+  // reaches it (the sleigh's end past the edge), and only before that can the sleigh regain the edge.
+  double sleigh_back_length() const;
   // Initial state on the slipway from the parameters.
   static RigidState initial_state(const LaunchParams& p);
 

@@ -648,13 +648,12 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
     // same (k, j) order as cell by cell
 #pragma omp parallel if (par)
     {
-      thread_local std::vector<double> scratch, acc;
-      const std::size_t n1 = static_cast<std::size_t>(F.n[1]), N1 = static_cast<std::size_t>(C.n[1]);
-      if (scratch.size() < n1) scratch.resize(n1);
-      if (acc.size() < N1) acc.resize(N1);
-      double *r = scratch.data(), *a = acc.data();
+      thread_local std::vector<double> scratch;
+      if (scratch.size() < static_cast<std::size_t>(F.n[1])) scratch.resize(static_cast<std::size_t>(F.n[1]));
+      double* r = scratch.data();
       for_coarse_planes([&](int K) {
         const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
+        double* a = BC + C.idx(0, 0, K);
         for (int J = 0; J < C.n[1]; ++J) a[J] = 0.0;
         for (int k = k0; k <= k1; ++k) {
           const std::ptrdiff_t row = F.off + sz * k;
@@ -672,8 +671,6 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
             for (int J = 0; J < C.n[1]; ++J) a[J] += r[J];
           }
         }
-        double* bc = BC + C.idx(0, 0, K);
-        for (int J = 0; J < C.n[1]; ++J) bc[J] = a[J];
       });
     }
     return;
@@ -700,14 +697,14 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
   // same (k, j, i) order as cell by cell, so the result does not depend on the thread count.
 #pragma omp parallel if (par)
   {
-    thread_local std::vector<double> scratch, acc;
+    thread_local std::vector<double> scratch;
     if (scratch.size() < static_cast<std::size_t>(n0)) scratch.resize(static_cast<std::size_t>(n0));
-    if (acc.size() < static_cast<std::size_t>(N0)) acc.resize(static_cast<std::size_t>(N0));
-    double *r = scratch.data(), *a = acc.data();
+    double* r = scratch.data();
     for_coarse_planes([&](int K) {
       const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
       for (int J = 0; J < C.n[1]; ++J) {
         const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
+        double* a = BC + C.idx(0, J, K);
         for (int I = 0; I < N0; ++I) a[I] = 0.0;
         for (int k = k0; k <= k1; ++k)
           for (int j = j0; j <= j1; ++j) {
@@ -726,23 +723,13 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
               for (int I = 0; I < N0; ++I) a[I] += r[I];
             }
           }
-        double* bc = BC + C.idx(0, J, K);
-        for (int I = 0; I < N0; ++I) bc[I] = a[I];
       }
     });
   }
 }
 
+// x_f += P x_c on active fine cells (x is double on every level).
 void MgPcg::prolong_add(const Level& C, const Level& F) {
-  if (F.single)
-    prolong_add_t<float>(C, F);
-  else
-    prolong_add_t<double>(C, F);
-}
-
-// x_f += P x_c on active fine cells.
-template <class T>
-void MgPcg::prolong_add_t(const Level& C, const Level& F) {
   const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
   const double* XC = C.x;
   double* X = F.x;
@@ -768,25 +755,15 @@ void MgPcg::prolong_add_t(const Level& C, const Level& F) {
   });
 }
 
-// The coarsest level: CHOLMOD in double on the level's right-hand side.
-template <class T>
-void MgPcg::coarsest_solve_t(Level& L, bool zero_guess) {
-  const auto A = L.arrays<T>();
-  const std::size_t n = coarse_cell_.size();
-  for (std::size_t u = 0; u < n; ++u) coarse_rhs_[u] = A.b[coarse_cell_[u]];
-  for (std::size_t u : coarse_pins_) coarse_rhs_[u] = 0.0;
-  coarse_.solve(coarse_rhs_.data(), coarse_rhs_.data());
-  if (zero_guess) std::fill(A.x, A.x + L.size, 0.0);
-  for (std::size_t u = 0; u < n; ++u) A.x[coarse_cell_[u]] = coarse_rhs_[u];  // exact: guess irrelevant
-}
-
 void MgPcg::vcycle(std::size_t l, bool zero_guess) {
   Level& L = lv_[l];
   if (l + 1 == lv_.size()) {
-    if (L.single)
-      coarsest_solve_t<float>(L, zero_guess);
-    else
-      coarsest_solve_t<double>(L, zero_guess);
+    const std::size_t n = coarse_cell_.size();
+    for (std::size_t u = 0; u < n; ++u) coarse_rhs_[u] = L.b[coarse_cell_[u]];
+    for (std::size_t u : coarse_pins_) coarse_rhs_[u] = 0.0;
+    coarse_.solve(coarse_rhs_.data(), coarse_rhs_.data());
+    if (zero_guess) std::fill(L.x, L.x + L.size, 0.0);
+    for (std::size_t u = 0; u < n; ++u) L.x[coarse_cell_[u]] = coarse_rhs_[u];  // exact: guess irrelevant
     return;
   }
   for (int s = 0; s < mo_.pre_sweeps; ++s) smooth_sweep(L, 0, zero_guess && s == 0);

@@ -98,8 +98,7 @@ class MgPcg final : public PressureSolver {
   template <class T> void relax_plane_t(const Level& L, int k, int colour, bool init) const;
   template <class T> void smooth_sweep_t(const Level& L, int first, bool zero_guess);
   template <class T> void restrict_residual_t(const Level& f, Level& c);
-  template <class T> void prolong_add_t(const Level& c, const Level& f);
-  template <class T> void coarsest_solve_t(Level& L, bool zero_guess);
+
   bool compact_layout_possible(const PoissonOperator& A) const;
   void copy_level0(const double* from, double* to, bool to_level0) const;
   void build_coarse(std::size_t l);

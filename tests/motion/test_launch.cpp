@@ -426,7 +426,7 @@ TEST(Launch, SleighRegainsTheEdgeAfterASpuriousLoss) {
     };
     Launch L(p, hull, spiky, &canal);
     const TiltGeometry tg = L.tilt_geometry();
-    const double l_back = (0.5 * p.sleigh.b_s + p.JG - p.sleigh.offset_y) / std::cos(p.alpha - p.beta);
+    const double l_back = L.sleigh_back_length();
     double worst = 0.0;  // largest edge height above the sleigh bottom while the sleigh's end is on the quay
     for (step = 0; step < n; ++step) {
       L.step_coupled(dt, spiky);
