@@ -60,15 +60,35 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
     const double S = g.axis(static_cast<int>(e1)).h(q[e1]) * g.axis(static_cast<int>(e2)).h(q[e2]);
     return (*A[d])(q[0], q[1], q[2]) * S / g.axis(d).dc(q[static_cast<std::size_t>(d)]);
   };
+  // A walled domain (no periodic direction) takes the same tests and the same arithmetic on
+  // storage indices, without wrapping each face's index (the general form was 6 % of a 2D
+  // coupled step): the face below cell c along d is c − s_d, its right cell c; the face above is
+  // c itself, its right cell c + s_d.
+  const bool walled = !per[0] && !per[1] && !per[2];
+  const std::ptrdiff_t s[3] = {1, static_cast<std::ptrdiff_t>(g.stride(1)), static_cast<std::ptrdiff_t>(g.stride(2))};
+  const double* Ad[3] = {ap.Ax.data(), ap.Ay.data(), ap.Az.data()};
+  const double* FB = Fb.data();
+  const std::uint8_t* act = op.active.data();
+  // open_face(d, q) on a walled domain for the face q_d of cell c's column (q_d in [-1, n−1]);
+  // `at` is the face's storage index (its left cell)
+  auto open_walled = [&](int d, int qd, std::ptrdiff_t at) {
+    return qd >= 0 && qd <= hi[static_cast<std::size_t>(d)] && Ad[d][at] > 0.0 && FB[at] > 0.0 && FB[at + s[d]] > 0.0;
+  };
   // 1. active cells
   std::size_t unknowns = 0;
 #pragma omp parallel for collapse(2) reduction(+ : unknowns)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
-        bool a = cells.unknown(i, j, k) && Fb(i, j, k) > 0.0;
+        const std::ptrdiff_t c = static_cast<std::ptrdiff_t>(g.idx(i, j, k));
+        const int q[3] = {i, j, k};
+        bool a = cells.unknown(i, j, k) && FB[c] > 0.0;
         bool any = false;
         for (int d = 0; d < 3 && a && !any; ++d) {
+          if (walled) {
+            any = open_walled(d, q[d] - 1, c - s[d]) || open_walled(d, q[d], c);
+            continue;
+          }
           std::array<int, 3> lo{i, j, k};
           lo[static_cast<std::size_t>(d)] -= 1;
           any = open_face(d, lo) || open_face(d, {i, j, k});
@@ -85,16 +105,22 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = g.idx(i, j, k);
-        const bool a = op.active[c] != 0;
-        double dsum = 0.0;
+        const bool a = act[c] != 0;
         for (int d = 0; d < 3; ++d) {
           std::array<int, 3> f{i, j, k};
-          if (f[static_cast<std::size_t>(d)] <= hi[static_cast<std::size_t>(d)]) {
-            const auto r = right_of(d, f);
-            (*C[d])[c] = a && op.active(r[0], r[1], r[2]) && open_face(d, f) ? coefficient(d, f) : 0.0;
+          if (f[static_cast<std::size_t>(d)] > hi[static_cast<std::size_t>(d)]) continue;
+          if (walled) {
+            const std::ptrdiff_t at = static_cast<std::ptrdiff_t>(c);
+            (*C[d])[c] = a && act[at + s[d]] && open_walled(d, f[static_cast<std::size_t>(d)], at) ? coefficient(d, f) : 0.0;
+            continue;
           }
-          if constexpr (Cells::dirichlet()) {
-            if (!cells.pressure_cell(c)) continue;
+          const auto r = right_of(d, f);
+          (*C[d])[c] = a && op.active(r[0], r[1], r[2]) && open_face(d, f) ? coefficient(d, f) : 0.0;
+        }
+        double dsum = 0.0;
+        if constexpr (Cells::dirichlet()) {
+          for (int d = 0; d < 3 && cells.pressure_cell(c); ++d) {
+            std::array<int, 3> f{i, j, k};
             std::array<int, 3> lo{i, j, k};
             lo[static_cast<std::size_t>(d)] -= 1;
             const double tl = cells.theta(d, lo[0], lo[1], lo[2]), th = cells.theta(d, i, j, k);

@@ -81,15 +81,33 @@ void for_my_planes(const std::vector<double>& kw, int nz, bool streaming, Fn&& f
   }
 }
 
+// f() on a team of threads when `par` and more than one thread is available, else directly on
+// this thread (thread_id() 0 of thread_count() 1; an orphaned barrier is then a no-op). libgomp
+// ends every parallel region, a team of one included, with a futex wake of the region's barrier:
+// a system call (1-3 us on the VMs measured), and a W-cycle enters several regions per level
+// visit: 2D 2a coupled 160x60 made 450 such calls per step, 7 % of a one-thread run.
+template <class F>
+void region(bool par, F&& f) {
+#ifdef _OPENMP
+  if (par && omp_get_max_threads() > 1) {
+#pragma omp parallel
+    f();
+    return;
+  }
+#endif
+  f();
+}
+
 // Deterministic reduction over the interior of a level-0 field: per-(k) partials summed in
 // order, independent of the thread count.
 template <class RowFn>
 double slab_sum(const std::vector<double>& kw, int nz, bool streaming, RowFn&& row) {
-  std::vector<double> part(static_cast<std::size_t>(nz), 0.0);
-#pragma omp parallel if (kw.back() > kParallelCells)
-  for_my_planes(kw, nz, streaming, [&](int k) { part[static_cast<std::size_t>(k)] = row(k); });
+  thread_local std::vector<double> part;  // this caller's partials, kept: no allocation per sum
+  part.assign(static_cast<std::size_t>(nz), 0.0);
+  double* pk = part.data();  // (the team's threads write the caller's partials)
+  region(kw.back() > kParallelCells, [&] { for_my_planes(kw, nz, streaming, [&](int k) { pk[k] = row(k); }); });
   double s = 0.0;
-  for (double v : part) s += v;
+  for (int k = 0; k < nz; ++k) s += pk[k];
   return s;
 }
 
@@ -147,7 +165,7 @@ bool MgPcg::compact_layout_possible(const PoissonOperator& A) const {
   if (!mo_.compact_2d) return false;
   const Grid& g = *A.grid;
   if (g.nx() != 1 || g.x().periodic() || g.y().periodic() || g.z().periodic()) return false;
-  if (A.singular()) return false;  // make_compatible works on grid fields
+  if (sing_) return false;  // make_compatible works on grid fields
   const double* CX = A.cx.data();
   for (std::size_t c = 0; c < g.size(); ++c)
     if (CX[c] != 0.0) return false;
@@ -190,6 +208,7 @@ void MgPcg::setup(const PoissonOperator& A) {
     L0.s_cx = std::move(S.s_cx), L0.s_cy = std::move(S.s_cy), L0.s_cz = std::move(S.s_cz), L0.s_dd = std::move(S.s_dd);
     L0.s_x = std::move(S.s_x), L0.s_b = std::move(S.s_b), L0.s_act = std::move(S.s_act);
   }
+  sing_ = A.singular();
   compact_ = compact_layout_possible(A);
   if (compact_) {
     // 2D: the grid stores a ghost cell on either side of the single x cell (3 values a row of
@@ -406,47 +425,79 @@ template <class T>
 void MgPcg::setup_coarsest_t() {
   const Level& L = lv_.back();
   const auto A = L.arrays<T>();
-  coarse_index_.assign(L.size, -1);
-  coarse_cell_.clear();
-  coarse_pins_.clear();
+  auto wrap = [&](std::array<int, 3> q) {  // q wrapped for periodic directions; false if outside
+    for (std::size_t d = 0; d < 3; ++d) {
+      if (q[d] >= 0 && q[d] < L.n[d]) continue;
+      if (!L.periodic[d]) return std::pair{false, q};
+      q[d] = (q[d] + L.n[d]) % L.n[d];
+    }
+    return std::pair{true, q};
+  };
+  // The unknowns of the factorisation are the cells of a mask that holds every active cell, and
+  // its pattern is every 7-point link between them, a zero entry where the link is closed, a cell
+  // inactive or pinned (inactive and pinned cells: identity rows). While the mask holds every
+  // active cell the pattern stays the same and CHOLMOD keeps its symbolic analysis (AMD ordering
+  // and elimination tree), which cost more than the numeric factorisation itself: with a moving
+  // hull and free surface the active cells and closed faces of the coarsest level changed at
+  // two thirds of the steps (2D 2a coupled, 160x60). The mask is the active cells dilated by one
+  // cell in each direction, rebuilt when an active cell falls outside it.
+  const std::array<std::ptrdiff_t, 6> layout{L.n[0], L.n[1], L.n[2], L.sy, L.sz, L.off};
+  bool keep = coarse_layout_ == layout && coarse_index_.size() == L.size;
+  for (std::size_t c = 0; keep && c < L.size; ++c) keep = !L.act[c] || coarse_index_[c] >= 0;
+  if (!keep) {
+    coarse_layout_ = layout;
+    coarse_index_.assign(L.size, -1);
+    for (int k = 0; k < L.n[2]; ++k)
+      for (int j = 0; j < L.n[1]; ++j)
+        for (int i = 0; i < L.n[0]; ++i) {
+          if (!L.act[L.idx(i, j, k)]) continue;
+          for (int dk = -1; dk <= 1; ++dk)
+            for (int dj = -1; dj <= 1; ++dj)
+              for (int di = -1; di <= 1; ++di) {
+                const auto [in, q] = wrap({i + di, j + dj, k + dk});
+                if (in) coarse_index_[L.idx(q[0], q[1], q[2])] = 0;
+              }
+        }
+    coarse_cell_.clear();
+    coarse_ijk_.clear();
+    for (int k = 0; k < L.n[2]; ++k)
+      for (int j = 0; j < L.n[1]; ++j)
+        for (int i = 0; i < L.n[0]; ++i) {
+          const std::size_t c = L.idx(i, j, k);
+          if (coarse_index_[c] < 0) continue;
+          coarse_index_[c] = static_cast<std::int32_t>(coarse_cell_.size());
+          coarse_cell_.push_back(c);
+          coarse_ijk_.push_back({i, j, k});
+        }
+  }
+  const std::size_t n = coarse_cell_.size();
   auto dg = [&](std::size_t c) {
     return static_cast<double>(A.cx[c - 1]) + A.cx[c] + A.cy[c - static_cast<std::size_t>(L.sy)] + A.cy[c] +
            A.cz[c - static_cast<std::size_t>(L.sz)] + A.cz[c] + A.dd[c];
   };
-  for (int k = 0; k < L.n[2]; ++k)
-    for (int j = 0; j < L.n[1]; ++j)
-      for (int i = 0; i < L.n[0]; ++i) {
-        const std::size_t c = L.idx(i, j, k);
-        if (L.act[c]) {
-          coarse_index_[c] = static_cast<std::int32_t>(coarse_cell_.size());
-          coarse_cell_.push_back(c);
-        }
-      }
-  // neighbour of unknown u across the ±d face, wrapped for periodic directions
-  std::vector<std::array<int, 3>> ijk(coarse_cell_.size());
-  {
-    std::size_t u = 0;
-    for (int k = 0; k < L.n[2]; ++k)
-      for (int j = 0; j < L.n[1]; ++j)
-        for (int i = 0; i < L.n[0]; ++i)
-          if (L.act[L.idx(i, j, k)]) ijk[u++] = {i, j, k};
-  }
+  // unknown across the +d face of unknown u (dir = +1) or its −d face, −1 if none
   auto neighbour = [&](std::size_t u, int d, int dir) {
-    std::array<int, 3> q = ijk[u];
+    std::array<int, 3> q = coarse_ijk_[u];
     q[static_cast<std::size_t>(d)] += dir;
-    const int nd = L.n[static_cast<std::size_t>(d)];
-    if (L.periodic[static_cast<std::size_t>(d)]) q[static_cast<std::size_t>(d)] = (q[static_cast<std::size_t>(d)] + nd) % nd;
-    return L.idx(q[0], q[1], q[2]);
+    const auto [in, w] = wrap(q);
+    return in ? coarse_index_[L.idx(w[0], w[1], w[2])] : std::int32_t{-1};
   };
   const T* coef[3] = {A.cx, A.cy, A.cz};
   const std::ptrdiff_t stride[3] = {1, L.sy, L.sz};
-  // components without a Dirichlet term get one pinned cell (the constant null space)
-  std::vector<char> seen(coarse_cell_.size(), 0), pinned(coarse_cell_.size(), 0);
+  // components of active cells without a Dirichlet term get one pinned cell (the constant null
+  // space); inactive and pinned unknowns are fixed at 0
+  coarse_fixed_.clear();
+  std::vector<char> seen(n, 0), fixed(n, 0);
   std::vector<std::size_t> stack;
-  for (std::size_t u0 = 0; u0 < coarse_cell_.size(); ++u0) {
+  for (std::size_t u0 = 0; u0 < n; ++u0) {
     if (seen[u0]) continue;
-    bool has_d = false;
     seen[u0] = 1;
+    if (!L.act[coarse_cell_[u0]]) {
+      fixed[u0] = 1;
+      coarse_fixed_.push_back(u0);
+      continue;
+    }
+    bool has_d = false;
     stack.push_back(u0);
     while (!stack.empty()) {
       const std::size_t u = stack.back();
@@ -457,37 +508,34 @@ void MgPcg::setup_coarsest_t() {
         for (int dir = -1; dir <= 1; dir += 2) {
           const double cf = dir > 0 ? coef[d][c] : coef[d][static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c) - stride[d])];
           if (cf == 0.0) continue;
-          const std::int32_t v = coarse_index_[neighbour(u, d, dir)];
-          if (v >= 0 && !seen[static_cast<std::size_t>(v)]) {
+          const std::int32_t v = neighbour(u, d, dir);
+          if (v >= 0 && !seen[static_cast<std::size_t>(v)] && L.act[coarse_cell_[static_cast<std::size_t>(v)]]) {
             seen[static_cast<std::size_t>(v)] = 1;
             stack.push_back(static_cast<std::size_t>(v));
           }
         }
     }
     if (!has_d) {
-      coarse_pins_.push_back(u0);
-      pinned[u0] = 1;
+      fixed[u0] = 1;
+      coarse_fixed_.push_back(u0);
     }
   }
-  std::vector<int> rows, cols;
-  std::vector<double> vals;
-  for (std::size_t u = 0; u < coarse_cell_.size(); ++u) {
+  coarse_rows_.clear(), coarse_cols_.clear(), coarse_vals_.clear();
+  for (std::size_t u = 0; u < n; ++u) {
     const std::size_t c = coarse_cell_[u];
     const int r = static_cast<int>(u);
-    rows.push_back(r), cols.push_back(r), vals.push_back(pinned[u] ? 1.0 : dg(c));
-    if (pinned[u]) continue;
+    coarse_rows_.push_back(r), coarse_cols_.push_back(r), coarse_vals_.push_back(fixed[u] ? 1.0 : dg(c));
     for (int d = 0; d < 3; ++d) {
-      const double cf = coef[d][c];
-      if (cf == 0.0) continue;
-      const std::int32_t v = coarse_index_[neighbour(u, d, 1)];
-      if (v < 0 || pinned[static_cast<std::size_t>(v)]) continue;
-      rows.push_back(std::max(r, static_cast<int>(v)));
-      cols.push_back(std::min(r, static_cast<int>(v)));
-      vals.push_back(-cf);
+      const std::int32_t v = neighbour(u, d, 1);
+      if (v < 0) continue;
+      const bool open = !fixed[u] && !fixed[static_cast<std::size_t>(v)];
+      coarse_rows_.push_back(std::max(r, static_cast<int>(v)));
+      coarse_cols_.push_back(std::min(r, static_cast<int>(v)));
+      coarse_vals_.push_back(open ? -static_cast<double>(coef[d][c]) : 0.0);
     }
   }
-  coarse_.factor(static_cast<int>(coarse_cell_.size()), rows, cols, vals);
-  coarse_rhs_.assign(coarse_cell_.size(), 0.0);
+  coarse_.factor(static_cast<int>(n), coarse_rows_, coarse_cols_, coarse_vals_);
+  coarse_rhs_.assign(n, 0.0);
 }
 
 // x = half-sweep of `colour` from x = 0: its cells b/diag, the others 0.
@@ -594,8 +642,7 @@ void MgPcg::smooth_sweep_t(const Level& L, int first, bool zero_guess) {
   }
   const int second = 1 - first, nz = L.n[2];
   const bool par = cells_of(L.n) > kParallelCells;
-#pragma omp parallel if (par)
-  {
+  region(par, [&] {
     // slab [k0, k1) of about 1/nt of the work (any split gives the same result)
     const auto [k0, k1] = slab_bounds(L.kw, nz, thread_id(), thread_count());
     for (int k = k0; k < k1; ++k) {
@@ -607,7 +654,7 @@ void MgPcg::smooth_sweep_t(const Level& L, int first, bool zero_guess) {
       relax_plane_t<T>(L, k0, second, false);
       if (k1 - 1 > k0) relax_plane_t<T>(L, k1 - 1, second, false);
     }
-  }
+  });
 }
 
 void MgPcg::restrict_residual(const Level& F, Level& C) {
@@ -646,8 +693,7 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
     // 2D layout (one x cell, rows along y contiguous): a plane's fine residuals are one
     // streaming row, folded pairwise into the coarse row; the sums run over the children in the
     // same (k, j) order as cell by cell
-#pragma omp parallel if (par)
-    {
+    region(par, [&] {
       thread_local std::vector<double> scratch;
       if (scratch.size() < static_cast<std::size_t>(F.n[1])) scratch.resize(static_cast<std::size_t>(F.n[1]));
       double* r = scratch.data();
@@ -672,12 +718,11 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
           }
         }
       });
-    }
+    });
     return;
   }
   if (n0 == 1) {  // 2D: coarse cell by coarse cell (rows of one cell would cost more than the work)
-#pragma omp parallel if (par)
-    for_coarse_planes([&](int K) {
+    region(par, [&] { for_coarse_planes([&](int K) {
       const int k0 = K << c2, k1 = std::min(k0 + c2, F.n[2] - 1);
       for (int J = 0; J < C.n[1]; ++J) {
         const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
@@ -689,14 +734,13 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
           }
         BC[C.idx(0, J, K)] = s;
       }
-    });
+    }); });
     return;
   }
   // Row by row: the fine residual of a whole row (a streaming, vectorisable pass) goes into a
   // scratch row, which is then folded into the coarse row. The sums run over the children in the
   // same (k, j, i) order as cell by cell, so the result does not depend on the thread count.
-#pragma omp parallel if (par)
-  {
+  region(par, [&] {
     thread_local std::vector<double> scratch;
     if (scratch.size() < static_cast<std::size_t>(n0)) scratch.resize(static_cast<std::size_t>(n0));
     double* r = scratch.data();
@@ -725,7 +769,7 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
           }
       }
     });
-  }
+  });
 }
 
 // x_f += P x_c on active fine cells (x is double on every level).
@@ -736,22 +780,24 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   const std::uint8_t* act = F.act;
   const bool par = cells_of(F.n) > kParallelCells;
   if (F.n[0] == 1 && F.sy == 1) {  // 2D layout: a plane is one contiguous row along y
-#pragma omp parallel if (par)
-    for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
-      const std::ptrdiff_t row = F.off + F.sz * k, crow = C.off + C.sz * (k >> c2);
-      for (int j = 0; j < F.n[1]; ++j)
-        if (act[row + j]) X[row + j] += XC[crow + (j >> c1)];
+    region(par, [&] {
+      for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
+        const std::ptrdiff_t row = F.off + F.sz * k, crow = C.off + C.sz * (k >> c2);
+        for (int j = 0; j < F.n[1]; ++j)
+          if (act[row + j]) X[row + j] += XC[crow + (j >> c1)];
+      });
     });
     return;
   }
-#pragma omp parallel if (par)
-  for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
-    for (int j = 0; j < F.n[1]; ++j) {
-      const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
-      const std::ptrdiff_t crow = C.off + C.sy * (j >> c1) + C.sz * (k >> c2);
-      for (int i = 0; i < F.n[0]; ++i)
-        if (act[row + i]) X[row + i] += XC[crow + (i >> c0)];
-    }
+  region(par, [&] {
+    for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
+      for (int j = 0; j < F.n[1]; ++j) {
+        const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
+        const std::ptrdiff_t crow = C.off + C.sy * (j >> c1) + C.sz * (k >> c2);
+        for (int i = 0; i < F.n[0]; ++i)
+          if (act[row + i]) X[row + i] += XC[crow + (i >> c0)];
+      }
+    });
   });
 }
 
@@ -760,7 +806,7 @@ void MgPcg::vcycle(std::size_t l, bool zero_guess) {
   if (l + 1 == lv_.size()) {
     const std::size_t n = coarse_cell_.size();
     for (std::size_t u = 0; u < n; ++u) coarse_rhs_[u] = L.b[coarse_cell_[u]];
-    for (std::size_t u : coarse_pins_) coarse_rhs_[u] = 0.0;
+    for (std::size_t u : coarse_fixed_) coarse_rhs_[u] = 0.0;
     coarse_.solve(coarse_rhs_.data(), coarse_rhs_.data());
     if (zero_guess) std::fill(L.x, L.x + L.size, 0.0);
     for (std::size_t u = 0; u < n; ++u) L.x[coarse_cell_[u]] = coarse_rhs_[u];  // exact: guess irrelevant
@@ -782,15 +828,16 @@ void MgPcg::copy_level0(const double* from, double* to, bool to_level0) const {
   const Level& L0 = lv_[0];
   const Grid& g = *op_->grid;
   const int n1 = g.ny(), n2 = g.nz();
-#pragma omp parallel if (static_cast<double>(n1) * n2 > kParallelCells)
-  for_my_planes(L0.kw, n2, round_robin_planes(L0.n[0]), [&](int k) {
-    for (int j = 0; j < n1; ++j) {
-      const std::size_t c = L0.idx(0, j, k), f = g.idx(0, j, k);
-      if (to_level0)
-        to[c] = from[f];
-      else
-        to[f] = from[c];
-    }
+  region(static_cast<double>(n1) * n2 > kParallelCells, [&] {
+    for_my_planes(L0.kw, n2, round_robin_planes(L0.n[0]), [&](int k) {
+      for (int j = 0; j < n1; ++j) {
+        const std::size_t c = L0.idx(0, j, k), f = g.idx(0, j, k);
+        if (to_level0)
+          to[c] = from[f];
+        else
+          to[f] = from[c];
+      }
+    });
   });
 }
 
@@ -812,9 +859,14 @@ void MgPcg::apply_preconditioner(const Field& r, Field& z) {
 SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, const SolverOptions& opt) {
   if (op_ != &A || lv_.empty()) setup(A);
   const Grid& g = *A.grid;
-  const bool sing = A.singular();
+  // singular: from setup (a pass over the grid; the coupled step solves several times per setup)
+  const bool sing = sing_;
   Field b_storage;
-  const Field& b = compatible_rhs(A, b_in, b_storage);
+  if (sing) {
+    b_storage = b_in;
+    make_compatible(A, b_storage);
+  }
+  const Field& b = sing ? b_storage : b_in;
   SolveStats st;
   const double bnorm = std::sqrt(A.dot(b, b));
   if (bnorm == 0.0) {
@@ -856,6 +908,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   const bool plane_row = cmp && nx == 1 && sy == 1;
   const int nxr = plane_row ? ny : nx, nyr = plane_row ? 1 : ny;
   const bool cg_streaming = round_robin_planes(nx);
+  const bool par0 = L0.kw.back() > kParallelCells;  // as slab_sum
   // u·v over the active cells: per-plane partials summed in plane order (as PoissonOperator::dot)
   auto dot = [&](const double* U, const double* V) {
     return slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
@@ -873,9 +926,11 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     if (!cmp) op_->comm->exchange_periodic(p);
     if (out != nullptr) {
       const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(n_all);
-#pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t c = 0; c < n; ++c)
-        if (!act[c]) out[c] = 0.0;
+      region(par0, [&] {
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t c = 0; c < n; ++c)
+          if (!act[c]) out[c] = 0.0;
+      });
     }
     const double s = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
       double acc = 0.0;
@@ -907,8 +962,10 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     precondition();
     {
       const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(n_all);
-#pragma omp parallel for schedule(static)
-      for (std::ptrdiff_t c = 0; c < n; ++c) D[c] = Z[c];  // d = z
+      region(par0, [&] {
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t c = 0; c < n; ++c) D[c] = Z[c];  // d = z
+      });
     }
     double rz = dot(R, Z);
     while (it < opt.max_iterations) {
@@ -950,12 +1007,13 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       const double rz_new = dot(R, Z);
       const double beta = rz_new / rz;
       rz = rz_new;
-#pragma omp parallel
-      for_my_planes(L0.kw, nz, cg_streaming, [&](int k) {
-        for (int j = 0; j < nyr; ++j) {
-          const std::ptrdiff_t row = row0(j, k);
-          for (int i = 0; i < nxr; ++i) D[row + i] = Z[row + i] + beta * D[row + i];
-        }
+      region(par0, [&] {
+        for_my_planes(L0.kw, nz, cg_streaming, [&](int k) {
+          for (int j = 0; j < nyr; ++j) {
+            const std::ptrdiff_t row = row0(j, k);
+            for (int i = 0; i < nxr; ++i) D[row + i] = Z[row + i] + beta * D[row + i];
+          }
+        });
       });
     }
   }

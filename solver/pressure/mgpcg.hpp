@@ -113,13 +113,21 @@ class MgPcg final : public PressureSolver {
   MgOptions mo_;
   const PoissonOperator* op_ = nullptr;
   bool compact_ = false;  // level 0 is a copy without x ghosts (2D)
+  bool sing_ = false;     // the operator of the last setup is singular (PoissonOperator::singular)
   BigVector<double> c_p_, c_b_, c_d_;  // CG vectors in that layout (r, z: level 0's b, x)
   std::vector<Level> lv_;
   std::vector<Level> spare_;  // the previous hierarchy during setup (buffer reuse)
   SparseCholesky coarse_{CholeskyKind::simplicial};
+  // The coarsest level's factorisation (setup_coarsest_t): its unknowns (a mask over the level's
+  // cells, kept while it holds every active cell), the unknowns fixed at 0 (inactive or pinned),
+  // and the lower-triangle triplets of its pattern.
+  std::array<std::ptrdiff_t, 6> coarse_layout_{};  // the level's dimensions and strides the mask is for
   std::vector<std::int32_t> coarse_index_;  // coarsest storage index -> unknown, -1 if none
   std::vector<std::size_t> coarse_cell_;
-  std::vector<std::size_t> coarse_pins_;
+  std::vector<std::array<int, 3>> coarse_ijk_;
+  std::vector<std::size_t> coarse_fixed_;
+  std::vector<int> coarse_rows_, coarse_cols_;
+  std::vector<double> coarse_vals_;
   std::vector<double> coarse_rhs_;
   std::vector<Field*> lent_;                     // lend_workspace
   std::array<Field, 3> own_;                     // r, z, d where nothing (valid) is lent
