@@ -166,7 +166,9 @@ void build_pressure_rhs(const PoissonOperator& op, const Apertures& ap, const Fl
         if (!op.active[c]) continue;
         const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
         double v = scale * flow::net_outflow(q, Af, s, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
-        if constexpr (Cells::dirichlet()) v += op.dirichlet[c] * cells.interface_pressure(c);
+        if constexpr (Cells::dirichlet()) {
+          if (op.dirichlet[c] != 0.0) v += op.dirichlet[c] * cells.interface_pressure(c);
+        }
         if (cells.has_source()) v += cells.source(c);
         b[c] = v;
       }

@@ -435,29 +435,38 @@ void MgPcg::setup_coarsest_t() {
   };
   // The unknowns of the factorisation are the cells of a mask that holds every active cell, and
   // its pattern is every 7-point link between them, a zero entry where the link is closed, a cell
-  // inactive or pinned (inactive and pinned cells: identity rows). While the mask holds every
-  // active cell the pattern stays the same and CHOLMOD keeps its symbolic analysis (AMD ordering
-  // and elimination tree), which cost more than the numeric factorisation itself: with a moving
-  // hull and free surface the active cells and closed faces of the coarsest level changed at
-  // two thirds of the steps (2D 2a coupled, 160x60). The mask is the active cells dilated by one
-  // cell in each direction, rebuilt when an active cell falls outside it.
+  // inactive or pinned (inactive and pinned cells: identity rows). While the mask stays the same
+  // so does the pattern, and CHOLMOD keeps its symbolic analysis (AMD ordering and elimination
+  // tree), which cost more than the numeric factorisation itself: with a moving hull and free
+  // surface the active cells and closed faces of the coarsest level changed at two thirds of the
+  // steps (2D 2a coupled, 160x60). The mask is every block of kBlock cells (per direction of more
+  // than one cell) that holds an active cell: it changes only when the water enters or leaves a
+  // block, and it is a function of the current operator alone (a run restarted from a checkpoint
+  // factors the same pattern as the run it continues, so it stays bitwise the same). The whole
+  // level as the mask cost more (the fill through the air above the water: 2D setup 5 -> 10 %).
+  constexpr int kBlock = 4;
   const std::array<std::ptrdiff_t, 6> layout{L.n[0], L.n[1], L.n[2], L.sy, L.sz, L.off};
-  bool keep = coarse_layout_ == layout && coarse_index_.size() == L.size;
-  for (std::size_t c = 0; keep && c < L.size; ++c) keep = !L.act[c] || coarse_index_[c] >= 0;
+  std::array<int, 3> bs{}, nb{};
+  for (std::size_t d = 0; d < 3; ++d) {
+    bs[d] = L.n[d] > 1 ? kBlock : 1;
+    nb[d] = (L.n[d] + bs[d] - 1) / bs[d];
+  }
+  coarse_block_new_.assign(static_cast<std::size_t>(nb[0]) * nb[1] * nb[2], 0);
+  for (int k = 0; k < L.n[2]; ++k)
+    for (int j = 0; j < L.n[1]; ++j)
+      for (int i = 0; i < L.n[0]; ++i)
+        if (L.act[L.idx(i, j, k)])
+          coarse_block_new_[static_cast<std::size_t>(i / bs[0] + nb[0] * (j / bs[1] + nb[1] * (k / bs[2])))] = 1;
+  const bool keep = coarse_layout_ == layout && coarse_index_.size() == L.size && coarse_block_new_ == coarse_block_;
   if (!keep) {
     coarse_layout_ = layout;
+    coarse_block_ = coarse_block_new_;
     coarse_index_.assign(L.size, -1);
     for (int k = 0; k < L.n[2]; ++k)
       for (int j = 0; j < L.n[1]; ++j)
-        for (int i = 0; i < L.n[0]; ++i) {
-          if (!L.act[L.idx(i, j, k)]) continue;
-          for (int dk = -1; dk <= 1; ++dk)
-            for (int dj = -1; dj <= 1; ++dj)
-              for (int di = -1; di <= 1; ++di) {
-                const auto [in, q] = wrap({i + di, j + dj, k + dk});
-                if (in) coarse_index_[L.idx(q[0], q[1], q[2])] = 0;
-              }
-        }
+        for (int i = 0; i < L.n[0]; ++i)
+          if (coarse_block_[static_cast<std::size_t>(i / bs[0] + nb[0] * (j / bs[1] + nb[1] * (k / bs[2])))])
+            coarse_index_[L.idx(i, j, k)] = 0;
     coarse_cell_.clear();
     coarse_ijk_.clear();
     for (int k = 0; k < L.n[2]; ++k)

@@ -123,6 +123,7 @@ class MgPcg final : public PressureSolver {
   // and the lower-triangle triplets of its pattern.
   std::array<std::ptrdiff_t, 6> coarse_layout_{};  // the level's dimensions and strides the mask is for
   std::vector<std::int32_t> coarse_index_;  // coarsest storage index -> unknown, -1 if none
+  std::vector<char> coarse_block_, coarse_block_new_;  // blocks of the mask (setup_coarsest_t)
   std::vector<std::size_t> coarse_cell_;
   std::vector<std::array<int, 3>> coarse_ijk_;
   std::vector<std::size_t> coarse_fixed_;

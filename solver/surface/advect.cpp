@@ -175,68 +175,83 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     const Field& U = d == 0 ? u : (d == 1 ? v : w);
     const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
     const Axis& ax = g.axis(d);
-    // fluxes through the high face of every cell (face index = cell index along d)
+    // fluxes through the high face of every cell (face index = cell index along d), on storage
+    // indices: the right cell is c + s_d, or across a periodic edge c − (n_d − 1) s_d
+    const std::ptrdiff_t sd = static_cast<std::ptrdiff_t>(g.stride(d));
+    const std::ptrdiff_t wrap = static_cast<std::ptrdiff_t>(n[ds] - 1) * sd;
+    const double *UU = U.data(), *AA = A.data(), *FB = ap.Fb.data(), *FS = vof.Fs.data(), *CC = vof.c.data();
+    const std::int32_t* PID = vof.plane_id.data();
+    double *FL = flux.data(), *QF = qflux.data();
 #pragma omp parallel for collapse(2) schedule(static)
     for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
+      for (int j = 0; j < ny; ++j) {
+        const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
         for (int i = 0; i < nx; ++i) {
+          const std::ptrdiff_t c = row + i;
           const std::array<int, 3> L{i, j, k};
-          std::array<int, 3> R = L;
-          R[ds] += 1;
+          const int t = L[ds];
           double phi = 0.0, q = 0.0;
-          bool open = true;
-          if (R[ds] >= n[ds]) {
-            if (per[ds]) R[ds] = 0; else open = false;
+          const double Uf = UU[c], Af = AA[c];
+          const bool open = t + 1 < n[ds] || per[ds];
+          if (open && Af > 0.0 && Uf != 0.0 && FB[c] >= minFb) {
+            const std::ptrdiff_t r = t + 1 < n[ds] ? c + sd : c - wrap;
+            if (FB[r] >= minFb) {
+              const double S = g.cell_volume(i, j, k) / ax.h(t);  // face area
+              q = Af * S * Uf * dt;
+              const bool from_left = Uf > 0.0;
+              const std::ptrdiff_t D = from_left ? c : r;  // donor
+              std::array<int, 3> Dq = L;
+              if (!from_left) Dq[ds] = t + 1 < n[ds] ? t + 1 : 0;
+              const double VD = g.cell_volume(Dq[0], Dq[1], Dq[2]);
+              const double lam = std::min(1.0, std::abs(Uf) * dt / ax.h(Dq[ds]));
+              const double cd = CC[D];
+              double frac;
+              if (cd >= 1.0 - tol) frac = lam;
+              else if (cd <= tol) frac = 0.0;
+              else {
+                const std::int32_t pid = PID[D];
+                const vof::PlicPlane pl = pid >= 0 ? vof.planes[static_cast<std::size_t>(pid)] : vof.plane(Dq[0], Dq[1], Dq[2]);
+                frac = from_left ? vof::slab_volume(pl, d, 1.0 - lam, 1.0) : vof::slab_volume(pl, d, 0.0, lam);
+              }
+              double vol = Af * VD * frac;
+              vol = std::min(vol, std::max(0.0, FS[D]) * VD);  // never more than the donor holds
+              phi = from_left ? vol : -vol;
+            }
           }
-          const double Uf = U(i, j, k), Af = A(i, j, k);
-          if (open && Af > 0.0 && Uf != 0.0 && ap.Fb(i, j, k) >= minFb && ap.Fb(R[0], R[1], R[2]) >= minFb) {
-            const double S = g.cell_volume(i, j, k) / ax.h(L[ds]);  // face area
-            q = Af * S * Uf * dt;
-            const std::array<int, 3>& D = Uf > 0.0 ? L : R;  // donor
-            const double VD = g.cell_volume(D[0], D[1], D[2]);
-            const double lam = std::min(1.0, std::abs(Uf) * dt / ax.h(D[ds]));
-            const double cd = vof.c(D[0], D[1], D[2]);
-            double frac;
-            if (cd >= 1.0 - tol) frac = lam;
-            else if (cd <= tol) frac = 0.0;
-            else frac = Uf > 0.0 ? vof::slab_volume(vof.plane(D[0], D[1], D[2]), d, 1.0 - lam, 1.0)
-                                 : vof::slab_volume(vof.plane(D[0], D[1], D[2]), d, 0.0, lam);
-            double vol = Af * VD * frac;
-            vol = std::min(vol, std::max(0.0, vof.Fs(D[0], D[1], D[2])) * VD);  // never more than the donor holds
-            phi = Uf > 0.0 ? vol : -vol;
-          }
-          flux(i, j, k) = phi;
-          qflux(i, j, k) = q;
+          FL[c] = phi;
+          QF[c] = q;
         }
+      }
     // update
+    double* FSw = vof.Fs.data();
+    const std::uint8_t* C0 = c0.data();
+    double* CS = corr_sum.data();
 #pragma omp parallel for collapse(2) schedule(static)
     for (int k = 0; k < nz; ++k)
-      for (int j = 0; j < ny; ++j)
+      for (int j = 0; j < ny; ++j) {
+        const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
         for (int i = 0; i < nx; ++i) {
-          if (ap.Fb(i, j, k) < minFb) continue;
-          std::array<int, 3> W{i, j, k};
-          W[ds] -= 1;
+          const std::ptrdiff_t c = row + i;
+          if (FB[c] < minFb) continue;
+          const std::array<int, 3> L{i, j, k};
+          const int t = L[ds];
           double phi_in = 0.0, q_in = 0.0;
-          if (W[ds] < 0) {
-            if (per[ds]) {
-              W[ds] = n[ds] - 1;
-              phi_in = flux(W[0], W[1], W[2]);
-              q_in = qflux(W[0], W[1], W[2]);
-            }
-          } else {
-            phi_in = flux(W[0], W[1], W[2]);
-            q_in = qflux(W[0], W[1], W[2]);
+          if (t > 0 || per[ds]) {
+            const std::ptrdiff_t up = t > 0 ? c - sd : c + wrap;
+            phi_in = FL[up];
+            q_in = QF[up];
           }
           const double V = g.cell_volume(i, j, k);
           double corr;
           if (!last) {
-            corr = (c0(i, j, k) != 0 ? 1.0 : 0.0) * (qflux(i, j, k) - q_in) / V;
-            corr_sum(i, j, k) += corr;
+            corr = (C0[c] != 0 ? 1.0 : 0.0) * (QF[c] - q_in) / V;
+            CS[c] += corr;
           } else {
-            corr = -corr_sum(i, j, k);  // Σ over sweeps = 0 exactly: volume conserved to round-off
+            corr = -CS[c];  // Σ over sweeps = 0 exactly: volume conserved to round-off
           }
-          vof.Fs(i, j, k) += (phi_in - flux(i, j, k)) / V + corr;
+          FSw[c] += (phi_in - FL[c]) / V + corr;
         }
+      }
   }
   redistribute(g, ap, vof);
   equivalent_fraction(g, ap, vof);

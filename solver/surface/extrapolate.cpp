@@ -38,6 +38,28 @@ void FreeSurfaceFlow::extrapolate() {
     }
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(g_, d);
+    // Planes k whose faces are all known (under water) or all unknown with no known face in the
+    // planes beside them (air away from the surface) have nothing to scan: a layer reaches only
+    // faces next to known ones. A plane's state changes only where a layer reaches it, so the
+    // planes to scan are those with both kinds of face, or none known but a known face beside.
+    // plane_known[k]: number of known faces of plane k (updated by each layer's apply pass).
+    const int planes = hi[2] + 1;
+    const double plane_faces = static_cast<double>(hi[0] + 1) * (hi[1] + 1);
+    plane_known_.assign(static_cast<std::size_t>(planes), 0.0);
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < planes; ++k) {
+      double m = 0.0;
+      for (int j = 0; j <= hi[1]; ++j)
+        for (int i = 0; i <= hi[0]; ++i) m += known[g_.idx(i, j, k)] ? 1.0 : 0.0;
+      plane_known_[static_cast<std::size_t>(k)] = m;
+    }
+    auto scan_plane = [&](int k) {
+      const double m = plane_known_[static_cast<std::size_t>(k)];
+      if (m == plane_faces) return false;  // all known
+      if (m > 0.0) return true;            // both kinds
+      return (k > 0 && plane_known_[static_cast<std::size_t>(k - 1)] > 0.0) ||
+             (k + 1 < planes && plane_known_[static_cast<std::size_t>(k + 1)] > 0.0);
+    };
     const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
     const Field& Ad = *A[d];
     const double min_aperture = opt_.extrapolation_min_aperture;
@@ -45,11 +67,14 @@ void FreeSurfaceFlow::extrapolate() {
     // pass only clears)
     const int layers = opt_.extrapolation_layers, passes = std::max(layers, 1);
     for (int layer = 0; layer < passes; ++layer) {
+      scan_.resize(static_cast<std::size_t>(planes));
+      for (int k = 0; k < planes; ++k) scan_[static_cast<std::size_t>(k)] = scan_plane(k) ? 1 : 0;
       if (layer < layers) {
 #pragma omp parallel for collapse(2)
         for (int k = 0; k <= hi[2]; ++k)
           for (int j = 0; j <= hi[1]; ++j)
             for (int i = 0; i <= hi[0]; ++i) {
+              if (!scan_[static_cast<std::size_t>(k)]) continue;
               const std::size_t f = g_.idx(i, j, k);
               std::uint8_t kf;
 #pragma omp atomic read
@@ -93,17 +118,23 @@ void FreeSurfaceFlow::extrapolate() {
       // end of the layer: the reached faces take their values; after the last one, faces
       // neither wet nor reached, or closed, get no velocity
       const bool last = layer + 1 == passes;
-#pragma omp parallel for collapse(2)
-      for (int k = 0; k <= hi[2]; ++k)
+#pragma omp parallel for schedule(static)
+      for (int k = 0; k <= hi[2]; ++k) {
+        const bool scanned = layer < layers && scan_[static_cast<std::size_t>(k)];
+        if (!scanned && !last) continue;
+        double reached = 0.0;
         for (int j = 0; j <= hi[1]; ++j)
           for (int i = 0; i <= hi[0]; ++i) {
             const std::size_t f = g_.idx(i, j, k);
             if (known[f] == 2) {
               q[f] = next[f];
               known[f] = 1;
+              reached += 1.0;
             }
             if (last && (!known[f] || !(Ad[f] > 0.0))) q[f] = 0.0;
           }
+        plane_known_[static_cast<std::size_t>(k)] += reached;
+      }
     }
   }
 }

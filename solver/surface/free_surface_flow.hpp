@@ -338,6 +338,8 @@ class FreeSurfaceFlow {
   std::unique_ptr<PressureSolver> solver_;
   Field rhs_;
   LabelField known_;  // extrapolation state (face-located, reused for every family); solve_pockets' visited flags
+  std::vector<double> plane_known_;  // extrapolate(): known faces per plane k
+  std::vector<char> scan_;           // extrapolate(): the planes a layer scans
   Field kappa_, kappa_scratch_;  // interface curvature (1/m), only when σ > 0
   std::vector<Probe> probes_;
   std::vector<double> probe_t_;

@@ -237,12 +237,18 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
             grad[2] += w[o + 1] * (C(0, o, 1) - C(0, o, -1));
           }
         } else {
+          // the 26 neighbours once each (the three differences read each of them twice)
+          double nb[3][3][3];
+          for (int a = -1; a <= 1; ++a)
+            for (int b = -1; b <= 1; ++b)
+              for (int e = -1; e <= 1; ++e) nb[a + 1][b + 1][e + 1] = (a | b | e) == 0 ? cc : C(a, b, e);
+          auto N = [&](int a, int b, int e) { return nb[a + 1][b + 1][e + 1]; };
           for (int a = -1; a <= 1; ++a)
             for (int b = -1; b <= 1; ++b) {
               const double ww = w[a + 1] * w[b + 1];
-              grad[0] += ww * (C(1, a, b) - C(-1, a, b));
-              grad[1] += ww * (C(a, 1, b) - C(a, -1, b));
-              grad[2] += ww * (C(a, b, 1) - C(a, b, -1));
+              grad[0] += ww * (N(1, a, b) - N(-1, a, b));
+              grad[1] += ww * (N(a, 1, b) - N(a, -1, b));
+              grad[2] += ww * (N(a, b, 1) - N(a, b, -1));
             }
         }
         std::array<double, 3> nrm{-grad[0], -grad[1], -grad[2]};
