@@ -443,8 +443,11 @@ void MgPcg::setup_coarsest_t() {
   // than one cell) that holds an active cell: it changes only when the water enters or leaves a
   // block, and it is a function of the current operator alone (a run restarted from a checkpoint
   // factors the same pattern as the run it continues, so it stays bitwise the same). The whole
-  // level as the mask cost more (the fill through the air above the water: 2D setup 5 -> 10 %).
-  constexpr int kBlock = 4;
+  // level as the mask cost more (the fill through the air above the water: 2D setup 5 -> 10 %);
+  // blocks of 4 analysed 41 times in 462 steps (2D 2a coupled to 1 s) but their factor held
+  // 1.3 MB more (50x120x50: 254 B/cell); blocks of 2: 118 analyses (316 with the active cells
+  // alone), 250 B/cell (249 before).
+  constexpr int kBlock = 2;
   const std::array<std::ptrdiff_t, 6> layout{L.n[0], L.n[1], L.n[2], L.sy, L.sz, L.off};
   std::array<int, 3> bs{}, nb{};
   for (std::size_t d = 0; d < 3; ++d) {
