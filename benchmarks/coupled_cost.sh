@@ -8,7 +8,31 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
-# Measured 2026-12-24 05:40 UTC at 6d464dc (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+# Measured 2026-12-24 09:13 UTC at cb0d7f9 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+#   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
+#   1x160x60    1    1014   6.11     637           3.18      4.29       18.1        2293   (t_end 3: 6.20 s)
+#   1x160x60    2    1014   11.41    1189                                             (t_end 3: 11.6 s)
+#   30x80x30    1    138    38.3     532           2.70      4.51       12.3        444    (t_end 0.4)
+#   30x80x30    2    138    36.4     505                                             440
+#   40x100x40   1    176    82.4     515           2.53      4.23       12.8        301
+#   40x100x40   2    176    83.9     525                                             303
+#   50x120x50   1    191    164.6    549           2.64      4.25       13.9        250
+#   50x120x50   2    191    167.8    559                                             250
+#   40x100x40   1    843    110.5    691           3.33      4.65                    302    (t_end 3: 93.2 s)
+#   40x100x40   2    843    97.8     (OMP_WAIT_POLICY=active)                        304    (t_end 3: 82.5 s)
+# 84afa4e on the same machine the same hour: 2D to 3 s 7.10 s; 30x80x30 6.06 s, 40x100x40 16.35 s,
+# 50x120x50 35.8 s (to 0.4 s, 438/302/249 B/cell); 40x100x40 to 3 s, 2 threads active, 85.5 s.
+# e5e2041..cb0d7f9: the multigrid enters no OpenMP region for work it does on one thread (libgomp
+# ends every region, a team of one included, with a futex system call: 450 a step in 2D, 7 % of
+# the run), the coarsest level's factorisation keeps its CHOLMOD analysis while the water stays in
+# the same 2x2x2 blocks (316 -> 118 analyses in 462 2D steps), singular() once per setup, and the
+# pressure assembly, advection fluxes, extrapolation and Dirichlet tests walk storage indices or
+# skip what cannot change (bitwise the same results). 1-thread cost per cell-step on the three
+# 3D grids within -3.2 %/+3.2 % of the mean (to 0.4 s). Two threads: no gain on this VM (its
+# second vCPU's speed varies by 25 % between runs; the same binary took 8.3 and 10.6 s for the
+# same 3D run), and the goals (2D 5 s, 3D 40x100x40 60 s) are not met.
+#
+# The run before, 2026-12-24 05:40 UTC at 6d464dc:
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
 #   1x160x60    1    1002   7.22     752           3.28      4.39       18.4        2194   (t_end 3: 7.2 s)
 #   1x160x60    2    1002   12.14    1264                                             (t_end 3: 12.2 s)
