@@ -454,12 +454,15 @@ void MgPcg::setup_coarsest_t() {
     bs[d] = L.n[d] > 1 ? kBlock : 1;
     nb[d] = (L.n[d] + bs[d] - 1) / bs[d];
   }
+  const auto block = [&](int i, int j, int k) {  // the block that holds cell (i,j,k)
+    return static_cast<std::size_t>(i / bs[0] + nb[0] * (j / bs[1] + nb[1] * (k / bs[2])));
+  };
   coarse_block_new_.assign(static_cast<std::size_t>(nb[0]) * nb[1] * nb[2], 0);
   for (int k = 0; k < L.n[2]; ++k)
     for (int j = 0; j < L.n[1]; ++j)
       for (int i = 0; i < L.n[0]; ++i)
         if (L.act[L.idx(i, j, k)])
-          coarse_block_new_[static_cast<std::size_t>(i / bs[0] + nb[0] * (j / bs[1] + nb[1] * (k / bs[2])))] = 1;
+          coarse_block_new_[block(i, j, k)] = 1;
   const bool keep = coarse_layout_ == layout && coarse_index_.size() == L.size && coarse_block_new_ == coarse_block_;
   if (!keep) {
     coarse_layout_ = layout;
@@ -468,7 +471,7 @@ void MgPcg::setup_coarsest_t() {
     for (int k = 0; k < L.n[2]; ++k)
       for (int j = 0; j < L.n[1]; ++j)
         for (int i = 0; i < L.n[0]; ++i)
-          if (coarse_block_[static_cast<std::size_t>(i / bs[0] + nb[0] * (j / bs[1] + nb[1] * (k / bs[2])))])
+          if (coarse_block_[block(i, j, k)])
             coarse_index_[L.idx(i, j, k)] = 0;
     coarse_cell_.clear();
     coarse_ijk_.clear();

@@ -209,8 +209,7 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
               if (cd >= 1.0 - tol) frac = lam;
               else if (cd <= tol) frac = 0.0;
               else {
-                const std::int32_t pid = PID[D];
-                const vof::PlicPlane pl = pid >= 0 ? vof.planes[static_cast<std::size_t>(pid)] : vof.plane(Dq[0], Dq[1], Dq[2]);
+                const vof::PlicPlane pl = vof.plane_at(static_cast<std::size_t>(D));
                 frac = from_left ? vof::slab_volume(pl, d, 1.0 - lam, 1.0) : vof::slab_volume(pl, d, 0.0, lam);
               }
               double vol = Af * VD * frac;

@@ -72,16 +72,9 @@ double FreeSurfaceFlow::theta(int d, int i, int j, int k, bool low_is_water) con
   return std::clamp(th, opt_.theta_min, 1.0);
 }
 
-double FreeSurfaceFlow::dirichlet_theta(int d, int i, int j, int k) const {
+double FreeSurfaceFlow::dirichlet_theta_general(int d, int i, int j, int k) const {
   const std::size_t ds = static_cast<std::size_t>(d);
   const std::array<int, 3> n{g_.nx(), g_.ny(), g_.nz()};
-  // The common case first (the assembly asks for both faces along each direction of every
-  // pressure cell): a face between two interior cells of the same kind is no Dirichlet face.
-  const std::array<int, 3> id{i, j, k};
-  if (i >= 0 && j >= 0 && k >= 0 && i < n[0] && j < n[1] && k < n[2] && id[ds] + 1 < n[ds]) {
-    const std::size_t c = g_.idx(i, j, k);
-    if ((pcell_[c] != 0) == (pcell_[c + g_.stride(d)] != 0)) return 0.0;
-  }
   const std::array<bool, 3> per{g_.x().periodic(), g_.y().periodic(), g_.z().periodic()};
   std::array<int, 3> L{i, j, k};
   for (std::size_t e = 0; e < 3; ++e) L[e] = wrap_index(L[e], n[e], per[e]);

@@ -206,9 +206,6 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
         for (int i = 0; i <= hi[0]; ++i) {
           const std::size_t f = g_.idx(i, j, k);
           const int id[3] = {i, j, k};
-          // dirichlet_theta's first test, inline: an interior face between two cells of the same
-          // kind is no Dirichlet face (most faces)
-          if (id[d] + 1 < nd_ && (pcell_[f] != 0) == (pcell_[f + sd] != 0)) continue;
           const double th = dirichlet_theta(d, i, j, k);
           if (!(th > 0.0)) continue;
           std::size_t r = f + sd;

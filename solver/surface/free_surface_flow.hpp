@@ -282,7 +282,17 @@ class FreeSurfaceFlow {
   // θ of face (d; i,j,k) if it carries the ghost-fluid Dirichlet condition (a wet face between a
   // pressure cell and a cell that is not), else 0. Face indices of a periodic axis wrap, so the
   // image of a face gives bitwise its θ.
-  double dirichlet_theta(int d, int i, int j, int k) const;
+  // The common case is tested inline (the assembly and the correction ask for every face of every
+  // pressure cell): a face between two interior cells of the same kind is no Dirichlet face.
+  double dirichlet_theta(int d, int i, int j, int k) const {
+    const int id[3] = {i, j, k};
+    if (i >= 0 && j >= 0 && k >= 0 && i < g_.nx() && j < g_.ny() && k < g_.nz() && id[d] + 1 < g_.n(d)) {
+      const std::size_t c = g_.idx(i, j, k);
+      if ((pcell_[c] != 0) == (pcell_[c + g_.stride(d)] != 0)) return 0.0;
+    }
+    return dirichlet_theta_general(d, i, j, k);
+  }
+  double dirichlet_theta_general(int d, int i, int j, int k) const;  // boundary, periodic and mixed faces
 
   void classify_cells();            // pressure cells and momentum mask
   bool submerged(int i, int j, int k) const;  // no open face-neighbour is empty

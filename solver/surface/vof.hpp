@@ -95,10 +95,11 @@ struct Vof {
 
   // The cell's plane; a cell without one (full, empty or closed) gets the horizontal plane that
   // holds all (c >= 1/2) or nothing.
-  vof::PlicPlane plane(int i, int j, int k) const {
-    const std::int32_t p = plane_id(i, j, k);
+  vof::PlicPlane plane(int i, int j, int k) const { return plane_at(plane_id.grid().idx(i, j, k)); }
+  vof::PlicPlane plane_at(std::size_t cell) const {  // the same by storage index
+    const std::int32_t p = plane_id[cell];
     if (p >= 0) return planes[static_cast<std::size_t>(p)];
-    return vof::PlicPlane{{0.0, 0.0, 1.0}, c(i, j, k) >= 0.5 ? 1.0 : 0.0};
+    return vof::PlicPlane{{0.0, 0.0, 1.0}, c[cell] >= 0.5 ? 1.0 : 0.0};
   }
 };
 
