@@ -191,6 +191,8 @@ class FreeSurfaceFlow {
   HullWrench pressure_wrench(const RigidState& s);
   Mat6 wrench_sensitivity();
   void finish_projection(double dt, const RigidState& s);
+  // δ = (δx, δθ) of s's pose from the placed pose (translation of G, rotation vector)
+  Vec6 offset_of(const RigidState& s) const;
   // Pressure solves and their iterations in the coupled step so far (solve_pressure counts one).
   int coupled_solves() const { return coupled_solves_; }
   long coupled_solve_iterations() const { return coupled_iterations_; }
@@ -269,7 +271,6 @@ class FreeSurfaceFlow {
   int coupled_solves_ = 0;
   long coupled_iterations_ = 0;
   HullWrench wrench0_;     // the wrench of the placed pose (offset 0), about body_.x
-  Vec6 offset_of(const RigidState& s) const;
   void set_offset(const Vec6& d, double dt);  // b for offset d; solve
   void add_carried_volume(double dt);
   std::vector<CellNormal>* collect_normals_ = nullptr;  // hull_wrench's output of G_c when set
