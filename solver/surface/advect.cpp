@@ -180,7 +180,6 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     const std::ptrdiff_t sd = static_cast<std::ptrdiff_t>(g.stride(d));
     const std::ptrdiff_t wrap = static_cast<std::ptrdiff_t>(n[ds] - 1) * sd;
     const double *UU = U.data(), *AA = A.data(), *FB = ap.Fb.data(), *FS = vof.Fs.data(), *CC = vof.c.data();
-    const std::int32_t* PID = vof.plane_id.data();
     double *FL = flux.data(), *QF = qflux.data();
 #pragma omp parallel for collapse(2) schedule(static)
     for (int k = 0; k < nz; ++k)
