@@ -9,6 +9,7 @@
 // CHOLMOD; ν black-red sweeps after (the adjoint), so the cycle is a symmetric preconditioner.
 #include "solver/pressure/mgpcg.hpp"
 
+#include <cstdlib>
 #include <omp.h>
 
 #include <algorithm>
@@ -26,8 +27,13 @@ namespace sl {
 namespace {
 
 // Levels smaller than this run their loops on one thread: a fork/join costs more than the
-// work, and on a loaded machine each barrier can cost a scheduler time slice.
-constexpr double kParallelCells = 4096.0;
+// work, and on a loaded machine each barrier can cost a scheduler time slice. With the passive
+// wait (app/main.cpp) a parallel region costs about 15 us and a barrier 7 us on the 2-vCPU VM
+// (1.4/2.9 us spinning), against some 60 us of one thread's work on a 32k-cell level's pass.
+// 4096 -> 32768 (2 threads, passive, case 2a coupled to 0.2 s): 30x80x30 2.23 -> 2.03 s,
+// 40x100x40 4.70 -> 4.47 s, 50x120x50 8.4 -> 7.8 s; one thread is not affected, and the results
+// are bitwise the same (the sums are per plane in plane order).
+constexpr double kParallelCells = 32768.0;
 double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) * n[1] * n[2]; }
 
 // The planes [k0, k1) of thread t of nt: contiguous slabs of about equal work (kw: prefix sums of
