@@ -81,7 +81,7 @@ int cli_main(int argc, char** argv) {
   run->add_option("CASE", case_arg, "case file or preset name")->required();
   run->add_option("--set", sets, "override a key: section.key=value (repeatable)")->allow_extra_args(false);
   run->add_option("--out", out_dir, "output directory (default: out/<case name>)");
-  run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS, else one per 150000 cells, at most all cores)")
+  run->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS, else one per 100000 cells, at most all cores)")
       ->check(CLI::Range(1, 1024));
 
   auto* list = app.add_subcommand("presets", "list the built-in cases (Van Hooren 1a-16b)");
@@ -118,7 +118,7 @@ int cli_main(int argc, char** argv) {
       ->delimiter(',');
   study->add_option("--quantity", st.quantities, "summary quantity to study (repeatable; default: the launch's "
                                                  "heel extrema, contact lost, max y_G, clearances)");
-  study->add_option("--threads", st.threads, "OpenMP threads (default: OMP_NUM_THREADS, else one per 150000 cells, at most all cores)")
+  study->add_option("--threads", st.threads, "OpenMP threads (default: OMP_NUM_THREADS, else one per 100000 cells, at most all cores)")
       ->check(CLI::Range(1, 1024));
   study->add_flag("--no-reuse", no_reuse, "rerun members that already completed with the same case");
 
@@ -149,7 +149,7 @@ int cli_main(int argc, char** argv) {
                                                 "appending to its outputs");
   restart->add_option("DIR", restart_dir, "the run's folder")->required();
   restart->add_option("--stem", restart_stem, "the run's file stem when the folder holds several");
-  restart->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS, else one per 150000 cells, at most all cores)")
+  restart->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS, else one per 100000 cells, at most all cores)")
       ->check(CLI::Range(1, 1024));
   PlotOptions po;
   auto* plot = app.add_subcommand("plot", "PNGs of a run: y_G, z_G, phi_G and the chine paths against t (other runs and a "

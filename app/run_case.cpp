@@ -30,10 +30,12 @@ namespace {
 // The default thread count (neither --threads nor OMP_NUM_THREADS given): one thread per
 // kCellsPerThread cells, at least one, at most the cores. With passive waiting (app/main.cpp) a
 // second thread is woken at every parallel region, which costs more than it gains on small grids.
-// Measured, case 2a coupled, benchmarks/coupled_cost.sh (2-vCPU AMD EPYC VM, idle): two threads
-// took 1.60 times one thread's wall time at 9600 cells (2D 160 x 60, 12.8 s against 8.0 s to 3 s),
-// 1.22 times at 72k cells, 1.03 at 160k and 0.98 at 300k.
-constexpr double kCellsPerThread = 150000.0;
+// Measured, case 2a coupled (2-vCPU AMD EPYC VM, idle, to 0.2 s), since the multigrid keeps
+// levels under 32768 cells on one thread: two threads took 1.23 times one thread's wall time at
+// 9600 cells (2D 160 x 60 to 3 s: 7.2 s against 5.85 s), 0.99 at 72k cells (30x80x30) and 0.90 at
+// 160k (40x100x40: 4.47 s against 4.95 s); with the other core busy with another job, 1.06 at 72k
+// and at 160k (not many times slower: the threads wait passively).
+constexpr double kCellsPerThread = 100000.0;
 
 int default_threads(double cells, int cores) {
   const double n = std::floor(cells / kCellsPerThread);

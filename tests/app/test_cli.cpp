@@ -102,10 +102,10 @@ TEST(CliBadInput, ExitTwoNamesKeyFileLineAndWritesNothing) {
   fs::remove_all(scratch_root());
 }
 
-// Without --threads or OMP_NUM_THREADS a run takes one thread per 150000 cells, at least one and
-// at most the cores (app/run_case.cpp: two threads were 1.6 times slower than one on the 2D preset
+// Without --threads or OMP_NUM_THREADS a run takes one thread per 100000 cells, at least one and
+// at most the cores (app/run_case.cpp: two threads were 1.23 times slower than one on the 2D preset
 // grid): the 2D preset grid (9600 cells) runs on one thread and says so when there are more
-// cores; a 3D grid of 614400 cells (the hydrostatic model, one step) on min(4, cores) threads;
+// cores; a 3D grid of 614400 cells (the hydrostatic model, one step) on min(6, cores) threads;
 // OMP_NUM_THREADS and --threads still choose.
 TEST(Cli, DefaultThreadCountFollowsTheGridSize) {
   cpu_set_t set;
@@ -126,7 +126,7 @@ TEST(Cli, DefaultThreadCountFollowsTheGridSize) {
   std::string err;
   EXPECT_EQ(threads_of("", "", err), 1) << err;
   EXPECT_EQ(contains(err, "1 thread of " + std::to_string(cores) + " cores for 9600 cells"), cores > 1) << err;
-  EXPECT_EQ(threads_of("", "--set grid.nx=64 --set grid.ny=160 --set grid.nz=60", err), std::min(4, cores)) << err;
+  EXPECT_EQ(threads_of("", "--set grid.nx=64 --set grid.ny=160 --set grid.nz=60", err), std::min(6, cores)) << err;
   EXPECT_FALSE(contains(err, "cores for")) << err;
   if (cores > 1) {
     EXPECT_EQ(threads_of("OMP_NUM_THREADS=2", "", err), 2) << err;
