@@ -8,6 +8,32 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
+# Measured 2026-12-24 12:00 UTC at 76aeb30 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+#   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
+#   1x160x60    1    999    5.88     612           2.84      3.95       16.8        2280   (t_end 3: 5.87 s)
+#   1x160x60    2    999    7.34     764                                             (t_end 3: 7.33 s)
+#   30x80x30    1    138    37.3     518           2.61      4.43       11.9        444    (t_end 0.4)
+#   30x80x30    2    138    40.3     560                                             443
+#   40x100x40   1    176    83.6     523           2.48      4.18       12.7        304
+#   40x100x40   2    176    79.5     497                                             303
+#   50x120x50   1    191    165.2    551           2.46      4.05       13.1        250
+#   50x120x50   2    191    139.2    464                                             249
+#   40x100x40   1    799    103.1    644           2.98      4.30                    302    (t_end 3: 82.4 s)
+#   40x100x40   2    799    99.2     (passive, the default)                          302    (t_end 3: 79.3 s)
+# ff9b2a1: the added-mass estimate takes Broyden's secant update from each step's evaluations
+# (2D coupling iterations 3.18 -> 2.84 per step, MG iterations 18.1 -> 16.8; 3D to 3 s 3.33 ->
+# 2.98, and 843 -> 799 steps on the changed path). 7dc1dc0, 76aeb30: the multigrid keeps levels
+# under 32768 cells (was 4096) on one thread, which the passive wait's ~15 us a region made
+# slower on two (2D with 2 threads 11.6 -> 7.3 s, 50x120x50 2 threads 8.4 -> 7.8 s to 0.2 s),
+# and a run takes one thread per 100000 cells by default (was 150000).
+# One thread: cost per cell-step within -2.4 %/+3.8 % of the mean over the three 3D grids (to
+# 0.4 s). Goals not met: 2D 5 s (5.87), 3D 40x100x40 to 3 s 60 s (79.3 s with two threads).
+# In that run a perf profile by thread (perf record -D 35000 to t = 2 s) had the second thread
+# asleep 38 % of the time and 13 % of all samples in the kernel (the futex wake-ups of the
+# passive wait); serial on the first thread: the MG levels under 32768 cells, the hull wrench's
+# clipping, solve_pockets and the momentum predictor (its wet faces are in the first thread's
+# rows; round-robin rows moved them but did not shorten the run, nor advection's).
+#
 # Measured 2026-12-24 09:13 UTC at cb0d7f9 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
 #   1x160x60    1    1014   6.11     637           3.18      4.29       18.1        2293   (t_end 3: 6.20 s)
