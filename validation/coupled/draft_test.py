@@ -24,8 +24,11 @@ depends on where the window cuts it; the table also gives the swing and the mean
 Usage: validation/coupled/draft_test.py [--3d] [--t-end S] [--t-end-3d S] [--jobs N] [--build DIR] [--out DIR]
   --3d         also run config/presets/draft-3d.toml (base grid; several minutes)
   --t-end      run.t_end of every run (default: the presets' 6 s); the heave decays slowly
-               (swing 55 mm at 6 s, 28 mm at 16 s in 2D), so the last-2 s mean swings by mm
-               with where the window ends, and the mean over t >= 1 s is the steadier measure
+               (2D swing over 2 s: 55 mm at 6 s, 28 mm at 16 s, 10 mm at 40 s): its dominant
+               period is 1.5 s (the hull's heave with the tank's sloshing), so a 2-s window's
+               mean is off by up to about a tenth of the swing (2D at 16 s: +2.8 mm; over the
+               last 3 s, two periods: -0.03 mm). The gate is met once the swing has decayed:
+               validation/coupled/draft_test.md runs 2D to 60 s (3D passes at 16 s)
   --t-end-3d   shorter 3D run (the mean is then over its last 2 s, and it may not be at rest)
   --jobs       runs at a time (default 1)
   --out        keep the output there (default: a temporary directory, removed)
