@@ -78,9 +78,7 @@ CoupledStepReport CoupledStep::advance(double dt) {
       dt,
       [&](const RigidState& s) {
         const Wrench w = scaled(flow_.pressure_wrench(s));
-        Vec6 w6;
-        w6 << w.force, w.torque;
-        evals_.push_back({flow_.offset_of(s), w6});
+        evals_.push_back({flow_.offset_of(s), motion::wrench6(w)});
         return w;
       },
       dW_area_ > 0.0 ? &dW_ : nullptr,

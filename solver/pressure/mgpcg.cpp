@@ -9,7 +9,6 @@
 // CHOLMOD; ν black-red sweeps after (the adjoint), so the cycle is a symmetric preconditioner.
 #include "solver/pressure/mgpcg.hpp"
 
-#include <cstdlib>
 #include <omp.h>
 
 #include <algorithm>
@@ -474,18 +473,13 @@ void MgPcg::setup_coarsest_t() {
     coarse_layout_ = layout;
     coarse_block_ = coarse_block_new_;
     coarse_index_.assign(L.size, -1);
-    for (int k = 0; k < L.n[2]; ++k)
-      for (int j = 0; j < L.n[1]; ++j)
-        for (int i = 0; i < L.n[0]; ++i)
-          if (coarse_block_[block(i, j, k)])
-            coarse_index_[L.idx(i, j, k)] = 0;
     coarse_cell_.clear();
     coarse_ijk_.clear();
     for (int k = 0; k < L.n[2]; ++k)
       for (int j = 0; j < L.n[1]; ++j)
         for (int i = 0; i < L.n[0]; ++i) {
+          if (!coarse_block_[block(i, j, k)]) continue;
           const std::size_t c = L.idx(i, j, k);
-          if (coarse_index_[c] < 0) continue;
           coarse_index_[c] = static_cast<std::int32_t>(coarse_cell_.size());
           coarse_cell_.push_back(c);
           coarse_ijk_.push_back({i, j, k});

@@ -31,18 +31,7 @@ std::size_t FreeSurfaceFlow::assemble_system(double dt, std::size_t& n_dirichlet
       const double fb = f.ap_.Fb(i, j, k);
       return !(fb < small_fb && fb != f.fb_start(i, j, k));
     }
-    // A pressure cell whose face-neighbours along every direction of more than one cell are all
-    // pressure cells has no Dirichlet face (dirichlet_theta is 0 on each of its faces: between two
-    // cells of the same kind, or an x face of a 2D grid): its faces are not asked, the same sums.
-    bool pressure_cell(std::size_t c) const {
-      if (f.pcell_[c] == 0) return false;
-      for (int d = 0; d < 3; ++d) {
-        if (f.g_.n(d) == 1) continue;
-        const std::size_t s = f.g_.stride(d);
-        if (f.pcell_[c - s] == 0 || f.pcell_[c + s] == 0) return true;
-      }
-      return false;
-    }
+    bool pressure_cell(std::size_t c) const { return f.pcell_[c] != 0; }
     double theta(int d, int i, int j, int k) const { return f.dirichlet_theta(d, i, j, k); }
     double interface_pressure(std::size_t c) const { return f.interface_pressure(c); }
     bool has_source() const { return f.moved_; }

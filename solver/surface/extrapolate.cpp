@@ -44,21 +44,21 @@ void FreeSurfaceFlow::extrapolate() {
     // planes to scan are those with both kinds of face, or none known but a known face beside.
     // plane_known[k]: number of known faces of plane k (updated by each layer's apply pass).
     const int planes = hi[2] + 1;
-    const double plane_faces = static_cast<double>(hi[0] + 1) * (hi[1] + 1);
-    plane_known_.assign(static_cast<std::size_t>(planes), 0.0);
+    const long plane_faces = static_cast<long>(hi[0] + 1) * (hi[1] + 1);
+    plane_known_.assign(static_cast<std::size_t>(planes), 0);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < planes; ++k) {
-      double m = 0.0;
+      long m = 0;
       for (int j = 0; j <= hi[1]; ++j)
-        for (int i = 0; i <= hi[0]; ++i) m += known[g_.idx(i, j, k)] ? 1.0 : 0.0;
+        for (int i = 0; i <= hi[0]; ++i) m += known[g_.idx(i, j, k)] ? 1 : 0;
       plane_known_[static_cast<std::size_t>(k)] = m;
     }
     auto scan_plane = [&](int k) {
-      const double m = plane_known_[static_cast<std::size_t>(k)];
+      const long m = plane_known_[static_cast<std::size_t>(k)];
       if (m == plane_faces) return false;  // all known
-      if (m > 0.0) return true;            // both kinds
-      return (k > 0 && plane_known_[static_cast<std::size_t>(k - 1)] > 0.0) ||
-             (k + 1 < planes && plane_known_[static_cast<std::size_t>(k + 1)] > 0.0);
+      if (m > 0) return true;              // both kinds
+      return (k > 0 && plane_known_[static_cast<std::size_t>(k - 1)] > 0) ||
+             (k + 1 < planes && plane_known_[static_cast<std::size_t>(k + 1)] > 0);
     };
     const std::ptrdiff_t st[3] = {1, static_cast<std::ptrdiff_t>(g_.stride(1)), static_cast<std::ptrdiff_t>(g_.stride(2))};
     const Field& Ad = *A[d];
@@ -122,14 +122,14 @@ void FreeSurfaceFlow::extrapolate() {
       for (int k = 0; k <= hi[2]; ++k) {
         const bool scanned = layer < layers && scan_[static_cast<std::size_t>(k)];
         if (!scanned && !last) continue;
-        double reached = 0.0;
+        long reached = 0;
         for (int j = 0; j <= hi[1]; ++j)
           for (int i = 0; i <= hi[0]; ++i) {
             const std::size_t f = g_.idx(i, j, k);
             if (known[f] == 2) {
               q[f] = next[f];
               known[f] = 1;
-              reached += 1.0;
+              ++reached;
             }
             if (last && (!known[f] || !(Ad[f] > 0.0))) q[f] = 0.0;
           }

@@ -204,10 +204,10 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
     for (int k = 0; k <= hi[2]; ++k)
       for (int j = 0; j <= hi[1]; ++j)
         for (int i = 0; i <= hi[0]; ++i) {
-          const std::size_t f = g_.idx(i, j, k);
-          const int id[3] = {i, j, k};
           const double th = dirichlet_theta(d, i, j, k);
           if (!(th > 0.0)) continue;
+          const std::size_t f = g_.idx(i, j, k);
+          const int id[3] = {i, j, k};
           std::size_t r = f + sd;
           if (per && id[d] == nd_ - 1) r = f + sd - static_cast<std::size_t>(nd_) * sd;
           const bool wl = pcell_[f] != 0;

@@ -283,9 +283,12 @@ class FreeSurfaceFlow {
   // θ of face (d; i,j,k) if it carries the ghost-fluid Dirichlet condition (a wet face between a
   // pressure cell and a cell that is not), else 0. Face indices of a periodic axis wrap, so the
   // image of a face gives bitwise its θ.
-  // The common case is tested inline (the assembly and the correction ask for every face of every
-  // pressure cell): a face between two interior cells of the same kind is no Dirichlet face.
+  // The common cases are tested inline (the assembly and the correction ask for every face of
+  // every pressure cell): a face along a direction of one cell (the x faces of a 2D grid: walls,
+  // or a periodic face between the cell and itself) and a face between two interior cells of the
+  // same kind are no Dirichlet faces.
   double dirichlet_theta(int d, int i, int j, int k) const {
+    if (g_.n(d) == 1) return 0.0;
     const int id[3] = {i, j, k};
     if (i >= 0 && j >= 0 && k >= 0 && i < g_.nx() && j < g_.ny() && k < g_.nz() && id[d] + 1 < g_.n(d)) {
       const std::size_t c = g_.idx(i, j, k);
@@ -349,7 +352,7 @@ class FreeSurfaceFlow {
   std::unique_ptr<PressureSolver> solver_;
   Field rhs_;
   LabelField known_;  // extrapolation state (face-located, reused for every family); solve_pockets' visited flags
-  std::vector<double> plane_known_;  // extrapolate(): known faces per plane k
+  std::vector<long> plane_known_;    // extrapolate(): known faces per plane k
   std::vector<char> scan_;           // extrapolate(): the planes a layer scans
   Field kappa_, kappa_scratch_;  // interface curvature (1/m), only when σ > 0
   std::vector<Probe> probes_;
