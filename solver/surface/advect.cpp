@@ -165,6 +165,12 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   Field& qflux = *scratch[1];  // A S u δt at the high face (m³)
   Field& corr_sum = *scratch[2];
   corr_sum.fill(0.0);
+  // cell widths per direction (Axis::h), so that a cell's volume is hw[0][i]·hw[1][j]·hw[2][k]
+  std::array<std::vector<double>, 3> hw;
+  for (std::size_t a = 0; a < 3; ++a) {
+    hw[a].resize(static_cast<std::size_t>(n[a]));
+    for (int t = 0; t < n[a]; ++t) hw[a][static_cast<std::size_t>(t)] = g.axis(static_cast<int>(a)).h(t);
+  }
 
   for (std::size_t s = 0; s < order.size(); ++s) {
     const int d = order[s];
@@ -174,35 +180,42 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     if (s > 0 || !fresh) reconstruct(g, Fb_sweep, vof);
     const Field& U = d == 0 ? u : (d == 1 ? v : w);
     const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
-    const Axis& ax = g.axis(d);
     // fluxes through the high face of every cell (face index = cell index along d), on storage
     // indices: the right cell is c + s_d, or across a periodic edge c − (n_d − 1) s_d
     const std::ptrdiff_t sd = static_cast<std::ptrdiff_t>(g.stride(d));
     const std::ptrdiff_t wrap = static_cast<std::ptrdiff_t>(n[ds] - 1) * sd;
     const double *UU = U.data(), *AA = A.data(), *FB = ap.Fb.data(), *FS = vof.Fs.data(), *CC = vof.c.data();
     double *FL = flux.data(), *QF = qflux.data();
+    const double* hd = hw[ds].data();
 #pragma omp parallel for collapse(2) schedule(static)
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j) {
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
+        const double hjk = hw[1][static_cast<std::size_t>(j)], hkk = hw[2][static_cast<std::size_t>(k)];
         for (int i = 0; i < nx; ++i) {
           const std::ptrdiff_t c = row + i;
-          const std::array<int, 3> L{i, j, k};
-          const int t = L[ds];
+          const int t = d == 0 ? i : (d == 1 ? j : k);
           double phi = 0.0, q = 0.0;
           const double Uf = UU[c], Af = AA[c];
           const bool open = t + 1 < n[ds] || per[ds];
           if (open && Af > 0.0 && Uf != 0.0 && FB[c] >= minFb) {
             const std::ptrdiff_t r = t + 1 < n[ds] ? c + sd : c - wrap;
             if (FB[r] >= minFb) {
-              const double S = g.cell_volume(i, j, k) / ax.h(t);  // face area
+              const double hi_ = hw[0][static_cast<std::size_t>(i)];
+              const double Vc = hi_ * hjk * hkk;  // g.cell_volume(i, j, k)
+              const double S = Vc / hd[t];        // face area
               q = Af * S * Uf * dt;
               const bool from_left = Uf > 0.0;
               const std::ptrdiff_t D = from_left ? c : r;  // donor
-              std::array<int, 3> Dq = L;
-              if (!from_left) Dq[ds] = t + 1 < n[ds] ? t + 1 : 0;
-              const double VD = g.cell_volume(Dq[0], Dq[1], Dq[2]);
-              const double lam = std::min(1.0, std::abs(Uf) * dt / ax.h(Dq[ds]));
+              const int tD = from_left ? t : (t + 1 < n[ds] ? t + 1 : 0);
+              // the donor's volume: the cell's with the width along d of the donor's
+              double VD = Vc;
+              if (tD != t) {
+                std::array<double, 3> hh{hi_, hjk, hkk};
+                hh[ds] = hd[tD];
+                VD = hh[0] * hh[1] * hh[2];
+              }
+              const double lam = std::min(1.0, std::abs(Uf) * dt / hd[tD]);
               const double cd = CC[D];
               double frac;
               if (cd >= 1.0 - tol) frac = lam;
@@ -228,18 +241,18 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j) {
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
+        const double hjk = hw[1][static_cast<std::size_t>(j)], hkk = hw[2][static_cast<std::size_t>(k)];
         for (int i = 0; i < nx; ++i) {
           const std::ptrdiff_t c = row + i;
           if (FB[c] < minFb) continue;
-          const std::array<int, 3> L{i, j, k};
-          const int t = L[ds];
+          const int t = d == 0 ? i : (d == 1 ? j : k);
           double phi_in = 0.0, q_in = 0.0;
           if (t > 0 || per[ds]) {
             const std::ptrdiff_t up = t > 0 ? c - sd : c + wrap;
             phi_in = FL[up];
             q_in = QF[up];
           }
-          const double V = g.cell_volume(i, j, k);
+          const double V = hw[0][static_cast<std::size_t>(i)] * hjk * hkk;  // g.cell_volume(i, j, k)
           double corr;
           if (!last) {
             corr = (C0[c] != 0 ? 1.0 : 0.0) * (QF[c] - q_in) / V;

@@ -167,10 +167,17 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
     for (std::size_t d = 0; d < 3; ++d) q[d] = wrap_clamp(q[d], n[d], per[d]);
     return q;
   };
-  auto has_plane = [&](int i, int j, int k) {
-    const double cc = vof.c(i, j, k);
-    return open_fraction(i, j, k) >= minFb && cc > tol && cc < 1.0 - tol;
+  // Storage-index access: OF/CV at index q; a cell three or more cells from every edge of the
+  // grid (along the directions it has) reaches all its stencil cells (Youngs' 3×3(×3), the
+  // height functions' 7-cell columns one cell aside) without clamping or wrapping, by strides.
+  const double* OF = open_fraction.data();
+  const double* CV = vof.c.data();
+  const std::array<std::ptrdiff_t, 3> str{1, static_cast<std::ptrdiff_t>(g.stride(1)), static_cast<std::ptrdiff_t>(g.stride(2))};
+  auto has_plane_at = [&](std::size_t q) {
+    const double cc = CV[q];
+    return OF[q] >= minFb && cc > tol && cc < 1.0 - tol;
   };
+  auto deep_in = [&](int t, int nn) { return t >= 3 && t <= nn - 4; };
   // The planes are stored row by row in index order: count each row's interface cells, then
   // each row writes its planes from its offset.
   std::vector<std::int64_t>& offset = vof.row_offset;
@@ -180,7 +187,8 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       std::int64_t m = 0;
-      for (int i = 0; i < nx; ++i) m += has_plane(i, j, k) ? 1 : 0;
+      const std::size_t r0 = g.idx(0, j, k);
+      for (int i = 0; i < nx; ++i) m += has_plane_at(r0 + static_cast<std::size_t>(i)) ? 1 : 0;
       offset[row(j, k) + 1] = m;
     }
   for (std::size_t r = 1; r < offset.size(); ++r) offset[r] += offset[r - 1];
@@ -214,18 +222,28 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
     for (std::size_t rw = split(tid); rw < row_end; ++rw) {
       const int k = static_cast<int>(rw / static_cast<std::size_t>(ny)), j = static_cast<int>(rw % static_cast<std::size_t>(ny));
       std::int64_t next = offset[rw];
+      const std::size_t r0 = g.idx(0, j, k);
+      const bool deep_jk = deep_in(j, ny) && deep_in(k, nz);
       for (int i = 0; i < nx; ++i) {
-        vof.plane_id(i, j, k) = -1;
-        if (!has_plane(i, j, k)) continue;
-        const double cc = vof.c(i, j, k);
+        const std::size_t c0 = r0 + static_cast<std::size_t>(i);
+        vof.plane_id.data()[c0] = -1;
+        if (!has_plane_at(c0)) continue;
+        const double cc = CV[c0];
+        const bool deep = deep_jk && (two_d || deep_in(i, nx));
+        // storage index of the cell at offset (di, dj, dk), clamped at walls, wrapped if periodic
+        auto at = [&](int di, int dj, int dk) -> std::size_t {
+          if (deep) return static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c0) + di * str[0] + dj * str[1] + dk * str[2]);
+          const auto q = cell({i + di, j + dj, k + dk});
+          return g.idx(q[0], q[1], q[2]);
+        };
         // c of a neighbour; a closed neighbour takes the value of the centre column at its
         // height (offset (0, 0, dk)), else the centre's: a level interface against a wall or a
         // slope keeps a vertical normal.
         auto C = [&](int di, int dj, int dk) {
-          const auto q = cell({i + di, j + dj, k + dk});
-          if (open_fraction(q[0], q[1], q[2]) >= minFb) return vof.c(q[0], q[1], q[2]);
-          const auto r = cell({i, j, k + dk});
-          if (open_fraction(r[0], r[1], r[2]) >= minFb) return vof.c(r[0], r[1], r[2]);
+          const std::size_t q = at(di, dj, dk);
+          if (OF[q] >= minFb) return CV[q];
+          const std::size_t r = at(0, 0, dk);
+          if (OF[r] >= minFb) return CV[r];
           return cc;
         };
         // Youngs: centred differences of c averaged with weights (1, 2, 1) across (index space).
@@ -257,30 +275,41 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
         if (use_hf) {
           // dominant direction of the Youngs normal
           const int dd = vof::dominant_axis(nrm, two_d);
-          const bool fluid_low = nrm[static_cast<std::size_t>(dd)] > 0.0;  // n points out of the fluid
+          const std::size_t dds = static_cast<std::size_t>(dd);
+          const bool fluid_low = nrm[dds] > 0.0;  // n points out of the fluid
           const std::array<int, 3> base{i, j, k};
-          // column height (m) at transverse offset (t1 along d1, t2 along d2)
-          auto column = [&](int d1, int t1, int d2, int t2, double& H) {
+          const Axis& axd = g.axis(dd);
+          // column height (m) at transverse offset t1 along d1 (d1 < 0: the cell's own column)
+          auto column = [&](int d1, int t1, double& H) {
             H = 0.0;
             for (int s = -3; s <= 3; ++s) {
-              std::array<int, 3> q = base;
-              q[static_cast<std::size_t>(dd)] += s;
-              if (d1 >= 0) q[static_cast<std::size_t>(d1)] += t1;
-              if (d2 >= 0) q[static_cast<std::size_t>(d2)] += t2;
-              q = cell(q);
-              if (open_fraction(q[0], q[1], q[2]) < minFb) return false;
-              const double cv = vof.c(q[0], q[1], q[2]);
+              std::array<int, 3> off{0, 0, 0};
+              off[dds] += s;
+              if (d1 >= 0) off[static_cast<std::size_t>(d1)] += t1;
+              std::size_t q;
+              int qd;  // the cell's index along dd
+              if (deep) {
+                q = at(off[0], off[1], off[2]);
+                qd = base[dds] + s;
+              } else {
+                std::array<int, 3> qq{i + off[0], j + off[1], k + off[2]};
+                qq = cell(qq);
+                q = g.idx(qq[0], qq[1], qq[2]);
+                qd = qq[dds];
+              }
+              if (OF[q] < minFb) return false;
+              const double cv = CV[q];
               if (s == -3 && !(fluid_low ? cv >= 1.0 - tol : cv <= tol)) return false;
               if (s == 3 && !(fluid_low ? cv <= tol : cv >= 1.0 - tol)) return false;
-              H += cv * g.axis(dd).h(q[static_cast<std::size_t>(dd)]);
+              H += cv * axd.h(qd);
             }
             return true;
           };
           std::array<double, 3> hn{0.0, 0.0, 0.0};
-          hn[static_cast<std::size_t>(dd)] = (fluid_low ? 1.0 : -1.0) * g.axis(dd).h(base[static_cast<std::size_t>(dd)]);
+          hn[dds] = (fluid_low ? 1.0 : -1.0) * axd.h(base[dds]);
           hf_ok = true;
           double H0;
-          if (!column(-1, 0, -1, 0, H0)) hf_ok = false;
+          if (!column(-1, 0, H0)) hf_ok = false;
           for (int t = 0; t < 3 && hf_ok; ++t) {
             if (t == dd || (two_d && t == 0)) continue;
             const std::size_t ts = static_cast<std::size_t>(t);
@@ -289,11 +318,11 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
             const bool has_lo = per[ts] || it > 0, has_hi = per[ts] || it < n[ts] - 1;
             double Hm = H0, Hp = H0, xm = ax.centre(it), xp = ax.centre(it);
             if (has_lo) {
-              if (!column(t, -1, -1, 0, Hm)) { hf_ok = false; break; }
+              if (!column(t, -1, Hm)) { hf_ok = false; break; }
               xm = ax.centre(it - 1);
             }
             if (has_hi) {
-              if (!column(t, 1, -1, 0, Hp)) { hf_ok = false; break; }
+              if (!column(t, 1, Hp)) { hf_ok = false; break; }
               xp = ax.centre(it + 1);
             }
             const double slope = xp > xm ? (Hp - Hm) / (xp - xm) : 0.0;
@@ -305,7 +334,7 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
         if (two_d) nrm[0] = 0.0;
         const double s = std::abs(nrm[0]) + std::abs(nrm[1]) + std::abs(nrm[2]);
         for (double& x : nrm) x /= s;
-        vof.plane_id(i, j, k) = static_cast<std::int32_t>(next);
+        vof.plane_id.data()[c0] = static_cast<std::int32_t>(next);
         vof.planes[static_cast<std::size_t>(next++)] = vof::PlicPlane{nrm, vof::plane_alpha(nrm, cc)};
       }
     }
@@ -339,28 +368,60 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
     if (!(A(f[0], f[1], f[2]) > 0.0)) return false;
     return ap.Fb(q[0], q[1], q[2]) >= minFb;
   };
+  // Storage indices: a cell one or more cells from every edge (along the directions the grid
+  // has) finds its face-neighbours by strides; the others take the general test above.
+  const double *FB = ap.Fb.data(), *FS = vof.Fs.data();
+  const double* Ad[3] = {ap.Ax.data(), ap.Ay.data(), ap.Az.data()};
+  std::array<std::ptrdiff_t, 3> sd{};
+  int dims = 0;  // the directions with more than one cell, and their strides
+  std::array<int, 3> dir{};
+  for (int d = 0; d < 3; ++d)
+    if (n[static_cast<std::size_t>(d)] > 1) {
+      dir[static_cast<std::size_t>(dims)] = d;
+      sd[static_cast<std::size_t>(dims++)] = static_cast<std::ptrdiff_t>(g.stride(d));
+    }
+  auto inner = [](int t, int nn) { return nn == 1 || (t >= 1 && t <= nn - 2); };
+  std::uint8_t* LB = vof.cell_label.data();
 #pragma omp parallel for collapse(2)
   for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
+    for (int j = 0; j < ny; ++j) {
+      const std::ptrdiff_t r0 = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
+      const bool inner_jk = inner(j, ny) && inner(k, nz);
       for (int i = 0; i < nx; ++i) {
+        const std::ptrdiff_t c = r0 + i;
         std::uint8_t l;
-        if (ap.Fb(i, j, k) < minFb) {
+        if (FB[c] < minFb) {
           l = kCellX;
-        } else if (empty(i, j, k)) {
+        } else if (FS[c] <= etol * FB[c]) {
           l = kCellE;
         } else {
           l = kCellF;
-          for (int d = 0; d < 3 && l == kCellF; ++d)
-            for (int hi = 0; hi < 2; ++hi) {
-              std::array<int, 3> q;
-              if (neighbour(i, j, k, d, hi, q) && empty(q[0], q[1], q[2])) {
-                l = kCellS;
-                break;
+          if (inner_jk && inner(i, nx)) {
+            for (int m = 0; m < dims && l == kCellF; ++m) {
+              const std::ptrdiff_t s = sd[static_cast<std::size_t>(m)];
+              const double* A = Ad[dir[static_cast<std::size_t>(m)]];
+              for (int hi = 0; hi < 2; ++hi) {
+                const std::ptrdiff_t q = hi ? c + s : c - s, f = hi ? c : c - s;
+                if (A[f] > 0.0 && FB[q] >= minFb && FS[q] <= etol * FB[q]) {
+                  l = kCellS;
+                  break;
+                }
               }
             }
+          } else {
+            for (int d = 0; d < 3 && l == kCellF; ++d)
+              for (int hi = 0; hi < 2; ++hi) {
+                std::array<int, 3> q;
+                if (neighbour(i, j, k, d, hi, q) && empty(q[0], q[1], q[2])) {
+                  l = kCellS;
+                  break;
+                }
+              }
+          }
         }
-        vof.cell_label(i, j, k) = l;
+        LB[c] = l;
       }
+    }
 }
 
 SurfaceFaceLabel face_label(const Grid& g, const Apertures& ap, const Vof& vof, int d, int i, int j, int k) {
