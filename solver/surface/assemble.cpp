@@ -150,6 +150,13 @@ int FreeSurfaceFlow::solve_pockets() {
   // stack lives in s_.u (dead from the right-hand side to the correction): each cell is pushed
   // at most once, and storage indices are exact as doubles.
   double* stack = s_.u.data();
+  // Without a periodic direction the neighbours are c ± stride: a ghost cell is then never
+  // active (the assembly marks interior cells only and exchanges the flags of periodic images
+  // alone), so the search does not leave the domain, and it visits the cells in the same order
+  // as by (i, j, k).
+  const bool by_stride = !per[0] && !per[1] && !per[2];
+  const double* CF[3] = {op_.cx.data(), op_.cy.data(), op_.cz.data()};
+  const std::uint8_t* act = op_.active.data();
   auto search = [&](std::size_t c0, std::uint8_t from, std::uint8_t to, auto&& visit) {
     std::size_t top = 0;
     stack[top++] = static_cast<double>(c0);
@@ -157,6 +164,20 @@ int FreeSurfaceFlow::solve_pockets() {
     while (top > 0) {
       const std::size_t c = static_cast<std::size_t>(stack[--top]);
       visit(c);
+      if (by_stride) {
+        for (int d = 0; d < 3; ++d) {
+          if (n[static_cast<std::size_t>(d)] == 1) continue;
+          const std::size_t sd = g_.stride(d);
+          for (int o = -1; o <= 1; o += 2) {
+            const std::size_t nb = o < 0 ? c - sd : c + sd;
+            const double cf = CF[d][o < 0 ? nb : c];  // the face between them has the lower index
+            if (!(cf > 0.0) || !act[nb] || seen[nb] != from) continue;
+            seen[nb] = to;
+            stack[top++] = static_cast<double>(nb);
+          }
+        }
+        continue;
+      }
       const std::array<int, 3> id = g_.ijk(c);
       for (int d = 0; d < 3; ++d) {
         const std::size_t ds = static_cast<std::size_t>(d);
@@ -180,7 +201,7 @@ int FreeSurfaceFlow::solve_pockets() {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c0 = g_.idx(i, j, k);
-        if (!op_.active[c0] || seen[c0]) continue;
+        if (!act[c0] || seen[c0]) continue;
         // one search: is there a Dirichlet coefficient, and (for a pocket) Σ b in search order,
         // the cell count and the lowest index
         bool dirichlet = false;
