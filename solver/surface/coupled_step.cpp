@@ -98,7 +98,10 @@ void FreeSurfaceFlow::solve_pressure(double dt) {
   coupled_solves_ = 1;
   coupled_iterations_ = st_.pressure.iterations;
   offset_.setZero();
-  // the wrench at the placed pose and, from the same clip, the generalised normals G_c
+  // the wrench at the placed pose and, from the same clip, the generalised normals G_c; its wet
+  // polygons serve the step's later wrenches (until finish_projection)
+  keep_wrench_polys_ = true;
+  wrench_polys_ready_ = false;
   collect_normals_ = &normals_;
   wrench0_ = hull_wrench(body_.x, false);
   collect_normals_ = nullptr;
@@ -220,6 +223,7 @@ void FreeSurfaceFlow::finish_projection(double dt, const RigidState& s) {
   body_.v = s.v;
   body_.omega = s.omega;
   if (opt_.pressure_filter) hull_wrench(s.x, true);  // the filter's history: once per step
+  keep_wrench_polys_ = wrench_polys_ready_ = false;
   extra_map_.clear();
 }
 

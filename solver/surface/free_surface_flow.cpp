@@ -110,6 +110,7 @@ void FreeSurfaceFlow::phase(FreeSurfacePhase next) {
 }
 
 void FreeSurfaceFlow::begin_step(double dt) {
+  keep_wrench_polys_ = wrench_polys_ready_ = false;  // the geometry may change from here on
   st_ = FreeSurfaceStats{};
   st_.dt = dt;
   cur_phase_ = -1;
@@ -143,6 +144,7 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt, const RigidState& body) {
 // 1. pressure cells, wet faces (FF, FS, SS and the ghost-fluid SE faces), θ; the interface
 // pressure p0 + σκ
 void FreeSurfaceFlow::classify() {
+  keep_wrench_polys_ = wrench_polys_ready_ = false;  // the pressure cells change
   phase(FreeSurfacePhase::Labels);
   classify_cells();
   if (opt_.sigma > 0.0) {
@@ -236,6 +238,7 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
 // 6. F_s by conservative geometric advection with uⁿ⁺¹ (a moving solid: fluxes through A_fⁿ⁺¹,
 // the sweeps against F_bⁿ), then labels; volume, bounds, probes
 void FreeSurfaceFlow::advect_surface(double dt) {
+  keep_wrench_polys_ = wrench_polys_ready_ = false;  // the planes change
   phase(FreeSurfacePhase::Advect);
   if (moved_) {
     fill_fb_start(rhs_);  // b is dead after the solve

@@ -274,6 +274,29 @@ class FreeSurfaceFlow {
   void set_offset(const Vec6& d, double dt);  // b for offset d; solve
   void add_carried_volume(double dt);
   std::vector<CellNormal>* collect_normals_ = nullptr;  // hull_wrench's output of G_c when set
+  // The wet hull polygons of each wet cell (hull_wrench.cpp), kept from the coupled step's first
+  // wrench (solve_pressure) to its last (finish_projection): in between only the pressure
+  // changes, so the loop's and the estimate's wrenches integrate the same polygons without
+  // clipping the cells again. Polygons are ranges of one vertex array.
+  struct WrenchPolys {
+    std::vector<Vec3> v;                 // vertices, polygon after polygon
+    std::vector<std::uint32_t> start{0};  // polygon q: v[start[q] .. start[q + 1])
+    void clear() { v.clear(), start.assign(1, 0); }
+    std::size_t size() const { return start.size() - 1; }
+    void add(const std::vector<Vec3>& poly) {
+      v.insert(v.end(), poly.begin(), poly.end());
+      start.push_back(static_cast<std::uint32_t>(v.size()));
+    }
+  };
+  struct WrenchCell {
+    int i, j, k;
+    bool mixed;
+    std::uint32_t first, count;  // its polygons in wrench_polys_
+  };
+  bool keep_wrench_polys_ = false;  // between solve_pressure and finish_projection
+  bool wrench_polys_ready_ = false;
+  std::vector<WrenchCell> wrench_cells_;
+  WrenchPolys wrench_polys_;
   void extrapolate();   // velocities of dry open faces from their wet neighbours
   void limit_sliver_velocities();  // see FreeSurfaceOptions::extrapolation_min_aperture
   void lend_work_storage();  // the scratch loans of the memory note at star_ (constructors)

@@ -188,7 +188,33 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
   // The hull polygons `polys` (each oriented out of the hull) in wet cell (i,j,k), integrated
   // with the cell's pressure model into W and area.
   std::vector<Vec3> wet;
-  auto integrate = [&](int i, int j, int k, bool mixed, const std::vector<const std::vector<Vec3>*>& polys,
+  // The wet hull surface of cell (i,j,k) from its hull polygons `polys` (each oriented out of
+  // the hull), appended to `dst`: in an interface cell the part below its PLIC plane; none of
+  // the surface inside a static solid (a hull resting on the sleigh carries no water there).
+  auto wet_polygons = [&](int i, int j, int k, bool mixed, const std::vector<const std::vector<Vec3>*>& polys,
+                          WrenchPolys& dst) {
+    const vof::PlicPlane pl = vof_.plane(i, j, k);
+    const Vec3 lo(g_.x().face(i), g_.y().face(j), g_.z().face(k));
+    const Vec3 h(g_.x().h(i), g_.y().h(j), g_.z().h(k));
+    auto phi = [&](const Vec3& x) {
+      double s = -pl.alpha;
+      for (int e = 0; e < 3; ++e) s += pl.n[static_cast<std::size_t>(e)] * (x[e] - lo[e]) / h[e];
+      return s;
+    };
+    for (const std::vector<Vec3>* face : polys) {
+      const std::vector<Vec3>* poly = face;
+      if (mixed) {
+        clip_polygon(*face, phi, wet);
+        if (wet.size() < 3) continue;
+        poly = &wet;
+      }
+      if (buried(*poly)) continue;
+      dst.add(*poly);
+    }
+  };
+  // The wet polygons [q0, q1) of P in wet cell (i,j,k), integrated with the cell's pressure
+  // model into W and area.
+  auto integrate = [&](int i, int j, int k, bool mixed, const WrenchPolys& P, std::size_t q0, std::size_t q1,
                        bool filtered, Wrench& W, double& area) {
     const std::size_t c = g_.idx(i, j, k);
     const std::array<int, 3> id{i, j, k};
@@ -223,19 +249,13 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
       const double depth = nup > 0.0 ? -phi(x) / nup : 0.0;  // distance below the plane along up
       return interface_pressure(c) + rho * fluid_.g.norm() * std::max(depth, 0.0);
     };
-    for (const std::vector<Vec3>* face : polys) {
-      const std::vector<Vec3>* poly = face;
-      if (mixed) {
-        clip_polygon(*face, phi, wet);
-        if (wet.size() < 3) continue;
-        poly = &wet;
-      }
-      // hull surface inside the static solid (a hull resting on the sleigh) carries no water
-      if (buried(*poly)) continue;
-      const Vec3& v0 = (*poly)[0];
-      for (std::size_t t = 1; t + 1 < poly->size(); ++t) {
-        const Vec3& v1 = (*poly)[t];
-        const Vec3& v2 = (*poly)[t + 1];
+    for (std::size_t q = q0; q < q1; ++q) {
+      const Vec3* poly = P.v.data() + P.start[q];
+      const std::size_t nv = P.start[q + 1] - P.start[q];
+      const Vec3& v0 = poly[0];
+      for (std::size_t t = 1; t + 1 < nv; ++t) {
+        const Vec3& v1 = poly[t];
+        const Vec3& v2 = poly[t + 1];
         const Vec3 a = 0.5 * (v1 - v0).cross(v2 - v0);  // area vector, out of the hull
         const Vec3 m[3] = {0.5 * (v0 + v1), 0.5 * (v1 + v2), 0.5 * (v2 + v0)};
         double ps = 0.0;
@@ -308,12 +328,32 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     auto [it, fresh] = normals.try_emplace(c, G);
     if (!fresh) it->second += G;
   };
+  // Within the coupled step's window the first call keeps each cell's wet polygons and the
+  // later ones integrate them again (the same polygons in the same order: the same sums).
+  const bool keep = keep_wrench_polys_;
+  const bool reuse = keep && wrench_polys_ready_ && !collect_normals_;
+  WrenchPolys cell_polys;
   auto integrate_all = [&](int i, int j, int k, bool mixed) {
     if (collect_normals_) collect(i, j, k);
+    WrenchPolys& P = keep ? wrench_polys_ : cell_polys;
+    if (!keep) P.clear();
+    const std::size_t q0 = P.size();
+    wet_polygons(i, j, k, mixed, polys, P);
+    const std::size_t q1 = P.size();
+    if (keep) wrench_cells_.push_back({i, j, k, mixed, static_cast<std::uint32_t>(q0), static_cast<std::uint32_t>(q1 - q0)});
     for (int pass = 0; pass < passes; ++pass)
-      integrate(i, j, k, mixed, polys, pass == 1, W[static_cast<std::size_t>(pass)], area[static_cast<std::size_t>(pass)]);
+      integrate(i, j, k, mixed, P, q0, q1, pass == 1, W[static_cast<std::size_t>(pass)], area[static_cast<std::size_t>(pass)]);
   };
-  for (std::size_t pi = n_static; pi < pieces_now_.size(); ++pi) {
+  if (keep && !reuse) {
+    wrench_cells_.clear();
+    wrench_polys_.clear();
+  }
+  if (reuse)
+    for (const WrenchCell& wc : wrench_cells_)
+      for (int pass = 0; pass < passes; ++pass)
+        integrate(wc.i, wc.j, wc.k, wc.mixed, wrench_polys_, wc.first, wc.first + wc.count, pass == 1,
+                  W[static_cast<std::size_t>(pass)], area[static_cast<std::size_t>(pass)]);
+  for (std::size_t pi = n_static; pi < pieces_now_.size() && !reuse; ++pi) {
     const geo::ConvexPiece& piece = pieces_now_[pi];
     const CellRange r = cells_overlapping(g_, piece.bounds);
     if (r.empty()) continue;
@@ -375,6 +415,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
         }
     }
   }
+  if (keep) wrench_polys_ready_ = true;
   out.raw = W[0];
   out.filtered = W[static_cast<std::size_t>(passes - 1)];
   out.wetted_area = area[0];
