@@ -3,9 +3,12 @@
 #include "solver/flow/predict.hpp"
 
 #include "solver/flow/momentum_kernels.hpp"
+#include "solver/flow/plane_shares.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <type_traits>
+#include <vector>
 
 namespace sl {
 
@@ -53,8 +56,17 @@ void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, co
     per[e] = ax[e]->periodic();
     n[e] = ax[e]->n();
   }
-#pragma omp parallel for collapse(2) schedule(static)
-  for (int k = 0; k <= hi[2]; ++k)
+  // the planes' work: their masked faces, and a tenth of a face for each of the others
+  const std::vector<double> cum = plane_work(hi[2] + 1, [&](int k) {
+    long m_k = 0;
+    for (int j = 0; j <= hi[1]; ++j) {
+      const std::uint8_t* row = md.data() + g.idx(0, j, k);
+      for (int i = 0; i <= hi[0]; ++i) m_k += row[i] ? 1 : 0;
+    }
+    return static_cast<double>(m_k) + 0.1 * (hi[0] + 1) * (hi[1] + 1);
+  });
+#pragma omp parallel
+  for_plane_share(cum, [&](int k) {
     for (int j = 0; j <= hi[1]; ++j)
       for (int i = 0; i <= hi[0]; ++i) {
         const std::size_t f = g.idx(i, j, k);
@@ -75,6 +87,7 @@ void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, co
         }
         fn(f, m, G);
       }
+  });
 }
 
 }  // namespace

@@ -16,12 +16,28 @@
 #include "solver/apertures.hpp"
 #include "solver/flow/flow_state.hpp"
 #include "solver/flow/momentum_kernels.hpp"
+#include "solver/flow/plane_shares.hpp"
 #include "solver/pressure/poisson_operator.hpp"
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace sl {
+
+// The work of the planes for plane_share: their unknowns, and a tenth of one for each other cell.
+inline std::vector<double> unknowns_per_plane(const Grid& g, const std::uint8_t* act) {
+  const int nx = g.nx(), ny = g.ny();
+  return plane_work(g.nz(), [&](int k) {
+    long m = 0;
+    for (int j = 0; j < ny; ++j) {
+      const std::uint8_t* row = act + g.idx(0, j, k);
+      for (int i = 0; i < nx; ++i) m += row[i] ? 1 : 0;
+    }
+    return static_cast<double>(m) + 0.1 * nx * ny;
+  });
+}
 
 // Two passes over the cells. 1: active = unknown cells with an open face (A_f > 0 between two
 // cells with F_b > 0). 2: the coefficient of each cell's high faces (A S/Δc between two active
@@ -98,10 +114,12 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
         unknowns += a ? 1 : 0;
       }
   comm.exchange_periodic(op.active);
-  // 2. coefficients of every cell's high faces and the Dirichlet coefficient
+  // 2. coefficients of every cell's high faces and the Dirichlet coefficient, the planes shared
+  // by their unknowns (plane_shares.hpp); a tenth of an unknown for each other cell
+  const std::vector<double> cum = unknowns_per_plane(g, act);
   std::size_t nd = 0;
-#pragma omp parallel for collapse(2) reduction(+ : nd)
-  for (int k = 0; k < nz; ++k)
+#pragma omp parallel reduction(+ : nd)
+  for_plane_share(cum, [&](int k) {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = g.idx(i, j, k);
@@ -139,6 +157,7 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
         }
         op.dirichlet[c] = a ? dsum : 0.0;
       }
+  });
   comm.exchange_periodic(op.cx);
   comm.exchange_periodic(op.cy);
   comm.exchange_periodic(op.cz);
@@ -158,10 +177,13 @@ void build_pressure_rhs(const PoissonOperator& op, const Apertures& ap, const Fl
   const std::ptrdiff_t s[3] = {1, static_cast<std::ptrdiff_t>(g.stride(1)), static_cast<std::ptrdiff_t>(g.stride(2))};
   const double scale = -rho / dt;
   b.fill(0.0);
-#pragma omp parallel for collapse(2)
-  for (int k = 0; k < g.nz(); ++k)
-    for (int j = 0; j < g.ny(); ++j)
-      for (int i = 0; i < g.nx(); ++i) {
+  // the planes shared by their unknowns, as the operator's coefficients
+  const int ny = g.ny(), nx = g.nx();
+  const std::vector<double> cum = unknowns_per_plane(g, op.active.data());
+#pragma omp parallel
+  for_plane_share(cum, [&](int k) {
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
         const std::size_t c = g.idx(i, j, k);
         if (!op.active[c]) continue;
         const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
@@ -172,6 +194,7 @@ void build_pressure_rhs(const PoissonOperator& op, const Apertures& ap, const Fl
         if (cells.has_source()) v += cells.source(c);
         b[c] = v;
       }
+  });
 }
 
 // The filled domain's policy: every open cell is an unknown, no free surface, an optional
