@@ -4,6 +4,7 @@
 #include "solver/surface/free_surface_flow.hpp"
 
 #include "solver/flow/momentum_kernels.hpp"
+#include "solver/flow/plane_shares.hpp"
 #include "solver/surface/free_surface_detail.hpp"
 
 #include <omp.h>
@@ -316,8 +317,17 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
     const std::size_t sd = g_.stride(d);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(g_, d);
-#pragma omp parallel for collapse(2)
-    for (int k = 0; k <= hi[2]; ++k)
+    // the planes shared by their wet faces (plane_shares.hpp), as the predictor's
+    const std::vector<double> cum = plane_work(hi[2] + 1, [&](int k) {
+      long m = 0;
+      for (int j = 0; j <= hi[1]; ++j) {
+        const std::uint8_t* row = md.data() + g_.idx(0, j, k);
+        for (int i = 0; i <= hi[0]; ++i) m += row[i] ? 1 : 0;
+      }
+      return static_cast<double>(m) + 0.1 * (hi[0] + 1) * (hi[1] + 1);
+    });
+#pragma omp parallel
+    for_plane_share(cum, [&](int k) {
       for (int j = 0; j <= hi[1]; ++j)
         for (int i = 0; i <= hi[0]; ++i) {
           const std::size_t f = g_.idx(i, j, k);
@@ -331,6 +341,7 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
           V = std::max(V, opt_.momentum.min_cv_fraction * 0.5 * (axd.h(id[d]) + axd.h(id[d] + 1)) * S);
           qs[f] += dt * qn[f] * 0.5 * (div[f] + div[f + sd]) / V;
         }
+    });
     comm_.exchange_periodic(qs);
   }
 }
