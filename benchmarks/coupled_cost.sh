@@ -8,6 +8,31 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
+# Measured 2026-12-24 15:00 UTC at 004599c (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+#   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
+#   1x160x60    1    999    5.57     580           2.84      3.95       16.8        2265   (t_end 3: 5.56 s)
+#   1x160x60    2    999    7.45     776                                             (t_end 3: 7.44 s)
+#   30x80x30    1    138    34.8     483           2.61      4.43       11.9        443    (t_end 0.4)
+#   30x80x30    2    138    36.5     506                                             443
+#   40x100x40   1    176    78.1     488           2.48      4.18       12.7        304
+#   40x100x40   2    176    72.3     452                                             304
+#   50x120x50   1    191    154.9    516           2.46      4.05       13.1        251
+#   50x120x50   2    191    125.5    418                                             250
+#   40x100x40   1    798    97.7     611           2.98      4.30       17.9        310    (t_end 3: 78.0 s)
+#   40x100x40   2    798    98.0     612                                             308    (t_end 3: 78.2 s)
+# 6ab0ddb..004599c, every change bitwise the same (the 2a coupled CSVs cmp-equal in 2D and 3D):
+# the VOF kernels reach their stencils by strides (reconstruct 5.5 -> 2.7 % of a 3D step),
+# solve_pockets searches by strides, the coupled step's later hull wrenches integrate the wet
+# polygons of its first instead of clipping the cells again, and the momentum predictor, the
+# pressure assembly and to_advective_form share the k-planes by their wet faces or unknowns (a
+# static split gave the first thread all of the water). Against 71da34c in the same hour, best
+# of alternating pairs: 2D to 3 s 5.93 -> 5.56 s; 40x100x40 to 0.4 s 14.69 -> 13.04 s (1 thread),
+# 14.09 -> 12.67 s (2 threads). 1-thread cost per cell-step within -2.6 %/+4.1 % of the mean over
+# the three 3D grids. Goals not met: 2D 5 s; 3D 40x100x40 to 3 s 60 s (two threads gain 7-19 %
+# to 0.4 s and nothing over the whole run on this VM, whose second vCPU's speed varies: the same
+# binary took 7.0 and 8.9 s for one 2-thread run to 0.3 s within the hour); 250 B/cell on the
+# two smaller grids (the fixed 19 MB of code, libraries and HDF5).
+#
 # Measured 2026-12-24 12:00 UTC at 76aeb30 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
 #   1x160x60    1    999    5.88     612           2.84      3.95       16.8        2280   (t_end 3: 5.87 s)
