@@ -2,10 +2,8 @@
 #include "app/coupled_step.hpp"
 
 #include <algorithm>
-#include <stdexcept>
-
-#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace sl {
 

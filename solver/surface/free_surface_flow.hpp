@@ -63,6 +63,9 @@ struct FreeSurfaceOptions {
   // for one step. Its neighbours' fits leave it out, and the hull surface in it takes the model of
   // its best-connected face-neighbour, as a merged cell does (hull_wrench.cpp).
   double wrench_min_Fb = 0.0;
+  // The coupled step's later hull wrenches integrate the wet polygons its first one clipped
+  // (hull_wrench.cpp); false clips every wet cell for every wrench (the same results: a check).
+  bool reuse_wrench_polygons = true;
   // Relative tolerance of the coupled step's solves inside its coupling loop (the placed pose,
   // each offset, the added-mass estimate's modes), when looser than pressure.rel_tol: the loop
   // needs the wrench to far less than numerics.coupling_tol, and the pressure the velocity is

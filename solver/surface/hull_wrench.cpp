@@ -328,9 +328,10 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     auto [it, fresh] = normals.try_emplace(c, G);
     if (!fresh) it->second += G;
   };
-  // Within the coupled step's window the first call keeps each cell's wet polygons and the
-  // later ones integrate them again (the same polygons in the same order: the same sums).
-  const bool keep = keep_wrench_polys_;
+  // Within the coupled step's window the first call (solve_pressure's, which also collects the
+  // normals: it always clips) keeps each cell's wet polygons and the later ones integrate them
+  // again (the same polygons in the same order: the same sums).
+  const bool keep = keep_wrench_polys_ && opt_.reuse_wrench_polygons;
   const bool reuse = keep && wrench_polys_ready_ && !collect_normals_;
   WrenchPolys cell_polys;
   auto integrate_all = [&](int i, int j, int k, bool mixed) {

@@ -448,6 +448,78 @@ TEST(MovingBodyFlow, ViolentHeaveKeepsVolume3DHeavy) {
   EXPECT_LE(r.max_excess, 1e-12);
 }
 
+// ---------------------------------------------------------------------------------------------
+// The coupled step's wrenches after the first integrate the wet polygons it clipped
+// (FreeSurfaceOptions::reuse_wrench_polygons): the 2a box heeled 0.2 rad at its draft, moved
+// through five coupled steps (place, classify, predict, solve, three offset evaluations, the
+// added-mass columns, finish, advect), gives the same wrenches bitwise as the flow that clips
+// every wet cell for every wrench: the polygons are those of the step's own placement (its first
+// wrench clips them anew). The offsets change the wrench (the test is not of an unchanged
+// pressure); integrating the kept polygons with the wrong interface flag makes it fail.
+TEST(MovingBodyFlow, CoupledWrenchPolygonReuseIsExact) {
+  const double rho = 999.63, L = 1.76, B = 0.47, H = 0.228, m = 47.8, KG = 0.162;
+  const double T = m / (rho * L * B);
+  const Grid g(Axis::uniform(1, -0.05, 0.05), Axis::uniform(60, -0.75, 0.75), Axis::uniform(24, -0.25, 0.2));
+  Comm comm(g);
+  FluidProps fluid;
+  fluid.rho = rho;
+  fluid.g = Vec3(0.0, 0.0, -9.81);
+  geo::BoxHullParams bp;
+  bp.l_v = L;
+  bp.b_v = B;
+  bp.h_v = H;
+  bp.KG = KG;
+  const geo::BoxHull hull(bp);
+  RigidState s0;
+  s0.x = Vec3(0.0, 0.0, -T + KG);
+  s0.q = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitX()));
+  std::vector<std::array<double, 6>> w[2];
+  std::vector<Mat6> K[2];
+  for (int reuse = 0; reuse < 2; ++reuse) {
+    FreeSurfaceOptions opt;
+    opt.reuse_wrench_polygons = reuse == 1;
+    opt.vof.full_tol = 1e-6;
+    FreeSurfaceFlow flow(g, comm, {}, MovingBody{hull.body_pieces(), hull.body_piece_vertices()}, s0, FlowBoundary::walls(g),
+                         fluid, opt);
+    fill_water_level(g, flow.apertures(), 0.0, flow.solid_pieces(), flow.vof());
+    flow.initialise();
+    const double dt = 2e-3;
+    RigidState s = s0;
+    for (int step = 0; step < 5; ++step) {
+      RigidState placed = s;
+      placed.v = Vec3(0.0, 0.2, -0.05);
+      placed.omega = Vec3(0.5, 0.0, 0.0);
+      placed.x += dt * placed.v;
+      placed.q = (Quat(Eigen::AngleAxisd(dt * 0.5, Vec3::UnitX())) * s.q).normalized();
+      flow.begin_step(dt);
+      flow.place_body(placed);
+      flow.classify();
+      flow.predict(dt);
+      flow.solve_pressure(dt);
+      for (int e = 1; e <= 3; ++e) {
+        RigidState off = placed;
+        off.x += Vec3(0.0, 1e-4 * e, -2e-4 * e);
+        off.q = (Quat(Eigen::AngleAxisd(1e-3 * e, Vec3::UnitX())) * placed.q).normalized();
+        const HullWrench hw = flow.pressure_wrench(off);
+        w[reuse].push_back({hw.raw.force.x(), hw.raw.force.y(), hw.raw.force.z(), hw.raw.torque.x(), hw.raw.torque.y(),
+                            hw.raw.torque.z()});
+      }
+      K[reuse].push_back(flow.wrench_sensitivity());
+      flow.finish_projection(dt, placed);
+      flow.advect_surface(dt);
+      s = placed;
+    }
+  }
+  ASSERT_EQ(w[0].size(), 15u);
+  ASSERT_EQ(w[1].size(), w[0].size());
+  for (std::size_t n = 0; n < w[0].size(); ++n)
+    for (int c = 0; c < 6; ++c) EXPECT_EQ(w[0][n][c], w[1][n][c]) << "evaluation " << n << " component " << c;
+  for (std::size_t n = 0; n < K[0].size(); ++n) EXPECT_TRUE(K[0][n] == K[1][n]) << "step " << n;
+  // the offsets act: the heave force of the three evaluations of a step differ
+  EXPECT_GT(std::abs(w[1][2][2] - w[1][0][2]), 1e-6 * std::abs(w[1][0][2]));
+  EXPECT_GT(std::abs(w[1][0][2]), 10.0);  // the 0.1 m slice carries about 27 N of buoyancy
+}
+
 }  // namespace
 
 }  // namespace sl
