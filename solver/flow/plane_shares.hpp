@@ -6,8 +6,11 @@
 // arithmetic, so the results do not depend on the split.
 #pragma once
 #include <algorithm>
+#include <cstdint>
 #include <utility>
 #include <vector>
+
+#include "solver/field.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -57,6 +60,19 @@ std::vector<double> plane_work(int nz, W&& weight) {
   for (int k = 0; k < nz; ++k) cum[static_cast<std::size_t>(k) + 1] = weight(k);
   for (int k = 0; k < nz; ++k) cum[static_cast<std::size_t>(k) + 1] += cum[static_cast<std::size_t>(k)];
   return cum;
+}
+
+// The work of the planes 0 … hi[2] of a face family with mask md (faces up to hi[] along each
+// axis): their masked faces, and a tenth of a face for each of the others.
+inline std::vector<double> masked_face_work(const Grid& g, const LabelField& md, const int hi[3]) {
+  return plane_work(hi[2] + 1, [&](int k) {
+    long m = 0;
+    for (int j = 0; j <= hi[1]; ++j) {
+      const std::uint8_t* row = md.data() + g.idx(0, j, k);
+      for (int i = 0; i <= hi[0]; ++i) m += row[i] ? 1 : 0;
+    }
+    return static_cast<double>(m) + 0.1 * (hi[0] + 1) * (hi[1] + 1);
+  });
 }
 
 }  // namespace sl

@@ -6,7 +6,6 @@
 #include "solver/flow/plane_shares.hpp"
 
 #include <algorithm>
-#include <cstdint>
 #include <type_traits>
 #include <vector>
 
@@ -56,15 +55,7 @@ void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, co
     per[e] = ax[e]->periodic();
     n[e] = ax[e]->n();
   }
-  // the planes' work: their masked faces, and a tenth of a face for each of the others
-  const std::vector<double> cum = plane_work(hi[2] + 1, [&](int k) {
-    long m_k = 0;
-    for (int j = 0; j <= hi[1]; ++j) {
-      const std::uint8_t* row = md.data() + g.idx(0, j, k);
-      for (int i = 0; i <= hi[0]; ++i) m_k += row[i] ? 1 : 0;
-    }
-    return static_cast<double>(m_k) + 0.1 * (hi[0] + 1) * (hi[1] + 1);
-  });
+  const std::vector<double> cum = masked_face_work(g, md, hi);  // the planes shared by their wet faces
 #pragma omp parallel
   for_plane_share(cum, [&](int k) {
     for (int j = 0; j <= hi[1]; ++j)

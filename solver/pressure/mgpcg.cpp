@@ -9,6 +9,8 @@
 // CHOLMOD; ν black-red sweeps after (the adjoint), so the cycle is a symmetric preconditioner.
 #include "solver/pressure/mgpcg.hpp"
 
+#include "solver/flow/plane_shares.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -40,15 +42,8 @@ double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) 
 // on the planes it touched last (in its own cache): with round-robin planes for some kernels and
 // slabs for others, small levels spent more time moving cache lines between the cores than
 // computing (2D, 21k cells: the 2-thread solve was slower than the 1-thread one).
-std::pair<int, int> slab_bounds(const std::vector<double>& kw, int nz, int t, int nt) {
-  auto split = [&](int q) {
-    if (q <= 0) return 0;
-    if (q >= nt) return nz;
-    const double target = kw.back() * q / nt;
-    return std::min(nz, static_cast<int>(std::lower_bound(kw.begin(), kw.end(), target) - kw.begin()));
-  };
-  return {split(t), split(t + 1)};
-}
+// kw has nz + 1 entries (the level's planes); the split is solver/flow/plane_shares.hpp's.
+std::pair<int, int> slab_bounds(const std::vector<double>& kw, int /*nz*/, int t, int nt) { return plane_share(kw, t, nt); }
 
 // Which planes a thread takes in the kernels whose cost does not depend on the cells being
 // active (restriction, prolongation, the CG passes): in 3D round-robin planes (equal plane

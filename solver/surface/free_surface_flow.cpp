@@ -317,15 +317,7 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
     const std::size_t sd = g_.stride(d);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(g_, d);
-    // the planes shared by their wet faces (plane_shares.hpp), as the predictor's
-    const std::vector<double> cum = plane_work(hi[2] + 1, [&](int k) {
-      long m = 0;
-      for (int j = 0; j <= hi[1]; ++j) {
-        const std::uint8_t* row = md.data() + g_.idx(0, j, k);
-        for (int i = 0; i <= hi[0]; ++i) m += row[i] ? 1 : 0;
-      }
-      return static_cast<double>(m) + 0.1 * (hi[0] + 1) * (hi[1] + 1);
-    });
+    const std::vector<double> cum = masked_face_work(g_, md, hi);  // the planes shared by their wet faces, as the predictor's
 #pragma omp parallel
     for_plane_share(cum, [&](int k) {
       for (int j = 0; j <= hi[1]; ++j)

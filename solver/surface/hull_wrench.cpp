@@ -38,6 +38,19 @@ void clip_polygon(const std::vector<Vec3>& in, Phi phi, std::vector<Vec3>& out) 
   }
 }
 
+// The PLIC plane of cell (i,j,k) in physical coordinates: phi(x) <= 0 below it (in the water).
+struct CellPlane {
+  vof::PlicPlane pl;
+  Vec3 lo, h;  // the cell's low corner and size
+  CellPlane(const Grid& g, const Vof& vof, int i, int j, int k)
+      : pl(vof.plane(i, j, k)), lo(g.x().face(i), g.y().face(j), g.z().face(k)), h(g.x().h(i), g.y().h(j), g.z().h(k)) {}
+  double operator()(const Vec3& x) const {
+    double s = -pl.alpha;
+    for (int e = 0; e < 3; ++e) s += pl.n[static_cast<std::size_t>(e)] * (x[e] - lo[e]) / h[e];
+    return s;
+  }
+};
+
 }  // namespace
 
 HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
@@ -193,14 +206,7 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
   // the surface inside a static solid (a hull resting on the sleigh carries no water there).
   auto wet_polygons = [&](int i, int j, int k, bool mixed, const std::vector<const std::vector<Vec3>*>& polys,
                           WrenchPolys& dst) {
-    const vof::PlicPlane pl = vof_.plane(i, j, k);
-    const Vec3 lo(g_.x().face(i), g_.y().face(j), g_.z().face(k));
-    const Vec3 h(g_.x().h(i), g_.y().h(j), g_.z().h(k));
-    auto phi = [&](const Vec3& x) {
-      double s = -pl.alpha;
-      for (int e = 0; e < 3; ++e) s += pl.n[static_cast<std::size_t>(e)] * (x[e] - lo[e]) / h[e];
-      return s;
-    };
+    const CellPlane phi(g_, vof_, i, j, k);
     for (const std::vector<Vec3>* face : polys) {
       const std::vector<Vec3>* poly = face;
       if (mixed) {
@@ -234,14 +240,9 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     } else {
       return;  // wet but outside the system (no open face): no pressure to apply
     }
-    const vof::PlicPlane pl = vof_.plane(i, j, k);
-    const Vec3 lo(g_.x().face(i), g_.y().face(j), g_.z().face(k));
-    const Vec3 h(g_.x().h(i), g_.y().h(j), g_.z().h(k));
-    auto phi = [&](const Vec3& x) {
-      double s = -pl.alpha;
-      for (int e = 0; e < 3; ++e) s += pl.n[static_cast<std::size_t>(e)] * (x[e] - lo[e]) / h[e];
-      return s;
-    };
+    const CellPlane phi(g_, vof_, i, j, k);
+    const vof::PlicPlane& pl = phi.pl;
+    const Vec3& h = phi.h;
     Vec3 Nphys(pl.n[0] / h[0], pl.n[1] / h[1], pl.n[2] / h[2]);
     const double nup = Nphys.dot(up);
     auto p_at = [&](const Vec3& x) {

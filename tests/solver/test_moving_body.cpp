@@ -146,6 +146,16 @@ TEST(MovingBodyGeometry, SweptVolumeAndClosure3D) {
 // A floating box at rest (must-show 2): Van Hooren's 2a box (l 1.76, b 0.47, h 0.228 m, m 47.8 kg,
 // KG 0.162 m) at its Archimedes draft in still water, held upright or heeled.
 
+// Van Hooren's 2a box hull (l, b, h, KG as above).
+geo::BoxHull box_2a(double L, double B, double H, double KG) {
+  geo::BoxHullParams bp;
+  bp.l_v = L;
+  bp.b_v = B;
+  bp.h_v = H;
+  bp.KG = KG;
+  return geo::BoxHull(bp);
+}
+
 struct AtRestResult {
   double max_u = 0.0, buoyancy_err = 0.0, moment_err = 0.0, volume_err = 0.0;
   double F = 0.0, F_ref = 0.0, M = 0.0, M_ref = 0.0;
@@ -164,12 +174,7 @@ AtRestResult floating_box(int nx, int ny, int nz, double heel, double t_end, dou
   fluid.g = Vec3(0.0, 0.0, -gz);
   FreeSurfaceOptions opt;
   opt.pressure.rel_tol = 1e-12;
-  geo::BoxHullParams bp;
-  bp.l_v = L;
-  bp.b_v = B;
-  bp.h_v = H;
-  bp.KG = KG;
-  const geo::BoxHull hull(bp);
+  const geo::BoxHull hull = box_2a(L, B, H, KG);
   RigidState s;
   s.x = Vec3(0.0, 0.0, level - T + KG);
   s.q = Quat(Eigen::AngleAxisd(heel, Vec3::UnitX()));
@@ -464,12 +469,7 @@ TEST(MovingBodyFlow, CoupledWrenchPolygonReuseIsExact) {
   FluidProps fluid;
   fluid.rho = rho;
   fluid.g = Vec3(0.0, 0.0, -9.81);
-  geo::BoxHullParams bp;
-  bp.l_v = L;
-  bp.b_v = B;
-  bp.h_v = H;
-  bp.KG = KG;
-  const geo::BoxHull hull(bp);
+  const geo::BoxHull hull = box_2a(L, B, H, KG);
   RigidState s0;
   s0.x = Vec3(0.0, 0.0, -T + KG);
   s0.q = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitX()));
