@@ -20,6 +20,7 @@
 #   50x120x50   2    191    125.5    418                                             250
 #   40x100x40   1    798    97.7     611           2.98      4.30       17.9        310    (t_end 3: 78.0 s)
 #   40x100x40   2    798    98.0     612                                             308    (t_end 3: 78.2 s)
+#   40x100x40   2    798    85.8     536     (a second run at 16:07 UTC; 1 thread 79.5 s)  313    (t_end 3: 68.5 s)
 # 6ab0ddb..004599c, every change bitwise the same (the 2a coupled CSVs cmp-equal in 2D and 3D):
 # the VOF kernels reach their stencils by strides (reconstruct 5.5 -> 2.7 % of a 3D step),
 # solve_pockets searches by strides, the coupled step's later hull wrenches integrate the wet
