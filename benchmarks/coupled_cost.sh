@@ -30,7 +30,7 @@
 # of alternating pairs: 2D to 3 s 5.93 -> 5.56 s; 40x100x40 to 0.4 s 14.69 -> 13.04 s (1 thread),
 # 14.09 -> 12.67 s (2 threads). 1-thread cost per cell-step within -2.6 %/+4.1 % of the mean over
 # the three 3D grids. Goals not met: 2D 5 s; 3D 40x100x40 to 3 s 60 s (two threads gain 7-19 %
-# to 0.4 s and nothing over the whole run on this VM, whose second vCPU's speed varies: the same
+# to 0.4 s and 0-14 % over the whole run on this VM, whose second vCPU's speed varies: the same
 # binary took 7.0 and 8.9 s for one 2-thread run to 0.3 s within the hour); 250 B/cell on the
 # two smaller grids (the fixed 19 MB of code, libraries and HDF5).
 #
