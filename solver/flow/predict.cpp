@@ -3,7 +3,7 @@
 #include "solver/flow/predict.hpp"
 
 #include "solver/flow/momentum_kernels.hpp"
-#include "solver/flow/plane_shares.hpp"
+#include "solver/plane_shares.hpp"
 
 #include <algorithm>
 #include <type_traits>
@@ -55,7 +55,7 @@ void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, co
     per[e] = ax[e]->periodic();
     n[e] = ax[e]->n();
   }
-  const std::vector<double> cum = masked_face_work(g, md, hi);  // the planes shared by their wet faces
+  const std::vector<double> cum = flagged_work(g, md.data(), hi);  // the planes shared by their wet faces
 #pragma omp parallel
   for_plane_share(cum, [&](int k) {
     for (int j = 0; j <= hi[1]; ++j)

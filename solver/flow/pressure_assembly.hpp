@@ -16,7 +16,7 @@
 #include "solver/apertures.hpp"
 #include "solver/flow/flow_state.hpp"
 #include "solver/flow/momentum_kernels.hpp"
-#include "solver/flow/plane_shares.hpp"
+#include "solver/plane_shares.hpp"
 #include "solver/pressure/poisson_operator.hpp"
 
 #include <array>
@@ -25,19 +25,6 @@
 #include <vector>
 
 namespace sl {
-
-// The work of the planes for plane_share: their unknowns, and a tenth of one for each other cell.
-inline std::vector<double> unknowns_per_plane(const Grid& g, const std::uint8_t* act) {
-  const int nx = g.nx(), ny = g.ny();
-  return plane_work(g.nz(), [&](int k) {
-    long m = 0;
-    for (int j = 0; j < ny; ++j) {
-      const std::uint8_t* row = act + g.idx(0, j, k);
-      for (int i = 0; i < nx; ++i) m += row[i] ? 1 : 0;
-    }
-    return static_cast<double>(m) + 0.1 * nx * ny;
-  });
-}
 
 // Two passes over the cells. 1: active = unknown cells with an open face (A_f > 0 between two
 // cells with F_b > 0). 2: the coefficient of each cell's high faces (A S/Δc between two active
@@ -116,7 +103,7 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
   comm.exchange_periodic(op.active);
   // 2. coefficients of every cell's high faces and the Dirichlet coefficient, the planes shared
   // by their unknowns (plane_shares.hpp); a tenth of an unknown for each other cell
-  const std::vector<double> cum = unknowns_per_plane(g, act);
+  const std::vector<double> cum = flagged_work(g, act, last_cells(g).data());
   std::size_t nd = 0;
 #pragma omp parallel reduction(+ : nd)
   for_plane_share(cum, [&](int k) {
@@ -179,7 +166,7 @@ void build_pressure_rhs(const PoissonOperator& op, const Apertures& ap, const Fl
   b.fill(0.0);
   // the planes shared by their unknowns, as the operator's coefficients
   const int ny = g.ny(), nx = g.nx();
-  const std::vector<double> cum = unknowns_per_plane(g, op.active.data());
+  const std::vector<double> cum = flagged_work(g, op.active.data(), last_cells(g).data());
 #pragma omp parallel
   for_plane_share(cum, [&](int k) {
     for (int j = 0; j < ny; ++j)

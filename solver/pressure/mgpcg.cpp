@@ -9,7 +9,7 @@
 // CHOLMOD; ν black-red sweeps after (the adjoint), so the cycle is a symmetric preconditioner.
 #include "solver/pressure/mgpcg.hpp"
 
-#include "solver/flow/plane_shares.hpp"
+#include "solver/plane_shares.hpp"
 
 #include <omp.h>
 
@@ -37,13 +37,12 @@ namespace {
 constexpr double kParallelCells = 32768.0;
 double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) * n[1] * n[2]; }
 
-// The planes [k0, k1) of thread t of nt: contiguous slabs of about equal work (kw: prefix sums of
-// the per-plane work). Every kernel of a level uses the same slabs, so each thread keeps working
+// A thread's planes [k0, k1) of a level: plane_share(L.kw, t, nt), contiguous slabs of about
+// equal work (kw: prefix sums of the per-plane work). Every kernel of a level uses the same
+// slabs, so each thread keeps working
 // on the planes it touched last (in its own cache): with round-robin planes for some kernels and
 // slabs for others, small levels spent more time moving cache lines between the cores than
 // computing (2D, 21k cells: the 2-thread solve was slower than the 1-thread one).
-// kw has nz + 1 entries (the level's planes); the split is solver/flow/plane_shares.hpp's.
-std::pair<int, int> slab_bounds(const std::vector<double>& kw, int /*nz*/, int t, int nt) { return plane_share(kw, t, nt); }
 
 // Which planes a thread takes in the kernels whose cost does not depend on the cells being
 // active (restriction, prolongation, the CG passes): in 3D round-robin planes (equal plane
@@ -76,7 +75,7 @@ void for_my_planes(const std::vector<double>& kw, int nz, bool streaming, Fn&& f
   if (streaming) {
     for (int k = t; k < nz; k += nt) f(k);
   } else {
-    const auto [k0, k1] = slab_bounds(kw, nz, t, nt);
+    const auto [k0, k1] = plane_share(kw, t, nt);
     for (int k = k0; k < k1; ++k) f(k);
   }
 }
@@ -650,11 +649,11 @@ void MgPcg::smooth_sweep_t(const Level& L, int first, bool zero_guess) {
     smooth_colour_t<T>(L, 1 - first);
     return;
   }
-  const int second = 1 - first, nz = L.n[2];
+  const int second = 1 - first;
   const bool par = cells_of(L.n) > kParallelCells;
   region(par, [&] {
     // slab [k0, k1) of about 1/nt of the work (any split gives the same result)
-    const auto [k0, k1] = slab_bounds(L.kw, nz, thread_id(), thread_count());
+    const auto [k0, k1] = plane_share(L.kw, thread_id(), thread_count());
     for (int k = k0; k < k1; ++k) {
       relax_plane_t<T>(L, k, first, zero_guess);
       if (k - 1 > k0) relax_plane_t<T>(L, k - 1, second, false);
@@ -696,7 +695,7 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
       for (int K = thread_id(); K < C.n[2]; K += thread_count()) f(K);
       return;
     }
-    const auto [k0, k1] = slab_bounds(F.kw, F.n[2], thread_id(), thread_count());
+    const auto [k0, k1] = plane_share(F.kw, thread_id(), thread_count());
     for (int K = (k0 + c2) >> c2; K < ((k1 + c2) >> c2); ++K) f(K);
   };
   if (n0 == 1 && F.sy == 1) {

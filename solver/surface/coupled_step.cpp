@@ -101,7 +101,6 @@ void FreeSurfaceFlow::solve_pressure(double dt) {
   // the wrench at the placed pose and, from the same clip, the generalised normals G_c; its wet
   // polygons serve the step's later wrenches (until finish_projection)
   keep_wrench_polys_ = true;
-  wrench_polys_ready_ = false;
   collect_normals_ = &normals_;
   wrench0_ = hull_wrench(body_.x, false);
   collect_normals_ = nullptr;
@@ -223,7 +222,7 @@ void FreeSurfaceFlow::finish_projection(double dt, const RigidState& s) {
   body_.v = s.v;
   body_.omega = s.omega;
   if (opt_.pressure_filter) hull_wrench(s.x, true);  // the filter's history: once per step
-  keep_wrench_polys_ = wrench_polys_ready_ = false;
+  keep_wrench_polys_ = false;
   extra_map_.clear();
 }
 

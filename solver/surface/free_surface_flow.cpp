@@ -4,7 +4,7 @@
 #include "solver/surface/free_surface_flow.hpp"
 
 #include "solver/flow/momentum_kernels.hpp"
-#include "solver/flow/plane_shares.hpp"
+#include "solver/plane_shares.hpp"
 #include "solver/surface/free_surface_detail.hpp"
 
 #include <omp.h>
@@ -111,7 +111,7 @@ void FreeSurfaceFlow::phase(FreeSurfacePhase next) {
 }
 
 void FreeSurfaceFlow::begin_step(double dt) {
-  keep_wrench_polys_ = wrench_polys_ready_ = false;  // the geometry may change from here on
+  keep_wrench_polys_ = false;  // a step left without finish_projection keeps no polygons
   st_ = FreeSurfaceStats{};
   st_.dt = dt;
   cur_phase_ = -1;
@@ -145,7 +145,6 @@ FreeSurfaceStats FreeSurfaceFlow::step(double dt, const RigidState& body) {
 // 1. pressure cells, wet faces (FF, FS, SS and the ghost-fluid SE faces), θ; the interface
 // pressure p0 + σκ
 void FreeSurfaceFlow::classify() {
-  keep_wrench_polys_ = wrench_polys_ready_ = false;  // the pressure cells change
   phase(FreeSurfacePhase::Labels);
   classify_cells();
   if (opt_.sigma > 0.0) {
@@ -239,7 +238,6 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
 // 6. F_s by conservative geometric advection with uⁿ⁺¹ (a moving solid: fluxes through A_fⁿ⁺¹,
 // the sweeps against F_bⁿ), then labels; volume, bounds, probes
 void FreeSurfaceFlow::advect_surface(double dt) {
-  keep_wrench_polys_ = wrench_polys_ready_ = false;  // the planes change
   phase(FreeSurfacePhase::Advect);
   if (moved_) {
     fill_fb_start(rhs_);  // b is dead after the solve
@@ -317,7 +315,7 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
     const std::size_t sd = g_.stride(d);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(g_, d);
-    const std::vector<double> cum = masked_face_work(g_, md, hi);  // the planes shared by their wet faces, as the predictor's
+    const std::vector<double> cum = flagged_work(g_, md.data(), hi);  // the planes shared by their wet faces, as the predictor's
 #pragma omp parallel
     for_plane_share(cum, [&](int k) {
       for (int j = 0; j <= hi[1]; ++j)

@@ -296,8 +296,7 @@ class FreeSurfaceFlow {
     bool mixed;
     std::uint32_t first, count;  // its polygons in wrench_polys_
   };
-  bool keep_wrench_polys_ = false;  // between solve_pressure and finish_projection
-  bool wrench_polys_ready_ = false;
+  bool keep_wrench_polys_ = false;  // between solve_pressure and finish_projection (or the next begin_step)
   std::vector<WrenchCell> wrench_cells_;
   WrenchPolys wrench_polys_;
   void extrapolate();   // velocities of dry open faces from their wet neighbours

@@ -198,8 +198,6 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
       if (pieces_now_[s].bounds.contains(cen) && pieces_now_[s].inside(cen)) return true;
     return false;
   };
-  // The hull polygons `polys` (each oriented out of the hull) in wet cell (i,j,k), integrated
-  // with the cell's pressure model into W and area.
   std::vector<Vec3> wet;
   // The wet hull surface of cell (i,j,k) from its hull polygons `polys` (each oriented out of
   // the hull), appended to `dst`: in an interface cell the part below its PLIC plane; none of
@@ -329,11 +327,11 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
     auto [it, fresh] = normals.try_emplace(c, G);
     if (!fresh) it->second += G;
   };
-  // Within the coupled step's window the first call (solve_pressure's, which also collects the
-  // normals: it always clips) keeps each cell's wet polygons and the later ones integrate them
-  // again (the same polygons in the same order: the same sums).
+  // Within the coupled step's window the first call (solve_pressure's, the one that collects the
+  // normals) clips and keeps each cell's wet polygons, and the later ones integrate them again
+  // (the same polygons in the same order: the same sums).
   const bool keep = keep_wrench_polys_ && opt_.reuse_wrench_polygons;
-  const bool reuse = keep && wrench_polys_ready_ && !collect_normals_;
+  const bool reuse = keep && !collect_normals_;
   WrenchPolys cell_polys;
   auto integrate_all = [&](int i, int j, int k, bool mixed) {
     if (collect_normals_) collect(i, j, k);
@@ -417,7 +415,6 @@ HullWrench FreeSurfaceFlow::hull_wrench(const Vec3& about, bool commit) {
         }
     }
   }
-  if (keep) wrench_polys_ready_ = true;
   out.raw = W[0];
   out.filtered = W[static_cast<std::size_t>(passes - 1)];
   out.wetted_area = area[0];

@@ -16,7 +16,6 @@ std::vector<geo::ConvexPiece> FreeSurfaceFlow::body_pieces() const {
 }
 
 void FreeSurfaceFlow::place_body(const RigidState& body) {
-  keep_wrench_polys_ = wrench_polys_ready_ = false;  // the hull's cells change
   phase(FreeSurfacePhase::Place);
   const CellRange old_region = builder_->last_region();
   pieces_old_.swap(pieces_now_);

@@ -352,7 +352,9 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
   const double etol = vof.opt.empty_tol, minFb = vof.opt.min_Fb;
-  auto empty = [&](int i, int j, int k) { return vof.Fs(i, j, k) <= etol * ap.Fb(i, j, k); };
+  const double *FB = ap.Fb.data(), *FS = vof.Fs.data();
+  auto empty_at = [&](std::ptrdiff_t c) { return FS[c] <= etol * FB[c]; };
+  auto empty = [&](int i, int j, int k) { return empty_at(static_cast<std::ptrdiff_t>(g.idx(i, j, k))); };
   // neighbour across face side (d, hi) if that face is open; false otherwise
   auto neighbour = [&](int i, int j, int k, int d, int hi, std::array<int, 3>& q) {
     q = {i, j, k};
@@ -370,7 +372,6 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
   };
   // Storage indices: a cell one or more cells from every edge (along the directions the grid
   // has) finds its face-neighbours by strides; the others take the general test above.
-  const double *FB = ap.Fb.data(), *FS = vof.Fs.data();
   const double* Ad[3] = {ap.Ax.data(), ap.Ay.data(), ap.Az.data()};
   std::array<std::ptrdiff_t, 3> sd{};
   int dims = 0;  // the directions with more than one cell, and their strides
@@ -392,7 +393,7 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
         std::uint8_t l;
         if (FB[c] < minFb) {
           l = kCellX;
-        } else if (FS[c] <= etol * FB[c]) {
+        } else if (empty_at(c)) {
           l = kCellE;
         } else {
           l = kCellF;
@@ -402,7 +403,7 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
               const double* A = Ad[dir[static_cast<std::size_t>(m)]];
               for (int hi = 0; hi < 2; ++hi) {
                 const std::ptrdiff_t q = hi ? c + s : c - s, f = hi ? c : c - s;
-                if (A[f] > 0.0 && FB[q] >= minFb && FS[q] <= etol * FB[q]) {
+                if (A[f] > 0.0 && FB[q] >= minFb && empty_at(q)) {
                   l = kCellS;
                   break;
                 }

@@ -3,9 +3,11 @@
 // (k, j) rows gives the lower half of the planes, the canal's water, to the first thread and the
 // air above to the second: in 3D 2a (40x100x40) the first thread did all of the predictor and
 // four fifths of the assembly. Each face or cell is still computed by one thread with the same
-// arithmetic, so the results do not depend on the split.
+// arithmetic, so the results do not depend on the split. The multigrid's slabs (mgpcg.cpp) are
+// the same split of its levels' planes.
 #pragma once
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -62,17 +64,21 @@ std::vector<double> plane_work(int nz, W&& weight) {
   return cum;
 }
 
-// The work of the planes 0 … hi[2] of a face family with mask md (faces up to hi[] along each
-// axis): their masked faces, and a tenth of a face for each of the others.
-inline std::vector<double> masked_face_work(const Grid& g, const LabelField& md, const int hi[3]) {
+// The work of the planes 0 … hi[2] of a cell or face field of flags (entries up to hi[] along
+// each axis): their flagged entries (a face mask's wet faces, an operator's unknowns), and a tenth
+// of one for each of the others.
+inline std::vector<double> flagged_work(const Grid& g, const std::uint8_t* flags, const int hi[3]) {
   return plane_work(hi[2] + 1, [&](int k) {
     long m = 0;
     for (int j = 0; j <= hi[1]; ++j) {
-      const std::uint8_t* row = md.data() + g.idx(0, j, k);
+      const std::uint8_t* row = flags + g.idx(0, j, k);
       for (int i = 0; i <= hi[0]; ++i) m += row[i] ? 1 : 0;
     }
     return static_cast<double>(m) + 0.1 * (hi[0] + 1) * (hi[1] + 1);
   });
 }
+
+// The cells of g (their last indices).
+inline std::array<int, 3> last_cells(const Grid& g) { return {g.nx() - 1, g.ny() - 1, g.nz() - 1}; }
 
 }  // namespace sl
