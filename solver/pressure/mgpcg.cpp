@@ -27,14 +27,18 @@ namespace sl {
 
 namespace {
 
-// Levels smaller than this run their loops on one thread: a fork/join costs more than the
-// work, and on a loaded machine each barrier can cost a scheduler time slice. With the passive
-// wait (app/main.cpp) a parallel region costs about 15 us and a barrier 7 us on the 2-vCPU VM
+// Levels with less work than this (kw.back(): active cells plus a fraction of the others, see
+// compute_plane_work_t; cells for the passes over every cell, such as the setup's) run their
+// loops on one thread: a fork/join costs more than the work, and
+// on a loaded machine each barrier can cost a scheduler time slice. With the passive wait
+// (app/main.cpp) a parallel region costs about 15 us and a barrier 7 us on the 2-vCPU VM
 // (1.4/2.9 us spinning), against some 60 us of one thread's work on a 32k-cell level's pass.
-// 4096 -> 32768 (2 threads, passive, case 2a coupled to 0.2 s): 30x80x30 2.23 -> 2.03 s,
-// 40x100x40 4.70 -> 4.47 s, 50x120x50 8.4 -> 7.8 s; one thread is not affected, and the results
-// are bitwise the same (the sums are per plane in plane order).
-constexpr double kParallelCells = 32768.0;
+// 4096 -> 32768 cells (2 threads, passive, case 2a coupled to 0.2 s): 30x80x30 2.23 -> 2.03 s,
+// 40x100x40 4.70 -> 4.47 s, 50x120x50 8.4 -> 7.8 s. Measured by work instead of cells, the
+// second level of 40x100x40 (40000 cells, 40 % of them water) runs on one thread: its 2-thread
+// sweeps took as long as one thread's, its prolongation twice as long. One thread is not
+// affected, and the results are bitwise the same (the sums are per plane in plane order).
+constexpr double kParallelWork = 32768.0;
 double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) * n[1] * n[2]; }
 
 // A thread's planes [k0, k1) of a level: plane_share(L.kw, t, nt), contiguous slabs of about
@@ -44,13 +48,12 @@ double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) 
 // slabs for others, small levels spent more time moving cache lines between the cores than
 // computing (2D, 21k cells: the 2-thread solve was slower than the 1-thread one).
 
-// Which planes a thread takes in the kernels whose cost does not depend on the cells being
-// active (restriction, prolongation, the CG passes): in 3D round-robin planes (equal plane
-// counts: the work slabs of kw, weighted for the smoother's skipping of inactive cells, would
-// give the thread above the free surface twice the streaming work); in 2D (one x cell) the
-// smoother's work slabs, so that every kernel of a cache-resident level keeps a plane on the
-// thread that touched it last (measured: the a/20 dam-break solve with 2 threads 1.7 -> 1.1 s).
-inline bool round_robin_planes(int nx) { return nx > 1; }
+// Every kernel of a level, the restriction, the prolongation and the CG passes included, takes
+// the smoother's work slabs, so that each thread keeps working on the planes it touched last (in
+// its own cache). Round-robin planes for the kernels that stream every cell (3D, until now) moved
+// the cache lines between the cores: on 40x100x40 with 2 threads the prolongation took 2.5 times
+// as long, the run to 0.4 s 6 % longer; with the empty rows and planes skipped (rows, planes)
+// the streaming kernels' work lies where the water is, as the smoother's.
 
 inline int thread_count() {
 #ifdef _OPENMP
@@ -67,17 +70,12 @@ inline int thread_id() {
 #endif
 }
 
-// Inside a parallel region: f(k) for this thread's planes of a level with nz planes and work
-// prefix kw: round-robin when the level streams from memory, its work slab otherwise.
+// Inside a parallel region: f(k) for this thread's planes (its work slab) of a level with work
+// prefix kw.
 template <class Fn>
-void for_my_planes(const std::vector<double>& kw, int nz, bool streaming, Fn&& f) {
-  const int t = thread_id(), nt = thread_count();
-  if (streaming) {
-    for (int k = t; k < nz; k += nt) f(k);
-  } else {
-    const auto [k0, k1] = plane_share(kw, t, nt);
-    for (int k = k0; k < k1; ++k) f(k);
-  }
+void for_my_planes(const std::vector<double>& kw, Fn&& f) {
+  const auto [k0, k1] = plane_share(kw, thread_id(), thread_count());
+  for (int k = k0; k < k1; ++k) f(k);
 }
 
 // f() on a team of threads when `par` and more than one thread is available, else directly on
@@ -100,11 +98,11 @@ void region(bool par, F&& f) {
 // Deterministic reduction over the interior of a level-0 field: per-(k) partials summed in
 // order, independent of the thread count.
 template <class RowFn>
-double slab_sum(const std::vector<double>& kw, int nz, bool streaming, RowFn&& row) {
+double slab_sum(const std::vector<double>& kw, int nz, RowFn&& row) {
   thread_local std::vector<double> part;  // this caller's partials, kept: no allocation per sum
   part.assign(static_cast<std::size_t>(nz), 0.0);
   double* pk = part.data();  // (the team's threads write the caller's partials)
-  region(kw.back() > kParallelCells, [&] { for_my_planes(kw, nz, streaming, [&](int k) { pk[k] = row(k); }); });
+  region(kw.back() > kParallelWork, [&] { for_my_planes(kw, [&](int k) { pk[k] = row(k); }); });
   double s = 0.0;
   for (int k = 0; k < nz; ++k) s += pk[k];
   return s;
@@ -224,7 +222,7 @@ void MgPcg::setup(const PoissonOperator& A) {
     L0.s_act.assign(L0.size, 0);
     const double *CY = A.cy.data(), *CZ = A.cz.data(), *DD = A.dirichlet.data();
     const std::uint8_t* ACT = A.active.data();
-    const bool par = static_cast<double>(n1) * n2 > kParallelCells;
+    const bool par = static_cast<double>(n1) * n2 > kParallelWork;
 #pragma omp parallel for schedule(static) if (par)
     for (int k = -1; k <= n2; ++k)
       for (int j = -1; j <= n1; ++j) {
@@ -321,18 +319,36 @@ void MgPcg::compute_plane_work_t(Level& L) {
   const T *CX = A.cx, *CY = A.cy, *CZ = A.cz, *D = A.dd;
   const std::uint8_t* act = L.act;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
-  const bool par = cells_of(L.n) > kParallelCells;
+  const bool par = cells_of(L.n) > kParallelWork;
   // Work per plane: the free surface leaves the upper planes mostly inactive, so equal plane
-  // counts per thread would be badly unbalanced; inactive cells still cost a little (streamed).
+  // counts per thread would be badly unbalanced. An inactive cell in a row with active ones still
+  // costs a little (the smoother computes its inverse diagonal, the restriction its residual); a
+  // row (3D) or plane without active cells is skipped by every kernel but the smoother's zero
+  // initial guess: it costs its check and that pass. The same rows and planes flags drive the
+  // skipping (setup() follows every change of the operator, PressureSolver). Measured on case 2a
+  // coupled: 40x100x40 to 0.25 s 7.05 -> 6.10 s with one thread, 6.52 -> 5.27 s with two; 2D
+  // 160x60 to 3 s 5.45 -> 4.96 s (the air above the canal is over half of the cells).
   L.kw.assign(static_cast<std::size_t>(L.n[2]) + 1, 0.0);
+  L.rows.assign(static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(L.n[2]), 0);
+  L.planes.assign(static_cast<std::size_t>(L.n[2]), 0);
+  std::uint8_t* rows = L.rows.data();
+  std::uint8_t* planes = L.planes.data();
 #pragma omp parallel for schedule(static) if (par)
   for (int k = 0; k < L.n[2]; ++k) {
     double w = 0.0;
     for (int j = 0; j < L.n[1]; ++j) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
-      for (int i = 0; i < L.n[0]; ++i) w += inverse_diagonal(CX, CY, CZ, D, act, row + i, sy, sz) != 0.0 ? 1.0 : 0.2;
+      int relaxed = 0, any = 0;
+      for (int i = 0; i < L.n[0]; ++i) {
+        relaxed += inverse_diagonal(CX, CY, CZ, D, act, row + i, sy, sz) != 0.0 ? 1 : 0;
+        any |= act[row + i];
+      }
+      rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(k)] = any ? 1 : 0;
+      w += any ? relaxed + 0.2 * (L.n[0] - relaxed) : 0.05 * L.n[0];
     }
     L.kw[static_cast<std::size_t>(k) + 1] = w;
+    planes[k] = std::any_of(rows + static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(k),
+                            rows + static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(k + 1), [](std::uint8_t r) { return r != 0; });
   }
   for (std::size_t k = 1; k < L.kw.size(); ++k) L.kw[k] += L.kw[k - 1];
 }
@@ -378,7 +394,7 @@ void MgPcg::build_coarse_t(std::size_t l) {
     const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
     const double w0 = c0 ? 0.5 : 1.0, w1 = c1 ? 0.5 : 1.0, w2 = c2 ? 0.5 : 1.0, wd = (c0 || c1 || c2) ? 0.5 : 1.0;
     const int N0 = C.n[0], N1 = C.n[1], N2 = C.n[2];
-    const bool par = cells_of(F.n) > kParallelCells;
+    const bool par = cells_of(F.n) > kParallelWork;
 #pragma omp parallel for collapse(2) schedule(static) if (par)
     for (int K = 0; K < N2; ++K)
       for (int J = 0; J < N1; ++J)
@@ -556,7 +572,7 @@ void MgPcg::smooth_init_colour_t(const Level& L, int colour) {
   const std::uint8_t* act = L.act;
   double* X = A.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
-  const bool par = cells_of(L.n) > kParallelCells;
+  const bool par = cells_of(L.n) > kParallelWork;
 #pragma omp parallel for collapse(2) schedule(static) if (par)
   for (int k = 0; k < L.n[2]; ++k)
     for (int j = 0; j < L.n[1]; ++j) {
@@ -577,7 +593,7 @@ void MgPcg::smooth_colour_t(const Level& L, int colour) {
   const std::uint8_t* act = L.act;
   double* X = A.x;
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
-  const bool par = cells_of(L.n) > kParallelCells;
+  const bool par = cells_of(L.n) > kParallelWork;
 #pragma omp parallel for collapse(2) schedule(static) if (par)
   for (int k = 0; k < L.n[2]; ++k)
     for (int j = 0; j < L.n[1]; ++j) {
@@ -606,7 +622,9 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool y_line = L.n[0] == 1;
   const int lines = y_line ? 1 : L.n[1], len = y_line ? L.n[1] : L.n[0];
+  const std::uint8_t* rows = L.rows.data();
   const std::ptrdiff_t step = y_line ? sy : 1;
+  if (!init && !L.planes[static_cast<std::size_t>(k)]) return;  // nothing to relax
   for (int j = 0; j < lines; ++j) {  // in 2D the position t along the line is the y index
     const std::ptrdiff_t row = L.off + sy * j + sz * k;
     if (init) {
@@ -616,6 +634,7 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
       }
       continue;
     }
+    if (!y_line && !rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(lines) * static_cast<std::size_t>(k)]) continue;
     for (int t = (colour + j + k) & 1; t < len; t += 2) {
       const std::ptrdiff_t c = row + step * t;
       const double id = inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz);
@@ -650,7 +669,7 @@ void MgPcg::smooth_sweep_t(const Level& L, int first, bool zero_guess) {
     return;
   }
   const int second = 1 - first;
-  const bool par = cells_of(L.n) > kParallelCells;
+  const bool par = L.kw.back() > kParallelWork;
   region(par, [&] {
     // slab [k0, k1) of about 1/nt of the work (any split gives the same result)
     const auto [k0, k1] = plane_share(L.kw, thread_id(), thread_count());
@@ -685,16 +704,10 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
   const int c0 = F.coarsen[0], c1 = F.coarsen[1], c2 = F.coarsen[2];
   const int n0 = F.n[0], N0 = C.n[0];
   double* BC = C.b;
-  const bool par = cells_of(F.n) > kParallelCells;
+  const bool par = F.kw.back() > kParallelWork;
   auto residual_at = [&](std::ptrdiff_t c) { return B[c] - level_stencil(CX, CY, CZ, D, X, c, sy, sz); };
-  // this thread's coarse planes: round-robin for a streaming level, else those whose first child
-  // plane is in its fine slab
-  const bool streaming = round_robin_planes(F.n[0]);
+  // this thread's coarse planes: those whose first child plane is in its fine slab
   auto for_coarse_planes = [&](auto&& f) {
-    if (streaming) {
-      for (int K = thread_id(); K < C.n[2]; K += thread_count()) f(K);
-      return;
-    }
     const auto [k0, k1] = plane_share(F.kw, thread_id(), thread_count());
     for (int K = (k0 + c2) >> c2; K < ((k1 + c2) >> c2); ++K) f(K);
   };
@@ -711,6 +724,7 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
         double* a = BC + C.idx(0, 0, K);
         for (int J = 0; J < C.n[1]; ++J) a[J] = 0.0;
         for (int k = k0; k <= k1; ++k) {
+          if (!F.planes[static_cast<std::size_t>(k)]) continue;  // adds +0 to sums that start at +0
           const std::ptrdiff_t row = F.off + sz * k;
 #pragma omp simd
           for (int j = 0; j < F.n[1]; ++j) {
@@ -736,11 +750,13 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
       for (int J = 0; J < C.n[1]; ++J) {
         const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
         double s = 0.0;
-        for (int k = k0; k <= k1; ++k)
+        for (int k = k0; k <= k1; ++k) {
+          if (!F.planes[static_cast<std::size_t>(k)]) continue;  // adds +0 to a sum that starts at +0
           for (int j = j0; j <= j1; ++j) {
             const std::ptrdiff_t c = F.off + sy * j + sz * k;
             s += act[c] ? residual_at(c) : 0.0;
           }
+        }
         BC[C.idx(0, J, K)] = s;
       }
     }); });
@@ -761,6 +777,8 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
         for (int I = 0; I < N0; ++I) a[I] = 0.0;
         for (int k = k0; k <= k1; ++k)
           for (int j = j0; j <= j1; ++j) {
+            // a row without active cells adds +0 to each sum (which starts at +0): skipped
+            if (!F.rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(F.n[1]) * static_cast<std::size_t>(k)]) continue;
             const std::ptrdiff_t row = F.off + sy * j + sz * k;
 #pragma omp simd
             for (int i = 0; i < n0; ++i) {
@@ -787,10 +805,11 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   const double* XC = C.x;
   double* X = F.x;
   const std::uint8_t* act = F.act;
-  const bool par = cells_of(F.n) > kParallelCells;
+  const bool par = F.kw.back() > kParallelWork;
   if (F.n[0] == 1 && F.sy == 1) {  // 2D layout: a plane is one contiguous row along y
     region(par, [&] {
-      for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
+      for_my_planes(F.kw, [&](int k) {
+        if (!F.planes[static_cast<std::size_t>(k)]) return;
         const std::ptrdiff_t row = F.off + F.sz * k, crow = C.off + C.sz * (k >> c2);
         for (int j = 0; j < F.n[1]; ++j)
           if (act[row + j]) X[row + j] += XC[crow + (j >> c1)];
@@ -799,8 +818,10 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
     return;
   }
   region(par, [&] {
-    for_my_planes(F.kw, F.n[2], round_robin_planes(F.n[0]), [&](int k) {
+    for_my_planes(F.kw, [&](int k) {
+      if (!F.planes[static_cast<std::size_t>(k)]) return;
       for (int j = 0; j < F.n[1]; ++j) {
+        if (!F.rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(F.n[1]) * static_cast<std::size_t>(k)]) continue;
         const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
         const std::ptrdiff_t crow = C.off + C.sy * (j >> c1) + C.sz * (k >> c2);
         for (int i = 0; i < F.n[0]; ++i)
@@ -837,8 +858,8 @@ void MgPcg::copy_level0(const double* from, double* to, bool to_level0) const {
   const Level& L0 = lv_[0];
   const Grid& g = *op_->grid;
   const int n1 = g.ny(), n2 = g.nz();
-  region(static_cast<double>(n1) * n2 > kParallelCells, [&] {
-    for_my_planes(L0.kw, n2, round_robin_planes(L0.n[0]), [&](int k) {
+  region(static_cast<double>(n1) * n2 > kParallelWork, [&] {
+    for_my_planes(L0.kw, [&](int k) {
       for (int j = 0; j < n1; ++j) {
         const std::size_t c = L0.idx(0, j, k), f = g.idx(0, j, k);
         if (to_level0)
@@ -916,13 +937,19 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   // same sums) instead of ny rows of one cell, whose loop overhead cost more than their work.
   const bool plane_row = cmp && nx == 1 && sy == 1;
   const int nxr = plane_row ? ny : nx, nyr = plane_row ? 1 : ny;
-  const bool cg_streaming = round_robin_planes(nx);
-  const bool par0 = L0.kw.back() > kParallelCells;  // as slab_sum
+  // rows without active cells add +0 to the sums (which start at +0) and change nothing: skipped
+  const std::uint8_t* rws = plane_row ? nullptr : L0.rows.data();
+  const std::uint8_t* pls = L0.planes.data();
+  auto live = [&](int j, int k) {
+    return pls[k] != 0 && (rws == nullptr || rws[static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k)] != 0);
+  };
+  const bool par0 = L0.kw.back() > kParallelWork;  // as slab_sum
   // u·v over the active cells: per-plane partials summed in plane order (as PoissonOperator::dot)
   auto dot = [&](const double* U, const double* V) {
-    return slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
+    return slab_sum(L0.kw, nz, [&](int k) {
       double s = 0.0;
       for (int j = 0; j < nyr; ++j) {
+        if (!live(j, k)) continue;
         const std::ptrdiff_t row = row0(j, k);
         for (int i = 0; i < nxr; ++i) s += act[row + i] ? U[row + i] * V[row + i] : 0.0;
       }
@@ -941,9 +968,10 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
           if (!act[c]) out[c] = 0.0;
       });
     }
-    const double s = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
+    const double s = slab_sum(L0.kw, nz, [&](int k) {
       double acc = 0.0;
       for (int j = 0; j < nyr; ++j) {
+        if (!live(j, k)) continue;
         const std::ptrdiff_t row = row0(j, k);
         for (int i = 0; i < nxr; ++i) {
           const std::ptrdiff_t c = row + i;
@@ -981,9 +1009,10 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       // d·(A d) (per-plane partials in plane order, as dot); q = A d is not stored: the update
       // pass recomputes it (the same expression, the same bits), one grid vector less
       if (!cmp) op_->comm->exchange_periodic(*d_);
-      const double dq = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
+      const double dq = slab_sum(L0.kw, nz, [&](int k) {
         double s = 0.0;
         for (int j = 0; j < nyr; ++j) {
+          if (!live(j, k)) continue;
           const std::ptrdiff_t row = row0(j, k);
           for (int i = 0; i < nxr; ++i) {
             const std::ptrdiff_t c = row + i;
@@ -995,9 +1024,10 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
         return s;
       });
       const double alpha = rz / dq;
-      const double rr = slab_sum(L0.kw, nz, cg_streaming, [&](int k) {
+      const double rr = slab_sum(L0.kw, nz, [&](int k) {
         double s = 0.0;
         for (int j = 0; j < nyr; ++j) {
+          if (!live(j, k)) continue;
           const std::ptrdiff_t row = row0(j, k);
           for (int i = 0; i < nxr; ++i) {
             const std::ptrdiff_t c = row + i;
@@ -1017,7 +1047,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
       const double beta = rz_new / rz;
       rz = rz_new;
       region(par0, [&] {
-        for_my_planes(L0.kw, nz, cg_streaming, [&](int k) {
+        for_my_planes(L0.kw, [&](int k) {
           for (int j = 0; j < nyr; ++j) {
             const std::ptrdiff_t row = row0(j, k);
             for (int i = 0; i < nxr; ++i) D[row + i] = Z[row + i] + beta * D[row + i];

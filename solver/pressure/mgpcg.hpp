@@ -71,6 +71,8 @@ class MgPcg final : public PressureSolver {
     BigVector<float> f_cx, f_cy, f_cz, f_dd;   // coarse-level coefficients
     BigVector<double> s_x, s_b;                // x and b of the coarse levels and the 2D level 0
     std::vector<double> kw;            // prefix sums of per-plane work (active cells) for balanced slabs
+    std::vector<std::uint8_t> rows;    // rows[j + n1 k]: the x row (j, k) has an active cell (3D kernels skip the others)
+    std::vector<std::uint8_t> planes;  // planes[k]: plane k has an active cell (the kernels skip the others)
     BigVector<std::uint8_t> s_act;
     std::size_t idx(int i, int j, int k) const {
       return static_cast<std::size_t>(off + i + sy * j + sz * k);
