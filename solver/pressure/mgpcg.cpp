@@ -130,6 +130,17 @@ inline double level_stencil(const T* cx, const T* cy, const T* cz, const T* dd, 
          cz[c - sz] * (xc - x[c - sz]) + cz[c] * (xc - x[c + sz]) + dd[c] * xc;
 }
 
+// The same without the x terms, for a level whose x coefficients are all 0 (Level::no_x): those
+// terms are 0 · (x_c − x_n) = ±0 at the head of the sum, so a non-zero result is bitwise that of
+// level_stencil.
+template <class T>
+inline double level_stencil_yz(const T* cy, const T* cz, const T* dd, const double* x, std::ptrdiff_t c, std::ptrdiff_t sy,
+                               std::ptrdiff_t sz) {
+  const double xc = x[c];
+  return cy[c - sy] * (xc - x[c - sy]) + cy[c] * (xc - x[c + sy]) + cz[c - sz] * (xc - x[c - sz]) + cz[c] * (xc - x[c + sz]) +
+         dd[c] * xc;
+}
+
 template <class T>
 void wrap_level(const std::array<int, 3>& n, const std::array<bool, 3>& per, std::ptrdiff_t sy, std::ptrdiff_t sz,
                 std::ptrdiff_t off, T* a) {
@@ -351,6 +362,7 @@ void MgPcg::compute_plane_work_t(Level& L) {
                             rows + static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(k + 1), [](std::uint8_t r) { return r != 0; });
   }
   for (std::size_t k = 1; k < L.kw.size(); ++k) L.kw[k] += L.kw[k - 1];
+  L.no_x = L.n[0] == 1 && std::all_of(CX, CX + L.size, [](T v) { return v == T(0); });
 }
 
 void MgPcg::build_coarse(std::size_t l) {
@@ -635,6 +647,17 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
       continue;
     }
     if (!y_line && !rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(lines) * static_cast<std::size_t>(k)]) continue;
+    if (L.no_x) {
+      // the x terms are 0 · x: the diagonal's sum starts with +0 + +0 and the update adds ±0 to
+      // b, so leaving them out changes no bit of a non-zero result (2D: a fifth fewer loads)
+      for (int t = (colour + j + k) & 1; t < len; t += 2) {
+        const std::ptrdiff_t c = row + step * t;
+        const double dg = static_cast<double>(CY[c - sy]) + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+        if (!(act[c] && dg > 0.0)) continue;
+        X[c] = (B[c] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] + CZ[c] * X[c + sz]) * (1.0 / dg);
+      }
+      continue;
+    }
     for (int t = (colour + j + k) & 1; t < len; t += 2) {
       const std::ptrdiff_t c = row + step * t;
       const double id = inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz);
@@ -726,10 +749,18 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
         for (int k = k0; k <= k1; ++k) {
           if (!F.planes[static_cast<std::size_t>(k)]) continue;  // adds +0 to sums that start at +0
           const std::ptrdiff_t row = F.off + sz * k;
+          if (F.no_x) {
 #pragma omp simd
-          for (int j = 0; j < F.n[1]; ++j) {
-            const double res = residual_at(row + j);
-            r[j] = act[row + j] ? res : 0.0;
+            for (int j = 0; j < F.n[1]; ++j) {
+              const double res = B[row + j] - level_stencil_yz(CY, CZ, D, X, row + j, sy, sz);
+              r[j] = act[row + j] ? res : 0.0;
+            }
+          } else {
+#pragma omp simd
+            for (int j = 0; j < F.n[1]; ++j) {
+              const double res = residual_at(row + j);
+              r[j] = act[row + j] ? res : 0.0;
+            }
           }
           if (c1) {
             for (int J = 0; J < C.n[1]; ++J) {
@@ -944,6 +975,11 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     return pls[k] != 0 && (rws == nullptr || rws[static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k)] != 0);
   };
   const bool par0 = L0.kw.back() > kParallelWork;  // as slab_sum
+  // (A v)_c: without the x terms in the 2D layout (level_stencil_yz: bitwise the same)
+  const bool yz = plane_row && L0.no_x;
+  auto Ax = [&](const double* V, std::ptrdiff_t c) {
+    return yz ? level_stencil_yz(CY, CZ, DD, V, c, sy, sz) : stencil_apply(CX, CY, CZ, DD, V, c, sy, sz);
+  };
   // u·v over the active cells: per-plane partials summed in plane order (as PoissonOperator::dot)
   auto dot = [&](const double* U, const double* V) {
     return slab_sum(L0.kw, nz, [&](int k) {
@@ -976,7 +1012,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
         for (int i = 0; i < nxr; ++i) {
           const std::ptrdiff_t c = row + i;
           if (!act[c]) continue;
-          const double rc = B[c] - stencil_apply(CX, CY, CZ, DD, P, c, sy, sz);
+          const double rc = B[c] - Ax(P, c);
           if (out != nullptr) out[c] = rc;
           acc += rc * rc;
         }
@@ -1016,7 +1052,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
           const std::ptrdiff_t row = row0(j, k);
           for (int i = 0; i < nxr; ++i) {
             const std::ptrdiff_t c = row + i;
-            const double v = stencil_apply(CX, CY, CZ, DD, D, c, sy, sz);
+            const double v = Ax(D, c);
             const double qc = act[c] ? v : 0.0;
             s += act[c] ? D[c] * qc : 0.0;
           }
@@ -1033,7 +1069,7 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
             const std::ptrdiff_t c = row + i;
             if (!act[c]) continue;
             P[c] += alpha * D[c];
-            R[c] -= alpha * stencil_apply(CX, CY, CZ, DD, D, c, sy, sz);
+            R[c] -= alpha * Ax(D, c);
             s += R[c] * R[c];
           }
         }

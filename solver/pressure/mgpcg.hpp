@@ -73,6 +73,7 @@ class MgPcg final : public PressureSolver {
     std::vector<double> kw;            // prefix sums of per-plane work (active cells) for balanced slabs
     std::vector<std::uint8_t> rows;    // rows[j + n1 k]: the x row (j, k) has an active cell (3D kernels skip the others)
     std::vector<std::uint8_t> planes;  // planes[k]: plane k has an active cell (the kernels skip the others)
+    bool no_x = false;                 // one x cell and every x coefficient 0 (the 2D layouts): the smoother drops the x terms
     BigVector<std::uint8_t> s_act;
     std::size_t idx(int i, int j, int k) const {
       return static_cast<std::size_t>(off + i + sy * j + sz * k);
