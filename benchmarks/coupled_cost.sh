@@ -8,6 +8,38 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
+# Measured 2026-12-24 17:54-18:10 UTC at bc04429 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
+#   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
+#   1x160x60    1    197    4.21     439           2.39      3.66       12.1        2235   (t_end 0.4)
+#   1x160x60    2    197    4.62     481                                             2229
+#   30x80x30    1    138    29.3     407           2.61      4.43       11.9        444
+#   30x80x30    2    138    25.4     352                                             442
+#   40x100x40   1    176    62.6     391           2.48      4.18       12.7        304
+#   40x100x40   2    176    55.3     346                                             306
+#   50x120x50   1    191    119.3    398           2.46      4.05       13.1        251
+#   50x120x50   2    191    99.0     330                                             250
+#   1x160x60    1    999    4.82                                                    (t_end 3: 4.80-4.88 s, five runs)
+#   1x160x60    2    999    5.92                                                    (t_end 3: 5.92 s)
+#   40x100x40   1    798    80.3-83.5                    2.98      4.30       17.9    (t_end 3: 64.1 and 66.6 s)
+#   40x100x40   2    798    66.5-74.9                                              307  (t_end 3: 53.1, 57.1, 59.8 s)
+# 9ac813d, bc04429, bitwise the same (the 2a coupled CSVs cmp-equal in 2D, also with the pressure
+# filter, and in 3D with 1 and 2 threads): the multigrid's kernels skip the rows (3D) and planes
+# without an active cell (the air above the canal is over half of the cells) and take the
+# smoother's work slabs (round-robin planes moved cache lines between the cores); a level goes to
+# a team by its work, not its cells (the 40000-cell second level of 40x100x40 is serial: its
+# 2-thread sweeps took as long as one thread's); in 2D the x terms of the stencil, 0 * x, are left
+# out. Against a051ab1 in the same hour, best of alternating pairs: 40x100x40 to 0.25 s 7.05 ->
+# 6.10 s (1 thread), 6.52 -> 5.27 s (2 threads); 2D to 3 s 5.45 -> 4.80 s. Goals met: 2D 160x60
+# in <= 5 s; 40x100x40 to 3 s in <= 60 s on 2 cores (three runs 53-60 s: the margin is this VM's
+# hour-to-hour drift); cost per cell-step within 15 % of the mean over the three 3D grids
+# (1 thread; -1.9 %/+2.1 %). Not met: 250 B/cell on 30x80x30 and 40x100x40: a fixed ~15 MB (11 MB of mapped code
+# and libraries, 3 MB of HDF5's own blocks) over 72000 and 160000 cells; the per-cell part is
+# about 210 B (50x120x50: 251).
+# In the late, free-floating part of the 3D run (perf, 2 threads) the second thread is busy 35 %
+# of the samples to the first's 65 %: serial are the multigrid levels below the second (12 %),
+# the hull's clipping and wrench (4 %), solve_pockets (1 %); the futex wake-ups of the passive
+# wait take 10 % (219 parallel regions and 282 barriers a step).
+#
 # Measured 2026-12-24 15:00 UTC at 004599c (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
 #   1x160x60    1    999    5.57     580           2.84      3.95       16.8        2265   (t_end 3: 5.56 s)
