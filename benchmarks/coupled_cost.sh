@@ -20,8 +20,8 @@
 #   50x120x50   2    191    99.0     330                                             250
 #   1x160x60    1    999    4.82                                                    (t_end 3: 4.80-4.88 s, five runs)
 #   1x160x60    2    999    5.92                                                    (t_end 3: 5.92 s)
-#   40x100x40   1    798    80.3-83.5                    2.98      4.30       17.9    (t_end 3: 64.1 and 66.6 s)
-#   40x100x40   2    798    66.5-74.9                                              307  (t_end 3: 53.1, 57.1, 59.8 s)
+#   40x100x40   1    798    80.3-83.5                    2.98      4.30       17.9    309-310  (t_end 3: 64.1 and 66.6 s)
+#   40x100x40   2    798    66.5-74.9                                              310-315  (t_end 3: 53.1, 57.1, 59.8 s)
 # 9ac813d, bc04429, bitwise the same (the 2a coupled CSVs cmp-equal in 2D, also with the pressure
 # filter, and in 3D with 1 and 2 threads): the multigrid's kernels skip the rows (3D) and planes
 # without an active cell (the air above the canal is over half of the cells) and take the
