@@ -29,15 +29,12 @@ namespace {
 
 // Levels with less work than this (kw.back(): active cells plus a fraction of the others, see
 // compute_plane_work_t; cells for the passes over every cell, such as the setup's) run their
-// loops on one thread: a fork/join costs more than the work, and
-// on a loaded machine each barrier can cost a scheduler time slice. With the passive wait
-// (app/main.cpp) a parallel region costs about 15 us and a barrier 7 us on the 2-vCPU VM
-// (1.4/2.9 us spinning), against some 60 us of one thread's work on a 32k-cell level's pass.
-// 4096 -> 32768 cells (2 threads, passive, case 2a coupled to 0.2 s): 30x80x30 2.23 -> 2.03 s,
-// 40x100x40 4.70 -> 4.47 s, 50x120x50 8.4 -> 7.8 s. Measured by work instead of cells, the
-// second level of 40x100x40 (40000 cells, 40 % of them water) runs on one thread: its 2-thread
-// sweeps took as long as one thread's, its prolongation twice as long. One thread is not
-// affected, and the results are bitwise the same (the sums are per plane in plane order).
+// loops on one thread: a fork/join costs more than the work, and on a loaded machine each
+// barrier can cost a scheduler time slice. With the passive wait (app/main.cpp) a parallel
+// region costs about 15 us and a barrier 7 us on a 2-vCPU VM, against some 60 us of one
+// thread's pass over 32k cells. Counted by work, a coarse level that is mostly air (the canal's
+// water fills under half of the box) stays on one thread. The results do not depend on it: the
+// sums are per plane in plane order.
 constexpr double kParallelWork = 32768.0;
 double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) * n[1] * n[2]; }
 
@@ -50,10 +47,9 @@ double cells_of(const std::array<int, 3>& n) { return static_cast<double>(n[0]) 
 
 // Every kernel of a level, the restriction, the prolongation and the CG passes included, takes
 // the smoother's work slabs, so that each thread keeps working on the planes it touched last (in
-// its own cache). Round-robin planes for the kernels that stream every cell (3D, until now) moved
-// the cache lines between the cores: on 40x100x40 with 2 threads the prolongation took 2.5 times
-// as long, the run to 0.4 s 6 % longer; with the empty rows and planes skipped (rows, planes)
-// the streaming kernels' work lies where the water is, as the smoother's.
+// its own cache): planes dealt round-robin to the kernels that stream the cells would move their
+// cache lines between the cores. The kernels skip the rows and planes without an active cell
+// (Level::rows, Level::planes), so the streaming kernels' work lies where the smoother's does.
 
 inline int thread_count() {
 #ifdef _OPENMP
@@ -336,9 +332,8 @@ void MgPcg::compute_plane_work_t(Level& L) {
   // costs a little (the smoother computes its inverse diagonal, the restriction its residual); a
   // row (3D) or plane without active cells is skipped by every kernel but the smoother's zero
   // initial guess: it costs its check and that pass. The same rows and planes flags drive the
-  // skipping (setup() follows every change of the operator, PressureSolver). Measured on case 2a
-  // coupled: 40x100x40 to 0.25 s 7.05 -> 6.10 s with one thread, 6.52 -> 5.27 s with two; 2D
-  // 160x60 to 3 s 5.45 -> 4.96 s (the air above the canal is over half of the cells).
+  // skipping (setup() follows every change of the operator, PressureSolver); the air above the
+  // canal is over half of the cells.
   L.kw.assign(static_cast<std::size_t>(L.n[2]) + 1, 0.0);
   L.rows.assign(static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(L.n[2]), 0);
   L.planes.assign(static_cast<std::size_t>(L.n[2]), 0);
@@ -649,7 +644,7 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
     if (!y_line && !rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(lines) * static_cast<std::size_t>(k)]) continue;
     if (L.no_x) {
       // the x terms are 0 · x: the diagonal's sum starts with +0 + +0 and the update adds ±0 to
-      // b, so leaving them out changes no bit of a non-zero result (2D: a fifth fewer loads)
+      // b, so leaving them out changes no bit of a non-zero result (and saves a fifth of the loads)
       for (int t = (colour + j + k) & 1; t < len; t += 2) {
         const std::ptrdiff_t c = row + step * t;
         const double dg = static_cast<double>(CY[c - sy]) + CY[c] + CZ[c - sz] + CZ[c] + D[c];
