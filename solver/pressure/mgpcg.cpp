@@ -337,11 +337,10 @@ void MgPcg::compute_plane_work_t(Level& L) {
   L.kw.assign(static_cast<std::size_t>(L.n[2]) + 1, 0.0);
   L.rows.assign(static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(L.n[2]), 0);
   L.planes.assign(static_cast<std::size_t>(L.n[2]), 0);
-  std::uint8_t* rows = L.rows.data();
-  std::uint8_t* planes = L.planes.data();
 #pragma omp parallel for schedule(static) if (par)
   for (int k = 0; k < L.n[2]; ++k) {
     double w = 0.0;
+    bool plane_any = false;
     for (int j = 0; j < L.n[1]; ++j) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
       int relaxed = 0, any = 0;
@@ -349,12 +348,12 @@ void MgPcg::compute_plane_work_t(Level& L) {
         relaxed += inverse_diagonal(CX, CY, CZ, D, act, row + i, sy, sz) != 0.0 ? 1 : 0;
         any |= act[row + i];
       }
-      rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(k)] = any ? 1 : 0;
+      L.rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(k)] = any ? 1 : 0;
+      plane_any = plane_any || any;
       w += any ? relaxed + 0.2 * (L.n[0] - relaxed) : 0.05 * L.n[0];
     }
     L.kw[static_cast<std::size_t>(k) + 1] = w;
-    planes[k] = std::any_of(rows + static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(k),
-                            rows + static_cast<std::size_t>(L.n[1]) * static_cast<std::size_t>(k + 1), [](std::uint8_t r) { return r != 0; });
+    L.planes[static_cast<std::size_t>(k)] = plane_any ? 1 : 0;
   }
   for (std::size_t k = 1; k < L.kw.size(); ++k) L.kw[k] += L.kw[k - 1];
   L.no_x = L.n[0] == 1 && std::all_of(CX, CX + L.size, [](T v) { return v == T(0); });
@@ -629,9 +628,8 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
   const std::ptrdiff_t sy = L.sy, sz = L.sz;
   const bool y_line = L.n[0] == 1;
   const int lines = y_line ? 1 : L.n[1], len = y_line ? L.n[1] : L.n[0];
-  const std::uint8_t* rows = L.rows.data();
   const std::ptrdiff_t step = y_line ? sy : 1;
-  if (!init && !L.planes[static_cast<std::size_t>(k)]) return;  // nothing to relax
+  if (!init && !L.plane_live(k)) return;  // nothing to relax
   for (int j = 0; j < lines; ++j) {  // in 2D the position t along the line is the y index
     const std::ptrdiff_t row = L.off + sy * j + sz * k;
     if (init) {
@@ -641,7 +639,7 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
       }
       continue;
     }
-    if (!y_line && !rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(lines) * static_cast<std::size_t>(k)]) continue;
+    if (!y_line && !L.row_live(j, k)) continue;
     if (L.no_x) {
       // the x terms are 0 · x: the diagonal's sum starts with +0 + +0 and the update adds ±0 to
       // b, so leaving them out changes no bit of a non-zero result (and saves a fifth of the loads)
@@ -742,7 +740,7 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
         double* a = BC + C.idx(0, 0, K);
         for (int J = 0; J < C.n[1]; ++J) a[J] = 0.0;
         for (int k = k0; k <= k1; ++k) {
-          if (!F.planes[static_cast<std::size_t>(k)]) continue;  // adds +0 to sums that start at +0
+          if (!F.plane_live(k)) continue;  // adds +0 to sums that start at +0
           const std::ptrdiff_t row = F.off + sz * k;
           if (F.no_x) {
 #pragma omp simd
@@ -777,7 +775,7 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
         const int j0 = J << c1, j1 = std::min(j0 + c1, F.n[1] - 1);
         double s = 0.0;
         for (int k = k0; k <= k1; ++k) {
-          if (!F.planes[static_cast<std::size_t>(k)]) continue;  // adds +0 to a sum that starts at +0
+          if (!F.plane_live(k)) continue;  // adds +0 to a sum that starts at +0
           for (int j = j0; j <= j1; ++j) {
             const std::ptrdiff_t c = F.off + sy * j + sz * k;
             s += act[c] ? residual_at(c) : 0.0;
@@ -804,7 +802,7 @@ void MgPcg::restrict_residual_t(const Level& F, Level& C) {
         for (int k = k0; k <= k1; ++k)
           for (int j = j0; j <= j1; ++j) {
             // a row without active cells adds +0 to each sum (which starts at +0): skipped
-            if (!F.rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(F.n[1]) * static_cast<std::size_t>(k)]) continue;
+            if (!F.row_live(j, k)) continue;
             const std::ptrdiff_t row = F.off + sy * j + sz * k;
 #pragma omp simd
             for (int i = 0; i < n0; ++i) {
@@ -835,7 +833,7 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   if (F.n[0] == 1 && F.sy == 1) {  // 2D layout: a plane is one contiguous row along y
     region(par, [&] {
       for_my_planes(F.kw, [&](int k) {
-        if (!F.planes[static_cast<std::size_t>(k)]) return;
+        if (!F.plane_live(k)) return;
         const std::ptrdiff_t row = F.off + F.sz * k, crow = C.off + C.sz * (k >> c2);
         for (int j = 0; j < F.n[1]; ++j)
           if (act[row + j]) X[row + j] += XC[crow + (j >> c1)];
@@ -845,9 +843,9 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
   }
   region(par, [&] {
     for_my_planes(F.kw, [&](int k) {
-      if (!F.planes[static_cast<std::size_t>(k)]) return;
+      if (!F.plane_live(k)) return;
       for (int j = 0; j < F.n[1]; ++j) {
-        if (!F.rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(F.n[1]) * static_cast<std::size_t>(k)]) continue;
+        if (!F.row_live(j, k)) continue;
         const std::ptrdiff_t row = F.off + F.sy * j + F.sz * k;
         const std::ptrdiff_t crow = C.off + C.sy * (j >> c1) + C.sz * (k >> c2);
         for (int i = 0; i < F.n[0]; ++i)
@@ -964,11 +962,8 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   const bool plane_row = cmp && nx == 1 && sy == 1;
   const int nxr = plane_row ? ny : nx, nyr = plane_row ? 1 : ny;
   // rows without active cells add +0 to the sums (which start at +0) and change nothing: skipped
-  const std::uint8_t* rws = plane_row ? nullptr : L0.rows.data();
-  const std::uint8_t* pls = L0.planes.data();
-  auto live = [&](int j, int k) {
-    return pls[k] != 0 && (rws == nullptr || rws[static_cast<std::size_t>(j) + static_cast<std::size_t>(ny) * static_cast<std::size_t>(k)] != 0);
-  };
+  // (a plane-long row in the 2D layout is live when its plane is)
+  auto live = [&](int j, int k) { return plane_row ? L0.plane_live(k) : L0.row_live(j, k); };
   const bool par0 = L0.kw.back() > kParallelWork;  // as slab_sum
   // (A v)_c: without the x terms in the 2D layout (level_stencil_yz: bitwise the same)
   const bool yz = plane_row && L0.no_x;

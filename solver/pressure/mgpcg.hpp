@@ -73,7 +73,9 @@ class MgPcg final : public PressureSolver {
     std::vector<double> kw;            // prefix sums of per-plane work (active cells) for balanced slabs
     std::vector<std::uint8_t> rows;    // rows[j + n1 k]: the x row (j, k) has an active cell (3D kernels skip the others)
     std::vector<std::uint8_t> planes;  // planes[k]: plane k has an active cell (the kernels skip the others)
-    bool no_x = false;                 // one x cell and every x coefficient 0 (the 2D layouts): the smoother drops the x terms
+    bool no_x = false;                 // one x cell and every x coefficient 0 (the 2D layouts): the kernels drop the x terms
+    bool row_live(int j, int k) const { return rows[static_cast<std::size_t>(j) + static_cast<std::size_t>(n[1]) * static_cast<std::size_t>(k)] != 0; }
+    bool plane_live(int k) const { return planes[static_cast<std::size_t>(k)] != 0; }
     BigVector<std::uint8_t> s_act;
     std::size_t idx(int i, int j, int k) const {
       return static_cast<std::size_t>(off + i + sy * j + sz * k);
