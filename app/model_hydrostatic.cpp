@@ -60,7 +60,7 @@ class HydrostaticModel final : public RunModel {
 
   void take_samples(std::vector<std::vector<double>>& rows) override {
     const auto& S = launch_.samples();
-    for (; taken_ < S.size(); ++taken_) rows.push_back(launch_row(S[taken_]));
+    for (; taken_ < S.size(); ++taken_) rows.push_back(launch_row(S[taken_], launch_.params().edge));
   }
   // The launch's samples are its start and one per accepted step.
   long steps() const override { return static_cast<long>(launch_.samples().size()) - 1; }

@@ -58,7 +58,7 @@ std::vector<io::Column> launch_columns() {
   return c;
 }
 
-std::vector<double> launch_row(const motion::LaunchSample& s) {
+std::vector<double> launch_row(const motion::LaunchSample& s, const motion::QuayEdge& edge) {
   std::vector<double> r = {s.t, static_cast<double>(static_cast<int>(s.phase)), s.state.x.x(), s.state.x.y(),
                            s.state.x.z(), s.state.q.w(), s.state.q.x(), s.state.q.y(), s.state.q.z(),
                            s.state.v.x(), s.state.v.y(), s.state.v.z(), s.state.omega.x(), s.state.omega.y(),
@@ -69,10 +69,12 @@ std::vector<double> launch_row(const motion::LaunchSample& s) {
   for (int i = 0; i < 3; ++i) r.push_back(s.wind.torque[i]);
   r.push_back(s.dt);
   r.push_back(s.iterations);
-  r.push_back(s.left_chine.y());
-  r.push_back(s.left_chine.z());
-  r.push_back(s.right_chine.y());
-  r.push_back(s.right_chine.z());
+  // the chines in the thesis frame, as the columns say and the CSV writes them (launch_report.cpp):
+  // y from the quay edge toward the water, z as depth below the edge
+  r.push_back(s.left_chine.y() - edge.y);
+  r.push_back(edge.z - s.left_chine.z());
+  r.push_back(s.right_chine.y() - edge.y);
+  r.push_back(edge.z - s.right_chine.z());
   return r;
 }
 

@@ -12,7 +12,7 @@ namespace sl {
 // The hydrostatic launch's time series (one row per integrator step or timeseries_interval).
 std::vector<io::Column> launch_columns();
 // The row of launch_columns() for one launch sample.
-std::vector<double> launch_row(const motion::LaunchSample& s);
+std::vector<double> launch_row(const motion::LaunchSample& s, const motion::QuayEdge& edge);
 // The fluid model's time series, with one p_probeK column per probe.
 std::vector<io::Column> fluid_columns(std::size_t probes);
 // The fluid columns, then the forced hull's pose and velocity, and its pressure wrench raw and

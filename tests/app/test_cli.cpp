@@ -222,6 +222,13 @@ TEST(Cli, HydrostaticLaunchRunsThroughThreePhases) {
   const std::string py = "/usr/bin/python3 -c \"import h5py,sys,numpy as np; f=h5py.File(sys.argv[1]); "
                          "ph=f['timeseries/phase'][()]; t=f['timeseries/t'][()]; "
                          "ok=np.all(np.diff(ph)>=0) and set(ph.astype(int))=={1,2,3} and abs(t[-1]-1.0)<1e-9; "
+                         // the chines in the thesis frame, depth below the quay edge: at t = 0 both
+                         // lie b_v/2 either side of G (at the edge), h_s = 0.032 m above it; at t = 1 s
+                         // the floating hull's chines are below the edge (draft 0.058 m, edge 6 mm up)
+                         "ly=f['timeseries/left_chine_y'][()]; lz=f['timeseries/left_chine_z'][()]; "
+                         "ry=f['timeseries/right_chine_y'][()]; rz=f['timeseries/right_chine_z'][()]; "
+                         "ok=ok and abs(ly[0]+0.235)<1e-12 and abs(ry[0]-0.235)<1e-12 and abs(lz[0]+0.032)<1e-12 "
+                         "and abs(rz[0]+0.032)<1e-12 and max(lz[-1],rz[-1])>0.04; "
                          "sys.exit(0 if ok else 1)\" '" + (out / "2a.h5").string() + "'";
   const int st = std::system(py.c_str());
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);

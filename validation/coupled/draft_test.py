@@ -16,13 +16,17 @@ hull's draft is measured from the moving surface), i.e. about -24.5 mm in 2D, -5
 The thesis measures z_G from the initial water level, up (G "at zero water level" at t = 0; settled
 0.080 m in 2D, 0.099 m in 3D): z_thesis = z - (h_w - h_lc).
 
-Gate (exit 0, else 1): every run reaches t_end; |mean z_G - z_eq| <= 1 mm on the base grid(s) and
-<= 0.5 mm on the 2D grid twice finer; max |volume_error_rel| <= 1e-10. The closed tank hardly damps
+Gate (exit 0, else 1): every run reaches t_end; |mean z_G - z_eq| <= 1 mm on the base grids and
+<= 0.5 mm on the grids twice finer; max |volume_error_rel| <= 1e-10. The closed tank hardly damps
 the heave (the walls reflect its waves): at 6 s z_G still swings by centimetres, so the last-2 s mean
 depends on where the window cuts it; the table also gives the swing and the mean over t >= 1 s.
 
-Usage: validation/coupled/draft_test.py [--3d] [--t-end S] [--t-end-3d S] [--jobs N] [--build DIR] [--out DIR]
+Usage: validation/coupled/draft_test.py [--3d] [--3d-fine] [--t-end S] [--t-end-3d S] [--jobs N]
+                                        [--fine-threads N] [--build DIR] [--out DIR]
   --3d         also run config/presets/draft-3d.toml (base grid; several minutes)
+  --3d-fine    also run it on the grid twice finer (60 x 180 x 74 cells; about half an hour to 16 s
+               on two cores), gate 0.5 mm
+  --fine-threads  OpenMP threads of the 3D fine run (default 1; the other runs take one each)
   --t-end      run.t_end of every run (default: the presets' 6 s); the heave decays slowly
                (2D swing over 2 s: 55 mm at 6 s, 28 mm at 16 s, 10 mm at 40 s): its dominant
                period is 1.5 s (the hull's heave with the tank's sloshing), so a 2-s window's
@@ -73,7 +77,7 @@ def exact(case, v_w):
     return -cn["h_lc"] + h - T + ve["KG"], T, h - cn["h_w"]
 
 
-def run_one(exe, name, preset, sets, gate_mm, work):
+def run_one(exe, name, preset, sets, gate_mm, work, threads=1):
     with open(preset, "rb") as f:
         case = tomllib.load(f)
     for s in sets:   # the grid overrides, into the case read here too
@@ -82,12 +86,12 @@ def run_one(exe, name, preset, sets, gate_mm, work):
         case[sec][key] = type(case[sec][key])(v)
     out = os.path.join(work, name)
     cmd = [exe, "run", preset, "--out", out] + [a for s in sets for a in ("--set", s)]
-    env = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="passive")   # the machine is shared
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_WAIT_POLICY="passive")   # the machine is shared
     t0 = time.time()
     p = subprocess.run(cmd, env=env, capture_output=True, text=True)
     g = case["grid"]
     res = {"name": name, "grid": f"{g['nx']} x {g['ny']} x {g['nz']}", "rc": p.returncode, "wall": time.time() - t0,
-           "gate": gate_mm, "t_end": case["run"]["t_end"], "ok": False,
+           "gate": gate_mm, "t_end": case["run"]["t_end"], "ok": False, "threads": threads,
            "cmd": " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd[1:3] + cmd[5:])}
     # "sidelaunch: run failed at step N, t = T s: cause; the output ..." (app/run_loop.cpp) on a numerical stop
     stop = re.search(r"run \w+ at step (\d+), t = (\S+) s: (.*?); the output", p.stderr)
@@ -147,6 +151,8 @@ def table(rows):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--3d", dest="three_d", action="store_true", help="also run the 3D preset")
+    ap.add_argument("--3d-fine", dest="three_d_fine", action="store_true", help="also run the 3D preset twice finer")
+    ap.add_argument("--fine-threads", type=int, default=1, help="OpenMP threads of the 3D fine run (default 1)")
     ap.add_argument("--t-end", type=float, help="run.t_end of every run (default: the presets')")
     ap.add_argument("--t-end-3d", type=float, help="run.t_end of the 3D run (default: --t-end or the preset's)")
     ap.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1: the machine is shared)")
@@ -169,11 +175,17 @@ def main():
     t_all = [f"run.t_end={args.t_end:g}"] if args.t_end else []
     runs = [("2d base", p2, t_all, 1.0),
             ("2d fine", p2, t_all + [f"grid.ny={2 * g['ny']}", f"grid.nz={2 * g['nz']}"], 0.5)]
+    with open(p3, "rb") as f:
+        g3 = tomllib.load(f)["grid"]
+    t_3d = [f"run.t_end={args.t_end_3d:g}"] if args.t_end_3d else t_all
+    if args.three_d_fine:   # first: the longest run
+        runs.insert(0, ("3d fine", p3, t_3d + [f"grid.{a}={2 * g3[a]}" for a in ("nx", "ny", "nz")], 0.5))
     if args.three_d:
-        runs.append(("3d base", p3, [f"run.t_end={args.t_end_3d:g}"] if args.t_end_3d else t_all, 1.0))
-    def one(r):   # one core each (OMP_NUM_THREADS=1); --jobs of them at a time
+        runs.append(("3d base", p3, t_3d, 1.0))
+    def one(r):   # one core each (OMP_NUM_THREADS=1) but the 3D fine run; --jobs of them at a time
         name, preset, sets, gate = r
-        x = run_one(exe, name.replace(" ", "_"), preset, sets, gate, work)
+        x = run_one(exe, name.replace(" ", "_"), preset, sets, gate, work,
+                    args.fine_threads if name == "3d fine" else 1)
         x["name"] = name
         print(f"{name}: {x['state']}  {x.get('dz_mm', float('nan')):+.3f} mm  ({x['wall']:.0f} s)  "
               f"{'PASS' if x['ok'] else 'FAIL'}", flush=True)
@@ -187,10 +199,10 @@ def main():
     ok = all(x["ok"] for x in rows)
     md = table(rows)
     print("\n" + md)
-    cmds = "\n".join(f"  - {x['name']}: `OMP_NUM_THREADS=1 sidelaunch {x['cmd']}`" for x in rows)
+    cmds = "\n".join(f"  - {x['name']}: `OMP_NUM_THREADS={x['threads']} sidelaunch {x['cmd']}`" for x in rows)
     with open(os.path.join(HERE, "draft_test.md"), "w") as f:
         f.write(f"# Draft test (thesis 4.1), coupled model, closed tank\n\n"
-                f"- date: {started}\n- command: `{command}`\n- machine: {machine(load=True)}, OMP_NUM_THREADS=1\n- binary: {build}\n"
+                f"- date: {started}\n- command: `{command}`\n- machine: {machine(load=True)}\n- binary: {build}\n"
                 f"- runs:\n{cmds}\n"
                 f"- z_eq: exact closed-tank equilibrium from the water volume at t = 0 (see the script's docstring); "
                 f"z = z_G in the internal frame (z up from the quay top); the thesis frame: z − (h_w − h_lc), "

@@ -27,7 +27,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 B_V, I_X = 0.47, 0.17  # beam and radius of gyration of cases 2a/8a (Appendix A)
+M_VESSEL = 47.8        # kg, mass of the 2a/8a hull (Appendix A)
 TOL_STEADY = 0.05      # rad: tolerance on "about 0.15 / 0.25 rad" (section 4.5)
+Z_WATER = 0.246 - 0.24  # m: depth of the still water below the quay edge in 2a/8a (h_lc - h_w)
 MODELS = ("coupled", "hydrostatic")
 
 # name -> (preset, --set overrides). G moved toward the quay: vessel.JG < 0 ("+ toward the water");
@@ -90,7 +92,8 @@ def measure(res):
     with h5py.File(res["h5"], "r") as f:
         ts = f["timeseries"]
         t, phi, yg = ts["t"][:], ts["phi_G_thesis"][:], ts["y_G_thesis"][:]
-        phase, chy = ts["phase"][:], ts["left_chine_y"][:]
+        phase, chy, chz = ts["phase"][:], ts["left_chine_y"][:], ts["left_chine_z"][:]
+        wind_fy, vy = ts["wind_Fy"][:], ts["v_y"][:]
         ev4 = []
         if "events" in f:
             e = f["events"]
@@ -103,6 +106,16 @@ def measure(res):
              t_lost=last("contact_lost"), phi0=float(phi[0]), max_yG=float(yg.max()),
              min_chine_y=float(chy[phase == 3].min()) if (phase == 3).any() else float("nan"),
              risks=sorted({k for _, k, _ in ev if k in RISKS}))
+    # the wind's mean push in phase 3 and the sway speed when contact is lost (W-1's reading)
+    free = phase == 3
+    m["wind_Fy_free"] = float(wind_fy[free].mean()) if free.any() else float("nan")
+    m["vy_lost"] = float(np.interp(m["t_lost"], t, vy)) if m["t_lost"] == m["t_lost"] else float("nan")
+    # where the quay-side chine plunges into the water (4.5: "the vessel plunges into the water
+    # further away from the quay", Fig. 4.6): its y from the quay edge when its depth below the
+    # edge first reaches the still water's, interpolated between samples
+    i = int(np.argmax(chz >= Z_WATER)) if (chz >= Z_WATER).any() else 0
+    m["chine_entry_y"] = float(chy[i - 1] + (Z_WATER - chz[i - 1]) / (chz[i] - chz[i - 1]) * (chy[i] - chy[i - 1])) \
+        if i > 0 else float("nan")
     # heel extrema (the binary's heel_extremum events, "heel maximum/minimum") from the first
     # maximum >= 0.02 rad on, as an alternating max/min sequence: of consecutive ones of a kind the
     # more extreme is kept and a swing of less than 0.02 rad is a wiggle, not an extremum.
@@ -148,11 +161,17 @@ def claims(M):
     b = M["2a"]
     # --- 4.5 "Moved center of gravity", Figures C.13, 4.5, 4.6: G 5 % and 10 % of b_v toward the quay
     g5, g10 = M["JG5"], M["JG10"]
-    add("G-1", "4.5 moved G", "tilting starts later and the hull keeps contact with the quay longer",
-        ("2a", "JG5", "JG10"),
-        lt(b["t_tilt"], g5["t_tilt"], g10["t_tilt"]) and lt(b["t_lost"], g5["t_lost"], g10["t_lost"]),
+    # 4.5's result: "the tilting starts later and thus the vessel plunges into the water further
+    # away from the quay" (the chine of Fig. 4.6 "indeed further away ..., although the effect is
+    # very small"). The time contact is lost is printed beside it, for information: the thesis
+    # claims nothing about it in its results.
+    ent = [x.get("chine_entry_y", np.nan) for x in (b, g5, g10)]
+    add("G-1", "4.5 moved G", "tilting starts later and the quay-side chine plunges into the water further from "
+        "the quay", ("2a", "JG5", "JG10"),
+        lt(b["t_tilt"], g5["t_tilt"], g10["t_tilt"]) and lt(*ent),
         f"slide_to_tilt 2a/5%/10% = {f3(b['t_tilt'])}/{f3(g5['t_tilt'])}/{f3(g10['t_tilt'])} s; "
-        f"contact_lost {f3(b['t_lost'])}/{f3(g5['t_lost'])}/{f3(g10['t_lost'])} s")
+        f"chine y at the water line {f3(ent[0])}/{f3(ent[1])}/{f3(ent[2])} m; "
+        f"(info: contact_lost {f3(b['t_lost'])}/{f3(g5['t_lost'])}/{f3(g10['t_lost'])} s)")
     add("G-2", "4.5 moved G", "the second heel maximum (the back-swing) is larger", ("2a", "JG5", "JG10"),
         ext_abs(g5, 1) > ext_abs(b, 1) and ext_abs(g10, 1) > ext_abs(b, 1),
         f"|2nd extremum| 2a/5%/10% = {f3(ext_abs(b, 1))}/{f3(ext_abs(g5, 1))}/{f3(ext_abs(g10, 1))} rad")
@@ -191,9 +210,16 @@ def claims(M):
     add("I-2", "4.6 radius of inertia", "the first heel maximum is not very different (within 20 %)", ix,
         all(abs(ext_abs(x, 0) / ext_abs(b, 0) - 1) <= 0.2 for x in (s, L)),
         f"1st max 75/100/150 % = {f3(ext_abs(s, 0))}/{f3(ext_abs(b, 0))}/{f3(ext_abs(L, 0))} rad")
-    per = lambda x: ext_t(x, 2) - ext_t(x, 0)
-    add("I-3", "4.6 radius of inertia", "the larger radius has a longer period (t of the 3rd - the 1st "
-        "extremum)", ix, lt(per(s), per(b), per(L)), f"period 75/100/150 % = {f3(per(s))}/{f3(per(b))}/{f3(per(L))} s")
+    # The roll period from the first free swing, 2 (t of the 2nd - t of the 1st extremum): the
+    # 3rd extremum comes at the same time in all three runs (about 2.2 s), when the wave sent out
+    # at the plunge returns from the far canal wall, so the 3rd - 1st interval measures the wave's
+    # travel, not the roll (it is printed for information).
+    per = lambda x: 2.0 * (ext_t(x, 1) - ext_t(x, 0))
+    per3 = lambda x: ext_t(x, 2) - ext_t(x, 0)
+    add("I-3", "4.6 radius of inertia", "the larger radius has a longer period (2 x the first free half-swing, "
+        "t of the 2nd - the 1st extremum)", ix, lt(per(s), per(b), per(L)),
+        f"period 75/100/150 % = {f3(per(s))}/{f3(per(b))}/{f3(per(L))} s; (info: 3rd - 1st extremum "
+        f"{f3(per3(s))}/{f3(per3(b))}/{f3(per3(L))} s, 3rd at {f3(ext_t(s, 2))}/{f3(ext_t(b, 2))}/{f3(ext_t(L, 2))} s)")
     # --- 4.5 "Initial angle", Figure C.12: case 8a with beta = 0.07, 0.14 rad (see-saw start) ----
     for key, beta in (("beta0.07", 0.07), ("beta0.14", 0.14)):
         x = M[key]
@@ -202,6 +228,35 @@ def claims(M):
             abs(x["phi0"] - beta) < 1e-3 and x["t_reached"] >= 2.999 and abs(x["mean_last"]) <= TOL_STEADY,
             f"phi(0) = {f3(x['phi0'])}, mean heel {f3(x['mean_last'])} rad (8a: {f3(M['8a']['mean_last'])})")
     return out
+
+
+def why_failing(MC, passed):
+    """Lines of the report that read the failing claims W-1, F-1, I-1 from the runs' numbers."""
+    out = []
+    w16 = MC["wind16"]
+    if not passed.get("W-1", True) and w16.get("ok") and w16["wind_Fy_free"] == w16["wind_Fy_free"]:
+        a = -w16["wind_Fy_free"] / M_VESSEL
+        out.append(f"- W-1: at 16 m/s the wind pushes the free hull toward the quay with {-w16['wind_Fy_free']:.1f} N on "
+                   f"average ((2.53)-(2.62), c_D = 1, the dry side 1.76 m x about 0.17 m), {a:.2f} m/s^2 on the "
+                   f"{M_VESSEL} kg hull before added mass; the hull leaves the quay at {w16['vy_lost']:.2f} m/s, so the "
+                   f"wind alone stops it within v^2 / 2a = {w16['vy_lost'] ** 2 / (2 * a):.3f} m and drives it back. "
+                   "The water does not hold it off (the hydrostatic model, without the flow, strikes too). The "
+                   "thesis' run survives; (2.53) with these numbers cannot say why.")
+    if not passed.get("F-1", True):
+        out.append("- F-1: the friction of the tilt, mu_M N along the hull bottom toward the quay, acts below G; "
+                   "its moment in the thesis' own (2.27), mu_M N (-cos(kappa) z_G + sin(kappa) y_G) with z_G < 0 "
+                   "(z down, G above the edge), heels the hull further toward the water, and both models, which "
+                   "follow (2.27), give a larger first maximum for larger mu_M (and hold it longer: F-2). "
+                   "Figure C.14's smaller first maximum contradicts the equation it was computed from.")
+    if not passed.get("I-1", True):
+        fails = [f"|{k + 1}{'nd' if k == 1 else 'rd'}| {lo} {ext_abs(MC[lo], k):.3f} >= {hi} {ext_abs(MC[hi], k):.3f}"
+                 for k in (1, 2) for lo, hi in (("ix75", "2a"), ("2a", "ix150"))
+                 if not ext_abs(MC[lo], k) < ext_abs(MC[hi], k)]
+        out.append("- I-1: the 3rd extremum comes at about the same time in the three runs "
+                   f"({'/'.join(f'{ext_t(MC[n], 2):.2f}' for n in ('ix75', '2a', 'ix150'))} s): it is the roll forced "
+                   "by the wave returning from the far canal wall, whose size depends on the phase the wave meets, "
+                   "not a free swing. Comparisons that fail: " + (", ".join(fails) or "none") + ".")
+    return ["", "## Why the failing claims fail", ""] + out if out else []
 
 
 # the runs of each plot
@@ -310,6 +365,7 @@ def main():
           "quay), acting in phase 3 only (wind.on_slope = false, as the thesis)",
           "- a claim that uses a coupled run with exit 4 (numerical failure) fails, whatever its numbers; "
           "the hydrostatic verdicts are for information only"]
+    L += why_failing(M["coupled"], {v[0]: v[3] for v in verdict})
     L += ["", "Plots (phi_G(t), coupled solid, hydrostatic dotted): " +
           ", ".join(f"`{os.path.relpath(p, ROOT)}`" for p in pngs), ""]
     with open(os.path.join(HERE, "sensitivity.md"), "w") as f:
