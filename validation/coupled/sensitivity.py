@@ -10,7 +10,7 @@ fails every claim that uses it. Exit status 0 only if every claim passes.
 
 Usage: validation/coupled/sensitivity.py [--build DIR | --exe PATH] [--out DIR] [--jobs N]
                                          [--t-end T] [--reuse]
-Writes validation/coupled/sensitivity.md and plots of phi_G(t) under validation/coupled/out/.
+Writes validation/coupled/sensitivity.md and plots of phi_G(t) in validation/coupled/figures/.
 """
 import argparse
 import datetime
@@ -329,7 +329,7 @@ def main():
         print(f"{'PASS' if ok else 'FAIL'}  {cid:9s} [{src}] {text}\n      coupled: {meas}\n"
               f"      hydrostatic (info: {'pass' if hok else 'fail'}): {hmeas}")
 
-    pngs = plots(M, os.path.dirname(a.out))
+    pngs = plots(M, os.path.join(HERE, "figures"))  # tracked, beside launch_cases' plots
     lscpu = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
     cpu = next((ln.split(":", 1)[1].strip() for ln in lscpu.splitlines() if ln.startswith("Model name")), "?")
     ncpu = subprocess.run(["nproc"], capture_output=True, text=True).stdout.strip()
