@@ -45,7 +45,8 @@ std::vector<io::Column> coupled_columns(std::size_t probes) {
     }
   }
   const std::vector<io::Column> flow = {
-      {"pressure_solves", "1", "pressure solves of the step (one per coupling iteration, plus the added-mass estimate's)"},
+      {"pressure_solves", "1", "pressure solves of the step: one per coupling iteration, the final full-tolerance projection, "
+                          "and the added-mass estimate's unit-acceleration solves when it is refreshed (3 in 2D, 6 in 3D)"},
       {"pressure_iterations", "1", "iterations of the pressure solver, summed over the step's solves"},
       {"pressure_residual", "1", "relative residual of the last pressure solve"},
       {"added_mass_refreshed", "1", "1 when the fluid's added-mass estimate was recomputed in this step"},

@@ -35,7 +35,7 @@ std::vector<io::Column> launch_columns() {
       {"z_G_thesis", "m", "z_G of the thesis: depth of G below the quay edge (positive down)"},
       {"phi_G_thesis", "rad", std::string("heel phi_G: ") + kHeelConvention},
       {"N", "N", "normal force of the slipway (phase 1) or the quay edge (phase 2) on the sleigh, (2.43); 0 in phase 3"},
-      {"W", "N", "friction force on the sleigh, W = mu_M N while tilting (2.18)"},
+      {"W", "N", "friction force on the sleigh: W = mu_M N while tilting (2.18), mu_slide N on the slipway"},
       {"hydro_Fx", "N", "water force on the hull along x (hydrostatic model: buoyancy + damping of the wetted hull)"},
       {"hydro_Fy", "N", "water force along y"},
       {"hydro_Fz", "N", "water force along z"},

@@ -31,7 +31,7 @@ void launch_summary_rows(const motion::LaunchSummary& s, std::vector<SummaryRow>
   rows.push_back({"t_min_heel", summary_number(s.t_min_heel), "s", "time of min_heel"});
   rows.push_back({"max_y_G", summary_number(s.max_y_G), "m", "largest drift of G from the quay edge"});
   rows.push_back({"min_keel_clearance", summary_number(s.min_keel_clearance), "m",
-                  "phase 3: least height of the hull's lowest point above the canal bottom"});
+                  "phase 3: least height of the hull's lowest point above the canal's bed (vertices over the water)"});
   rows.push_back({"t_min_keel_clearance", t(s.t_min_keel_clearance), "s", "time of min_keel_clearance"});
   rows.push_back({"min_chine_clearance", summary_number(s.min_chine_clearance), "m",
                   "phase 3: least distance of the quay-side chine to the canal's profile (< 0: inside the quay)"});

@@ -164,7 +164,15 @@ void Launch::enter_phase(LaunchPhase ph, double t, const std::string& why, doubl
   e.t = t;
   e.kind = ph == LaunchPhase::tilt ? (phase_ == LaunchPhase::free ? EventKind::contact_regained : EventKind::slide_to_tilt)
                                     : EventKind::contact_lost;
-  e.description = why;
+  // the description states what the value is (the output's events/value refers to it)
+  char buf[96];
+  if (e.kind == EventKind::contact_lost)
+    std::snprintf(buf, sizeof buf, " (value: N = %.4g N at the last sample in contact)", value);
+  else if (e.kind == EventKind::contact_regained)
+    std::snprintf(buf, sizeof buf, " (value: the edge %.4g m above the sleigh bottom)", value);
+  else
+    buf[0] = '\0';
+  e.description = why + buf;
   e.value = value;
   events_.push_back(e);
   phase_ = ph;
@@ -188,9 +196,12 @@ void Launch::record(double dt, int iterations, const Wrench* hydro) {
   smp.left_chine = s_.x + R * hull_->left_chine();
   smp.right_chine = s_.x + R * hull_->right_chine();
   if (canal_) {
+    // the keel's clearance over the canal's bed: the vertices above a part of the profile under
+    // the still water (bottom and taluses); a vertex over a quay is the chine clearance's business
     for (const Vec3& k : hull_vertices_) {
       const Vec3 w = s_.x + R * k;
-      smp.keel_clearance = std::min(smp.keel_clearance, w.z() - canal_->bottom_z(w.y()));
+      const double zb = canal_->bottom_z(w.y());
+      if (zb < canal_->water_level()) smp.keel_clearance = std::min(smp.keel_clearance, w.z() - zb);
     }
     smp.chine_clearance = canal_->signed_distance(smp.left_chine);
   }
@@ -230,7 +241,9 @@ void Launch::check_events(const LaunchSample& prev) {
     for (const auto& v : hull_->body_vertices()) zmin = std::min(zmin, (cur.state.x + R * v).z());
     if (zmin < p_.z_water) {
       wet_ = true;
-      events_.push_back({cur.t, EventKind::water_entry, "hull touches the water", zmin});
+      char buf[96];
+      std::snprintf(buf, sizeof buf, "hull touches the water (value: its lowest point at z = %.4g m, internal frame)", zmin);
+      events_.push_back({cur.t, EventKind::water_entry, buf, zmin});
     }
   }
   // Heel extrema wherever the heel can change: tilting over the edge (phase 2, where the first
@@ -250,7 +263,9 @@ void Launch::check_events(const LaunchSample& prev) {
     events_.push_back({cur.t, EventKind::heel_limit, buf, cur.phi_G});
   }
   if (std::abs(cur.phi_G) > p_.capsize_angle) {
-    events_.push_back({cur.t, EventKind::capsize, "capsize: |phi_G| beyond the capsize angle", cur.phi_G});
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "capsize: heel %.4f rad beyond the capsize angle", cur.phi_G);
+    events_.push_back({cur.t, EventKind::capsize, buf, cur.phi_G});
     finished_ = true;
   }
   if (canal_ && !(quay_contact_ && bottom_contact_ && far_contact_)) {
@@ -290,7 +305,8 @@ bool Launch::step() {
   // Transitions that hold already (e.g. the CoG starts at the edge, Appendix A: Y0 = 0).
   for (double which = 0.0; transition_function(phase_, s_, &which) >= 0.0;) {
     if (phase_ == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
-    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge", 0.0);
+    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge",
+                     samples_.empty() ? 0.0 : samples_.back().N);
   }
   const LaunchPhase ph = phase_;
   const OdeRhs f = [this, ph](double, const OdeVec& y) { return rhs(ph, y); };
@@ -407,7 +423,8 @@ void Launch::enter_pending_phases() {
     const bool bracket = g_last_ < 0.0 && t_g_last_ < t_ && phase_ != LaunchPhase::free;
     const double t_cross = bracket ? t_g_last_ + (t_ - t_g_last_) * (-g_last_) / (g - g_last_) : t_;
     if (phase_ == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
-    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge", 0.0);
+    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge",
+                     samples_.empty() ? 0.0 : samples_.back().N);
     events_.back().t = t_cross;
     g_last_ = 1.0;  // no bracket into the next phase
   }

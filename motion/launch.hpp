@@ -96,7 +96,9 @@ struct LaunchSample {
   double dt = 0.0;                // s, step that led here
   Vec3 left_chine = Vec3::Zero(), right_chine = Vec3::Zero();  // internal frame
   // With a canal (m; 1e300 without): the keel's height above the canal bottom under it (the
-  // least over the hull's vertices of z − bottom_z(y): its lowest point, heeled or not), and
+  // least over the hull's vertices above the canal's bed, where the profile is under the still
+  // water, of z − bottom_z(y): its lowest point, heeled or not; 1e300 while no vertex is over the
+  // water), and
   // the quay-side chine's distance to the canal's profile (Canal::signed_distance: < 0 once it
   // is inside the quay).
   double keel_clearance = 1e300, chine_clearance = 1e300;
@@ -126,7 +128,11 @@ struct LaunchEvent {
   double t = 0.0;
   EventKind kind = EventKind::slide_to_tilt;
   std::string description;
-  double value = 0.0;   // e.g. the heel angle of an extremum (rad), N at contact loss
+  // water_entry: z of the hull's lowest point (m, internal frame); contact_lost: N of the last
+  // sample in contact (N); contact_regained: how far the edge rose above the sleigh bottom (m);
+  // heel_extremum, heel_limit, capsize: the heel (rad); contacts: the overlap volume (m³);
+  // slide_to_tilt: 0. The description says which.
+  double value = 0.0;
 };
 
 class Launch {

@@ -116,14 +116,17 @@ std::string format_summary(const LaunchSummary& s, const std::vector<LaunchEvent
     std::snprintf(b, sizeof b, "%.4f s", t);
     return std::string(b);
   };
+  char cy[32] = "not reached";  // phase 3's closest quay-side chine
+  if (s.min_left_chine_y < 1e299) std::snprintf(cy, sizeof cy, "%.4f m", s.min_left_chine_y);
+  const std::string chine_y = cy;
   std::snprintf(buf, sizeof buf,
                 "  tilt at %s, free at %s; heel %.4f rad (t = %.3f s, phase %d) ... %.4f rad (t = %.3f s, "
-                "phase %d); max y_G %.4f m; closest quay-side chine y %.4f m\n",
+                "phase %d); max y_G %.4f m; closest quay-side chine y %s\n",
                 when(s.t_slide_to_tilt).c_str(), when(s.t_contact_lost).c_str(), s.min_heel, s.t_min_heel, s.phase_min_heel, s.max_heel,
-                s.t_max_heel, s.phase_max_heel, s.max_y_G, s.min_left_chine_y < 1e299 ? s.min_left_chine_y : 0.0);
+                s.t_max_heel, s.phase_max_heel, s.max_y_G, chine_y.c_str());
   out += buf;
   if (s.min_keel_clearance < 1e299) {
-    std::snprintf(buf, sizeof buf, "  least keel clearance %.4f m (t = %.3f s); least quay-side chine to quay %.4f m (t = %.3f s)\n",
+    std::snprintf(buf, sizeof buf, "  least keel clearance %.4f m (t = %.3f s); least quay-side chine to the canal's profile %.4f m (t = %.3f s)\n",
                   s.min_keel_clearance, s.t_min_keel_clearance, s.min_chine_clearance, s.t_min_chine_clearance);
     out += buf;
   }

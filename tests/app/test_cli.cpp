@@ -229,7 +229,14 @@ TEST(Cli, HydrostaticLaunchRunsThroughThreePhases) {
                          "ry=f['timeseries/right_chine_y'][()]; rz=f['timeseries/right_chine_z'][()]; "
                          "ok=ok and abs(ly[0]+0.235)<1e-12 and abs(ry[0]-0.235)<1e-12 and abs(lz[0]+0.032)<1e-12 "
                          "and abs(rz[0]+0.032)<1e-12 and max(lz[-1],rz[-1])>0.04; "
-                         "sys.exit(0 if ok else 1)\" '" + (out / "2a.h5").string() + "'";
+                         // the summary's keel clearance is the box's lowest corner over the water
+                         // (a chine with y > 0) above the canal bed 0.246 m below the edge, in phase 3;
+                         // not a chine still over the quay (2a's left one leaves the quay at 0.39 s)
+                         "fr=ph==3; d=np.maximum(np.where(ly>0,lz,-1.0),np.where(ry>0,rz,-1.0))[fr]; "
+                         "kc=float([r.split(',')[1] for r in open(sys.argv[2]) if r.startswith('min_keel_clearance,')][0]); "
+                         "ok=ok and abs(kc-(0.246-d.max()))<1e-9 and 0.09<kc<0.11; "
+                         "sys.exit(0 if ok else 1)\" '" + (out / "2a.h5").string() + "' '" +
+                         (out / "2a.summary.csv").string() + "'";
   const int st = std::system(py.c_str());
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
   EXPECT_TRUE(fs::exists(out / "2a.events.csv"));
