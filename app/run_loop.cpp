@@ -5,11 +5,13 @@
 
 #include "app/exit_codes.hpp"
 #include "app/interrupt.hpp"
+#include "app/process_memory.hpp"
 #include "io/checkpoint.hpp"
 #include "io/progress.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 
 #ifdef _OPENMP
@@ -43,6 +45,15 @@ int run_loop(RunModel& m, const RunLoopSettings& s, io::RunOutput& out) {
         {"wall_s", summary_number(wall), "s", "wall time of the time loop (setup excluded)"},
         {"cell_steps_per_s", wall > 0.0 && m.steps() > 0 ? summary_number(cell_steps / wall) : "", "1/s",
          "cells x steps / wall_s"}};
+    const ProcessMemory mem = process_memory();
+    if (mem.peak_bytes > 0) {
+      rows.push_back({"peak_memory", summary_number(static_cast<double>(mem.peak_bytes)), "B",
+                      "peak resident memory of the process so far (VmHWM), code and libraries included"});
+      rows.push_back({"peak_memory_per_cell", summary_number(static_cast<double>(mem.peak_bytes) / cells), "B",
+                      "peak_memory / cells"});
+      rows.push_back({"code_memory", summary_number(static_cast<double>(mem.file_bytes)), "B",
+                      "of peak_memory: the executable and libraries mapped from files (RssFile at the end)"});
+    }
     m.summary(rows);
     write_summary_csv(summary_path, rows);
     return wall;
@@ -195,6 +206,13 @@ int run_loop(RunModel& m, const RunLoopSettings& s, io::RunOutput& out) {
   std::cout << "sidelaunch: " << m.steps() << " steps in " << wall << " s wall";
   if (wall > 0.0 && m.steps() > 0)
     std::cout << " (" << cells * static_cast<double>(m.steps()) / wall << " cell-steps/s on " << cells << " cells)";
+  if (const ProcessMemory mem = process_memory(); mem.peak_bytes > 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "\nsidelaunch: peak memory %.1f MiB, %.0f B per cell (%.1f MiB of it code and libraries)",
+                  static_cast<double>(mem.peak_bytes) / 1048576.0, static_cast<double>(mem.peak_bytes) / cells,
+                  static_cast<double>(mem.file_bytes) / 1048576.0);
+    std::cout << buf;
+  }
   std::cout << "\nsidelaunch: wrote " << out.h5_path() << ", " << out.xmf_path() << ", " << out.csv_path() << ", "
             << summary_path << "\n";
   return end.exit_code;

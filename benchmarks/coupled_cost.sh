@@ -2,9 +2,9 @@
 # Cost of the coupled model (issue 12 must-show 6): case 2a with run.model = "coupled" on the
 # thesis' grids (2D 160x60; 3D 30x80x30, 40x100x40, 50x120x50) with 1 and 2 threads, to t_end.
 # Per run: steps, wall time, time per step, ns per cell-step, coupling iterations and pressure
-# solves and iterations per step (mean, from the time series), the share of each flow phase is
-# not in the CLI output (see benchmarks/moving_body.cpp for the phase breakdown of a moving hull),
-# and the peak resident memory per cell.
+# solves and iterations per step (mean, from the time series), the peak resident memory per cell,
+# the part of that peak which is code and libraries mapped from files (code_MB) and the rest per
+# cell, and under each run the flow's time per step and its phases' shares (the CLI's end line).
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
@@ -173,7 +173,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 echo "machine: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "sidelaunch: $exe, case 2a coupled, t_end = $t_end s, OMP_WAIT_POLICY=passive"
-printf '%-11s %-7s %8s %6s %8s %9s %12s %8s %8s %8s %8s\n' grid threads cells steps wall_s ms/step ns/cell-step coupl/st solves/st pit/step B/cell
+printf '%-11s %-7s %8s %6s %8s %9s %12s %8s %8s %8s %8s %8s %10s\n' grid threads cells steps wall_s ms/step ns/cell-step coupl/st solves/st pit/step B/cell code_MB B/cell-code
 for grid in "${grids[@]}"; do
   IFS=: read -r nx ny nz <<<"$grid"
   cells=$((nx * ny * nz))
@@ -193,8 +193,11 @@ m = lambda k: ts[k][1:].mean()
 print(n, f"{m('coupling_iterations'):.2f}", f"{m('pressure_solves'):.2f}", f"{m('pressure_iterations'):.1f}")
 PY
 )
-    awk -v g="${nx}x${ny}x${nz}" -v th="$threads" -v c="$cells" -v s="$steps" -v w="$wall" -v r="$rss" -v ci="$ci" -v ps="$ps" -v pi="$pi" \
-      'BEGIN { printf "%-11s %-7s %8d %6d %8.2f %9.2f %12.0f %8s %8s %8s %8.0f\n", g, th, c, s, w, 1e3 * w / s, w * 1e9 / (c * s), ci, ps, pi, r * 1024 / c }'
+    # the code and libraries mapped from files (the run's summary: RssFile at its end), in the peak
+    code=$(grep '^code_memory,' "$out/2a.summary.csv" | cut -d, -f2)
+    awk -v g="${nx}x${ny}x${nz}" -v th="$threads" -v c="$cells" -v s="$steps" -v w="$wall" -v r="$rss" -v ci="$ci" -v ps="$ps" -v pi="$pi" -v code="${code:-0}" \
+      'BEGIN { printf "%-11s %-7s %8d %6d %8.2f %9.2f %12.0f %8s %8s %8s %8.0f %8.1f %10.0f\n", g, th, c, s, w, 1e3 * w / s, w * 1e9 / (c * s), ci, ps, pi, r * 1024 / c, code / 1048576, (r * 1024 - code) / c }'
     grep -q "run failed" "$log" && echo "  (run failed: $(grep -o 'run failed.*' "$log" | head -c 200))"
+    grep -o 'per step [0-9.]* ms in the flow.*' "$log" | sed 's/^/    /' || true
   done
 done

@@ -209,6 +209,17 @@ TEST(Cli, RunWritesCheckedOutput) {
                          "and f['metadata'].attrs['threads']==b'1' else 1)\" '" + h5.string() + "'";
   const int st2 = std::system(py.c_str());
   EXPECT_TRUE(WIFEXITED(st2) && WEXITSTATUS(st2) == 0);
+  // the run's measured memory: the peak (VmHWM) holds the mapped code, which is megabytes
+  const std::string sum = slurp(out / "2a.summary.csv");
+  auto number = [&](const std::string& key) {
+    const std::size_t at = sum.find("\n" + key + ",");
+    return at == std::string::npos ? -1.0 : std::stod(sum.substr(at + key.size() + 2));
+  };
+  const double peak = number("peak_memory"), code = number("code_memory"), per_cell = number("peak_memory_per_cell");
+  EXPECT_GT(code, 1e6) << sum;
+  EXPECT_GT(peak, code) << sum;
+  EXPECT_NEAR(per_cell, peak / (40.0 * 20.0), 1e-6 * per_cell) << sum;
+  EXPECT_NE(r.out.find("sidelaunch: peak memory "), std::string::npos) << r.out;
   fs::remove_all(scratch_root());
 }
 
