@@ -17,12 +17,13 @@ The thesis measures z_G from the initial water level, up (G "at zero water level
 0.080 m in 2D, 0.099 m in 3D): z_thesis = z - (h_w - h_lc).
 
 Gate (exit 0, else 1): every run reaches t_end; |mean z_G - z_eq| <= 1 mm on the base grids and
-<= 0.5 mm on the grids twice finer; max |volume_error_rel| <= 1e-10. The closed tank hardly damps
+<= 0.5 mm on the grids twice finer, both for the mean of the last 2 s and for the mean from
+t = 1 s on; max |volume_error_rel| <= 1e-10. The closed tank hardly damps
 the heave (the walls reflect its waves): at 6 s z_G still swings by centimetres, so the last-2 s mean
 depends on where the window cuts it; the table also gives the swing and the mean over t >= 1 s.
 
 Usage: validation/coupled/draft_test.py [--3d] [--3d-fine] [--t-end S] [--t-end-3d S] [--jobs N]
-                                        [--fine-threads N] [--build DIR] [--out DIR]
+                                        [--fine-threads N] [--build DIR] [--out DIR [--reuse]]
   --3d         also run config/presets/draft-3d.toml (base grid; several minutes)
   --3d-fine    also run it on the grid twice finer (60 x 180 x 74 cells; about half an hour to 16 s
                on two cores), gate 0.5 mm
@@ -36,10 +37,12 @@ Usage: validation/coupled/draft_test.py [--3d] [--3d-fine] [--t-end S] [--t-end-
   --t-end-3d   shorter 3D run (the mean is then over its last 2 s, and it may not be at rest)
   --jobs       runs at a time (default 1)
   --out        keep the output there (default: a temporary directory, removed)
+  --reuse      with --out: take the runs found there (their run.json) instead of running them again
 """
 import argparse
 import concurrent.futures
 import datetime
+import json
 import os
 import re
 import shutil
@@ -59,6 +62,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 PRESETS = os.path.join(ROOT, "config", "presets")
 TAIL = 2.0        # s: the settled mean is over the last 2 s
 SKIP = 1.0        # s: a longer mean, from the first rise on (the heave hardly decays in 6 s: see the .md)
+SPREAD = 4.0      # s: the last-2-s mean of the windows ending in the last SPREAD s (its range is a column)
 VOL_MAX = 1e-10   # max |volume_error_rel|
 RHO_DEFAULT, THESIS = 999.63, {"2d": 0.080, "3d": 0.099}   # thesis 4.1, z_G above the initial water level
 
@@ -77,7 +81,7 @@ def exact(case, v_w):
     return -cn["h_lc"] + h - T + ve["KG"], T, h - cn["h_w"]
 
 
-def run_one(exe, name, preset, sets, gate_mm, work, threads=1):
+def run_one(exe, name, preset, sets, gate_mm, work, threads=1, reuse=False, build=""):
     with open(preset, "rb") as f:
         case = tomllib.load(f)
     for s in sets:   # the grid overrides, into the case read here too
@@ -87,17 +91,26 @@ def run_one(exe, name, preset, sets, gate_mm, work, threads=1):
     out = os.path.join(work, name)
     cmd = [exe, "run", preset, "--out", out] + [a for s in sets for a in ("--set", s)]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_WAIT_POLICY="passive")   # the machine is shared
-    t0 = time.time()
-    p = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    meta = os.path.join(out, "run.json")
+    if reuse and os.path.exists(meta):   # --reuse: the run made before with the same command
+        with open(meta) as f:
+            done = json.load(f)
+        rc, wall, stderr, build = done["rc"], done["wall"], done["stderr"], done.get("binary", "?")
+    else:
+        t0 = time.time()
+        p = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        rc, wall, stderr = p.returncode, time.time() - t0, p.stderr
+        with open(meta, "w") as f:
+            json.dump({"rc": rc, "wall": wall, "stderr": stderr, "cmd": cmd, "binary": build}, f)
     g = case["grid"]
-    res = {"name": name, "grid": f"{g['nx']} x {g['ny']} x {g['nz']}", "rc": p.returncode, "wall": time.time() - t0,
-           "gate": gate_mm, "t_end": case["run"]["t_end"], "ok": False, "threads": threads,
+    res = {"name": name, "grid": f"{g['nx']} x {g['ny']} x {g['nz']}", "rc": rc, "wall": wall,
+           "gate": gate_mm, "t_end": case["run"]["t_end"], "ok": False, "threads": threads, "binary": build,
            "cmd": " ".join(os.path.relpath(c, ROOT) if c.startswith(ROOT) else c for c in cmd[1:3] + cmd[5:])}
     # "sidelaunch: run failed at step N, t = T s: cause; the output ..." (app/run_loop.cpp) on a numerical stop
-    stop = re.search(r"run \w+ at step (\d+), t = (\S+) s: (.*?); the output", p.stderr)
+    stop = re.search(r"run \w+ at step (\d+), t = (\S+) s: (.*?); the output", stderr)
     h5 = os.path.join(out, os.path.splitext(os.path.basename(preset))[0] + ".h5")
     if not os.path.exists(h5):
-        res["state"] = "no output: " + ((p.stderr.strip().splitlines() or [""])[-1])
+        res["state"] = "no output: " + ((stderr.strip().splitlines() or [""])[-1])
         return res
     with h5py.File(h5) as f:
         st = f["status"].attrs
@@ -108,10 +121,16 @@ def run_one(exe, name, preset, sets, gate_mm, work, threads=1):
         res["state"] += f" at t = {float(stop.group(2)):.3f} s (step {stop.group(1)}): {stop.group(3)}"
     t, z = ts["t"], ts["z"]
     res["z_eq"], res["T"], res["rise"] = exact(case, ts["water_volume"][0])
+    z_eq0 = res["z_eq"]
     res["z_w"] = case["canal"]["h_w"] - case["canal"]["h_lc"]
     tail = t >= t[-1] - TAIL
     res["z_mean"] = np.trapz(z[tail], t[tail]) / (t[tail][-1] - t[tail][0])   # time-weighted: dt varies
     res["z_swing"] = z[tail].max() - z[tail].min()
+    # how much the last-2-s mean depends on where the window ends: the 2-s means of the windows
+    # ending every 0.25 s over the last SPREAD s (the tank's sloshing is slower than the heave)
+    ends = [te for te in np.arange(t[-1] - SPREAD, t[-1] + 1e-9, 0.25) if te - TAIL >= t[0]]
+    means = [np.trapz(z[w], t[w]) / (t[w][-1] - t[w][0]) for te in ends for w in [(t >= te - TAIL) & (t <= te)]]
+    res["spread_mm"] = (1e3 * (min(means) - z_eq0), 1e3 * (max(means) - z_eq0)) if means else (np.nan, np.nan)
     late = t >= SKIP
     res["dz_long_mm"] = 1e3 * (np.trapz(z[late], t[late]) / (t[late][-1] - t[late][0]) - res["z_eq"]) if late.sum() > 1 else np.nan
     res["heel"] = np.abs(ts["phi_G_thesis"]).max()
@@ -120,8 +139,11 @@ def run_one(exe, name, preset, sets, gate_mm, work, threads=1):
                it_max=int(ts["coupling_iterations"].max()), steps=len(t))
     reached = res["state"] == "completed" and res["t"] >= res["t_end"] - 1e-9
     if not reached:   # no settled mean of a run that stopped early (its tail is the blow-up)
-        res.update(z_mean=np.nan, dz_mm=np.nan, z_swing=np.nan, dz_long_mm=np.nan)
-    res["ok"] = reached and abs(res["dz_mm"]) <= gate_mm and res["vol"] <= VOL_MAX
+        res.update(z_mean=np.nan, dz_mm=np.nan, z_swing=np.nan, dz_long_mm=np.nan, spread_mm=(np.nan, np.nan))
+    # the last-2-s mean, which the thesis quotes, and the mean from the first rise on: the tank's
+    # slow sloshing (5.6 s in 3D) moves the 2-s mean by millimetres with the window's end (the
+    # spread column), the long mean is the one a window cannot flatter
+    res["ok"] = reached and abs(res["dz_mm"]) <= gate_mm and abs(res["dz_long_mm"]) <= gate_mm and res["vol"] <= VOL_MAX
     return res
 
 
@@ -131,16 +153,17 @@ def fmt(v, spec):
 
 def table(rows):
     head = ("| run | grid | t_end [s] | state | wall [s] | steps | z_eq exact [m] | z̄_G last 2 s [m] | z̄_G − z_eq [mm] "
-            "| gate [mm] | z_G swing last 2 s [mm] | z̄_G − z_eq, t ≥ 1 s [mm] | z̄_G thesis frame [m] | max abs heel [rad] | max abs vol err "
+            "| gate [mm] | z_G swing last 2 s [mm] | 2-s means, windows ending in the last 4 s [mm] | z̄_G − z_eq, t ≥ 1 s [mm] | z̄_G thesis frame [m] | max abs heel [rad] | max abs vol err "
             "| iter mean | iter max | check |")
     out = [head, "|" + "---|" * (head.count("|") - 1)]
     for x in rows:
         if "z_mean" not in x:
-            out.append(f"| {x['name']} | {x['grid']} | {x['t_end']:g} | {x['state']} | {x['wall']:.0f} |" + " – |" * 12 + " FAIL |")
+            out.append(f"| {x['name']} | {x['grid']} | {x['t_end']:g} | {x['state']} | {x['wall']:.0f} |" + " – |" * 13 + " FAIL |")
             continue
         out.append(f"| {x['name']} | {x['grid']} | {x['t_end']:g} | {x['state']} | {x['wall']:.0f} | {x['steps']} | "
                    f"{x['z_eq']:.5f} | {fmt(x['z_mean'], '.5f')} | {fmt(x['dz_mm'], '+.2f')} | {x['gate']:g} | "
-                   f"{fmt(1e3 * x['z_swing'], '.1f')} | {fmt(x['dz_long_mm'], '+.2f')} | "
+                   f"{fmt(1e3 * x['z_swing'], '.1f')} | {fmt(x['spread_mm'][0], '+.2f')} .. {fmt(x['spread_mm'][1], '+.2f')} | "
+                   f"{fmt(x['dz_long_mm'], '+.2f')} | "
                    f"{fmt(x['z_mean'] - x['z_w'], '.4f')} (thesis {THESIS[x['name'][:2]]:.3f}) | {x['heel']:.1e} | {x['vol']:.1e} | "
                    f"{x['it_mean']:.2f} | {x['it_max']} | {'PASS' if x['ok'] else 'FAIL'} |")
     return "\n".join(out)
@@ -158,6 +181,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=1, help="runs at a time (default 1: the machine is shared)")
     ap.add_argument("--build", default=os.path.join(ROOT, "build", "release"))
     ap.add_argument("--out", help="keep the output here (default: a temporary directory)")
+    ap.add_argument("--reuse", action="store_true", help="with --out: read the runs already there instead of running them")
     args = ap.parse_args()
     exe = os.path.join(args.build, "sidelaunch")
     if not os.path.exists(exe):
@@ -185,7 +209,7 @@ def main():
     def one(r):   # one core each (OMP_NUM_THREADS=1) but the 3D fine run; --jobs of them at a time
         name, preset, sets, gate = r
         x = run_one(exe, name.replace(" ", "_"), preset, sets, gate, work,
-                    args.fine_threads if name == "3d fine" else 1)
+                    args.fine_threads if name == "3d fine" else 1, args.reuse and bool(args.out), build)
         x["name"] = name
         print(f"{name}: {x['state']}  {x.get('dz_mm', float('nan')):+.3f} mm  ({x['wall']:.0f} s)  "
               f"{'PASS' if x['ok'] else 'FAIL'}", flush=True)
@@ -202,14 +226,17 @@ def main():
     cmds = "\n".join(f"  - {x['name']}: `OMP_NUM_THREADS={x['threads']} sidelaunch {x['cmd']}`" for x in rows)
     with open(os.path.join(HERE, "draft_test.md"), "w") as f:
         f.write(f"# Draft test (thesis 4.1), coupled model, closed tank\n\n"
-                f"- date: {started}\n- command: `{command}`\n- machine: {machine(load=True)}\n- binary: {build}\n"
+                f"- date: {started}\n- command: `{command}`\n- machine: {machine(load=True)}\n- binary: {'; '.join(sorted({x['binary'] for x in rows}))}\n"
                 f"- runs:\n{cmds}\n"
                 f"- z_eq: exact closed-tank equilibrium from the water volume at t = 0 (see the script's docstring); "
                 f"z = z_G in the internal frame (z up from the quay top); the thesis frame: z − (h_w − h_lc), "
                 f"up from the initial water level; z̄_G: time-weighted mean over the last {TAIL:g} s\n"
                 f"- z̄_G − z_eq, t ≥ {SKIP:g} s: the mean from the first rise on, less sensitive to where the window cuts "
                 f"the heave, which decays slowly in the closed tank (swing column)\n"
-                f"- gate: t_end reached, |z̄_G − z_eq| <= gate, max |volume_error_rel| <= {VOL_MAX:g}\n"
+                f"- gate: t_end reached, |z̄_G − z_eq| <= gate for the last-{TAIL:g}-s mean and for the mean over t ≥ {SKIP:g} s, "
+                f"max |volume_error_rel| <= {VOL_MAX:g}\n"
+                f"- 2-s means, windows ending in the last {SPREAD:g} s: the range of the last-{TAIL:g}-s mean over window ends "
+                f"every 0.25 s, i.e. how much of the 2-s figure is where the window happens to end\n"
                 f"- result: {'PASS' if ok else 'FAIL'}\n\n{md}\n")
     print(f"\n{'PASS' if ok else 'FAIL'}: wrote {os.path.join(HERE, 'draft_test.md')}")
     return 0 if ok else 1
