@@ -61,7 +61,8 @@ if "y_G_thesis" in ts:
     ax.invert_yaxis()
     ax.set_xlabel("chine y [m] from the quay edge"); ax.set_ylabel("chine z [m] below the quay edge")
     ax.set_title("chine paths (thesis frame, z down)", fontsize=9); ax.grid(alpha=0.3); ax.legend(fontsize=6)
-    fig.suptitle(runs[0][2], fontsize=10)
+    title = main["metadata"].attrs.get("title", b""); title = title.decode() if isinstance(title, bytes) else title
+    fig.suptitle(runs[0][2] + (": " + title if title else ""), fontsize=10)
     fig.tight_layout(); out = prefix + "launch.png"; fig.savefig(out, dpi=110); plt.close(fig); wrote.append(out)
 if times and "fields" in main:
     g = main["grid"]; y = g["y"][:]; z = g["z"][:]

@@ -107,6 +107,7 @@ int run_case(const config::Case& c, const RunOptions& opt) {
                       {"grid", g.describe()},
                       {"model", model},
                       {"case_name", c.name()},
+                      {"title", c.s("run.title")},  // the case's own words (sidelaunch plot's heading)
                       {"case_source", c.source()},
                       {"command_line", opt.command_line},
                       {"case_chain", chain}});

@@ -660,7 +660,7 @@ struct CaseLoader {
     // Keys the chosen model does not read: the user gave them, so say that they do nothing.
     const std::string& model = c.s("run.model");
     const std::uint8_t model_mask = model_bit(model);
-    if (model_mask != kCoupled) {
+    {
       // Not for the keys of a built-in preset: it is written for the launch model, and who runs
       // it with --set run.model=fluid cannot remove them.
       auto user_gave = [&](std::string_view k) { return this->user_gave(k, file); };
@@ -679,7 +679,7 @@ struct CaseLoader {
           at(W, file, "output.fields",
              flow + (n > 1 ? " have" : " has") + " no effect with run.model = \"hydrostatic\" (it writes F_b and labels only)");
       }
-      if ((model_mask & (kFluid | kForced)) && user_gave("numerics.blend") && c.s("numerics.convection") != "blend")
+      if ((model_mask & (kFluid | kForced | kCoupled)) && user_gave("numerics.blend") && c.s("numerics.convection") != "blend")
         at(W, file, "numerics.blend",
            "has no effect with numerics.convection = \"" + c.s("numerics.convection") + "\" (only \"blend\" uses it)");
     }
@@ -835,6 +835,8 @@ struct CaseLoader {
     const char* hi[3] = {"grid.x_hi", "grid.y_hi", "grid.z_hi"};
     const char* num[3] = {"grid.nx", "grid.ny", "grid.nz"};
     const char* stretch[3] = {"grid.stretch_x", "grid.stretch_y", "grid.stretch_z"};
+    if (c.is_2d() && c.given("grid.stretch_x") && F("grid.stretch_x") != 1.0)
+      at(W, file, "grid.stretch_x", "has no effect in a 2D run (grid.nx = 1): its one cell spans the slab");
     bool domain_ok = true;
     for (int d = 0; d < 3; ++d) {
       if (!(F(lo[d]) < F(hi[d]))) {
@@ -935,7 +937,7 @@ struct CaseLoader {
     if (F("output.interval") > F("run.t_end"))
       at2(W, file, "output.interval", "run.t_end", "the output interval is longer than the run: only the initial state is written");
     if (c.strings("output.fields").empty()) at(W, file, "output.fields", "no fields are written");
-    if (model_bit(model) & (kFluid | kForced)) absorb_checks(file);
+    if (model_bit(model) & (kFluid | kForced | kCoupled)) absorb_checks(file);  // every model with a flow
     if (model == "forced") forced_path_checks(file);
   }
 

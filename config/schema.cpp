@@ -138,7 +138,7 @@ std::vector<KeyDecl> build() {
        "pose ([forced]); coupled: both, the hull moved by the launch model under the flow's pressure wrench "
        "(2.46)-(2.47)");
   add("run.damping", T::FloatList, "N s/m, N m s", std::vector<double>{0.0, 100.0, 980.0, 8.7, 0.0, 2.0}, nonneg(), {},
-       "hydrostatic model: linear damping of (v_x, v_y, v_z, omega_x, omega_y, omega_z), a stand-in for the water's "
+       "hydrostatic model only: linear damping of (v_x, v_y, v_z, omega_x, omega_y, omega_z), a stand-in for the water's "
        "radiation and added mass; the default is fitted to the coupled model's 2D free decays of the 2a box (v_z, "
        "omega_x) and its launch drift (v_y) (validation/coupled/damping_fit.md)",
        nullptr, {}, 6);
@@ -148,7 +148,8 @@ std::vector<KeyDecl> build() {
        "heel beyond which the launch counts as failed (risk event); default: deck-edge immersion angle at the "
        "floating draft",
        derive_heel_limit, "atan((vessel.h_v - T) / (vessel.b_v/2)), T the floating draft at vessel.m (a box, an offsets table or a mesh: vessel.m / (fluid.rho vessel.l_v vessel.b_v))");
-  add("run.title", T::String, "", std::string(""), any(), {}, "free text describing the case");
+  add("run.title", T::String, "", std::string(""), any(), {}, "free text describing the case: the output's "
+       "/metadata title and the heading of `sidelaunch plot`");
   // [vessel] (Figure A.1, Table A.1)
   add("vessel.hull", T::Enum, "", std::string("box"), any(), {"box", "wigley", "barge", "ship", "offsets", "stl"},
        "hull shape: box (l_v x b_v x h_v); wigley (y = +-b_v/2 (1 - (2x/l_v)^2)(1 - (zeta/T)^2) below the design "
@@ -211,7 +212,8 @@ std::vector<KeyDecl> build() {
        "constant-speed: V imposed until tilting (thesis); force-driven: slide under gravity and friction");
   add("sleigh.mu_M", T::Float, "1", 0.0, closed(0.0, 1.0), {}, "friction coefficient W = mu_M N (Van Hooren's best fit: 0.07)");
   // [canal] (Figure A.2, Table A.2)
-  add("canal.l_c", T::Float, "m", 8.5, positive(), {}, "length of the canal (along x)");
+  add("canal.l_c", T::Float, "m", 8.5, positive(), {}, "length of the canal (along x): in 3D the domain's x extent "
+       "unless grid.x_lo/x_hi are given; 2D runs (grid.nx = 1) are a slice and do not use it");
   add("canal.b_c", T::Float, "m", 1.5, positive(), {}, "width of the canal between the quay edges");
   add("canal.h_lc", T::Float, "m", 0.246, positive(), {}, "height of the left (launching) quay above the canal bottom");
   add("canal.h_rc", T::Float, "m", 0.246, positive(), {}, "height of the right quay above the canal bottom");
@@ -326,7 +328,8 @@ std::vector<KeyDecl> build() {
   // Lower bounds: a smaller first step only costs a few steps to grow out of; a smaller largest
   // step would make the step count explode (3600 s / 1e-7 s is already 3.6e10 steps).
   add("numerics.dt_initial", T::Float, "s", 1.0e-4, at_least(1.0e-9), {}, "first time step");
-  add("numerics.dt_max", T::Float, "s", 1.0e-2, at_least(1.0e-7), {}, "largest time step (the coupled model: at most 5 ms)");
+  add("numerics.dt_max", T::Float, "s", 1.0e-2, at_least(1.0e-7), {}, "largest time step (the coupled model: at most 5 ms; the "
+       "hydrostatic model's Cash-Karp steps: at most 2 ms)");
   add("numerics.convection", T::Enum, "", std::string("upwind"), any(), {"upwind", "central", "blend"},
        "convection discretisation (upwind: first order, as the thesis)");
   add("numerics.blend", T::Float, "1", 0.5, closed(0.0, 1.0), {}, "upwind weight beta of the blend beta*upwind + (1-beta)*central");
@@ -344,13 +347,17 @@ std::vector<KeyDecl> build() {
        "estimate on the left-hand side, Aitken on the rest; aitken = (3.7) with Aitken relaxation; relaxed = (3.7) "
        "with omega halving (the thesis)");
   add("numerics.omega", T::Float, "1", 1.0, open_closed(0.0, 1.0), {},
-       "first relaxation factor of the coupling iteration (3.7); relaxed: halved while the change grows");
+       "relaxation factor of the coupling iteration (3.7): the first of aitken and relaxed (relaxed: halved while "
+       "the change grows); quasi-simultaneous uses it only while the hull is dry on the slipway (afterwards the "
+       "fluid's added-mass estimate and Broyden's update set the steps)");
   add("numerics.coupling_tol", T::Float, "1", 1.0e-4, open(0.0, 1.0), {},
        "the coupling iteration stops when |V_k+1 - V_k| <= coupling_tol (|V_k+1| + 1e-3 m/s)");
   add("numerics.coupling_max_iter", T::Int, "1", std::int64_t{30}, closed(1, 1e6), {},
        "iteration limit of the coupling; a step that does not converge in it stops the run (numerical failure)");
   add("numerics.rk_tol", T::Float, "1", 1.0e-8, Range{1e-12, 1.0, false, true}, {},
-       "error tolerance of the Cash-Karp step doubling (3.1.1); from 1e-12 (round-off of the state makes smaller ones unreachable)");
+       "error tolerance of the Cash-Karp step doubling (3.1.1); from 1e-12 (round-off of the state makes smaller ones "
+       "unreachable). The coupled model integrates with it only the pose over a step, whose velocity is linear in "
+       "time: there any tolerance from 1e-3 down is met at round-off");
   // [output]
   add("output.interval", T::Float, "s", 0.05, positive(), {}, "simulated time between field outputs");
   add("output.fields", T::EnumList, "", std::vector<std::string>{"p", "u", "v", "w", "F_s", "F_b", "labels"}, any(),
@@ -370,10 +377,13 @@ std::vector<KeyDecl> build() {
   // which reads vessel.KG, sleigh.alpha, initial.beta/Y0 and Z0 - KG only, not the mass, the
   // inertia, sleigh.b_s, V, mode or mu_M). The forced model is the flow with the hull moved from
   // its start pose (make_forced_spec): every key of the flow, [forced], the hull pressure filter
-  // and vessel.m (the floating start's Archimedes draft). The coupled model will use them all but [forced]. A later entry overrides an earlier.
+  // and vessel.m (the floating start's Archimedes draft); its slipway start reads the launch's
+  // start (initial.start, initial.G). The coupled model uses them all but [forced] and
+  // run.damping (the flow is its water: app/model_coupled.cpp zeroes the hydrostatic damping). A
+  // later entry overrides an earlier.
   constexpr std::uint8_t H = kHydrostatic | kCoupled, F = kFluid | kForced | kCoupled;
   const std::pair<std::string_view, std::uint8_t> only[] = {
-      {"run.damping", H},       {"run.heel_limit", H},     {"vessel.m", H | kForced},
+      {"run.damping", kHydrostatic}, {"run.heel_limit", H}, {"vessel.m", H | kForced},
       {"vessel.i_x", H},        {"vessel.i_y", H},         {"vessel.i_z", H},
       {"sleigh.b_s", H},        {"sleigh.V", H},           {"sleigh.mode", H},
       {"sleigh.mu_M", H},       {"wind.", H},              {"numerics.rk_tol", H},
@@ -382,7 +392,7 @@ std::vector<KeyDecl> build() {
       {"numerics.convection", F}, {"numerics.blend", F},   {"numerics.pressure_", F},
       {"canal.walls", F},       {"absorb.", F},            {"forced.", kForced},
       {"numerics.pressure_filter", kForced | kCoupled},
-      {"initial.start", H | kFluid}, {"initial.G", H | kFluid},
+      {"initial.start", H | kFluid | kForced}, {"initial.G", H | kFluid | kForced},
       {"numerics.coupling", kCoupled}, {"numerics.omega", kCoupled},
       {"numerics.coupling_tol", kCoupled}, {"numerics.coupling_max_iter", kCoupled},
   };

@@ -582,10 +582,15 @@ TEST(CaseErrors, KeysWithoutEffectInTheModelWarn) {
   const std::string nx_help(sl::config::find_decl("grid.nx")->help);
   EXPECT_EQ(nx_help.find("per metre"), std::string::npos);
   EXPECT_NE(nx_help.find("the launch model the whole vessel"), std::string::npos);
-  // Every key of the schema but the prescribed motion ([forced]) acts in the coupled model;
-  // run.damping only in the launch.
-  for (const auto& d : sl::config::schema()) EXPECT_EQ((d.models & sl::config::kCoupled) != 0, d.section() != "forced") << d.key;
-  EXPECT_EQ(sl::config::find_decl("run.damping")->models & sl::config::kFluid, 0);
+  // Every key of the schema but the prescribed motion ([forced]) and the hydrostatic model's
+  // damping (the coupled model's water is the flow) acts in the coupled model.
+  for (const auto& d : sl::config::schema())
+    EXPECT_EQ((d.models & sl::config::kCoupled) != 0, d.section() != "forced" && d.key != "run.damping") << d.key;
+  EXPECT_EQ(sl::config::find_decl("run.damping")->models, sl::config::kHydrostatic);
+  // and the coupled model says so of those two, as the others do of their keys
+  const auto cp = parse_case("[run]\nmodel = \"coupled\"\ndamping = [0, 1, 2, 3, 4, 5]\n[forced]\nkind = \"constant\"\n", "c.toml", "c");
+  EXPECT_TRUE(has_warning(cp, "run.damping", 3, "has no effect with run.model = \"coupled\"")) << all(cp);
+  EXPECT_TRUE(has_warning(cp, "forced.kind", 5, "has no effect with run.model = \"coupled\"")) << all(cp);
   EXPECT_EQ(sl::config::find_decl("fluid.nu")->models & sl::config::kHydrostatic, 0);
 }
 
