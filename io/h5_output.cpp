@@ -420,6 +420,13 @@ RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid
   // and closed once per batch. The cache held a column's last chunk (8 KiB) each from its write
   // to the next flush: 1 MB at the peak of a 40x100x40 run (heaptrack).
   check(H5Pset_cache(fapl, 0, 0, 0, 0.75), "chunk cache off");
+  // An object's metadata leaves the cache when it is closed. Otherwise every dataset written
+  // stays: a chunked dataset's B-tree node takes 17.7 KiB in memory (65 native keys sized for 32
+  // dimensions) but counts as its 3 KiB on disk, so the cache (up to 32 MiB) keeps hundreds: a
+  // run grew by 140 KiB per 8-field snapshot (the 3D draft test to 60 s, 121 snapshots: 58 MiB
+  // at the peak for 99900 cells; 15 s of a 12825-cell grid with 61 snapshots: 34.3 -> 17.5 MiB).
+  // The time-series columns, opened and closed once per batch, reread theirs from the file.
+  check(H5Pset_evict_on_close(fapl, 1), "evict on close");
   // Symbol-table nodes of 128 entries instead of 8: /fields splits a node (a new allocation that
   // the flush references before it declares it, see the top of this file) every 64 snapshots
   // instead of every 4. Costs 5 KiB per group. The B-tree rank stays the default 16.

@@ -223,6 +223,30 @@ TEST(Cli, RunWritesCheckedOutput) {
   fs::remove_all(scratch_root());
 }
 
+// The peak memory does not grow with the number of field snapshots: HDF5 evicts a written
+// dataset's metadata when it is closed (io/h5_output.cpp). Without it each 8-field snapshot kept
+// ~140 KiB (60 snapshots of this 12825-cell grid: +14 MiB, 2 s of simulated time). Not under
+// AddressSanitizer, whose quarantine keeps freed memory resident.
+TEST(Cli, PeakMemoryDoesNotGrowWithSnapshots) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer keeps freed memory in its quarantine";
+#endif
+  auto peak = [&](const std::string& interval) {
+    const fs::path out = scratch_root() / ("snap_" + interval);
+    const Result r = run("run draft-3d --set run.t_end=2 --set grid.nx=15 --set grid.ny=45 --set grid.nz=19 "
+                         "--set output.interval=" + interval + " --threads 1 --out '" + out.string() + "'");
+    EXPECT_EQ(r.rc, 0) << r.err;
+    const std::string sum = slurp(out / "draft-3d.summary.csv");
+    const std::size_t at = sum.find("\npeak_memory,");
+    return at == std::string::npos ? -1.0 : std::stod(sum.substr(at + 13));
+  };
+  const double few = peak("2"), many = peak("0.0333");  // 2 and 61 snapshots
+  ASSERT_GT(few, 0.0);
+  EXPECT_LT(many - few, 3.0 * 1048576.0) << "peak " << few / 1048576.0 << " MiB with 2 snapshots, "
+                                          << many / 1048576.0 << " MiB with 61";
+  fs::remove_all(scratch_root());
+}
+
 // The default model of the presets: the hydrostatic launch (phases 1 -> 2 -> 3 recorded in the
 // time series' phase column, events written), and the summary on stdout.
 TEST(Cli, HydrostaticLaunchRunsThroughThreePhases) {

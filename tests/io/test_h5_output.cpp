@@ -107,10 +107,12 @@ void write_run(const fs::path& dir, const sl::Grid& g, const std::string& marker
 }
 
 // Opens an output file for reading, also while this process still writes it (HDF5 refuses a
-// second open whose file-locking setting differs from the writer's, which does not lock).
+// second open whose file-locking or evict-on-close setting differs from the writer's, which does
+// not lock and evicts).
 hid_t open_ro(const std::string& file) {
   hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
   H5Pset_file_locking(fapl, 0, 1);
+  H5Pset_evict_on_close(fapl, 1);
   hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, fapl);
   H5Pclose(fapl);
   return f;
