@@ -8,6 +8,25 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
+# Measured 2026-12-24 20:55 UTC at 6f8fab9 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait), to 0.4 s:
+#   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell  code MB  B/cell less code
+#   1x160x60    1    197    4.26     444           2.39      3.66       12.1        2045    10.6     884
+#   1x160x60    2    197    6.04     629                                             2058    10.7     894
+#   30x80x30    1    138    29.35    408           2.61      4.43       11.9        418     10.7     261
+#   30x80x30    2    138    27.90    387                                             416     10.7     260
+#   40x100x40   1    176    62.95    393           2.48      4.18       12.7        294     10.7     224
+#   40x100x40   2    176    56.08    350                                             294     10.7     224
+#   50x120x50   1    191    123.46   412           2.46      4.05       13.1        245     10.7     208
+#   50x120x50   2    191    100.52   335                                             245     10.6     208
+# Flow phases of a 3D step (40x100x40, 1 thread): solve 46 %, advect 18 %, momentum 10 %,
+# operator 9 %, setup 3 %, labels 3 %, place 2 %, correct 4 %, extrapolate 4 %, wrench 2 %.
+# 6f8fab9: HDF5 evicts a closed object's metadata (its chunk B-tree nodes are 17.7 KiB in memory
+# each): 40x100x40 304 -> 294, 30x80x30 442 -> 418 B/cell here, and a run's memory no longer grows
+# with its snapshots. The numerics are those of bc04429 (same iterations). 1-thread cost per
+# cell-step within -2.8 %/+2.0 % of the mean over the three 3D grids. Still over 250 B/cell:
+# 30x80x30 and 40x100x40, from the 10.7 MB of code and libraries resident (code_MB: 149 and 70
+# B/cell of them) and ~4 MB of fixed heap (HDF5 1.1 MB, the snapshot's chunk buffers 1.8 MB).
+#
 # Measured 2026-12-24 17:54-18:10 UTC at bc04429 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait):
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell
 #   1x160x60    1    197    4.21     439           2.39      3.66       12.1        2235   (t_end 0.4)
