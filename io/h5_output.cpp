@@ -184,14 +184,16 @@ void write_strings(hid_t loc, const std::string& name, const std::vector<std::st
   describe(ds, unit, description);
 }
 
-// The chunk of a (nz, ny, nx) field: at most 64 Ki cells (0.5 MiB of doubles), whole x-rows up to
+// The chunk of a (nz, ny, nx) field: at most 16 Ki cells (128 KiB of doubles), whole x-rows up to
 // 128 cells and whole planes where they are small, and at least 4 planes deep where the grid has
-// them. The chunk's depth is also the slab write_3d fills and writes at a time.
+// them. The chunk's depth is also the slab write_3d fills and writes at a time, and the staging,
+// shuffle and deflate buffers are a chunk each: with 64 Ki cells they were 1.5 MiB of a
+// 40x100x40 run's peak (10 B per cell), with 16 Ki 0.4 MiB.
 std::array<hsize_t, 3> field_chunk(const Grid& g) {
   const hsize_t nx = static_cast<hsize_t>(g.nx()), ny = static_cast<hsize_t>(g.ny()), nz = static_cast<hsize_t>(g.nz());
   const hsize_t cx = std::min<hsize_t>(nx, 128);
   const hsize_t cy = std::min<hsize_t>(ny, std::max<hsize_t>(32, 8192 / cx));
-  const hsize_t cz = std::min<hsize_t>(nz, std::max<hsize_t>(4, 65536 / (cx * cy)));
+  const hsize_t cz = std::min<hsize_t>(nz, std::max<hsize_t>(4, 16384 / (cx * cy)));
   return {cz, cy, cx};
 }
 
