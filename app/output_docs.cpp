@@ -69,12 +69,8 @@ std::vector<double> launch_row(const motion::LaunchSample& s, const motion::Quay
   for (int i = 0; i < 3; ++i) r.push_back(s.wind.torque[i]);
   r.push_back(s.dt);
   r.push_back(s.iterations);
-  // the chines in the thesis frame, as the columns say and the CSV writes them (launch_report.cpp):
-  // y from the quay edge toward the water, z as depth below the edge
-  r.push_back(s.left_chine.y() - edge.y);
-  r.push_back(edge.z - s.left_chine.z());
-  r.push_back(s.right_chine.y() - edge.y);
-  r.push_back(edge.z - s.right_chine.z());
+  for (const Vec3* chine : {&s.left_chine, &s.right_chine})  // thesis frame, as the columns say
+    for (double v : motion::to_thesis(*chine, edge)) r.push_back(v);
   return r;
 }
 

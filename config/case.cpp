@@ -660,7 +660,7 @@ struct CaseLoader {
     // Keys the chosen model does not read: the user gave them, so say that they do nothing.
     const std::string& model = c.s("run.model");
     const std::uint8_t model_mask = model_bit(model);
-    {
+    {  // (a scope for the user_gave below: this file's keys and --set, not a built-in preset's)
       // Not for the keys of a built-in preset: it is written for the launch model, and who runs
       // it with --set run.model=fluid cannot remove them.
       auto user_gave = [&](std::string_view k) { return this->user_gave(k, file); };
@@ -679,7 +679,9 @@ struct CaseLoader {
           at(W, file, "output.fields",
              flow + (n > 1 ? " have" : " has") + " no effect with run.model = \"hydrostatic\" (it writes F_b and labels only)");
       }
-      if ((model_mask & (kFluid | kForced | kCoupled)) && user_gave("numerics.blend") && c.s("numerics.convection") != "blend")
+      // (in a model without the flow the loop above has said it already)
+      if ((find_decl("numerics.blend")->models & model_mask) && user_gave("numerics.blend") &&
+          c.s("numerics.convection") != "blend")
         at(W, file, "numerics.blend",
            "has no effect with numerics.convection = \"" + c.s("numerics.convection") + "\" (only \"blend\" uses it)");
     }
@@ -937,7 +939,7 @@ struct CaseLoader {
     if (F("output.interval") > F("run.t_end"))
       at2(W, file, "output.interval", "run.t_end", "the output interval is longer than the run: only the initial state is written");
     if (c.strings("output.fields").empty()) at(W, file, "output.fields", "no fields are written");
-    if (model_bit(model) & (kFluid | kForced | kCoupled)) absorb_checks(file);  // every model with a flow
+    if (find_decl("absorb.x")->models & model_bit(model)) absorb_checks(file);  // the models with a flow
     if (model == "forced") forced_path_checks(file);
   }
 

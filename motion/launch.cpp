@@ -178,6 +178,11 @@ void Launch::enter_phase(LaunchPhase ph, double t, const std::string& why, doubl
   phase_ = ph;
 }
 
+void Launch::leave_phase(LaunchPhase from, double which, double n_last) {
+  if (from == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
+  else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge", n_last);
+}
+
 void Launch::record(double dt, int iterations, const Wrench* hydro) {
   LaunchSample smp;
   smp.t = t_;
@@ -304,9 +309,7 @@ bool Launch::step() {
   if (finished_) return false;
   // Transitions that hold already (e.g. the CoG starts at the edge, Appendix A: Y0 = 0).
   for (double which = 0.0; transition_function(phase_, s_, &which) >= 0.0;) {
-    if (phase_ == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
-    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge",
-                     samples_.empty() ? 0.0 : samples_.back().N);
+    leave_phase(phase_, which, samples_.empty() ? 0.0 : samples_.back().N);
   }
   const LaunchPhase ph = phase_;
   const OdeRhs f = [this, ph](double, const OdeVec& y) { return rhs(ph, y); };
@@ -353,9 +356,7 @@ bool Launch::step() {
     s_ = s_hi;
     t_ += hi;
     record(hi, rep.evaluations, nullptr);
-    if (ph == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
-    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge",
-                     prev.N);
+    leave_phase(ph, which, prev.N);
   } else {
     s_ = s_new;
     t_ = t;
@@ -422,9 +423,7 @@ void Launch::enter_pending_phases() {
     // each, crosses zero between the last start and this one (not quantised to the step).
     const bool bracket = g_last_ < 0.0 && t_g_last_ < t_ && phase_ != LaunchPhase::free;
     const double t_cross = bracket ? t_g_last_ + (t_ - t_g_last_) * (-g_last_) / (g - g_last_) : t_;
-    if (phase_ == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
-    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge",
-                     samples_.empty() ? 0.0 : samples_.back().N);
+    leave_phase(phase_, which, samples_.empty() ? 0.0 : samples_.back().N);
     events_.back().t = t_cross;
     g_last_ = 1.0;  // no bracket into the next phase
   }
@@ -536,8 +535,7 @@ bool Launch::step_coupled(double dt, const WrenchFn& fluid, const Mat6* dW, cons
   const double g_end = ph != LaunchPhase::free ? transition_function(ph, s_, &which) : -1.0;
   if (g_end >= 0.0) {
     const double t_cross = g_start < 0.0 ? t_ - dt + dt * (-g_start) / (g_end - g_start) : t_;
-    if (ph == LaunchPhase::slide) enter_phase(LaunchPhase::tilt, t_, "CoG past the quay edge", 0.0);
-    else enter_phase(LaunchPhase::free, t_, which == 1.0 ? "N <= 0" : "sleigh's end past the edge", prev.N);
+    leave_phase(ph, which, prev.N);
     events_.back().t = t_cross;
   }
   check_events(prev);

@@ -202,6 +202,10 @@ class Launch {
   void record(double dt, int iterations, const Wrench* hydro);
   void check_events(const LaunchSample& prev);
   void enter_phase(LaunchPhase ph, double t, const std::string& why, double value);
+  // Out of `from` once its transition function is >= 0: 1 -> 2 when the CoG passes the edge,
+  // 2 -> 3 when N <= 0 (which = 1) or the sleigh's end passes it; n_last, N of the last sample in
+  // contact, is the contact_lost event's value.
+  void leave_phase(LaunchPhase from, double which, double n_last);
   bool regain_contact();  // phase 3 → 2 if the sleigh is back on the edge (LaunchParams::regain_contact)
   RigidState advance_pose(const RigidState& sn, const Vec6& Vn, const Vec6& V, double dt) const;
   void enter_pending_phases();

@@ -29,8 +29,8 @@ void write_samples_csv(std::ostream& os, const std::vector<LaunchSample>& sample
     for (int i = 0; i < 3; ++i) put(s.wind.torque[i]);
     os << ',' << s.iterations;
     put(s.dt);
-    put(s.left_chine.y() - edge.y); put(edge.z - s.left_chine.z());
-    put(s.right_chine.y() - edge.y); put(edge.z - s.right_chine.z());
+    for (const Vec3* chine : {&s.left_chine, &s.right_chine})
+      for (double v : to_thesis(*chine, edge)) put(v);
     os << '\n';
   }
 }
@@ -68,7 +68,7 @@ LaunchSummary summarise(const Launch& launch, double t_requested) {
     }
     s.max_y_G = std::max(s.max_y_G, x.y_G);
     if (x.phase == LaunchPhase::free) {
-      s.min_left_chine_y = std::min(s.min_left_chine_y, x.left_chine.y() - launch.params().edge.y);
+      s.min_left_chine_y = std::min(s.min_left_chine_y, to_thesis(x.left_chine, launch.params().edge)[0]);
       if (x.keel_clearance < s.min_keel_clearance) {
         s.min_keel_clearance = x.keel_clearance;
         s.t_min_keel_clearance = x.t;

@@ -6,6 +6,8 @@
 #include "geometry/rigid.hpp"
 #include "motion/phase3_free.hpp"
 
+#include <array>
+
 namespace sl::motion {
 
 // The quay edge the sleigh tilts over (internal frame; the thesis' origin O).
@@ -34,6 +36,10 @@ inline PlanarState to_thesis(const RigidState& s, const QuayEdge& e) {
   p.phid = -s.omega.x();
   return p;
 }
+
+// A point's (y, z) in the thesis frame: y from the edge toward the water, z its depth below the
+// edge (the chines of the time series and the CSV).
+inline std::array<double, 2> to_thesis(const Vec3& p, const QuayEdge& e) { return {p.y() - e.y, e.z - p.z()}; }
 
 inline PlanarLoads to_thesis(const Wrench& w) {
   return {w.force.y(), -w.force.z(), -w.torque.x()};

@@ -116,6 +116,14 @@ inline double inverse_diagonal(const T* CX, const T* CY, const T* CZ, const T* D
   return (act[c] && dg > 0.0) ? 1.0 / dg : 0.0;
 }
 
+// The same without the x terms (Level::no_x): they are +0 + +0 at the head of the sum.
+template <class T>
+inline double inverse_diagonal_yz(const T* CY, const T* CZ, const T* D, const std::uint8_t* act, std::ptrdiff_t c,
+                                  std::ptrdiff_t sy, std::ptrdiff_t sz) {
+  const double dg = static_cast<double>(CY[c - sy]) + CY[c] + CZ[c - sz] + CZ[c] + D[c];
+  return (act[c] && dg > 0.0) ? 1.0 / dg : 0.0;
+}
+
 // (A x)_c of a level with coefficients of precision T, in double: for T = double the expression
 // of stencil_apply (poisson_operator.hpp), term for term.
 template <class T>
@@ -645,9 +653,9 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
       // b, so leaving them out changes no bit of a non-zero result (and saves a fifth of the loads)
       for (int t = (colour + j + k) & 1; t < len; t += 2) {
         const std::ptrdiff_t c = row + step * t;
-        const double dg = static_cast<double>(CY[c - sy]) + CY[c] + CZ[c - sz] + CZ[c] + D[c];
-        if (!(act[c] && dg > 0.0)) continue;
-        X[c] = (B[c] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] + CZ[c] * X[c + sz]) * (1.0 / dg);
+        const double id = inverse_diagonal_yz(CY, CZ, D, act, c, sy, sz);
+        if (id == 0.0) continue;
+        X[c] = (B[c] + CY[c - sy] * X[c - sy] + CY[c] * X[c + sy] + CZ[c - sz] * X[c - sz] + CZ[c] * X[c + sz]) * id;
       }
       continue;
     }

@@ -121,7 +121,6 @@ def run_one(exe, name, preset, sets, gate_mm, work, threads=1, reuse=False, buil
         res["state"] += f" at t = {float(stop.group(2)):.3f} s (step {stop.group(1)}): {stop.group(3)}"
     t, z = ts["t"], ts["z"]
     res["z_eq"], res["T"], res["rise"] = exact(case, ts["water_volume"][0])
-    z_eq0 = res["z_eq"]
     res["z_w"] = case["canal"]["h_w"] - case["canal"]["h_lc"]
     tail = t >= t[-1] - TAIL
     res["z_mean"] = np.trapz(z[tail], t[tail]) / (t[tail][-1] - t[tail][0])   # time-weighted: dt varies
@@ -130,7 +129,7 @@ def run_one(exe, name, preset, sets, gate_mm, work, threads=1, reuse=False, buil
     # ending every 0.25 s over the last SPREAD s (the tank's sloshing is slower than the heave)
     ends = [te for te in np.arange(t[-1] - SPREAD, t[-1] + 1e-9, 0.25) if te - TAIL >= t[0]]
     means = [np.trapz(z[w], t[w]) / (t[w][-1] - t[w][0]) for te in ends for w in [(t >= te - TAIL) & (t <= te)]]
-    res["spread_mm"] = (1e3 * (min(means) - z_eq0), 1e3 * (max(means) - z_eq0)) if means else (np.nan, np.nan)
+    res["spread_mm"] = (1e3 * (min(means) - res["z_eq"]), 1e3 * (max(means) - res["z_eq"])) if means else (np.nan, np.nan)
     late = t >= SKIP
     res["dz_long_mm"] = 1e3 * (np.trapz(z[late], t[late]) / (t[late][-1] - t[late][0]) - res["z_eq"]) if late.sum() > 1 else np.nan
     res["heel"] = np.abs(ts["phi_G_thesis"]).max()
