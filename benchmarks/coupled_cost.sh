@@ -216,7 +216,18 @@ PY
     code=$(grep '^code_memory,' "$out/2a.summary.csv" | cut -d, -f2)
     awk -v g="${nx}x${ny}x${nz}" -v th="$threads" -v c="$cells" -v s="$steps" -v w="$wall" -v r="$rss" -v ci="$ci" -v ps="$ps" -v pi="$pi" -v code="${code:-0}" \
       'BEGIN { printf "%-11s %-7s %8d %6d %8.2f %9.2f %12.0f %8s %8s %8s %8.0f %8.1f %10.0f\n", g, th, c, s, w, 1e3 * w / s, w * 1e9 / (c * s), ci, ps, pi, r * 1024 / c, code / 1048576, (r * 1024 - code) / c }'
+    [ "$nx" -gt 1 ] && [ -n "$rss" ] && echo "$cells $((rss * 1024)) ${code:-0}" >>"$work/memory"
     grep -q "run failed" "$log" && echo "  (run failed: $(grep -o 'run failed.*' "$log" | head -c 200))"
     grep -o 'per step [0-9.]* ms in the flow.*' "$log" | sed 's/^/    /' || true
   done
 done
+# Peak memory = fixed + per-cell x cells, least squares over the 3D runs: the per-cell part is what
+# the grid costs, the fixed part the code and libraries mapped (code_MB) and the heap that does not
+# grow with the grid; the cells from which the peak is within 250 B per cell.
+if [ -s "$work/memory" ]; then
+  awk '{ n++; x += $1; y += $2; xx += $1 * $1; xy += $1 * $2; code += $3 }
+       END { if (n < 2) exit; b = (n * xy - x * y) / (n * xx - x * x); a = (y - b * x) / n;
+             printf "peak memory fit over the 3D runs: %.1f MB fixed (%.1f MB of it code and libraries) + %.0f B per cell", a / 1e6, code / n / 1e6, b;
+             if (b < 250) printf "; within 250 B per cell from %.0f cells on", a / (250 - b);
+             printf "\n" }' "$work/memory"
+fi

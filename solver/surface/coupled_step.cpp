@@ -124,14 +124,33 @@ HullWrench FreeSurfaceFlow::pressure_wrench(const RigidState& s) {
   return hull_wrench(s.x, false);
 }
 
+namespace {
+// The cells a pressure solve can write (PressureSolver: the unknowns; the periodic exchange: the
+// ghost layer), in storage order.
+template <class F>
+void for_each_solved_cell(const Grid& g, const LabelField& active, F&& f) {
+  const int ng = Axis::ng;
+  for (int k = -ng; k < g.nz() + ng; ++k)
+    for (int j = -ng; j < g.ny() + ng; ++j) {
+      const bool ghost_row = k < 0 || j < 0 || k >= g.nz() || j >= g.ny();
+      for (int i = -ng; i < g.nx() + ng; ++i) {
+        const std::size_t c = g.idx(i, j, k);
+        if (ghost_row || i < 0 || i >= g.nx() || active[c]) f(c);
+      }
+    }
+}
+}  // namespace
+
 // Each column is one solve for the response to a perturbation ε_m of offset component m. The
 // pressure is affine in δ, so the column is exact whatever the solve starts from; each starts from
 // the pressure p₀ at d0 (its initial residual is the perturbation's Δb_m = ρ/δt² G_{c,m} ε_m plus
 // p₀'s own, at most coupling_rel_tol |b|) and stops as the loop's solves do
 // (response_solve_options): the column is then accurate to about 0.1 %, ample for the
 // quasi-Newton iteration's J (the secant update corrects the rest). After the columns, p₀, the
-// offset and the right-hand side of d0 are put back as they were (no solve back to d0). p₀ is a
-// temporary copy of one grid field, held only while the columns are solved.
+// offset and the right-hand side of d0 are put back as they were (no solve back to d0). p₀ is
+// held only while the columns are solved, and only where a solve writes: the unknowns and the
+// ghost layer (the images of a periodic axis), about half of the grid for a canal under air (a
+// whole-grid copy was the run's largest temporary, 9 B per cell at the peak).
 Mat6 FreeSurfaceFlow::wrench_sensitivity() {
   Mat6 K = Mat6::Zero();
   if (normals_.empty()) return K;
@@ -166,7 +185,13 @@ Mat6 FreeSurfaceFlow::wrench_sensitivity() {
   const HullWrench w0 = pressure_wrench(s0);
   const Wrench& w0w = opt_.pressure_filter ? w0.filtered : w0.raw;
   // what the columns change: p, the cut cells' right-hand side, the offset, the solve's record
-  const std::vector<double> p0(s_.p.data(), s_.p.data() + s_.p.size());
+  std::vector<double> p0;
+  p0.reserve(st_.unknowns + (s_.p.size() - static_cast<std::size_t>(g_.cells())));
+  for_each_solved_cell(g_, op_.active, [&](std::size_t c) { p0.push_back(s_.p[c]); });
+  auto restore_p0 = [&] {
+    std::size_t n = 0;
+    for_each_solved_cell(g_, op_.active, [&](std::size_t c) { s_.p[c] = p0[n++]; });
+  };
   std::vector<double> rhs0(normals_.size());
   for (std::size_t n = 0; n < normals_.size(); ++n) rhs0[n] = rhs_[normals_[n].cell];
   const double residual0 = st_.pressure.residual;
@@ -187,7 +212,7 @@ Mat6 FreeSurfaceFlow::wrench_sensitivity() {
       if (op_.active[c]) db2 += db * db;
     }
     offset_ = d;
-    std::copy(p0.begin(), p0.end(), s_.p.data());
+    restore_p0();
     coupled_solve(response_solve_options(std::sqrt(db2)));
     const HullWrench wm = hull_wrench(sm.x, false);
     // about the same point for every column: the torque of wm is about sm.x
@@ -197,7 +222,7 @@ Mat6 FreeSurfaceFlow::wrench_sensitivity() {
   }
   // back to d0 as it was, for the caller's iteration
   for (std::size_t n = 0; n < normals_.size(); ++n) rhs_[normals_[n].cell] = rhs0[n];
-  std::copy(p0.begin(), p0.end(), s_.p.data());
+  restore_p0();
   offset_ = d0;
   st_.pressure.residual = residual0;
   st_.wrench = w0;
