@@ -1121,7 +1121,9 @@ struct CaseLoader {
   // Bounds from the motion's parameters: the displacement of G (harmonic ±a, constant v t up to
   // run.t_end, the table's range), its speed and the rotation rate (the ramp's factor up to
   // max(ṙ t + r) = 2.875 and max ṙ = 1.875/ramp included), the rim speed at half the hull's
-  // diagonal; G starts at x = 0, y = initial.Y0, z ≈ canal.h_lk + initial.Z0 (upright at the edge).
+  // diagonal. G starts at x = 0, y = initial.Y0, z ≈ canal.h_lk + initial.Z0 (upright at the edge),
+  // or, with forced.start = "floating", at y = forced.y0 and z = water level − T + KG (T the upright
+  // floating draft).
   void forced_path_checks(const std::string& file) {
     const std::string& kind = c.s("forced.kind");
     const double t_end = c.f("run.t_end"), ramp = c.f("forced.ramp");
@@ -1188,7 +1190,10 @@ struct CaseLoader {
     const char* lo[3] = {"grid.x_lo", "grid.y_lo", "grid.z_lo"};
     const char* hi[3] = {"grid.x_hi", "grid.y_hi", "grid.z_hi"};
     const char* axis[3] = {"x", "y", "z"};
-    const double g0[3] = {0.0, c.f("initial.Y0"), c.f("canal.h_lk") + c.f("initial.Z0")};
+    const bool floating = c.s("forced.start") == "floating";
+    const double g0[3] = {0.0, floating ? c.f("forced.y0") : c.f("initial.Y0"),
+                          floating ? c.f("canal.h_w") - c.f("canal.h_lc") - floating_draft(c) + c.f("vessel.KG")
+                                   : c.f("canal.h_lk") + c.f("initial.Z0")};
     for (int d = c.is_2d() ? 1 : 0; d < 3; ++d) {
       const auto k = static_cast<std::size_t>(d);
       const double from = g0[d] + d_lo[k], to = g0[d] + d_hi[k];

@@ -65,11 +65,9 @@ Value derive_hs(const Case& c) {
   if (c.given("initial.Z0")) return std::max(0.0, c.f("initial.Z0") - c.f("vessel.KG"));
   return kStandardSleighHeight;
 }
-// Deck-edge immersion angle of the box at its free-floating draft T = m / (rho l_v b_v): the
-// heel at which the deck edge reaches the water, atan((h_v - T) / (b_v/2)).
-Value derive_heel_limit(const Case& c) {
-  // The floating draft: m/(rho l_v b_v) for a box; the hull's own for the wigley, barge and ship
-  // forms (an offsets table or a mesh is read only later, by the checks: the box's draft stands in).
+}  // namespace
+
+double floating_draft(const Case& c) {
   double T = c.f("vessel.m") / (c.f("fluid.rho") * c.f("vessel.l_v") * c.f("vessel.b_v"));
   const std::string& form = c.s("vessel.hull");
   if (form != "box" && form != "offsets" && form != "stl") {
@@ -82,7 +80,14 @@ Value derive_heel_limit(const Case& c) {
       // a form the checks refuse (they report it): keep the box's draft
     }
   }
-  const double freeboard = c.f("vessel.h_v") - T;
+  return T;
+}
+
+namespace {
+// Deck-edge immersion angle of the box at its free-floating draft T: the heel at which the deck
+// edge reaches the water, atan((h_v - T) / (b_v/2)).
+Value derive_heel_limit(const Case& c) {
+  const double freeboard = c.f("vessel.h_v") - floating_draft(c);
   if (!(freeboard > 0.0)) return kMinHeelLimit;
   return std::max(kMinHeelLimit, std::atan2(freeboard, 0.5 * c.f("vessel.b_v")));
 }

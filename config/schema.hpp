@@ -73,6 +73,11 @@ struct KeyDecl {
   std::string_view name() const { return key.substr(key.find('.') + 1); }
 };
 
+// The hull's upright floating draft at vessel.m in still water (m): m/(rho l_v b_v) for a box; the
+// hull's own for the wigley, barge and ship forms (an offsets table or a mesh is read only later,
+// by the checks: the box's draft stands in).
+double floating_draft(const Case& c);
+
 // The table, in canonical order (sections in order of first appearance).
 const std::vector<KeyDecl>& schema();
 const KeyDecl* find_decl(std::string_view key);

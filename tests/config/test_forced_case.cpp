@@ -471,8 +471,9 @@ TEST(ForcedCase, AbsorbingZonesChecked) {
 // The path of a forced motion: G stays inside the domain (errors at the motion's key), and the
 // hull's speed, at most half a cell per step, does not need more than 1e8 steps.
 TEST(ForcedCase, MotionStaysInTheDomainAndAffordable) {
-  {  // G starts at z = h_lk + Z0 = 0.215 m; the domain spans z = -0.246..0.338 m
-    auto r = parse_case("[run]\nmodel = \"forced\"\n[forced]\namplitude = [0, 0, 0.2, 0, 0, 0]\n", "p.toml", "p");
+  {  // from the slipway G starts at z = h_lk + Z0 = 0.215 m; the domain spans z = -0.246..0.338 m
+    auto r = parse_case("[run]\nmodel = \"forced\"\n[forced]\namplitude = [0, 0, 0.2, 0, 0, 0]\nstart = \"slipway\"\n",
+                        "p.toml", "p");
     ASSERT_FALSE(r.ok());
     EXPECT_TRUE(has_error(r, "forced.amplitude", 4,
                           "moves G out of the domain along z: from about 0.215 m to 0.015..0.415 m (the domain spans "
@@ -480,13 +481,15 @@ TEST(ForcedCase, MotionStaysInTheDomainAndAffordable) {
         << all(r);
     EXPECT_EQ(r.errors(), 1) << all(r);
   }
-  {  // constant: down at 0.2 m/s for 3 s
-    auto r = parse_case("", "p", "p", {"run.model=forced", "forced.kind=constant", "forced.velocity=[0, 0, -0.2]"});
+  {  // constant: down at 0.2 m/s for 3 s from the slipway
+    auto r = parse_case("", "p", "p",
+                        {"run.model=forced", "forced.start=slipway", "forced.kind=constant", "forced.velocity=[0, 0, -0.2]"});
     EXPECT_TRUE(
         has_error(r, "forced.velocity", -1, "moves G out of the domain along z: from about 0.215 m to -0.385..0.215 m"))
         << all(r);
-    EXPECT_TRUE(
-        parse_case("", "p", "p", {"run.model=forced", "forced.kind=constant", "forced.velocity=[0, 0, -0.1]"}).ok());
+    EXPECT_TRUE(parse_case("", "p", "p",
+                           {"run.model=forced", "forced.start=slipway", "forced.kind=constant", "forced.velocity=[0, 0, -0.1]"})
+                    .ok());
     // 2D: along x the slab holds no path to leave; 3D: it does.
     EXPECT_TRUE(
         parse_case("", "p", "p", {"run.model=forced", "forced.kind=constant", "forced.velocity=[2, 0, 0]"}).ok());
@@ -506,6 +509,20 @@ TEST(ForcedCase, MotionStaysInTheDomainAndAffordable) {
         "", "p", "p",
         {"run.model=forced", "forced.amplitude=[0, 0, 0.01, 0, 0, 0]", "forced.period=[1, 1, 1e-7, 1, 1, 1]"});
     EXPECT_TRUE(has_error(h, "forced.amplitude", -1, "the run would take at least")) << all(h);
+  }
+  {  // a floating start: G at y = forced.y0 = 0.75 m and z = h_w - h_lc - T + KG = 0.0982 m
+     // (T = 47.8 / (999.63 1.76 0.47) = 0.0578 m), not at the slipway's y = initial.Y0 = 0 m, z = 0.215 m
+    auto floating = [](const std::string& amplitude) {
+      return parse_case("", "p", "p", {"run.model=forced", "forced.start=floating", "forced.amplitude=" + amplitude});
+    };
+    auto sway = floating("[0, 0.7, 0, 0, 0, 0]");  // 0.05..1.45 m in -0.47..1.5 m (from Y0: -0.7 m, out)
+    EXPECT_TRUE(sway.ok()) << all(sway);
+    EXPECT_TRUE(has_error(floating("[0, 0.8, 0, 0, 0, 0]"), "forced.amplitude", -1,
+                          "moves G out of the domain along y: from about 0.75 m to -0.05..1.55 m"));
+    auto heave = floating("[0, 0, 0.25, 0, 0, 0]");  // -0.152..0.348 m: out at the top (0.338 m)
+    EXPECT_TRUE(has_error(heave, "forced.amplitude", -1, "moves G out of the domain along z: from about 0.0981933 m")) << all(heave);
+    auto heave_ok = floating("[0, 0, 0.2, 0, 0, 0]");  // from z = 0.215 m it left at 0.415 m
+    EXPECT_TRUE(heave_ok.ok()) << all(heave_ok);
   }
   {  // a table moving G 1 m up
     Scratch s;
