@@ -537,10 +537,7 @@ struct CaseLoader {
         const int kl = static_cast<int>(kk.source().begin.line), kc = static_cast<int>(kk.source().begin.column);
         const KeyDecl* d = find_decl(full);
         if (!d) {
-          if (const ReservedKey* rk = find_reserved(full))
-            error(file, kl, kc, full, reserved_message(*rk));
-          else
-            error(file, kl, kc, full, "unknown key" + unknown_key_hint(sec, name));
+          error(file, kl, kc, full, "unknown key" + unknown_key_hint(sec, name));
           continue;
         }
         std::string why;
@@ -567,10 +564,6 @@ struct CaseLoader {
     };
     const std::string key = trim(arg.substr(0, eq)), text = trim(arg.substr(eq + 1));
     const KeyDecl* d = find_decl(key);
-    if (!d && find_reserved(key)) {
-      error(where, 0, 0, key, reserved_message(*find_reserved(key)));
-      return;
-    }
     if (!d) {
       const auto dot = key.find('.');
       if (dot == std::string::npos) {

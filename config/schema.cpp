@@ -460,24 +460,6 @@ std::uint8_t model_bit(std::string_view model) {
   return 0;
 }
 
-const std::vector<ReservedKey>& reserved_keys() {
-  // The coupled model's keys (the velocity coupling (3.7)): no model of this version reads
-  // them, so a given one would silently do nothing.
-  static const std::vector<ReservedKey> r = {};
-  return r;
-}
-
-const ReservedKey* find_reserved(std::string_view key) {
-  for (const auto& r : reserved_keys())
-    if (r.key == key) return &r;
-  return nullptr;
-}
-
-std::string reserved_message(const ReservedKey& r) {
-  return "acts only with the " + std::string(r.model) + " model (run.model = \"" + std::string(r.model) +
-         "\"), which this version does not run; remove it";
-}
-
 const KeyDecl* find_decl(std::string_view key) {
   for (const auto& d : schema())
     if (d.key == key) return &d;
@@ -571,11 +553,6 @@ std::string schema_reference() {
       if (d.models & kCoupled) o << " \"coupled\"";
     }
     o << "\n      " << d.help << "\n";
-  }
-  if (!reserved_keys().empty()) {
-    o << "\nReserved for a later version (refused if given):\n ";
-    for (const auto& r : reserved_keys()) o << " " << r.key;
-    o << "\n";
   }
   return o.str();
 }

@@ -81,18 +81,6 @@ double floating_draft(const Case& c);
 // The table, in canonical order (sections in order of first appearance).
 const std::vector<KeyDecl>& schema();
 const KeyDecl* find_decl(std::string_view key);
-// Keys of a model this version does not run (the coupled fluid-hull model): not in the schema,
-// but refused with a message saying so rather than "unknown key". The next versions turn them
-// back into schema keys.
-struct ReservedKey {
-  std::string_view key;    // "numerics.coupling"
-  std::string_view model;  // the run.model it belongs to: "coupled"
-};
-const std::vector<ReservedKey>& reserved_keys();
-const ReservedKey* find_reserved(std::string_view key);
-// "acts only with the coupled model (run.model = "coupled"), which this version does not run; remove it"
-std::string reserved_message(const ReservedKey& r);
-
 // (alias "section.word", key) pairs: descriptive names for did-you-mean hints only.
 const std::vector<std::pair<std::string_view, std::string_view>>& key_aliases();
 std::vector<std::string_view> sections();

@@ -82,12 +82,10 @@ TEST(Schema, CompleteAndConsistent) {
         "forced.kind", "forced.velocity", "forced.omega", "forced.amplitude", "forced.period", "forced.phase",
         "forced.table", "forced.ramp", "forced.fit_skip", "canal.walls", "absorb.x", "absorb.y", "absorb.rate"})
     EXPECT_NE(sl::config::find_decl(k), nullptr) << k;
-  // The coupled model's keys are declared and act in it alone (they were reserved until it ran).
-  EXPECT_EQ(sl::config::find_reserved("numerics.pressure_filter"), nullptr);
+  // The coupled model's keys are declared and act in it alone.
   for (const char* k : {"numerics.coupling", "numerics.omega", "numerics.coupling_tol", "numerics.coupling_max_iter"}) {
     ASSERT_NE(sl::config::find_decl(k), nullptr) << k;
     EXPECT_EQ(sl::config::find_decl(k)->models, sl::config::kCoupled) << k;
-    EXPECT_EQ(sl::config::find_reserved(k), nullptr) << k;
   }
   EXPECT_EQ(std::get<double>(sl::config::find_decl("fluid.rho")->dflt), 999.63);  // the thesis' density
   EXPECT_NE(sl::config::schema_reference().find("l_v  (float, m)"), std::string::npos);
@@ -450,8 +448,7 @@ TEST(CaseErrors, MemoryEstimateAndMachineLimit) {
   EXPECT_TRUE(parse_case("[run]\nmodel = \"fluid\"\n[grid]\nny = 1024\nnz = 1024\n", "big.toml", "big").ok());
 }
 
-// 4a. The coupled model's keys act in it and draw "has no effect" in the other models (until the
-// coupled model ran they were refused as reserved).
+// 4a. The coupled model's keys act in it and draw "has no effect" in the other models.
 TEST(Case, CouplingKeysActInTheCoupledModel) {
   auto r = parse_case("[run]\nmodel = \"coupled\"\n[numerics]\ncoupling = \"aitken\"\nomega = 0.5\n", "c.toml", "c",
                       {"numerics.coupling_tol=1e-7", "numerics.coupling_max_iter=10"});
