@@ -231,6 +231,7 @@ std::string CoupledModel::advance(double t_target, const std::function<bool()>& 
 
 void CoupledModel::make_row(const FreeSurfaceStats& st, double umax, int solves, bool refreshed) {
   row_ = launch_row(launch_->samples().back(), launch_->params().edge);
+  launch_->release_samples();  // the row is all the run keeps of them (the summary: extremes())
   row_[0] = flow_->time();
   for (double x : {static_cast<double>(solves), static_cast<double>(st.pressure.iterations), st.pressure.residual,
                    refreshed ? 1.0 : 0.0, st.wrench.wetted_area * scale_, st.volume,

@@ -59,11 +59,16 @@ class HydrostaticModel final : public RunModel {
   }
 
   void take_samples(std::vector<std::vector<double>>& rows) override {
+    // the samples from number taken_ on; once handed over the launch releases them (its memory
+    // and checkpoints do not grow with the steps)
     const auto& S = launch_.samples();
-    for (; taken_ < S.size(); ++taken_) rows.push_back(launch_row(S[taken_], launch_.params().edge));
+    for (std::size_t i = taken_ - launch_.first_sample(); i < S.size(); ++i)
+      rows.push_back(launch_row(S[i], launch_.params().edge));
+    taken_ = launch_.sample_count();
+    launch_.release_samples();
   }
   // The launch's samples are its start and one per accepted step.
-  long steps() const override { return static_cast<long>(launch_.samples().size()) - 1; }
+  long steps() const override { return static_cast<long>(launch_.sample_count()) - 1; }
   double last_dt() const override { return launch_.samples().back().dt; }
 
   bool snapshot(io::Snapshot& snap) override {

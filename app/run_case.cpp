@@ -133,6 +133,10 @@ int run_case(const config::Case& c, const RunOptions& opt) {
       throw std::runtime_error("run.model = \"" + model + "\" writes no checkpoints");
     if (resume) {
       out.adopt_snapshots(prev_h5, static_cast<std::size_t>(resume->get_ints("loop.counters")[2]));
+      // the time-series rows the previous output's file held at the checkpoint (the rest are in it)
+      const std::vector<std::int64_t>& shape = resume->get_ints("loop.shape");
+      if (shape.size() != 3) throw std::runtime_error("checkpoint: loop state of the wrong size");
+      out.adopt_samples(prev_h5, static_cast<std::size_t>(shape[1]));
       std::error_code ec;
       fs::remove(prev_h5, ec);
       loop.resume = &*resume;

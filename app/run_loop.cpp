@@ -79,15 +79,14 @@ int run_loop(RunModel& m, const RunLoopSettings& s, io::RunOutput& out) {
   std::vector<std::vector<double>> rows;
   std::vector<double> held;
   bool holding = false;
-  // With checkpoints: every row written, to write them again after a restart.
+  // With checkpoints: how many rows are written. A checkpoint holds their count and the rows not
+  // yet in the output file (RunOutput::pending_samples, at most 2 s of wall time's); a restart
+  // takes the ones before from the file (RunOutput::adopt_samples). No flush is added for it:
+  // a kill inside a flush is what can leave a file with an unreadable object.
   const bool checkpoints = s.checkpoint_interval > 0.0;
-  std::vector<double> written;
-  std::size_t written_rows = 0, columns = 0;
+  std::size_t written_rows = 0;
   auto append = [&](const std::vector<double>& r) {
     out.append_sample(r);
-    if (!checkpoints) return;
-    columns = r.size();
-    written.insert(written.end(), r.begin(), r.end());
     ++written_rows;
   };
   auto take_samples = [&] {
@@ -117,8 +116,12 @@ int run_loop(RunModel& m, const RunLoopSettings& s, io::RunOutput& out) {
   double slice_target = -1.0, pending_target = -1.0;
   auto write_checkpoint = [&] {
     Archive a = s.checkpoint_base;
-    a.num["loop.rows"] = written;
-    a.ints["loop.shape"] = {static_cast<std::int64_t>(written_rows), static_cast<std::int64_t>(columns)};
+    const auto& tail = out.pending_samples();
+    std::vector<double> flat;
+    for (const auto& r : tail) flat.insert(flat.end(), r.begin(), r.end());
+    a.ints["loop.shape"] = {static_cast<std::int64_t>(written_rows), static_cast<std::int64_t>(written_rows - tail.size()),
+                            static_cast<std::int64_t>(tail.empty() ? 0 : tail.front().size())};
+    a.num["loop.tail"] = std::move(flat);
     a.num["loop.scalars"] = {next_ts, t_accumulated, t_snapshot, next_checkpoint, m.time()};
     a.ints["loop.counters"] = {n_out, holding ? 1 : 0, static_cast<std::int64_t>(out.snapshots()), m.steps()};
     a.num["loop.held"] = held;
@@ -131,18 +134,25 @@ int run_loop(RunModel& m, const RunLoopSettings& s, io::RunOutput& out) {
     const std::vector<double>& sc = a.get_num("loop.scalars");
     const std::vector<std::int64_t>& co = a.get_ints("loop.counters");
     const std::vector<std::int64_t>& sh = a.get_ints("loop.shape");
-    if (sc.size() != 5 || co.size() != 4 || sh.size() != 2) throw std::runtime_error("checkpoint: loop state of the wrong size");
+    if (sc.size() != 5 || co.size() != 4 || sh.size() != 3) throw std::runtime_error("checkpoint: loop state of the wrong size");
     next_ts = sc[0], t_accumulated = sc[1], t_snapshot = sc[2], next_checkpoint = sc[3];
     n_out = static_cast<long>(co[0]);
     held = a.get_num("loop.held");
     pending_target = a.scalar("loop.target");
     m.load_state(a);
-    const std::vector<double>& r = a.get_num("loop.rows");
-    const std::size_t nr = static_cast<std::size_t>(sh[0]), nc = static_cast<std::size_t>(sh[1]);
-    if (r.size() != nr * nc) throw std::runtime_error("checkpoint: time-series rows of the wrong size");
-    for (std::size_t i = 0; i < nr; ++i) append(std::vector<double>(r.begin() + static_cast<std::ptrdiff_t>(i * nc),
-                                                                    r.begin() + static_cast<std::ptrdiff_t>((i + 1) * nc)));
-    holding = co[1] != 0;  // after the rows: append() does not touch it
+    // the rows up to the checkpoint: those in the previous output's file adopted (run_case), then
+    // the checkpoint's own
+    const std::vector<double>& tail = a.get_num("loop.tail");
+    const std::size_t nc = static_cast<std::size_t>(sh[2]), nt = static_cast<std::size_t>(sh[0] - sh[1]);
+    if (tail.size() != nt * nc) throw std::runtime_error("checkpoint: time-series rows of the wrong size");
+    for (std::size_t i = 0; i < nt; ++i)
+      out.append_sample(std::vector<double>(tail.begin() + static_cast<std::ptrdiff_t>(i * nc),
+                                            tail.begin() + static_cast<std::ptrdiff_t>((i + 1) * nc)));
+    written_rows = static_cast<std::size_t>(sh[0]);
+    if (out.samples() != written_rows)
+      throw std::runtime_error("checkpoint: counts " + std::to_string(written_rows) + " time-series rows, the output holds " +
+                               std::to_string(out.samples()));
+    holding = co[1] != 0;
   }
 
   io::Progress progress(s.t_end, s.progress);

@@ -771,6 +771,37 @@ void RunOutput::adopt_snapshots(const std::string& old_h5, std::size_t count) {
   write_xdmf();
 }
 
+void RunOutput::adopt_samples(const std::string& old_h5, std::size_t count) {
+  require_open("adopt_samples");
+  if (samples_ != 0) throw std::logic_error("RunOutput: adopt_samples after a sample was appended");
+  if (count == 0) return;
+  const hid_t oid = H5Fopen(old_h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (oid < 0) throw std::runtime_error(old_h5 + ": cannot open the previous output to continue it");
+  H old(oid, H5Fclose, "file open");
+  H ots(H5Gopen2(old, "timeseries", H5P_DEFAULT), H5Gclose, "previous /timeseries open");
+  std::vector<std::vector<double>> cols(columns_.size(), std::vector<double>(count));
+  for (std::size_t c = 0; c < columns_.size(); ++c) {
+    const std::string& name = columns_[c].name;
+    if (H5Lexists(ots, name.c_str(), H5P_DEFAULT) <= 0)
+      throw std::runtime_error(old_h5 + ": /timeseries/" + name + " is missing: the previous output is not this run's");
+    H ds(H5Dopen2(ots, name.c_str(), H5P_DEFAULT), H5Dclose, "previous time-series open");
+    H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
+    hsize_t n = 0;
+    if (H5Sget_simple_extent_ndims(fspace) != 1 || H5Sget_simple_extent_dims(fspace, &n, nullptr) < 0 || n < count)
+      throw std::runtime_error(old_h5 + ": /timeseries/" + name + " has " + std::to_string(n) +
+                               " samples, the checkpoint counts " + std::to_string(count));
+    const hsize_t start = 0, want = count;
+    check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &want, nullptr), "select");
+    H mspace(H5Screate_simple(1, &want, nullptr), H5Sclose, "dataspace");
+    check(H5Dread(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, cols[c].data()), "previous time-series read");
+  }
+  std::vector<double> row(columns_.size());
+  for (std::size_t r = 0; r < count; ++r) {
+    for (std::size_t c = 0; c < columns_.size(); ++c) row[c] = cols[c][r];
+    append_sample(row);
+  }
+}
+
 void RunOutput::write_attribute(const std::string& object_path, const std::string& name, const std::string& text) {
   require_open("write_attribute");
   // /metadata is rebuilt from its key list by every write_metadata: an attribute put there

@@ -117,6 +117,14 @@ class RunOutput {
   // file `old_h5` (its /fields/<step> groups, copied as they are) become this file's, as if
   // written by write_snapshot. Call before any write_snapshot. Throws if they cannot be read.
   void adopt_snapshots(const std::string& old_h5, std::size_t count);
+  // A restart's continuation of the time series: the first `count` samples of the previous file
+  // `old_h5` (/timeseries/<name> of this output's columns) become this file's, as if given to
+  // append_sample. Call after set_timeseries_columns, before any append_sample. Throws if a
+  // column is missing or holds fewer samples.
+  void adopt_samples(const std::string& old_h5, std::size_t count);
+  // The samples appended and not yet written to the HDF5 file and the CSV (the last of
+  // samples()): a checkpoint keeps them itself, the file holds the ones before.
+  const std::vector<std::vector<double>>& pending_samples() const { return pending_; }
   // The string attribute `name` = `text` on the object (group or dataset) at `object_path`, e.g.
   // the codes of a phase column or a sign convention; replaces an attribute of that name. Groups
   // that are rebuilt keep theirs only if written afterwards: /timeseries (set_timeseries_columns)

@@ -210,7 +210,39 @@ void Launch::record(double dt, int iterations, const Wrench* hydro) {
     }
     smp.chine_clearance = canal_->signed_distance(smp.left_chine);
   }
+  extremes_.add(smp, p_.edge);
   samples_.push_back(smp);
+}
+
+void SampleExtremes::add(const LaunchSample& x, const QuayEdge& edge) {
+  if (x.phi_G > max_heel) {
+    max_heel = x.phi_G;
+    t_max_heel = x.t;
+    phase_max_heel = static_cast<int>(x.phase);
+  }
+  if (x.phi_G < min_heel) {
+    min_heel = x.phi_G;
+    t_min_heel = x.t;
+    phase_min_heel = static_cast<int>(x.phase);
+  }
+  max_y_G = std::max(max_y_G, x.y_G);
+  if (x.phase != LaunchPhase::free) return;
+  min_left_chine_y = std::min(min_left_chine_y, to_thesis(x.left_chine, edge)[0]);
+  if (x.keel_clearance < min_keel_clearance) {
+    min_keel_clearance = x.keel_clearance;
+    t_min_keel_clearance = x.t;
+  }
+  if (x.chine_clearance < min_chine_clearance) {
+    min_chine_clearance = x.chine_clearance;
+    t_min_chine_clearance = x.t;
+  }
+}
+
+void Launch::release_samples() {
+  if (samples_.size() < 2) return;
+  released_ += samples_.size() - 1;
+  samples_.front() = samples_.back();
+  samples_.resize(1);
 }
 
 // A turning point of the heel: the pending extremum if there is none; of the pending one's kind,
@@ -591,6 +623,11 @@ void Launch::save(Archive& a, const std::string& prefix) const {
     smp.insert(smp.end(), {x.keel_clearance, x.chine_clearance});
   }
   a.num[prefix + "samples"] = std::move(smp);
+  const SampleExtremes& x = extremes_;
+  a.num[prefix + "extremes"] = {x.max_heel, x.min_heel, x.t_max_heel, x.t_min_heel, x.max_y_G, x.min_left_chine_y,
+                                x.min_keel_clearance, x.t_min_keel_clearance, x.min_chine_clearance,
+                                x.t_min_chine_clearance};
+  a.ints[prefix + "sample_counts"] = {static_cast<std::int64_t>(released_), x.phase_max_heel, x.phase_min_heel};
   std::vector<double> ev;
   std::string desc;
   for (const LaunchEvent& e : events_) {
@@ -644,6 +681,15 @@ void Launch::load(const Archive& a, const std::string& prefix) {
     x.keel_clearance = d[0], x.chine_clearance = d[1];
     samples_.push_back(x);
   }
+  const std::vector<double>& xe = a.get_num(prefix + "extremes");
+  const std::vector<std::int64_t>& sn = a.get_ints(prefix + "sample_counts");
+  if (xe.size() != 10 || sn.size() != 3) throw std::runtime_error("checkpoint: launch extrema of the wrong size");
+  SampleExtremes& x = extremes_;
+  x.max_heel = xe[0], x.min_heel = xe[1], x.t_max_heel = xe[2], x.t_min_heel = xe[3], x.max_y_G = xe[4];
+  x.min_left_chine_y = xe[5], x.min_keel_clearance = xe[6], x.t_min_keel_clearance = xe[7];
+  x.min_chine_clearance = xe[8], x.t_min_chine_clearance = xe[9];
+  released_ = static_cast<std::size_t>(sn[0]);
+  x.phase_max_heel = static_cast<int>(sn[1]), x.phase_min_heel = static_cast<int>(sn[2]);
   const std::vector<double>& ev = a.get_num(prefix + "events");
   const std::string& desc = a.get_text(prefix + "event_descriptions");
   events_.clear();

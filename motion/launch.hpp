@@ -104,6 +104,22 @@ struct LaunchSample {
   double keel_clearance = 1e300, chine_clearance = 1e300;
 };
 
+// The extrema of a launch's samples so far, the sample part of its end-of-run summary
+// (LaunchSummary), kept up to date as the samples are recorded: a run that releases its samples
+// once written (Launch::release_samples) still summarises all of them.
+struct SampleExtremes {
+  double max_heel = 0.0, min_heel = 0.0;       // rad, thesis sign, every phase (from 0)
+  double t_max_heel = 0.0, t_min_heel = 0.0;   // s
+  int phase_max_heel = 1, phase_min_heel = 1;  // the phase they occur in
+  double max_y_G = 0.0;                        // m
+  // Phase 3 only: the quay-side chine's least y (thesis frame), the least keel and chine
+  // clearances (LaunchSample) and when; 1e300 / -1 until phase 3 (or without a canal).
+  double min_left_chine_y = 1e300;
+  double min_keel_clearance = 1e300, t_min_keel_clearance = -1.0;
+  double min_chine_clearance = 1e300, t_min_chine_clearance = -1.0;
+  void add(const LaunchSample& x, const QuayEdge& edge);
+};
+
 enum class EventKind {
   slide_to_tilt,   // CoG past the quay edge: phase 1 → 2
   contact_lost,    // N <= 0 or the sleigh's end past the edge: phase 2 → 3
@@ -174,7 +190,16 @@ class Launch {
   // Non-empty when the integrator failed (a step that could not meet the tolerance at the
   // smallest δt, or non-finite values): the run has ended and this says why.
   const std::string& failure() const { return failure_; }
+  // The samples recorded and not yet released: the start and one per accepted step, of which
+  // samples()[i] is sample number first_sample() + i. Never empty once constructed.
   const std::vector<LaunchSample>& samples() const { return samples_; }
+  std::size_t first_sample() const { return released_; }
+  std::size_t sample_count() const { return released_ + samples_.size(); }
+  // Drops every sample but the last (which the next step's events compare against): a run that
+  // has written them out keeps its memory and checkpoints from growing with its steps. The
+  // extrema go on covering every sample.
+  void release_samples();
+  const SampleExtremes& extremes() const { return extremes_; }
   const std::vector<LaunchEvent>& events() const { return events_; }
   const LaunchParams& params() const { return p_; }
   TiltGeometry tilt_geometry() const;
@@ -185,7 +210,7 @@ class Launch {
   static RigidState initial_state(const LaunchParams& p);
 
   // The state a restart needs (checkpoints): time, pose, phase, step size, event flags, the
-  // samples and events so far, under `prefix`. load() takes it back bitwise into a Launch built
+  // samples not yet released, their count and extrema, and the events so far, under `prefix`. load() takes it back bitwise into a Launch built
   // from the same parameters, hull and canal.
   void save(Archive& a, const std::string& prefix) const;
   void load(const Archive& a, const std::string& prefix);
@@ -235,6 +260,8 @@ class Launch {
   bool finished_ = false, wet_ = false;
   bool quay_contact_ = false, bottom_contact_ = false, far_contact_ = false, heel_limit_ = false;
   std::vector<LaunchSample> samples_;
+  std::size_t released_ = 0;  // samples dropped by release_samples
+  SampleExtremes extremes_;
   std::vector<LaunchEvent> events_;
   std::string failure_;
 };

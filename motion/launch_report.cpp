@@ -55,30 +55,13 @@ LaunchSummary summarise(const Launch& launch, double t_requested) {
     if (e.kind == EventKind::contact_lost) s.t_contact_lost = e.t;  // the last: contact may be regained
     if (is_risk(e.kind)) s.risks.push_back(e);
   }
-  for (const auto& x : smp) {
-    if (x.phi_G > s.max_heel) {
-      s.max_heel = x.phi_G;
-      s.t_max_heel = x.t;
-      s.phase_max_heel = static_cast<int>(x.phase);
-    }
-    if (x.phi_G < s.min_heel) {
-      s.min_heel = x.phi_G;
-      s.t_min_heel = x.t;
-      s.phase_min_heel = static_cast<int>(x.phase);
-    }
-    s.max_y_G = std::max(s.max_y_G, x.y_G);
-    if (x.phase == LaunchPhase::free) {
-      s.min_left_chine_y = std::min(s.min_left_chine_y, to_thesis(x.left_chine, launch.params().edge)[0]);
-      if (x.keel_clearance < s.min_keel_clearance) {
-        s.min_keel_clearance = x.keel_clearance;
-        s.t_min_keel_clearance = x.t;
-      }
-      if (x.chine_clearance < s.min_chine_clearance) {
-        s.min_chine_clearance = x.chine_clearance;
-        s.t_min_chine_clearance = x.t;
-      }
-    }
-  }
+  const SampleExtremes& x = launch.extremes();
+  s.max_heel = x.max_heel, s.min_heel = x.min_heel, s.t_max_heel = x.t_max_heel, s.t_min_heel = x.t_min_heel;
+  s.phase_max_heel = x.phase_max_heel, s.phase_min_heel = x.phase_min_heel;
+  s.max_y_G = x.max_y_G;
+  s.min_left_chine_y = x.min_left_chine_y;
+  s.min_keel_clearance = x.min_keel_clearance, s.t_min_keel_clearance = x.t_min_keel_clearance;
+  s.min_chine_clearance = x.min_chine_clearance, s.t_min_chine_clearance = x.t_min_chine_clearance;
   return s;
 }
 

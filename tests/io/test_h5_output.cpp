@@ -698,6 +698,76 @@ TEST(H5Output, SamplesReachTheDiskWithinTwoSeconds) {
   fs::remove_all(dir);
 }
 
+// A restart's time series (RunOutput::adopt_samples): a run's 7 samples are written, its file
+// moved aside; a new output adopts the first 5 and appends 2 more. Its HDF5 columns and CSV hold
+// bitwise the first 5 (the CSV text equal to the first run's lines) and then the new ones;
+// asking for more samples than the previous file has, or for a column it lacks, is refused.
+TEST(H5Output, AdoptedSamplesContinueThePreviousOutput) {
+  const fs::path dir = scratch("adopt_samples");
+  const sl::Grid g = test_grid();
+  const std::string h5 = (dir / "run.h5").string(), csv = (dir / "run.csv").string(), prev = (dir / "run.h5.prev").string();
+  auto row = [](int k) { return std::vector<double>{0.1 * k + 1.0 / 3.0, std::sqrt(2.0) * k, -std::exp(0.3 * k)}; };
+  std::vector<std::string> first_lines;
+  {
+    sl::io::RunOutput out(dir.string(), "run", g);
+    start_run(out, g, "first");
+    out.set_timeseries_columns(kColumns);
+    for (int k = 0; k < 7; ++k) out.append_sample(row(k));
+    out.close();
+    std::ifstream f(csv);
+    for (std::string line; std::getline(f, line);) first_lines.push_back(line);
+  }
+  ASSERT_EQ(first_lines.size(), 8u);
+  fs::rename(h5, prev);
+  {
+    sl::io::RunOutput out(dir.string(), "run", g);
+    start_run(out, g, "second");
+    out.set_timeseries_columns(kColumns);
+    out.adopt_samples(prev, 5);
+    EXPECT_EQ(out.samples(), 5u);
+    for (int k = 10; k < 12; ++k) out.append_sample(row(k));
+    out.close();
+  }
+  for (std::size_t c = 0; c < kColumns.size(); ++c) {
+    const std::vector<double> v = read_f64(h5, "/timeseries/" + kColumns[c].name);
+    ASSERT_EQ(v.size(), 7u);
+    for (int k = 0; k < 5; ++k) EXPECT_EQ(v[static_cast<std::size_t>(k)], row(k)[c]) << kColumns[c].name << " " << k;
+    for (int k = 10; k < 12; ++k) EXPECT_EQ(v[static_cast<std::size_t>(k - 5)], row(k)[c]) << kColumns[c].name << " " << k;
+  }
+  std::vector<std::string> lines;
+  {
+    std::ifstream f(csv);
+    for (std::string line; std::getline(f, line);) lines.push_back(line);
+  }
+  ASSERT_EQ(lines.size(), 8u);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_EQ(lines[i], first_lines[i]) << i;
+  {
+    sl::io::RunOutput out(dir.string(), "other", g);
+    start_run(out, g, "third");
+    out.set_timeseries_columns(kColumns);
+    try {
+      out.adopt_samples(prev, 8);
+      ADD_FAILURE() << "8 of 7 samples adopted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/timeseries/" + kColumns[0].name + " has 7 samples, the checkpoint counts 8"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  {
+    sl::io::RunOutput out(dir.string(), "other", g);
+    start_run(out, g, "fourth");
+    out.set_timeseries_columns(std::vector<std::string>{"t", "not_there"});
+    try {
+      out.adopt_samples(prev, 1);
+      ADD_FAILURE() << "a missing column adopted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/timeseries/not_there is missing"), std::string::npos) << e.what();
+    }
+  }
+  fs::remove_all(dir);
+}
+
 // (f) A writer killed with SIGKILL at 20 random moments in its first 0.5 s (from the fork),
 // and at 10 random moments in the first 40 ms after its output folder appears (the
 // constructor, which creates the file, and the first snapshots; the process takes some 80 ms to

@@ -6,6 +6,7 @@
 #include "motion/launch.hpp"
 #include "motion/launch_report.hpp"
 #include "motion/case_setup.hpp"
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -454,4 +455,69 @@ TEST(Launch, SleighRegainsTheEdgeAfterASpuriousLoss) {
       EXPECT_GT(worst, 1e-3);  // the thesis' phases: the free body sinks through the edge
     }
   }
+}
+
+// A run that releases its samples once written (the app's models) keeps one and summarises all:
+// case 2a hydrostatic in slices of 0.1 s to 3 s, with and without release_samples after each,
+// and a third launch taken through a checkpoint at 1.5 s. Asserted: the same steps, the last
+// sample, and extrema bitwise those of a scan of the kept samples.
+TEST(Launch, ReleasedSamplesSummariseAsKeptOnes) {
+  const geo::Canal canal(geo::CanalParams{});
+  const geo::BoxHull hull(geo::BoxHullParams{});
+  HydrostaticParams hp;
+  hp.z_water = canal.water_level();
+  hp.damping.diagonal() << 0, 20, 20, 0, 0, 2;
+  HydrostaticWrench hydro(hull, hp);
+  const LaunchParams p = case2a(canal);
+  Launch kept(p, hull, hydro, &canal), released(p, hull, hydro, &canal), restarted(p, hull, hydro, &canal);
+  for (int n = 1; n <= 30; ++n) {
+    const double t = 0.1 * n;
+    kept.run(t);
+    released.run(t);
+    released.release_samples();
+    if (n == 15) {
+      Archive a;
+      released.save(a, "l.");
+      restarted.load(a, "l.");
+    }
+    if (n > 15) {
+      restarted.run(t);
+      restarted.release_samples();
+    }
+  }
+  ASSERT_GT(kept.samples().size(), 1000u);
+  // the scan the summary made before the extrema were kept
+  SampleExtremes scan;
+  for (const LaunchSample& x : kept.samples()) {
+    if (x.phi_G > scan.max_heel) scan.max_heel = x.phi_G, scan.t_max_heel = x.t, scan.phase_max_heel = static_cast<int>(x.phase);
+    if (x.phi_G < scan.min_heel) scan.min_heel = x.phi_G, scan.t_min_heel = x.t, scan.phase_min_heel = static_cast<int>(x.phase);
+    scan.max_y_G = std::max(scan.max_y_G, x.y_G);
+    if (x.phase != LaunchPhase::free) continue;
+    scan.min_left_chine_y = std::min(scan.min_left_chine_y, to_thesis(x.left_chine, p.edge)[0]);
+    if (x.keel_clearance < scan.min_keel_clearance) scan.min_keel_clearance = x.keel_clearance, scan.t_min_keel_clearance = x.t;
+    if (x.chine_clearance < scan.min_chine_clearance) scan.min_chine_clearance = x.chine_clearance, scan.t_min_chine_clearance = x.t;
+  }
+  EXPECT_LT(scan.min_keel_clearance, 1e299);  // phase 3 reached
+  for (const Launch* L : {&released, &restarted}) {
+    EXPECT_EQ(L->samples().size(), 1u);
+    EXPECT_EQ(L->sample_count(), kept.samples().size());
+    EXPECT_EQ(L->first_sample(), kept.samples().size() - 1);
+    EXPECT_EQ(L->samples().back().t, kept.samples().back().t);
+    EXPECT_EQ(L->samples().back().phi_G, kept.samples().back().phi_G);
+    EXPECT_EQ(L->events().size(), kept.events().size());
+    const SampleExtremes& x = L->extremes();
+    EXPECT_EQ(x.max_heel, scan.max_heel);
+    EXPECT_EQ(x.t_max_heel, scan.t_max_heel);
+    EXPECT_EQ(x.phase_max_heel, scan.phase_max_heel);
+    EXPECT_EQ(x.min_heel, scan.min_heel);
+    EXPECT_EQ(x.t_min_heel, scan.t_min_heel);
+    EXPECT_EQ(x.phase_min_heel, scan.phase_min_heel);
+    EXPECT_EQ(x.max_y_G, scan.max_y_G);
+    EXPECT_EQ(x.min_left_chine_y, scan.min_left_chine_y);
+    EXPECT_EQ(x.min_keel_clearance, scan.min_keel_clearance);
+    EXPECT_EQ(x.t_min_keel_clearance, scan.t_min_keel_clearance);
+    EXPECT_EQ(x.min_chine_clearance, scan.min_chine_clearance);
+    EXPECT_EQ(x.t_min_chine_clearance, scan.t_min_chine_clearance);
+  }
+  EXPECT_EQ(format_summary(summarise(released, 3.0), released.events()), format_summary(summarise(kept, 3.0), kept.events()));
 }
