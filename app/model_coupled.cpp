@@ -238,7 +238,7 @@ void CoupledModel::make_row(const FreeSurfaceStats& st, double umax, int solves,
                    V0_ > 0 ? (st.volume - V0_) / V0_ : 0.0, umax, st.max_divergence, st.min_Fs, st.max_excess,
                    static_cast<double>(st.pockets)})
     row_.push_back(x);
-  for (std::size_t i = 0; i < flow_->probes().size(); ++i) row_.push_back(flow_->probe_series(i).back());
+  for (std::size_t i = 0; i < flow_->probes().size(); ++i) row_.push_back(flow_->probe_stats(i).last);
   has_row_ = true;
 }
 

@@ -237,7 +237,7 @@ void FlowModel::make_row(const FreeSurfaceStats& st, double umax, const Wrench& 
   const FreeSurfaceFlow& flow = *flow_;
   row_ = {flow.time(), dt_step_, static_cast<double>(st.pressure.iterations), st.pressure.residual, st.volume,
           V0_ > 0 ? (st.volume - V0_) / V0_ : 0.0, umax, st.max_divergence, st.min_Fs, st.max_excess};
-  for (std::size_t i = 0; i < n_probes_; ++i) row_.push_back(flow.probe_series(i).back());
+  for (std::size_t i = 0; i < n_probes_; ++i) row_.push_back(flow.probe_stats(i).last);
   if (forced_) {
     const RigidState& b = flow.body();
     for (double x : {b.x.x(), b.x.y(), b.x.z(), motion::thesis_heel(b.q), b.v.x(), b.v.y(), b.v.z(), b.omega.x(),

@@ -39,19 +39,14 @@ void flow_snapshot(const FreeSurfaceFlow& flow, const std::vector<std::string>& 
 
 void probe_summary_rows(const FreeSurfaceFlow& flow, std::vector<SummaryRow>& rows) {
   for (std::size_t i = 0; i < flow.probes().size(); ++i) {
-    const std::vector<double>& p = flow.probe_series(i);
-    if (p.empty()) continue;
-    double lo = p[0], hi = p[0], sum = 0.0;
-    for (double x : p) {
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-      sum += x;
-    }
+    const ProbeStats& p = flow.probe_stats(i);
+    if (p.count == 0) continue;
+    const double lo = p.min, hi = p.max, sum = p.sum;
     const std::string n = "probe" + std::to_string(i);
     const std::string where = " pressure at probes.points[" + std::to_string(i) + "] over the run's steps";
     rows.push_back({n + "_max", summary_number(hi), "Pa", "largest" + where});
     rows.push_back({n + "_min", summary_number(lo), "Pa", "smallest" + where});
-    rows.push_back({n + "_mean", summary_number(sum / static_cast<double>(p.size())), "Pa", "mean" + where});
+    rows.push_back({n + "_mean", summary_number(sum / static_cast<double>(p.count)), "Pa", "mean" + where});
   }
 }
 

@@ -68,8 +68,10 @@ void FreeSurfaceFlow::save(Archive& a, const std::string& prefix) const {
   }
   a.ints[p + "carried_cells"] = cc;
   a.num[p + "carried"] = cv;
-  a.num[p + "probe_t"] = probe_t_;
-  for (std::size_t i = 0; i < probe_p_.size(); ++i) a.num[p + "probe_" + std::to_string(i)] = probe_p_[i];
+  for (std::size_t i = 0; i < probe_stats_.size(); ++i) {
+    const ProbeStats& q = probe_stats_[i];
+    a.num[p + "probe_" + std::to_string(i)] = {q.last, q.min, q.max, q.sum, static_cast<double>(q.count)};
+  }
 }
 
 void FreeSurfaceFlow::load(const Archive& a, const std::string& prefix) {
@@ -123,8 +125,11 @@ void FreeSurfaceFlow::load(const Archive& a, const std::string& prefix) {
   if (cv.size() != cc.size()) throw std::runtime_error("checkpoint: carried volumes of the wrong size");
   carried_.clear();
   for (std::size_t i = 0; i < cc.size(); ++i) carried_.push_back({static_cast<std::size_t>(cc[i]), cv[i]});
-  probe_t_ = a.get_num(p + "probe_t");
-  for (std::size_t i = 0; i < probe_p_.size(); ++i) probe_p_[i] = a.get_num(p + "probe_" + std::to_string(i));
+  for (std::size_t i = 0; i < probe_stats_.size(); ++i) {
+    const std::vector<double>& q = a.get_num(p + "probe_" + std::to_string(i));
+    if (q.size() != 5) throw std::runtime_error("checkpoint: probe record of the wrong size");
+    probe_stats_[i] = {q[0], q[1], q[2], q[3], static_cast<long>(q[4])};
+  }
 }
 
 }  // namespace sl

@@ -369,9 +369,7 @@ double FreeSurfaceFlow::pressure_at(const Vec3& x) const {
 }
 
 void FreeSurfaceFlow::record_probes() {
-  if (probes_.empty()) return;
-  probe_t_.push_back(s_.t);
-  for (std::size_t i = 0; i < probes_.size(); ++i) probe_p_[i].push_back(pressure_at(probes_[i].x));
+  for (std::size_t i = 0; i < probes_.size(); ++i) probe_stats_[i].add(pressure_at(probes_[i].x));
 }
 
 }  // namespace sl

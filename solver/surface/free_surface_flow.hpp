@@ -19,6 +19,7 @@
 #include "solver/surface/curvature.hpp"
 #include "solver/surface/vof.hpp"
 
+#include <algorithm>
 #include <array>
 #include <memory>
 #include <string>
@@ -94,10 +95,25 @@ struct HullWrench {
   double wetted_area = 0.0;  // m², hull surface in the water
 };
 
-// A pressure probe: name and position (m); its time series is recorded every step.
+// A pressure probe: name and position (m); its pressure is sampled every step (the run's time
+// series records it).
 struct Probe {
   std::string name;
   Vec3 x = Vec3::Zero();
+};
+
+// A probe's pressure over the steps so far (Pa): the last sample and running extrema, sum and
+// count (a run keeps these, not the series, so its memory does not grow with its steps).
+struct ProbeStats {
+  double last = 0.0, min = 0.0, max = 0.0, sum = 0.0;
+  long count = 0;
+  void add(double p) {
+    min = count == 0 ? p : std::min(min, p);
+    max = count == 0 ? p : std::max(max, p);
+    sum += p;
+    last = p;
+    ++count;
+  }
 };
 
 // The phases of a step, in order (Figure 3.5), for the timing breakdown.
@@ -216,10 +232,9 @@ class FreeSurfaceFlow {
   // The body's pieces at its current pose.
   std::vector<geo::ConvexPiece> body_pieces() const;
 
-  void add_probe(const Probe& p) { probes_.push_back(p); probe_p_.emplace_back(); }
+  void add_probe(const Probe& p) { probes_.push_back(p); probe_stats_.emplace_back(); }
   const std::vector<Probe>& probes() const { return probes_; }
-  const std::vector<double>& probe_times() const { return probe_t_; }
-  const std::vector<double>& probe_series(std::size_t i) const { return probe_p_[i]; }
+  const ProbeStats& probe_stats(std::size_t i) const { return probe_stats_[i]; }
   // Pressure at a point: trilinear in the cell-centred p (p0 in cells outside the water).
   double pressure_at(const Vec3& x) const;
 
@@ -381,8 +396,7 @@ class FreeSurfaceFlow {
   std::vector<char> scan_;           // extrapolate(): the planes a layer scans
   Field kappa_, kappa_scratch_;  // interface curvature (1/m), only when σ > 0
   std::vector<Probe> probes_;
-  std::vector<double> probe_t_;
-  std::vector<std::vector<double>> probe_p_;
+  std::vector<ProbeStats> probe_stats_;
 };
 
 inline double FreeSurfaceFlow::fb_start(int i, int j, int k) const {

@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -178,7 +179,16 @@ TEST(Restart, KilledAtTwentyRandomMomentsFilesOpenAndRestartsEqualTheUninterrupt
 // killed after its first checkpoints restarts to the uninterrupted run, bitwise, on 2 threads.
 TEST(Restart, FlowModelsRestartBitwise) {
   const std::vector<std::string> common = {"--set", "grid.ny=80",  "--set", "grid.nz=30", "--set", "output.interval=0.1",
-                                           "--set", "output.checkpoint_interval=0.05", "--threads", "2"};
+                                           "--set", "output.checkpoint_interval=0.05", "--threads", "2",
+                                           "--set", "probes.points=[[0, 0.6, -0.1]]"};
+  // the probe's summary rows (extrema and mean over every step, carried through the checkpoint)
+  auto probe_rows = [](const fs::path& dir) {
+    std::istringstream in(slurp(dir / "2a.summary.csv"));
+    std::string rows;
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("probe0_", 0) == 0) rows += line + "\n";
+    return rows;
+  };
   const std::vector<std::vector<std::string>> models = {
       {"--set", "run.model=fluid", "--set", "run.t_end=1"},
       {"--set", "run.model=forced", "--set", "forced.amplitude=[0,0,0.01,0,0.02,0]", "--set", "forced.ramp=0.3",
@@ -203,6 +213,9 @@ TEST(Restart, FlowModelsRestartBitwise) {
     ASSERT_EQ(sh(kBinary + " restart '" + cut.string() + "' --threads 2 >'" + (cut / "restart.txt").string() + "' 2>&1"), 0)
         << m[1] << "\n" << slurp(cut / "restart.txt");
     expect_same(full, cut);
+    const std::string probes_full = probe_rows(full);
+    EXPECT_EQ(std::count(probes_full.begin(), probes_full.end(), '\n'), 3) << probes_full;
+    EXPECT_EQ(probes_full, probe_rows(cut)) << m[1];
     std::printf("restart: %s restarted bitwise\n", m[1].c_str());
     fs::remove_all(scratch());
   }

@@ -75,8 +75,8 @@ StillResult still_water(int nx, const std::string& solver, double t_end, double 
     return std::abs(flow.state().p(i, j, k) - exact) / pref;
   });
   r.vol_err = std::abs(water_volume(g, comm, flow.vof()) - V0) / V0;
-  EXPECT_EQ(flow.probe_times().size(), static_cast<std::size_t>(r.steps));
-  EXPECT_NEAR(flow.probe_series(0).back(), fluid.rho * 9.81 * (level + 0.2), 1e-8 * pref);
+  EXPECT_EQ(flow.probe_stats(0).count, r.steps);
+  EXPECT_NEAR(flow.probe_stats(0).last, fluid.rho * 9.81 * (level + 0.2), 1e-8 * pref);
   return r;
 }
 
