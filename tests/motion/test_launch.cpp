@@ -506,18 +506,13 @@ TEST(Launch, ReleasedSamplesSummariseAsKeptOnes) {
     EXPECT_EQ(L->samples().back().phi_G, kept.samples().back().phi_G);
     EXPECT_EQ(L->events().size(), kept.events().size());
     const SampleExtremes& x = L->extremes();
-    EXPECT_EQ(x.max_heel, scan.max_heel);
-    EXPECT_EQ(x.t_max_heel, scan.t_max_heel);
+    using X = SampleExtremes;
+    for (double X::*m : {&X::max_heel, &X::t_max_heel, &X::min_heel, &X::t_min_heel, &X::max_y_G, &X::min_left_chine_y,
+                         &X::min_keel_clearance, &X::t_min_keel_clearance, &X::min_chine_clearance,
+                         &X::t_min_chine_clearance})
+      EXPECT_EQ(x.*m, scan.*m);
     EXPECT_EQ(x.phase_max_heel, scan.phase_max_heel);
-    EXPECT_EQ(x.min_heel, scan.min_heel);
-    EXPECT_EQ(x.t_min_heel, scan.t_min_heel);
     EXPECT_EQ(x.phase_min_heel, scan.phase_min_heel);
-    EXPECT_EQ(x.max_y_G, scan.max_y_G);
-    EXPECT_EQ(x.min_left_chine_y, scan.min_left_chine_y);
-    EXPECT_EQ(x.min_keel_clearance, scan.min_keel_clearance);
-    EXPECT_EQ(x.t_min_keel_clearance, scan.t_min_keel_clearance);
-    EXPECT_EQ(x.min_chine_clearance, scan.min_chine_clearance);
-    EXPECT_EQ(x.t_min_chine_clearance, scan.t_min_chine_clearance);
   }
   EXPECT_EQ(format_summary(summarise(released, 3.0), released.events()), format_summary(summarise(kept, 3.0), kept.events()));
 }
