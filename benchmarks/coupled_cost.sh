@@ -8,6 +8,28 @@
 # Usage: benchmarks/coupled_cost.sh [build-dir] [t_end] [grids...]   grids as nx:ny:nz
 #   e.g. benchmarks/coupled_cost.sh build/release 3.0 1:160:60 40:100:40
 #
+# Memory measured 2026-12-24 23:35-00:05 UTC at f7fcee5 (0.4 s) and 88b064d (3 s, 2 threads), same VM.
+# This day the VM ran about 1.7x slower than in the tables below with the same code (2D 2a
+# coupled to 3 s, 1 thread: 8.2 s against 4.8 s), and the 0.4-s run shared it with a build: its
+# times are not comparable and are not given; iterations per step are those below to the digit.
+#   grid        B/cell 0.4 s  B/cell 3 s  code MB  B/cell less code (3 s)
+#   30x80x30    397           400         10.7     244
+#   40x100x40   283           287         10.8     217
+#   50x120x50   238           240         10.8     203
+#   peak memory fit over the 3D runs: 15.2 MB fixed (11.0 MB of it code and libraries) + 188 B per
+#   cell at 0.4 s; 15.4 MB + 190 B per cell at 3 s: within 250 B per cell from about 250000 cells on.
+# f7fcee5: wrench_sensitivity keeps p0 only on the unknowns and the ghost layer (a whole-grid copy,
+# 1.44 MB at 40x100x40, had been the peak's largest temporary): 40x100x40 to 3 s 298 -> 293 B/cell.
+# b90a687, 88b064d: the launch's samples, the checkpoint's time-series rows and the probes' series
+# are no longer kept for the whole run (293 -> 287), so the peak no longer grows with the steps
+# (0.4 s and 3 s within 4 B/cell). What remains per cell (heaptrack at 40x100x40, 34.4 MB of heap at
+# the peak): FlowState 7 fields (u, v, w, p, and the predicted u, v, w) 10.1 MB, PoissonOperator
+# (cx, cy, cz, d, active) 5.9, Apertures (F_b, A_x, A_y, A_z, label) 5.9, Vof (F_s, c, plane index,
+# label) 3.8, right-hand side and pressure-cell labels 1.6, multigrid levels 2.1, face masks 0.5;
+# fixed: HDF5 1.1, CHOLMOD 0.6, the final snapshot's deflate buffers 0.7. The 30x80x30 grid
+# cannot meet 250 B/cell in total: its budget, 18.0 MB, is less than the 11 MB of mapped code and
+# libraries plus the 13.5 MB its 188 B/cell of fields take.
+#
 # Measured 2026-12-24 20:55 UTC at 6f8fab9 (AMD EPYC VM, 2 vCPUs, otherwise idle, passive wait), to 0.4 s:
 #   grid        thr  steps  ms/step  ns/cell-step  coupl/st  solves/st  MG it/step  B/cell  code MB  B/cell less code
 #   1x160x60    1    197    4.26     444           2.39      3.66       12.1        2045    10.6     884
