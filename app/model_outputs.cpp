@@ -41,12 +41,11 @@ void probe_summary_rows(const FreeSurfaceFlow& flow, std::vector<SummaryRow>& ro
   for (std::size_t i = 0; i < flow.probes().size(); ++i) {
     const ProbeStats& p = flow.probe_stats(i);
     if (p.count == 0) continue;
-    const double lo = p.min, hi = p.max, sum = p.sum;
     const std::string n = "probe" + std::to_string(i);
     const std::string where = " pressure at probes.points[" + std::to_string(i) + "] over the run's steps";
-    rows.push_back({n + "_max", summary_number(hi), "Pa", "largest" + where});
-    rows.push_back({n + "_min", summary_number(lo), "Pa", "smallest" + where});
-    rows.push_back({n + "_mean", summary_number(sum / static_cast<double>(p.count)), "Pa", "mean" + where});
+    rows.push_back({n + "_max", summary_number(p.max), "Pa", "largest" + where});
+    rows.push_back({n + "_min", summary_number(p.min), "Pa", "smallest" + where});
+    rows.push_back({n + "_mean", summary_number(p.sum / static_cast<double>(p.count)), "Pa", "mean" + where});
   }
 }
 

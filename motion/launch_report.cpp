@@ -55,13 +55,7 @@ LaunchSummary summarise(const Launch& launch, double t_requested) {
     if (e.kind == EventKind::contact_lost) s.t_contact_lost = e.t;  // the last: contact may be regained
     if (is_risk(e.kind)) s.risks.push_back(e);
   }
-  const SampleExtremes& x = launch.extremes();
-  s.max_heel = x.max_heel, s.min_heel = x.min_heel, s.t_max_heel = x.t_max_heel, s.t_min_heel = x.t_min_heel;
-  s.phase_max_heel = x.phase_max_heel, s.phase_min_heel = x.phase_min_heel;
-  s.max_y_G = x.max_y_G;
-  s.min_left_chine_y = x.min_left_chine_y;
-  s.min_keel_clearance = x.min_keel_clearance, s.t_min_keel_clearance = x.t_min_keel_clearance;
-  s.min_chine_clearance = x.min_chine_clearance, s.t_min_chine_clearance = x.t_min_chine_clearance;
+  static_cast<SampleExtremes&>(s) = launch.extremes();
   return s;
 }
 

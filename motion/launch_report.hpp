@@ -14,20 +14,13 @@ namespace sl::motion {
 void write_samples_csv(std::ostream& os, const std::vector<LaunchSample>& samples, const QuayEdge& edge);
 void write_events_csv(std::ostream& os, const std::vector<LaunchEvent>& events);
 
-struct LaunchSummary {
+// The extrema (SampleExtremes: heel, drift, and in phase 3 the chine, keel and chine clearances
+// with their times; 1e300 / -1 where phase 3 is not reached or there is no canal) with the run's
+// ending.
+struct LaunchSummary : SampleExtremes {
   double t_requested = 0.0;  // s, the run's t_end
   double t_end = 0.0;        // s, time reached
   double t_slide_to_tilt = -1.0, t_contact_lost = -1.0;  // s, −1 if not reached
-  double max_heel = 0.0, min_heel = 0.0;  // rad, thesis sign (toward the water positive), every phase
-  double t_max_heel = 0.0, t_min_heel = 0.0;  // s, when they occur
-  int phase_max_heel = 1, phase_min_heel = 1;  // the phase they occur in
-  double max_y_G = 0.0;                   // m, drift from the edge
-  double min_left_chine_y = 1e300;        // m, phase 3: closest approach of the quay-side chine
-  // Phase 3, with a canal (1e300 without, or if phase 3 is not reached): the least keel
-  // clearance above the canal bottom and the least distance of the quay-side chine to the canal's
-  // profile (LaunchSample::keel_clearance, chine_clearance), and when they occur.
-  double min_keel_clearance = 1e300, t_min_keel_clearance = -1.0;
-  double min_chine_clearance = 1e300, t_min_chine_clearance = -1.0;
   bool reached_end = false;               // the run reached t_requested
   std::vector<LaunchEvent> risks;         // risk events (is_risk), in time order
   // A launch is ok only when it reached t_end with no risk event.
