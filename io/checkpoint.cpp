@@ -11,7 +11,13 @@ namespace sl::io {
 
 namespace {
 
-constexpr const char* kMagic = "sidelaunch checkpoint 1";
+// The format's version is the magic's last word: raise it whenever what a model or the run loop
+// saves changes (2: the run loop keeps the time-series rows' count and only the rows not yet in
+// the output, b90a687; the launch its running extrema), so that a checkpoint of another version
+// is refused by name instead of failing on a state of the wrong size.
+constexpr const char* kMagicPrefix = "sidelaunch checkpoint ";
+constexpr int kFormat = 2;
+const std::string kMagic = kMagicPrefix + std::to_string(kFormat);
 
 struct Handle {
   hid_t id;
@@ -72,7 +78,7 @@ void write_checkpoint(const std::string& path, const Archive& a) {
     {
       Handle f(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create " + tmp);
       {
-        const std::string m = kMagic;
+        const std::string& m = kMagic;
         write_1d(f, "magic", std::vector<std::uint8_t>(m.begin(), m.end()), H5T_STD_U8LE, H5T_NATIVE_UINT8);
       }
       Handle gn(H5Gcreate2(f, "num", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group num");
@@ -101,12 +107,18 @@ Archive read_checkpoint(const std::string& path) {
   const hid_t fid = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (fid < 0) throw std::runtime_error(path + ": cannot open the checkpoint (HDF5)");
   Handle f(fid, H5Fclose, "open " + path);
+  std::string magic;
   try {
     const std::vector<std::uint8_t> m = read_1d<std::uint8_t>(f, "magic", H5T_NATIVE_UINT8);
-    if (std::string(m.begin(), m.end()) != kMagic) throw std::runtime_error("");
+    magic.assign(m.begin(), m.end());
   } catch (const std::exception&) {
-    throw std::runtime_error(path + ": not a sidelaunch checkpoint (or of another version)");
+    throw std::runtime_error(path + ": not a sidelaunch checkpoint (no /magic)");
   }
+  if (magic.rfind(kMagicPrefix, 0) != 0) throw std::runtime_error(path + ": not a sidelaunch checkpoint");
+  if (magic != kMagic)
+    throw std::runtime_error(path + ": a checkpoint of format " + magic.substr(std::string(kMagicPrefix).size()) +
+                             ", written by another sidelaunch version; this one reads format " +
+                             std::to_string(kFormat) + ": restart it with the version that wrote it, or run the case again");
   Handle gn(H5Gopen2(f, "num", H5P_DEFAULT), H5Gclose, "group num");
   for (const auto& k : names(gn)) a.num[k] = read_1d<double>(gn, k, H5T_NATIVE_DOUBLE);
   Handle gi(H5Gopen2(f, "ints", H5P_DEFAULT), H5Gclose, "group ints");

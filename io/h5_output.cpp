@@ -12,15 +12,17 @@
 //
 // What remains is the flush itself. HDF5 writes a flush's dirty metadata in address order and
 // the superblock, which holds the end-of-allocation address readers check every read against,
-// last. An object already on disk that now references newly allocated space (a time-series
-// column growing into a new chunk, a group's symbol-table node splitting) therefore reaches the
-// disk before the end address that covers the new space: a kill inside that flush leaves a
-// reference past the end, and reading that object fails ("addr overflow") although the file
-// opens. Hence: the first sample batch, which allocates every column's chunk index, rebuilds the
-// time-series group unlinked instead of growing it; symbol-table nodes hold 128 entries, so
-// /fields splits one every 64 snapshots; the samples are flushed on their own, keeping the
-// flushes that grow a column into a new chunk (every 1024 samples) short. Kill tests measure
-// what is left (tests/io/test_h5_output.cpp).
+// last. An object already on disk that comes to reference newly allocated space (a time-series
+// column growing into a new chunk, a group's symbol-table node splitting) would therefore reach
+// the disk before the end address that covers the new space: a kill inside that flush would
+// leave a reference past the end, and reading that object would fail ("addr overflow") although
+// the file opens. Hence no column on disk ever gains a chunk: each holds its rows in one chunk
+// of `capacity` rows (1024, doubled as often as the rows need), appends write into that chunk in
+// place, and the batch that would pass the capacity rebuilds the whole time-series group
+// unlinked, with its rows copied over and a chunk twice as large, flushes it, and links it over
+// the old one (the copies add up to less than twice the rows: O(N) for the run). Symbol-table
+// nodes hold 128 entries, so /fields splits one every 64 snapshots. Kill tests measure what is
+// left (tests/io/test_h5_output.cpp, tests/app/test_restart.cpp).
 #include "io/h5_output.hpp"
 
 #include "solver/apertures.hpp"
@@ -78,8 +80,16 @@ constexpr std::size_t kFieldsHeapHint = 32768;
 // Time-series samples: written at least this often (wall time) and when this many are pending.
 constexpr double kSampleWriteInterval_s = 2.0;
 constexpr std::size_t kMaxPendingSamples = 65536;
-// Time-series chunk (samples): uncompressed, so appending rewrites a chunk in place.
+// Time-series chunk (samples): uncompressed, so appending rewrites a chunk in place. A column's
+// one chunk holds kSampleChunk rows doubled until its rows fit (see the top of this file).
 constexpr hsize_t kSampleChunk = 1024;
+hsize_t sample_capacity(hsize_t rows) {
+  hsize_t c = kSampleChunk;
+  while (c < rows) c *= 2;
+  return c;
+}
+// Rows copied at a time when a rebuild carries a column's rows over (512 KiB of doubles).
+constexpr hsize_t kCopyRows = 65536;
 
 const char* const kStates[] = {"running", "completed", "stopped", "failed", "interrupted"};
 
@@ -287,11 +297,12 @@ void copy_attributes(hid_t src, hid_t dst) {
   check(H5Aiterate2(src, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, copy, &to), "attribute copy");
 }
 
-// An unlinked /timeseries group: one extendible float64 dataset per column holding `rows`
-// (possibly none), with unit, description and position; then the attributes of the group
-// `like` and of its columns, if given (what write_attribute put there).
-hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, const std::vector<std::vector<double>>& rows,
-                             hid_t like) {
+// An unlinked /timeseries group: one extendible float64 dataset per column, with unit,
+// description and position, chunked by `capacity` rows. With a group `like`, each column first
+// takes the first `like_rows` rows of like's column of its name (copied kCopyRows at a time) and
+// the attributes like and its columns have (what write_attribute put there); then `rows` follow.
+hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, hsize_t capacity, hid_t like,
+                             hsize_t like_rows, const std::vector<std::vector<double>>& rows) {
   H gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "property list");
   std::size_t names_size = 64;
   for (const auto& c : columns) names_size += c.name.size() + 8;
@@ -302,16 +313,35 @@ hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, con
                      "the time series: one extendible float64 dataset per column, all of the same length (one entry "
                      "per sample); attribute column = its position in the CSV copy");
     if (like >= 0) copy_attributes(like, ts);
-    const hsize_t n = rows.size(), unlimited = H5S_UNLIMITED;
-    std::vector<double> col(rows.size());
+    if (like < 0) like_rows = 0;
+    const hsize_t add = rows.size(), n = like_rows + add, unlimited = H5S_UNLIMITED;
+    std::vector<double> col(std::max<hsize_t>(add, std::min(like_rows, kCopyRows)));
+    // rows [start, start + count) of `col` into dataset ds
+    auto write_rows = [&](hid_t ds, hsize_t start, hsize_t count) {
+      H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
+      check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr), "select");
+      H mspace(H5Screate_simple(1, &count, nullptr), H5Sclose, "dataspace");
+      check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()), "time-series write");
+    };
     for (std::size_t c = 0; c < columns.size(); ++c) {
       H space(H5Screate_simple(1, &n, &unlimited), H5Sclose, "dataspace");
       H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list");
-      check(H5Pset_chunk(dcpl, 1, &kSampleChunk), "set chunk");
+      check(H5Pset_chunk(dcpl, 1, &capacity), "set chunk");
       H ds(H5Dcreate2(ts, columns[c].name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
            "time-series dataset create");
+      if (like >= 0) {
+        H old(H5Dopen2(like, columns[c].name.c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
+        for (hsize_t r0 = 0; r0 < like_rows; r0 += kCopyRows) {
+          const hsize_t m = std::min(kCopyRows, like_rows - r0);
+          H fspace(H5Dget_space(old), H5Sclose, "dataspace");
+          check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &r0, nullptr, &m, nullptr), "select");
+          H mspace(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
+          check(H5Dread(old, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()), "time-series read");
+          write_rows(ds, r0, m);
+        }
+      }
       for (std::size_t r = 0; r < rows.size(); ++r) col[r] = rows[r][c];
-      if (n > 0) check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, col.data()), "time-series write");
+      if (add > 0) write_rows(ds, like_rows, add);
       i64_attribute(ds, "column", static_cast<long long>(c));
       describe(ds, columns[c].unit.empty() ? "unknown" : columns[c].unit,
                columns[c].description.empty() ? "time-series column " + columns[c].name : columns[c].description);
@@ -573,7 +603,7 @@ void RunOutput::set_timeseries_columns(const std::vector<Column>& columns) {
     for (std::size_t d = 0; d < c; ++d)
       if (columns[d].name == n) throw std::invalid_argument("RunOutput: time-series column " + n + " given twice");
   }
-  H ts(build_timeseries_group(file_, columns, {}, -1), H5Gclose, "time-series group");
+  H ts(build_timeseries_group(file_, columns, kSampleChunk, -1, 0, {}), H5Gclose, "time-series group");
   flush_file();
   link_replacing(file_, "timeseries", ts);
   flush_file();
@@ -616,24 +646,29 @@ void RunOutput::write_pending_samples() {
   if (pending_.empty()) return;
   H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
   const hsize_t add = pending_.size(), new_n = samples_, old_n = new_n - add;
-  if (old_n == 0) {
-    // The first batch allocates each column's chunk index and first chunk. Written into the
-    // columns on disk, the flush would put their references out before the end address that
-    // covers them; instead the group is rebuilt unlinked with the batch, flushed, and linked
-    // over the empty one (the caller's flush completes it).
-    H full(build_timeseries_group(file_, columns_, pending_, ts), H5Gclose, "time-series group");
+  if (old_n == 0 || new_n > ts_capacity_) {
+    // The first batch allocates each column's chunk, and a batch past the capacity would add
+    // one. Written into the columns on disk, the flush would put their references out before the
+    // end address that covers them; instead the group is rebuilt unlinked with the rows so far
+    // and the batch, in chunks that hold them (at least twice the old ones), flushed, and linked
+    // over the old one (the caller's flush completes it).
+    const hsize_t capacity = sample_capacity(new_n);
+    H full(build_timeseries_group(file_, columns_, capacity, ts, old_n, pending_), H5Gclose, "time-series group");
     flush_file();
     link_replacing(file_, "timeseries", full);
-  }
-  std::vector<double> col(pending_.size());
-  for (std::size_t c = 0; c < columns_.size() && old_n > 0; ++c) {
-    H ds(H5Dopen2(ts, columns_[c].name.c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
-    check(H5Dset_extent(ds, &new_n), "set extent");
-    H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
-    check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &old_n, nullptr, &add, nullptr), "select");
-    H mspace(H5Screate_simple(1, &add, nullptr), H5Sclose, "dataspace");
-    for (std::size_t r = 0; r < pending_.size(); ++r) col[r] = pending_[r][c];
-    check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()), "time-series write");
+    ts_capacity_ = capacity;
+  } else {
+    // within every column's one chunk: the chunk and the extents are rewritten in place
+    std::vector<double> col(pending_.size());
+    for (std::size_t c = 0; c < columns_.size(); ++c) {
+      H ds(H5Dopen2(ts, columns_[c].name.c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
+      check(H5Dset_extent(ds, &new_n), "set extent");
+      H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
+      check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &old_n, nullptr, &add, nullptr), "select");
+      H mspace(H5Screate_simple(1, &add, nullptr), H5Sclose, "dataspace");
+      for (std::size_t r = 0; r < pending_.size(); ++r) col[r] = pending_[r][c];
+      check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()), "time-series write");
+    }
   }
   if (t_column_ >= 0) t_reached_ = std::max(t_reached_, pending_.back()[static_cast<std::size_t>(t_column_)]);
   std::string text;

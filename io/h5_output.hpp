@@ -61,9 +61,11 @@ struct EventRow {
 // then linked and flushed again, and objects already on disk are only rewritten in place, so
 // between flushes the file on disk is the last flushed state plus unreferenced bytes. A kill
 // during a flush itself is not covered (HDF5 without SWMR offers no ordering): the file still
-// opens, but the objects that flush was changing may be inconsistent: time-series columns of
-// unequal length, or a column (rarely a group) that cannot be read because it references space
-// the interrupted flush had not yet declared part of the file. The XDMF is rewritten after the
+// opens, but the objects that flush was changing in place may be inconsistent: time-series
+// columns of unequal length, or, rarely, /fields when that flush split its symbol-table node
+// (once every 64 snapshots), referencing space the interrupted flush had not yet declared part
+// of the file. The time-series columns never gain space in place (one chunk each, rebuilt
+// unlinked when it is full), so their rows always read. The XDMF is rewritten after the
 // HDF5 flush, so it may lag the HDF5 file by one snapshot but never lists one the file lacks.
 // Nothing is fsync'ed: this is about killed processes, not power loss.
 //
@@ -174,6 +176,7 @@ class RunOutput {
   int t_column_ = -1;                    // the column named "t", if any: its last value is t_reached
   std::vector<std::vector<double>> pending_;  // samples not yet in the HDF5 file and the CSV
   std::size_t samples_ = 0;
+  unsigned long long ts_capacity_ = 0;  // rows the time-series columns' one chunk holds (0: none allocated)
   std::vector<SnapInfo> snaps_;
   std::map<std::string, std::pair<std::string, std::string>> field_docs_;  // name -> (unit, description)
   std::vector<std::pair<std::string, std::string>> metadata_;

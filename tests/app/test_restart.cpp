@@ -102,6 +102,17 @@ TEST(Restart, SignalWritesACheckpointAndTheRestartIsBitwiseTheUninterruptedRun) 
   // No checkpoint: a clear error.
   fs::create_directories(scratch() / "none");
   EXPECT_EQ(sh(kBinary + " restart '" + (scratch() / "none").string() + "' 2>/dev/null"), 2);
+  // A checkpoint of another format (an older version's magic) is refused by name, not read.
+  fs::create_directories(scratch() / "old");
+  for (const char* f : {"2a.checkpoint.h5", "2a.h5"}) fs::copy_file(cut / f, scratch() / "old" / f);
+  ASSERT_EQ(sh("/usr/bin/python3 -c \"import h5py,numpy,sys; f=h5py.File(sys.argv[1],'r+'); del f['magic']; "
+               "f['magic']=numpy.frombuffer(b'sidelaunch checkpoint 1',dtype=numpy.uint8)\" '" +
+               (scratch() / "old" / "2a.checkpoint.h5").string() + "'"),
+            0);
+  EXPECT_NE(sh(kBinary + " restart '" + (scratch() / "old").string() + "' >'" + (scratch() / "old.txt").string() + "' 2>&1"), 0);
+  EXPECT_NE(slurp(scratch() / "old.txt").find("a checkpoint of format 1, written by another sidelaunch version"),
+            std::string::npos)
+      << slurp(scratch() / "old.txt");
   fs::remove_all(scratch());
 }
 
@@ -161,6 +172,10 @@ TEST(Restart, KilledAtTwentyRandomMomentsFilesOpenAndRestartsEqualTheUninterrupt
   const std::string h5_report = slurp(scratch() / "h5.txt");
   const auto up = h5_report.find("h5_unreadable_parts ");
   const int unreadable = up == std::string::npos ? -1 : std::atoi(h5_report.c_str() + up + 20);
+  // The time-series columns never gain space in place (one chunk each, rebuilt unlinked when
+  // full: io/h5_output.cpp), so no kill leaves one unreadable; before, 20-kill runs of this test
+  // left 37, 0, 15 and 34 of them.
+  EXPECT_EQ(h5_report.find(":/timeseries/"), std::string::npos) << h5_report;
   for (const char* pv : {"/usr/bin/pvbatch", "/usr/local/bin/pvbatch"}) {
     if (!fs::exists(pv) || xmfs.empty()) continue;
     std::string xl;

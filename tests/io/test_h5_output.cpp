@@ -698,6 +698,56 @@ TEST(H5Output, SamplesReachTheDiskWithinTwoSeconds) {
   fs::remove_all(dir);
 }
 
+// The time-series columns hold their rows in one chunk each (io/h5_output.cpp: a column on disk
+// never gains space in place). 5000 samples in batches of 700 (each snapshot writes the pending
+// ones) pass the capacities 1024, 2048 and 4096: each passing batch rebuilds the group. Every row
+// reads back bitwise, every column has one chunk of 8192 rows, and the attributes written on the
+// group and on a column before the first sample and after the first rebuild survive the rebuilds.
+TEST(H5Output, TimeSeriesColumnsStayInOneChunkThroughRebuilds) {
+  const fs::path dir = scratch("rebuild");
+  const sl::Grid g = test_grid();
+  const TestFields f(g);
+  const std::string h5 = (dir / "run.h5").string();
+  const int n = 5000;
+  auto value = [](int k, int c) { return std::ldexp(1.0, -c) * k + 1.0 / (3.0 + k); };
+  {
+    sl::io::RunOutput out(dir.string(), "run", g);
+    start_run(out, g, "rebuild");
+    out.set_timeseries_columns(kColumns);
+    out.write_attribute("/timeseries", "phase_codes", "1 = slide");
+    for (int k = 0; k < n; ++k) {
+      out.append_sample({value(k, 0), value(k, 1), value(k, 2)});
+      if (k == 1500) out.write_attribute("/timeseries/z_G", "note", "written after the first rebuild");
+      if (k % 700 == 699) out.write_snapshot(f.snapshot(k, 1e-3 * k));
+    }
+    out.close();
+  }
+  for (int c = 0; c < 3; ++c) {
+    const std::vector<double> v = read_f64(h5, "/timeseries/" + kColumns[static_cast<std::size_t>(c)].name);
+    ASSERT_EQ(v.size(), static_cast<std::size_t>(n));
+    int wrong = 0;
+    for (int k = 0; k < n; ++k) wrong += v[static_cast<std::size_t>(k)] == value(k, c) ? 0 : 1;
+    EXPECT_EQ(wrong, 0) << kColumns[static_cast<std::size_t>(c)].name;
+  }
+  hid_t file = open_ro(h5);
+  hid_t ds = H5Dopen2(file, "/timeseries/y_G", H5P_DEFAULT);
+  hid_t dcpl = H5Dget_create_plist(ds);
+  hsize_t chunk = 0, nchunks = 0;
+  EXPECT_EQ(H5Pget_chunk(dcpl, 1, &chunk), 1);
+  hid_t space = H5Dget_space(ds);
+  EXPECT_GE(H5Dget_num_chunks(ds, space, &nchunks), 0);
+  EXPECT_EQ(chunk, 8192u);
+  EXPECT_EQ(nchunks, 1u);
+  H5Sclose(space);
+  H5Pclose(dcpl);
+  H5Dclose(ds);
+  H5Fclose(file);
+  EXPECT_EQ(read_string_attr(h5, "/timeseries", "phase_codes"), "1 = slide");
+  EXPECT_EQ(read_string_attr(h5, "/timeseries/z_G", "note"), "written after the first rebuild");
+  EXPECT_EQ(read_string_attr(h5, "/timeseries/t", "unit"), "s");
+  fs::remove_all(dir);
+}
+
 // A restart's time series (RunOutput::adopt_samples): a run's 7 samples are written, its file
 // moved aside; a new output adopts the first 5 and appends 2 more. Its HDF5 columns and CSV hold
 // bitwise the first 5 (the CSV text equal to the first run's lines) and then the new ones;
