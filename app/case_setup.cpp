@@ -25,7 +25,6 @@ Grid make_grid(const config::Case& c) {
 namespace {
 geo::CanalParams canal_params(const config::Case& c) {
   geo::CanalParams p;
-  p.l_c = c.f("canal.l_c");
   p.b_c = c.f("canal.b_c");
   p.h_lc = c.f("canal.h_lc");
   p.h_rc = c.f("canal.h_rc");

@@ -832,6 +832,12 @@ struct CaseLoader {
     const char* stretch[3] = {"grid.stretch_x", "grid.stretch_y", "grid.stretch_z"};
     if (c.is_2d() && c.given("grid.stretch_x") && F("grid.stretch_x") != 1.0)
       at(W, file, "grid.stretch_x", "has no effect in a 2D run (grid.nx = 1): its one cell spans the slab");
+    // canal.l_c is the 3D domain's x extent and the bound of the vessel's length; a 2D run is a
+    // slice. Only a value set on the command line or by a sweep is flagged: every preset names
+    // it, 2D or 3D, and a sweep over it in 2D would run the same case again and again.
+    if (c.is_2d() && c.origin("canal.l_c").kind == Origin::Kind::Set)
+      at(W, file, "canal.l_c",
+         "has no effect in a 2D run (grid.nx = 1): the run is a slice of the canal, its slab grid.x_lo..x_hi");
     bool domain_ok = true;
     for (int d = 0; d < 3; ++d) {
       if (!(F(lo[d]) < F(hi[d]))) {

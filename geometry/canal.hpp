@@ -31,7 +31,6 @@
 namespace sl::geo {
 
 struct CanalParams {
-  double l_c = 8.5;    // m, canal length (x)
   double b_c = 1.5;    // m, width between the quay edges
   double h_lc = 0.246;  // m, height of the left quay above the bottom
   double h_rc = 0.246;  // m, height of the right quay above the bottom

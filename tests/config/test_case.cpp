@@ -470,6 +470,21 @@ TEST(Case, CouplingKeysActInTheCoupledModel) {
   EXPECT_EQ(f.value->list("initial.G"), (std::vector<double>{0.75, 0.24 - 0.246}));
 }
 
+// 4b. canal.l_c set on the command line (or by a sweep) in a 2D run is flagged: a slice has no
+// length; in 3D it sets the domain's x extent, and a file's value (every preset has one) is not.
+TEST(Case, CanalLengthSetIn2DHasNoEffect) {
+  auto two = parse_case("[canal]\nl_c = 8.5\n", "c.toml", "c", {"canal.l_c=4"});
+  ASSERT_TRUE(two.ok()) << all(two);
+  EXPECT_NE(all(two).find("canal.l_c: has no effect in a 2D run (grid.nx = 1)"), std::string::npos) << all(two);
+  auto file = parse_case("[canal]\nl_c = 4.0\n", "c.toml", "c");
+  ASSERT_TRUE(file.ok()) << all(file);
+  EXPECT_EQ(all(file).find("canal.l_c"), std::string::npos) << all(file);
+  auto three = parse_case("[grid]\nnx = 8\nny = 40\nnz = 20\n", "c.toml", "c", {"canal.l_c=4"});
+  ASSERT_TRUE(three.ok()) << all(three);
+  EXPECT_EQ(all(three).find("canal.l_c"), std::string::npos) << all(three);
+  EXPECT_EQ(three.value->f("grid.x_hi"), 2.0);
+}
+
 TEST(CaseErrors, FreeStartIsCheckedAtInitialG) {
   // A free start past the quay edge is what it is for: the slipway's "G past the edge" error is
   // not raised, and the checks of the hull's place use initial.G.
