@@ -19,10 +19,16 @@
 // the file opens. Hence no column on disk ever gains a chunk: each holds its rows in one chunk
 // of `capacity` rows (1024, doubled as often as the rows need), appends write into that chunk in
 // place, and the batch that would pass the capacity rebuilds the whole time-series group
-// unlinked, with its rows copied over and a chunk twice as large, flushes it, and links it over
-// the old one (the copies add up to less than twice the rows: O(N) for the run). Symbol-table
-// nodes hold 128 entries, so /fields splits one every 64 snapshots. Kill tests measure what is
-// left (tests/io/test_h5_output.cpp, tests/app/test_restart.cpp).
+// unlinked, with its rows copied over and a chunk at least twice as large, flushes it, and
+// links it over the old one (the copies add up to less than twice the rows: O(N) for the run).
+// An attribute on /timeseries or a column takes the same rebuild (an object header can grow
+// into a new block). The price is file space: HDF5 does not keep the old chunks' free space past
+// the file's close, and the last chunk is up to half empty, so the time series takes 2 to 3.5
+// times its rows' bytes (measured: 300000 rows of 38 columns 92 -> 295 MB; 4006 rows, 2a
+// hydrostatic to 8 s, a file of 4.0 -> 4.6 MB); the 3D runs' snapshots dwarf it. Symbol-table
+// nodes hold 128 entries, so /fields splits one every 64 snapshots; the verdict attribute that
+// /status gets at the end may grow its header. Kill tests measure what is left
+// (tests/io/test_h5_output.cpp, tests/app/test_restart.cpp).
 #include "io/h5_output.hpp"
 
 #include "solver/apertures.hpp"
@@ -84,6 +90,10 @@ constexpr std::size_t kMaxPendingSamples = 65536;
 // one chunk holds kSampleChunk rows doubled until its rows fit (see the top of this file).
 constexpr hsize_t kSampleChunk = 1024;
 hsize_t sample_capacity(hsize_t rows) {
+  constexpr hsize_t kMaxRows = hsize_t{1} << 28;  // a chunk of 2 GiB (HDF5 allows up to 4 GiB)
+  if (rows > kMaxRows)
+    throw std::runtime_error("RunOutput: more than " + std::to_string(kMaxRows) +
+                             " time-series samples: a column's one HDF5 chunk cannot hold them");
   hsize_t c = kSampleChunk;
   while (c < rows) c *= 2;
   return c;
@@ -327,6 +337,9 @@ hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, hsi
       H space(H5Screate_simple(1, &n, &unlimited), H5Sclose, "dataspace");
       H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list");
       check(H5Pset_chunk(dcpl, 1, &capacity), "set chunk");
+      // no fill values: every row within the extent is written, and a new chunk would otherwise
+      // be zero-filled in a chunk-sized buffer and written twice
+      check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "fill time");
       H ds(H5Dcreate2(ts, columns[c].name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose,
            "time-series dataset create");
       if (like >= 0) {
@@ -651,11 +664,14 @@ void RunOutput::write_pending_samples() {
     // one. Written into the columns on disk, the flush would put their references out before the
     // end address that covers them; instead the group is rebuilt unlinked with the rows so far
     // and the batch, in chunks that hold them (at least twice the old ones), flushed, and linked
-    // over the old one (the caller's flush completes it).
+    // over the old one.
     const hsize_t capacity = sample_capacity(new_n);
     H full(build_timeseries_group(file_, columns_, capacity, ts, old_n, pending_), H5Gclose, "time-series group");
     flush_file();
     link_replacing(file_, "timeseries", full);
+    // flushed before ts closes: closing the unlinked old group frees its space, which nothing the
+    // file on disk references may be reused for
+    flush_file();
     ts_capacity_ = capacity;
   } else {
     // within every column's one chunk: the chunk and the extents are rewritten in place
@@ -695,9 +711,8 @@ void RunOutput::write_snapshot(const Snapshot& s) {
   H fields(H5Gopen2(file_, "fields", H5P_DEFAULT), H5Gclose, "group open");
   if (H5Lexists(fields, name.c_str(), H5P_DEFAULT) > 0)
     throw std::invalid_argument("RunOutput: snapshot of step " + std::to_string(s.step) + " written twice");
-  // The samples so far, in a flush of their own: extending the columns may reference new chunks
-  // before the flush's last write makes them part of the file (see the top of this file), and
-  // the shorter that flush, the shorter the window.
+  // The samples so far, in a flush of their own, so that a kill inside the snapshot's flushes
+  // leaves the rows before it on disk.
   if (!pending_.empty()) {
     write_pending_samples();
     flush_file();
@@ -858,6 +873,26 @@ void RunOutput::write_attribute(const std::string& object_path, const std::strin
     path += "/" + part;
     if (H5Lexists(file_, path.c_str(), H5P_DEFAULT) <= 0)
       throw std::invalid_argument("RunOutput: no object " + object_path + " in the output (for attribute " + name + ")");
+  }
+  // An attribute can grow an object header on disk into a new block, a reference to new space
+  // (see the top of this file): /timeseries and its columns get theirs in a rebuilt copy, with
+  // the rows on disk, linked once flushed. (Elsewhere the window stays: the verdict on /status,
+  // written once at the end, is the one other use.)
+  if (path == "/timeseries" || path.rfind("/timeseries/", 0) == 0) {
+    write_pending_samples();
+    H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
+    const hsize_t rows = samples_;
+    H full(build_timeseries_group(file_, columns_, rows > 0 ? ts_capacity_ : kSampleChunk, ts, rows, {}), H5Gclose,
+           "time-series group");
+    {
+      const std::string rel = path == "/timeseries" ? "." : path.substr(std::string("/timeseries/").size());
+      H obj(H5Oopen(full, rel.c_str(), H5P_DEFAULT), H5Oclose, "object open");
+      string_attribute(obj, name, text);
+    }
+    flush_file();
+    link_replacing(file_, "timeseries", full);
+    flush_file();  // before ts closes and frees the old group's space
+    return;
   }
   H obj(H5Oopen(file_, path.empty() ? "/" : path.c_str(), H5P_DEFAULT), H5Oclose, "object open");
   string_attribute(obj, name, text);

@@ -173,8 +173,8 @@ TEST(Restart, KilledAtTwentyRandomMomentsFilesOpenAndRestartsEqualTheUninterrupt
   const auto up = h5_report.find("h5_unreadable_parts ");
   const int unreadable = up == std::string::npos ? -1 : std::atoi(h5_report.c_str() + up + 20);
   // The time-series columns never gain space in place (one chunk each, rebuilt unlinked when
-  // full: io/h5_output.cpp), so no kill leaves one unreadable; before, 20-kill runs of this test
-  // left 37, 0, 15 and 34 of them.
+  // full or given an attribute: io/h5_output.cpp), so no kill leaves one unreadable; before,
+  // 20-kill runs of this test left 37, 0, 15 and 34 of them.
   EXPECT_EQ(h5_report.find(":/timeseries/"), std::string::npos) << h5_report;
   for (const char* pv : {"/usr/bin/pvbatch", "/usr/local/bin/pvbatch"}) {
     if (!fs::exists(pv) || xmfs.empty()) continue;

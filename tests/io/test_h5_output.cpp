@@ -831,8 +831,10 @@ TEST(H5Output, AdoptedSamplesContinueThePreviousOutput) {
 // 300 in the first 0.5 s with 1024 samples per snapshot, so that every batch grows the columns
 // into a new chunk): no file failed to open, no XDMF was invalid, no object was unreadable, 1
 // had uneven columns, 4 a CSV ending in a partial line. (Before the first sample batch rebuilt
-// the time-series group, 2 of 200 early kills left a column unreadable.) Then a writer killed
-// right after its first snapshot appeared: the XDMF exists and is valid.
+// the time-series group, 2 of 200 early kills left a column unreadable.) Those figures are from
+// before 680cfde, since which a column never gains a chunk in place: the batches of 1024 samples
+// rebuild the group instead. Then a writer killed right after its first snapshot appeared: the
+// XDMF exists and is valid.
 TEST(H5Output, KilledWriterLeavesReadableFiles) {
   const fs::path base = scratch("killed");
   fs::create_directories(base);
