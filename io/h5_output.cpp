@@ -25,9 +25,9 @@
 // into a new block). The price is file space: HDF5 does not keep the old chunks' free space past
 // the file's close, and the last chunk is up to half empty, so the time series takes 2 to 3.5
 // times its rows' bytes (measured: 300000 rows of 38 columns 92 -> 295 MB; 4006 rows, 2a
-// hydrostatic to 8 s, a file of 4.0 -> 4.6 MB); the 3D runs' snapshots dwarf it. Symbol-table
-// nodes hold 128 entries, so /fields splits one every 64 snapshots; the verdict attribute that
-// /status gets at the end may grow its header. Kill tests measure what is left
+// hydrostatic to 8 s, a file of 4.0 -> 4.6 MB); the 3D runs' snapshots dwarf it. /status takes
+// a new attribute (the verdict) in a rebuilt copy too. Symbol-table nodes hold 128 entries, so
+// /fields splits one every 64 snapshots. Kill tests measure what is left
 // (tests/io/test_h5_output.cpp, tests/app/test_restart.cpp).
 #include "io/h5_output.hpp"
 
@@ -875,9 +875,19 @@ void RunOutput::write_attribute(const std::string& object_path, const std::strin
       throw std::invalid_argument("RunOutput: no object " + object_path + " in the output (for attribute " + name + ")");
   }
   // An attribute can grow an object header on disk into a new block, a reference to new space
-  // (see the top of this file): /timeseries and its columns get theirs in a rebuilt copy, with
-  // the rows on disk, linked once flushed. (Elsewhere the window stays: the verdict on /status,
-  // written once at the end, is the one other use.)
+  // (see the top of this file): /status (the run's verdict), /timeseries and its columns get
+  // theirs in a rebuilt copy, linked once flushed. (Other objects keep the window; the models
+  // write to none.)
+  if (path == "/status") {
+    H old(H5Gopen2(file_, "status", H5P_DEFAULT), H5Gclose, "group open");
+    H grp(H5Gcreate_anon(file_, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
+    copy_attributes(old, grp);  // the fixed-size state, reason and times stay rewritable in place
+    string_attribute(grp, name, text);
+    flush_file();
+    link_replacing(file_, "status", grp);
+    flush_file();
+    return;
+  }
   if (path == "/timeseries" || path.rfind("/timeseries/", 0) == 0) {
     write_pending_samples();
     H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");

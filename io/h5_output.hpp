@@ -64,9 +64,9 @@ struct EventRow {
 // opens, but the objects that flush was changing in place may be inconsistent: time-series
 // columns of unequal length, or, rarely, /fields when that flush split its symbol-table node
 // (once every 64 snapshots), referencing space the interrupted flush had not yet declared part
-// of the file, or /status when the run's last flush added its verdict. The time-series group and
-// its columns never gain space in place (one chunk each, rebuilt unlinked when it is full or an
-// attribute is added), so their rows always read. The XDMF is rewritten after the
+// of the file. The time-series group and its columns never gain space in place (one chunk each,
+// rebuilt unlinked when it is full or an attribute is added), nor does /status, so they always
+// read. The XDMF is rewritten after the
 // HDF5 flush, so it may lag the HDF5 file by one snapshot but never lists one the file lacks.
 // Nothing is fsync'ed: this is about killed processes, not power loss.
 //

@@ -635,6 +635,11 @@ TEST(H5Output, StatusRecordsStateTimesAndReason) {
     EXPECT_THROW(out.set_status("finished", 1.0, ""), std::invalid_argument);
     out.set_status("failed", -1.0, "error: something\nwent wrong");
     EXPECT_EQ(read_f64_attr(h5, "/status", "t_reached"), 0.75);
+    // a new attribute (the run's verdict) goes into a rebuilt /status; its fixed-size state,
+    // reason and times are still rewritten after it
+    out.write_attribute("/status", "verdict", "launch failed: quay contact");
+    EXPECT_EQ(read_string_attr(h5, "/status", "verdict"), "launch failed: quay contact");
+    EXPECT_EQ(read_string_attr(h5, "/status", "state"), "failed");
     out.set_status("stopped", 1.25, "terminal event quay_contact");
     out.close();
     EXPECT_THROW(out.write_snapshot(f.snapshot(1, 1.0)), std::logic_error);
@@ -642,6 +647,7 @@ TEST(H5Output, StatusRecordsStateTimesAndReason) {
   }
   EXPECT_EQ(read_string_attr(h5, "/status", "state"), "stopped");
   EXPECT_EQ(read_string_attr(h5, "/status", "reason"), "terminal event quay_contact");
+  EXPECT_EQ(read_string_attr(h5, "/status", "verdict"), "launch failed: quay contact");
   EXPECT_EQ(read_f64_attr(h5, "/status", "t_reached"), 1.25);
   EXPECT_EQ(read_f64_attr(h5, "/status", "t_end"), 2.5);
   EXPECT_GE(read_f64_attr(h5, "/status", "wall_time_s"), 0.0);
