@@ -307,6 +307,20 @@ void copy_attributes(hid_t src, hid_t dst) {
   check(H5Aiterate2(src, H5_INDEX_NAME, H5_ITER_NATIVE, nullptr, copy, &to), "attribute copy");
 }
 
+// Rows [start, start + count) of the 1D float64 dataset ds from or into v.
+void write_rows(hid_t ds, hsize_t start, hsize_t count, const double* v) {
+  H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
+  check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr), "select");
+  H mspace(H5Screate_simple(1, &count, nullptr), H5Sclose, "dataspace");
+  check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, v), "time-series write");
+}
+void read_rows(hid_t ds, hsize_t start, hsize_t count, double* v) {
+  H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
+  check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr), "select");
+  H mspace(H5Screate_simple(1, &count, nullptr), H5Sclose, "dataspace");
+  check(H5Dread(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, v), "time-series read");
+}
+
 // An unlinked /timeseries group: one extendible float64 dataset per column, with unit,
 // description and position, chunked by `capacity` rows. With a group `like`, each column first
 // takes the first `like_rows` rows of like's column of its name (copied kCopyRows at a time) and
@@ -326,13 +340,6 @@ hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, hsi
     if (like < 0) like_rows = 0;
     const hsize_t add = rows.size(), n = like_rows + add, unlimited = H5S_UNLIMITED;
     std::vector<double> col(std::max<hsize_t>(add, std::min(like_rows, kCopyRows)));
-    // rows [start, start + count) of `col` into dataset ds
-    auto write_rows = [&](hid_t ds, hsize_t start, hsize_t count) {
-      H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
-      check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr), "select");
-      H mspace(H5Screate_simple(1, &count, nullptr), H5Sclose, "dataspace");
-      check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()), "time-series write");
-    };
     for (std::size_t c = 0; c < columns.size(); ++c) {
       H space(H5Screate_simple(1, &n, &unlimited), H5Sclose, "dataspace");
       H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list");
@@ -346,15 +353,12 @@ hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, hsi
         H old(H5Dopen2(like, columns[c].name.c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
         for (hsize_t r0 = 0; r0 < like_rows; r0 += kCopyRows) {
           const hsize_t m = std::min(kCopyRows, like_rows - r0);
-          H fspace(H5Dget_space(old), H5Sclose, "dataspace");
-          check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &r0, nullptr, &m, nullptr), "select");
-          H mspace(H5Screate_simple(1, &m, nullptr), H5Sclose, "dataspace");
-          check(H5Dread(old, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()), "time-series read");
-          write_rows(ds, r0, m);
+          read_rows(old, r0, m, col.data());
+          write_rows(ds, r0, m, col.data());
         }
       }
       for (std::size_t r = 0; r < rows.size(); ++r) col[r] = rows[r][c];
-      if (add > 0) write_rows(ds, like_rows, add);
+      if (add > 0) write_rows(ds, like_rows, add, col.data());
       i64_attribute(ds, "column", static_cast<long long>(c));
       describe(ds, columns[c].unit.empty() ? "unknown" : columns[c].unit,
                columns[c].description.empty() ? "time-series column " + columns[c].name : columns[c].description);
@@ -580,9 +584,7 @@ void RunOutput::write_metadata(const std::vector<std::pair<std::string, std::str
   // A new group with every key, linked over the old one once it is on disk.
   H meta(H5Gcreate_anon(file_, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
   for (const auto& [k, v] : metadata_) string_attribute(meta, k, v);
-  flush_file();
-  link_replacing(file_, "metadata", meta);
-  flush_file();
+  publish("metadata", meta);
 }
 
 void RunOutput::write_case(const std::string& toml_text) {
@@ -594,9 +596,7 @@ void RunOutput::write_case(const std::string& toml_text) {
   check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, toml_text.empty() ? " " : toml_text.c_str()), "case write");
   string_attribute(ds, "format", "TOML (sidelaunch case file, resolved)");
   describe(ds, "n/a", "the resolved case file (TOML text) this run was started with");
-  flush_file();
-  link_replacing(file_, "case", ds);
-  flush_file();
+  publish("case", ds);
 }
 
 void RunOutput::set_timeseries_columns(const std::vector<std::string>& names) {
@@ -617,9 +617,7 @@ void RunOutput::set_timeseries_columns(const std::vector<Column>& columns) {
       if (columns[d].name == n) throw std::invalid_argument("RunOutput: time-series column " + n + " given twice");
   }
   H ts(build_timeseries_group(file_, columns, kSampleChunk, -1, 0, {}), H5Gclose, "time-series group");
-  flush_file();
-  link_replacing(file_, "timeseries", ts);
-  flush_file();
+  publish("timeseries", ts);
   columns_ = columns;
   t_column_ = -1;
   for (std::size_t c = 0; c < columns.size(); ++c)
@@ -654,36 +652,42 @@ void RunOutput::append_sample(const std::vector<double>& row) {
   }
 }
 
+void RunOutput::publish(const char* name, hid_t obj) {
+  flush_file();
+  link_replacing(file_, name, obj);
+  flush_file();
+}
+
+void RunOutput::rebuild_timeseries(std::size_t rows_on_disk, const std::vector<std::vector<double>>& add,
+                                   const std::function<void(hid_t)>& edit) {
+  H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
+  H full(build_timeseries_group(file_, columns_, sample_capacity(rows_on_disk + add.size()), ts, rows_on_disk, add),
+         H5Gclose, "time-series group");
+  if (edit) edit(full);
+  // published while ts is open: closing the unlinked old group frees its space, which must not
+  // be reused before the flush that stops referencing it
+  publish("timeseries", full);
+}
+
 void RunOutput::write_pending_samples() {
   last_sample_write_ = std::chrono::steady_clock::now();
   if (pending_.empty()) return;
-  H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
   const hsize_t add = pending_.size(), new_n = samples_, old_n = new_n - add;
-  if (old_n == 0 || new_n > ts_capacity_) {
-    // The first batch allocates each column's chunk, and a batch past the capacity would add
-    // one. Written into the columns on disk, the flush would put their references out before the
-    // end address that covers them; instead the group is rebuilt unlinked with the rows so far
-    // and the batch, in chunks that hold them (at least twice the old ones), flushed, and linked
-    // over the old one.
-    const hsize_t capacity = sample_capacity(new_n);
-    H full(build_timeseries_group(file_, columns_, capacity, ts, old_n, pending_), H5Gclose, "time-series group");
-    flush_file();
-    link_replacing(file_, "timeseries", full);
-    // flushed before ts closes: closing the unlinked old group frees its space, which nothing the
-    // file on disk references may be reused for
-    flush_file();
-    ts_capacity_ = capacity;
+  // The columns' one chunk holds sample_capacity(old_n) rows, allocated once old_n > 0. The first
+  // batch would allocate the chunks, and a batch past the capacity would add one: written into
+  // the columns on disk, the flush would put their references out before the end address that
+  // covers them. Instead the group is rebuilt with the rows so far and the batch.
+  if (old_n == 0 || new_n > sample_capacity(old_n)) {
+    rebuild_timeseries(old_n, pending_, nullptr);
   } else {
     // within every column's one chunk: the chunk and the extents are rewritten in place
+    H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
     std::vector<double> col(pending_.size());
     for (std::size_t c = 0; c < columns_.size(); ++c) {
       H ds(H5Dopen2(ts, columns_[c].name.c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
       check(H5Dset_extent(ds, &new_n), "set extent");
-      H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
-      check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &old_n, nullptr, &add, nullptr), "select");
-      H mspace(H5Screate_simple(1, &add, nullptr), H5Sclose, "dataspace");
       for (std::size_t r = 0; r < pending_.size(); ++r) col[r] = pending_[r][c];
-      check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, col.data()), "time-series write");
+      write_rows(ds, old_n, add, col.data());
     }
   }
   if (t_column_ >= 0) t_reached_ = std::max(t_reached_, pending_.back()[static_cast<std::size_t>(t_column_)]);
@@ -840,10 +844,7 @@ void RunOutput::adopt_samples(const std::string& old_h5, std::size_t count) {
     if (H5Sget_simple_extent_ndims(fspace) != 1 || H5Sget_simple_extent_dims(fspace, &n, nullptr) < 0 || n < count)
       throw std::runtime_error(old_h5 + ": /timeseries/" + name + " has " + std::to_string(n) +
                                " samples, the checkpoint counts " + std::to_string(count));
-    const hsize_t start = 0, want = count;
-    check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &want, nullptr), "select");
-    H mspace(H5Screate_simple(1, &want, nullptr), H5Sclose, "dataspace");
-    check(H5Dread(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, cols[c].data()), "previous time-series read");
+    read_rows(ds, 0, count, cols[c].data());
   }
   std::vector<double> row(columns_.size());
   for (std::size_t r = 0; r < count; ++r) {
@@ -883,25 +884,16 @@ void RunOutput::write_attribute(const std::string& object_path, const std::strin
     H grp(H5Gcreate_anon(file_, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
     copy_attributes(old, grp);  // the fixed-size state, reason and times stay rewritable in place
     string_attribute(grp, name, text);
-    flush_file();
-    link_replacing(file_, "status", grp);
-    flush_file();
+    publish("status", grp);
     return;
   }
   if (path == "/timeseries" || path.rfind("/timeseries/", 0) == 0) {
     write_pending_samples();
-    H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
-    const hsize_t rows = samples_;
-    H full(build_timeseries_group(file_, columns_, rows > 0 ? ts_capacity_ : kSampleChunk, ts, rows, {}), H5Gclose,
-           "time-series group");
-    {
-      const std::string rel = path == "/timeseries" ? "." : path.substr(std::string("/timeseries/").size());
+    const std::string rel = path == "/timeseries" ? "." : path.substr(std::string("/timeseries/").size());
+    rebuild_timeseries(samples_, {}, [&](hid_t full) {
       H obj(H5Oopen(full, rel.c_str(), H5P_DEFAULT), H5Oclose, "object open");
       string_attribute(obj, name, text);
-    }
-    flush_file();
-    link_replacing(file_, "timeseries", full);
-    flush_file();  // before ts closes and frees the old group's space
+    });
     return;
   }
   H obj(H5Oopen(file_, path.empty() ? "/" : path.c_str(), H5P_DEFAULT), H5Oclose, "object open");
@@ -925,9 +917,7 @@ void RunOutput::write_events(const std::vector<EventRow>& events) {
   write_strings(grp, "kind", kind, "n/a", "kind of the event (a short keyword)");
   write_1d(grp, "value", value, "see description", "a value of the event; its meaning and unit are stated in the event's description");
   write_strings(grp, "description", description, "n/a", "what happened, in one line");
-  flush_file();
-  link_replacing(file_, "events", grp);
-  flush_file();
+  publish("events", grp);
 }
 
 void RunOutput::set_t_end(double t_end) {

@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -163,6 +164,13 @@ class RunOutput {
     bool adopted = false;               // copied by adopt_snapshots (names in alphabetical order)
   };
   void write_pending_samples();
+  // Flushes the unlinked object obj, links it as /name over the old one, flushes again.
+  void publish(const char* name, std::int64_t obj);
+  // /timeseries built anew, unlinked: the first rows_on_disk rows and the old attributes copied,
+  // the rows `add` appended, in chunks of sample_capacity(all rows); edit(group), if given, before
+  // it is published.
+  void rebuild_timeseries(std::size_t rows_on_disk, const std::vector<std::vector<double>>& add,
+                          const std::function<void(std::int64_t)>& edit);
   void write_status_attributes();
   void flush_file();
   void write_xdmf() const;
@@ -177,7 +185,6 @@ class RunOutput {
   int t_column_ = -1;                    // the column named "t", if any: its last value is t_reached
   std::vector<std::vector<double>> pending_;  // samples not yet in the HDF5 file and the CSV
   std::size_t samples_ = 0;
-  unsigned long long ts_capacity_ = 0;  // rows the time-series columns' one chunk holds (0: none allocated)
   std::vector<SnapInfo> snaps_;
   std::map<std::string, std::pair<std::string, std::string>> field_docs_;  // name -> (unit, description)
   std::vector<std::pair<std::string, std::string>> metadata_;
