@@ -5,16 +5,45 @@
 // needs, and a 2-thread run became 10-37 times slower than a 1-thread one. The OpenMP runtime
 // reads OMP_WAIT_POLICY once, when it is loaded, so the policy is set by re-executing the program
 // with it in the environment. A user's own OMP_WAIT_POLICY (or GOMP_SPINCOUNT) is respected.
+//
+// An MPI build (SIDELAUNCH_MPI=ON) initialises MPI here. So far only the communicator and the
+// pressure solvers are decomposed over ranks (tests/mpi); a run started on more than one rank is
+// refused before it reads anything, with exit code 2.
 #include "app/cli.hpp"
+#include "app/exit_codes.hpp"
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
+
+#ifdef SIDELAUNCH_HAVE_MPI
+#include <mpi.h>
+#endif
 
 int main(int argc, char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") == nullptr && std::getenv("GOMP_SPINCOUNT") == nullptr) {
     setenv("OMP_WAIT_POLICY", "passive", 1);
     execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
   }
+#ifdef SIDELAUNCH_HAVE_MPI
+  int provided = 0, rank = 0, size = 1;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size > 1) {
+    if (rank == 0)
+      std::fprintf(stderr,
+                   "sidelaunch: started on %d MPI ranks, but this version decomposes only the pressure solvers "
+                   "across ranks, not the flow, the geometry or the output: start it on one rank (nothing was run)\n",
+                   size);
+    MPI_Finalize();
+    return sl::kExitInput;
+  }
+  const int rc = sl::cli_main(argc, argv);
+  MPI_Finalize();
+  return rc;
+#else
   return sl::cli_main(argc, argv);
+#endif
 }

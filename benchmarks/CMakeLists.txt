@@ -2,6 +2,9 @@
 # bench_<name>; each prints the machine, thread count and its table.
 file(GLOB bench_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 list(FILTER bench_srcs EXCLUDE REGEX ".*/bench_common\\.cpp$")
+if(NOT SIDELAUNCH_MPI)  # bench_mpi_*: MPI builds only
+  list(FILTER bench_srcs EXCLUDE REGEX ".*/mpi_[^/]*\\.cpp$")
+endif()
 add_library(sidelaunch_bench_common STATIC bench_common.cpp)
 target_include_directories(sidelaunch_bench_common PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(sidelaunch_bench_common PUBLIC OpenMP::OpenMP_CXX PRIVATE sidelaunch_warnings)

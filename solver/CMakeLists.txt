@@ -1,1 +1,5 @@
 sidelaunch_module(NAME solver DEPS sidelaunch_geometry Eigen3::Eigen OpenMP::OpenMP_CXX CHOLMOD::CHOLMOD)
+if(SIDELAUNCH_MPI)
+  target_link_libraries(sidelaunch_solver PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(sidelaunch_solver PUBLIC SIDELAUNCH_HAVE_MPI=1)
+endif()

@@ -202,11 +202,11 @@ CellRange label_range(const Grid& g, const CellRange& r) {
 }
 
 void exchange_all(const Comm& comm, Apertures& ap) {
-  comm.exchange_periodic(ap.Fb);
-  comm.exchange_periodic(ap.Ax);
-  comm.exchange_periodic(ap.Ay);
-  comm.exchange_periodic(ap.Az);
-  comm.exchange_periodic(ap.label);
+  comm.exchange_ghosts(ap.Fb);
+  comm.exchange_ghosts(ap.Ax);
+  comm.exchange_ghosts(ap.Ay);
+  comm.exchange_ghosts(ap.Az);
+  comm.exchange_ghosts(ap.label);
 }
 
 }  // namespace
@@ -299,7 +299,7 @@ void compute_prepared_in(const Grid& g, const Comm& comm, const std::vector<Conv
           for (int i = f.lo[0]; i <= f.hi[0]; ++i) Af(i, j, k) = face_aperture(g, a, {i, j, k}, pieces, P);
     }
   }
-  comm.exchange_periodic(ap.Fb);
+  comm.exchange_ghosts(ap.Fb);
 
   // Labels: F if F_b >= 1/2; B if F_b < 1/2 and a face-neighbour is F; else X.
   const CellRange l = label_range(g, r);
@@ -315,10 +315,10 @@ void compute_prepared_in(const Grid& g, const Comm& comm, const std::vector<Conv
                           ap.Fb(i, j + 1, k) >= 0.5 || ap.Fb(i, j, k - 1) >= 0.5 || ap.Fb(i, j, k + 1) >= 0.5;
         ap.label(i, j, k) = nb_f ? kGeomB : kGeomX;
       }
-  comm.exchange_periodic(ap.Ax);
-  comm.exchange_periodic(ap.Ay);
-  comm.exchange_periodic(ap.Az);
-  comm.exchange_periodic(ap.label);
+  comm.exchange_ghosts(ap.Ax);
+  comm.exchange_ghosts(ap.Ay);
+  comm.exchange_ghosts(ap.Az);
+  comm.exchange_ghosts(ap.label);
 }
 
 }  // namespace

@@ -1,33 +1,71 @@
-// The decomposition/communicator abstraction: every neighbour access across the domain edge
-// (ghost exchange for periodic directions, later MPI slab halos along x) and every global
-// reduction goes through here. The serial build owns the whole grid.
+// The decomposition/communicator abstraction (DESIGN.md "Decomposition (MPI)"): every access to a
+// neighbour across the edge of the cells a process owns (periodic images; in an MPI build the
+// neighbouring slabs along x) and every global reduction goes through here.
+//
+// The grid a Comm serves is the process' own: the whole grid in a serial run, one slab of x
+// planes [x_offset, x_offset + nx) of the whole (Axis::slab) when the run is split over ranks.
+// Sums over cells are formed per global x plane and added in plane order, so a sum is bitwise
+// the same for any number of ranks and threads (the serial build is the same code with one rank).
 #pragma once
 #include "solver/field.hpp"
 
+#include <algorithm>
+#include <cstddef>
 #include <vector>
+
+#ifdef SIDELAUNCH_HAVE_MPI
+#include <mpi.h>
+#endif
 
 namespace sl {
 
+// The slab decomposition of nx x cells over `ranks` ranks: rank r owns [b[r], b[r+1]), the first
+// nx % ranks ranks one plane more than the others. Throws std::invalid_argument naming the
+// numbers when a rank would own no plane (nx < ranks; a 2D grid has one x cell).
+std::vector<int> slab_bounds(int nx, int ranks);
+
+// Rank r's grid of a decomposition of `whole` (its x axis Axis::slab of the planes b[r]..b[r+1];
+// y and z as whole's).
+Grid slab_grid(const Grid& whole, const std::vector<int>& bounds, int rank);
+
 class Comm {
  public:
-  explicit Comm(const Grid& g) : g_(&g) {}
-  int rank() const { return 0; }
-  int size() const { return 1; }
-  // Owned index range along x (slab decomposition); serial: the whole axis.
-  int x_begin() const { return 0; }
-  int x_end() const { return g_->nx(); }
+  // One process owns the whole grid g.
+  explicit Comm(const Grid& g);
+#ifdef SIDELAUNCH_HAVE_MPI
+  // Rank `rank of comm` owns `local`, its slab of a decomposition with the given bounds (the
+  // same on every rank; bounds.size() == ranks + 1). x_periodic: the whole x axis is periodic
+  // (rank 0 and the last rank are then neighbours). comm is borrowed: it must outlive the Comm.
+  Comm(const Grid& local, MPI_Comm comm, std::vector<int> bounds, bool x_periodic);
+#endif
 
-  double sum(double local) const { return local; }
-  double max(double local) const { return local; }
-  double min(double local) const { return local; }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  // Global x index of the local cell 0, and the whole grid's number of x cells.
+  int x_offset() const { return bounds_[static_cast<std::size_t>(rank_)]; }
+  int nx_global() const { return bounds_.back(); }
+  const std::vector<int>& bounds() const { return bounds_; }
+  // The whole x axis is periodic (a slab of it split over ranks is not periodic itself).
+  bool x_periodic() const { return x_periodic_; }
 
-  // Fill ghost layers of periodic directions by wrapping (for any field location; a face
-  // field along a periodic direction stores n distinct faces, face n-1 == face -1).
+  // Extrema over all ranks (exact: independent of the order).
+  double max(double local) const;
+  double min(double local) const;
+  // The sum of per-plane partial sums: plane[i] for the local x planes i = 0..nx-1, added in
+  // global plane order after the ranks' planes are gathered (the same bits on every rank and for
+  // any number of ranks).
+  double sum_planes(const std::vector<double>& plane) const;
+
+  // Fill the ghost layers that are images of cells: the neighbouring slabs' planes along x (MPI),
+  // then the periodic wraps (x on one rank, y, z), for any field location (a face field along a
+  // periodic direction stores n distinct faces, face n-1 == face -1; across slabs face -1 is the
+  // west neighbour's face nx-1, like a cell). Other ghosts are left as they are.
   template <class T>
-  void exchange_periodic(BasicField<T>& f) const;
+  void exchange_ghosts(BasicField<T>& f) const;
 
-  // Deterministic sum over cells: per-z-slab partials summed in slab order, so the result does
-  // not depend on the thread count. `fn(i,j,k)` returns the cell's contribution.
+  // Deterministic sum over the local cells: per (z plane, x plane) partials over j, summed over z
+  // per x plane, then sum_planes, so the result depends on neither the thread nor the rank count.
+  // `fn(i,j,k)` returns the cell's contribution.
   template <class Fn>
   double sum_cells(Fn&& fn) const;
   template <class Fn>
@@ -35,16 +73,50 @@ class Comm {
 
   const Grid& grid() const { return *g_; }
 
+  // Arrays of other layouts that share the decomposition's x neighbours (the multigrid's levels):
+  // `rows` rows of `sx` elements of `elem` bytes each, x fastest, a row holding one ghost element,
+  // the nx owned ones, then one ghost element (the grid's own layout: sx = nx + 2, rows = sy (nz + 2)).
+  // exchange_x_planes: the ghost planes from the x neighbours (a no-op on one rank);
+  // gather_planes: the owned planes of every rank into rank 0's whole array (its rows of whole_sx
+  // elements; `bounds` as bounds(): the global x index of each rank's first plane, and the whole
+  // count last); scatter_planes: back from rank 0's whole array. Collective: every rank calls.
+  void exchange_x_planes(void* base, std::size_t elem, int nx, std::size_t sx, std::size_t rows) const;
+  void gather_planes(const void* local, std::size_t elem, std::size_t sx, std::size_t rows, const std::vector<int>& bounds,
+                     void* whole, std::size_t whole_sx) const;
+  void scatter_planes(const void* whole, std::size_t whole_sx, const std::vector<int>& bounds, void* local,
+                      std::size_t elem, std::size_t sx, std::size_t rows) const;
+  // The value of rank 0 on every rank.
+  int broadcast(int v) const;
+
+  // What this rank has sent since the last reset (benchmarks/mpi_poisson.cpp, the communication
+  // model): point-to-point messages and collective calls, and the bytes it contributed to them.
+  struct Traffic {
+    std::size_t messages = 0, collectives = 0, bytes = 0;
+  };
+  Traffic traffic() const { return traffic_; }
+  void reset_traffic() const { traffic_ = Traffic{}; }
+
  private:
+
   const Grid* g_;
+  int rank_ = 0, size_ = 1;
+  std::vector<int> bounds_;
+  int west_ = -1, east_ = -1;  // neighbour ranks along x (-1: none, a domain edge)
+  bool x_periodic_ = false;
+  mutable Traffic traffic_;
+#ifdef SIDELAUNCH_HAVE_MPI
+  MPI_Comm mpi_ = MPI_COMM_NULL;
+#endif
 };
 
 template <class T>
-void Comm::exchange_periodic(BasicField<T>& f) const {
+void Comm::exchange_ghosts(BasicField<T>& f) const {
   const Grid& g = *g_;
   const int ng = Grid::ng;
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  if (g.x().periodic()) {
+  if (size_ > 1) {
+    exchange_x_planes(f.data(), sizeof(T), nx, g.sx(), g.sy() * static_cast<std::size_t>(nz + 2 * ng));
+  } else if (g.x().periodic()) {
 #pragma omp parallel for collapse(2)
     for (int k = -ng; k < nz + ng; ++k)
       for (int j = -ng; j < ny + ng; ++j)
@@ -77,29 +149,29 @@ template <class Fn>
 double Comm::sum_cells(Fn&& fn) const {
   const Grid& g = *g_;
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  std::vector<double> slab(static_cast<std::size_t>(nz), 0.0);
+  const std::size_t snx = static_cast<std::size_t>(nx);
+  std::vector<double> part(snx * static_cast<std::size_t>(nz), 0.0);  // part[k nx + i] = Σ_j fn(i, j, k)
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k) {
-    double s = 0.0;
+    double* p = part.data() + snx * static_cast<std::size_t>(k);
     for (int j = 0; j < ny; ++j)
-      for (int i = x_begin(); i < x_end(); ++i) s += fn(i, j, k);
-    slab[static_cast<std::size_t>(k)] = s;
+      for (int i = 0; i < nx; ++i) p[i] += fn(i, j, k);
   }
-  (void)nx;
-  double s = 0.0;
-  for (double v : slab) s += v;
-  return sum(s);
+  std::vector<double> plane(snx, 0.0);
+  for (int k = 0; k < nz; ++k)
+    for (std::size_t i = 0; i < snx; ++i) plane[i] += part[snx * static_cast<std::size_t>(k) + i];
+  return sum_planes(plane);
 }
 
 template <class Fn>
 double Comm::max_cells(Fn&& fn) const {
   const Grid& g = *g_;
-  const int ny = g.ny(), nz = g.nz();
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   double m = -1e300;
 #pragma omp parallel for reduction(max : m) schedule(static)
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j)
-      for (int i = x_begin(); i < x_end(); ++i) m = std::max(m, static_cast<double>(fn(i, j, k)));
+      for (int i = 0; i < nx; ++i) m = std::max(m, static_cast<double>(fn(i, j, k)));
   return max(m);
 }
 

@@ -34,6 +34,16 @@ Axis Axis::from_faces(std::vector<double> faces, bool periodic) {
   return a;
 }
 
+Axis Axis::slab(const Axis& whole, int i0, int i1, bool periodic) {
+  if (i0 < 0 || i1 > whole.n() || i1 <= i0) throw std::invalid_argument("Axis::slab: need 0 <= i0 < i1 <= n");
+  Axis a;
+  a.n_ = i1 - i0;
+  a.periodic_ = periodic;
+  a.f_.resize(static_cast<std::size_t>(a.n_ + 1 + 2 * ng));
+  for (int i = -ng; i <= a.n_ + ng; ++i) a.f_[static_cast<std::size_t>(i + ng)] = whole.face(i0 + i);
+  return a;
+}
+
 Axis Axis::uniform(int n, double lo, double hi, bool periodic) {
   if (n < 1 || !(hi > lo)) throw std::invalid_argument("Axis::uniform: need n >= 1 and hi > lo");
   std::vector<double> f(static_cast<std::size_t>(n) + 1);

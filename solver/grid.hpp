@@ -25,6 +25,12 @@ class Axis {
   static Axis from_faces(std::vector<double> faces, bool periodic = false);
   // Geometric stretching: cells grow by `ratio` from lo to hi (ratio 1 = uniform).
   static Axis stretched(int n, double lo, double hi, double ratio, bool periodic = false);
+  // Cells [i0, i1) of `whole` as an axis of their own: one rank's slab of a decomposed axis
+  // (DESIGN.md "Decomposition (MPI)"). Its ghost faces are whole's faces beyond i0 and i1 (the
+  // neighbouring slabs' cells, or whole's own ghosts at its ends), so h(), centre() and dc() of a
+  // ghost cell are the neighbour's true ones. `periodic`: the slab is the whole periodic axis (one
+  // rank); a periodic axis split over ranks is not periodic in itself, the Comm wraps it.
+  static Axis slab(const Axis& whole, int i0, int i1, bool periodic);
 
   int n() const { return n_; }
   bool periodic() const { return periodic_; }

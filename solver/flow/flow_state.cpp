@@ -20,7 +20,7 @@ FaceMask open_face_mask(const Grid& g, const Apertures& ap) {
   FaceMask m(g);
   const Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
   Field Fb = ap.Fb;  // periodic images for the neighbour test
-  Comm(g).exchange_periodic(Fb);
+  Comm(g).exchange_ghosts(Fb);
   for (int d = 0; d < 3; ++d) {
     const std::size_t sd = g.stride(d);
     LabelField& md = m.at(d);
@@ -35,7 +35,7 @@ FaceMask open_face_mask(const Grid& g, const Apertures& ap) {
           const std::size_t f = g.idx(i, j, k);
           md[f] = (Ad[f] > 0.0 && Fb[f] > 0.0 && Fb[f + sd] > 0.0) ? 1 : 0;
         }
-    Comm(g).exchange_periodic(md);
+    Comm(g).exchange_ghosts(md);
   }
   return m;
 }
@@ -100,7 +100,7 @@ void wall_ghosts(const Grid& g, const SideBc& lo, const SideBc& hi, int d, int q
 
 void apply_velocity_bc(const Grid& g, const Comm& comm, const FlowBoundary& bc, Field& u, Field& v, Field& w) {
   Field* vel[3] = {&u, &v, &w};
-  for (int q = 0; q < 3; ++q) comm.exchange_periodic(*vel[q]);
+  for (int q = 0; q < 3; ++q) comm.exchange_ghosts(*vel[q]);
   for (int d = 0; d < 3; ++d) {
     if (g.axis(d).periodic()) continue;
     for (int q = 0; q < 3; ++q) wall_ghosts(g, bc.at(d, 0), bc.at(d, 1), d, q, *vel[q]);

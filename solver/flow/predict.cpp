@@ -99,7 +99,7 @@ void momentum_rhs(const Grid& g, const Comm& comm, const Apertures& ap, const Fl
         Rd[f] = flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, solid) + gd;
       });
     });
-    comm.exchange_periodic(Rd);
+    comm.exchange_ghosts(Rd);
   }
 }
 
@@ -122,7 +122,7 @@ void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, cons
         qs[f] = qn[f] + dt * (flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, solid) + gd);
       });
     });
-    comm.exchange_periodic(qs);
+    comm.exchange_ghosts(qs);
   }
   star.t = s.t + dt;
 }

@@ -100,7 +100,7 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
         op.active(i, j, k) = a ? 1 : 0;
         unknowns += a ? 1 : 0;
       }
-  comm.exchange_periodic(op.active);
+  comm.exchange_ghosts(op.active);
   // 2. coefficients of every cell's high faces and the Dirichlet coefficient, the planes shared
   // by their unknowns (plane_shares.hpp); a tenth of an unknown for each other cell
   const std::vector<double> cum = flagged_work(g, act, last_cells(g).data());
@@ -145,9 +145,9 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
         op.dirichlet[c] = a ? dsum : 0.0;
       }
   });
-  comm.exchange_periodic(op.cx);
-  comm.exchange_periodic(op.cy);
-  comm.exchange_periodic(op.cz);
+  comm.exchange_ghosts(op.cx);
+  comm.exchange_ghosts(op.cy);
+  comm.exchange_ghosts(op.cz);
   n_dirichlet = nd;
   return unknowns;
 }

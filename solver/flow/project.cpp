@@ -23,7 +23,7 @@ void build_pressure_rhs(const PoissonOperator& A, const Apertures& ap, const Flo
 void correct_velocity(const PoissonOperator& A, const FaceMask& mask, Field& p, double dt, double rho,
                       const FlowState& star, FlowState& s) {
   const Grid& g = *A.grid;
-  A.comm->exchange_periodic(p);
+  A.comm->exchange_ghosts(p);
   const Field* C[3] = {&A.cx, &A.cy, &A.cz};
   const double k_dt = dt / rho;
   for (int d = 0; d < 3; ++d) {
@@ -45,7 +45,7 @@ void correct_velocity(const PoissonOperator& A, const FaceMask& mask, Field& p, 
           const int id[3] = {i, j, k};
           q[f] = qs[f] - k_dt * (p[f + sd] - p[f]) / axd.dc(id[d]);
         }
-    A.comm->exchange_periodic(q);
+    A.comm->exchange_ghosts(q);
   }
   s.t = star.t;
 }

@@ -96,8 +96,60 @@ void SparseCholesky::solve(const double* b, double* x) const {
   std::memcpy(x, impl_->X->x, static_cast<std::size_t>(n_) * sizeof(double));
 }
 
+struct CholmodSolver::Whole {
+  Grid grid;
+  Comm comm;
+  PoissonOperator op;
+  Field b, p;
+  explicit Whole(Grid g)
+      : grid(std::move(g)), comm(grid), op(grid, comm), b(grid, Where::Cell, "b"), p(grid, Where::Cell, "p") {}
+};
+
+CholmodSolver::CholmodSolver() = default;
+CholmodSolver::~CholmodSolver() = default;
+
 void CholmodSolver::setup(const PoissonOperator& A) {
   op_ = &A;
+  if (A.comm->size() > 1) {
+    gather_operator(A);
+    if (A.comm->rank() == 0) factor(whole_->op);
+    return;
+  }
+  whole_.reset();
+  factor(A);
+}
+
+// The whole grid (its x faces from every slab) and the operator's fields onto rank 0; there,
+// finalize() gives the ghosts a single rank's operator has (walls, periodic wraps).
+void CholmodSolver::gather_operator(const PoissonOperator& A) {
+  const Comm& comm = *A.comm;
+  const Grid& g = *A.grid;
+  const bool root = comm.rank() == 0;
+  const int nx = g.nx(), NX = comm.nx_global();
+  std::vector<double> faces(static_cast<std::size_t>(nx) + 2, 0.0), all(root ? static_cast<std::size_t>(NX) + 2 : 0, 0.0);
+  for (int i = 0; i < nx; ++i) faces[static_cast<std::size_t>(i) + 1] = g.x().face(i);  // the west face of each cell
+  comm.gather_planes(faces.data(), sizeof(double), faces.size(), 1, comm.bounds(), all.data(), all.size());
+  const double hi = comm.max(g.x().hi());
+  if (root) {
+    std::vector<double> f(all.begin() + 1, all.begin() + 1 + NX);
+    f.push_back(hi);
+    whole_ = std::make_unique<Whole>(Grid(Axis::from_faces(std::move(f), comm.x_periodic()), g.y(), g.z()));
+  }
+  const Grid* w = root ? &whole_->grid : nullptr;
+  const std::size_t rows = g.sy() * static_cast<std::size_t>(g.nz() + 2 * Grid::ng);
+  auto gather = [&](const auto& local, auto* whole) {
+    comm.gather_planes(local.data(), sizeof(local[0]), g.sx(), rows, comm.bounds(), root ? whole->data() : nullptr,
+                       root ? w->sx() : 0);
+  };
+  gather(A.cx, root ? &whole_->op.cx : nullptr);
+  gather(A.cy, root ? &whole_->op.cy : nullptr);
+  gather(A.cz, root ? &whole_->op.cz : nullptr);
+  gather(A.dirichlet, root ? &whole_->op.dirichlet : nullptr);
+  gather(A.active, root ? &whole_->op.active : nullptr);
+  if (root) whole_->op.finalize();
+}
+
+void CholmodSolver::factor(const PoissonOperator& A) {
   const Grid& g = *A.grid;
   index_.assign(g.size(), -1);
   cell_.clear();
@@ -184,17 +236,24 @@ void CholmodSolver::setup(const PoissonOperator& A) {
 }
 
 SolveStats CholmodSolver::solve(const PoissonOperator& A, const Field& b_in, Field& p, const SolverOptions&) {
-  if (op_ != &A || index_.size() != A.grid->size()) setup(A);
+  const bool split = A.comm->size() > 1;
+  if (op_ != &A || (!split && index_.size() != A.grid->size())) setup(A);
   Field b = b_in;
   if (A.singular()) make_compatible(A, b);
-  const std::size_t n = cell_.size();
-  std::vector<double> x(n);
-#pragma omp parallel for
-  for (std::size_t u = 0; u < n; ++u) x[u] = b[cell_[u]];
-  for (std::size_t c : pins_) x[static_cast<std::size_t>(index_[c])] = 0.0;
-  chol_.solve(x.data(), x.data());
-#pragma omp parallel for
-  for (std::size_t u = 0; u < n; ++u) p[cell_[u]] = x[u];
+  if (split) {  // b to rank 0, solved there, p back to the slabs
+    const Comm& comm = *A.comm;
+    const Grid& g = *A.grid;
+    const bool root = comm.rank() == 0;
+    const std::size_t rows = g.sy() * static_cast<std::size_t>(g.nz() + 2 * Grid::ng);
+    const std::size_t wsx = root ? whole_->grid.sx() : 0;
+    comm.gather_planes(b.data(), sizeof(double), g.sx(), rows, comm.bounds(), root ? whole_->b.data() : nullptr, wsx);
+    // p too: the cells that are not unknowns keep their values, as on one rank
+    comm.gather_planes(p.data(), sizeof(double), g.sx(), rows, comm.bounds(), root ? whole_->p.data() : nullptr, wsx);
+    if (root) direct(whole_->b, whole_->p);
+    comm.scatter_planes(root ? whole_->p.data() : nullptr, wsx, comm.bounds(), p.data(), sizeof(double), g.sx(), rows);
+  } else {
+    direct(b, p);
+  }
   SolveStats st;
   Field r(*A.grid, Where::Cell, "r");
   const double bnorm = std::sqrt(A.dot(b, b));
@@ -203,6 +262,17 @@ SolveStats CholmodSolver::solve(const PoissonOperator& A, const Field& b_in, Fie
   st.residual = bnorm > 0.0 ? rnorm / bnorm : 0.0;
   st.converged = true;
   return st;
+}
+
+void CholmodSolver::direct(const Field& b, Field& p) const {
+  const std::size_t n = cell_.size();
+  std::vector<double> x(n);
+#pragma omp parallel for
+  for (std::size_t u = 0; u < n; ++u) x[u] = b[cell_[u]];
+  for (std::size_t c : pins_) x[static_cast<std::size_t>(index_[c])] = 0.0;
+  chol_.solve(x.data(), x.data());
+#pragma omp parallel for
+  for (std::size_t u = 0; u < n; ++u) p[cell_[u]] = x[u];
 }
 
 }  // namespace sl

@@ -1,6 +1,8 @@
 // Direct sparse Cholesky solve of the pressure equation (3.18) with CHOLMOD (SuiteSparse,
 // supernodal LLᵀ through its C interface): the exact reference of the tests, small 2D
 // runs, and the coarsest multigrid level. Singular components (no Dirichlet cell) are pinned.
+// An operator split over MPI ranks is gathered onto rank 0, factored and solved there, and the
+// solution scattered back to the slabs.
 #pragma once
 #include "solver/pressure/pressure_solver.hpp"
 
@@ -37,6 +39,8 @@ class SparseCholesky {
 
 class CholmodSolver final : public PressureSolver {
  public:
+  CholmodSolver();
+  ~CholmodSolver() override;
   std::string name() const override { return "cholmod"; }
   void setup(const PoissonOperator& A) override;
   SolveStats solve(const PoissonOperator& A, const Field& b, Field& p, const SolverOptions& opt) override;
@@ -44,11 +48,17 @@ class CholmodSolver final : public PressureSolver {
   int pinned() const { return static_cast<int>(pins_.size()); }
 
  private:
+  struct Whole;  // rank 0's gathered copy of a split operator
+  void factor(const PoissonOperator& A);
+  void gather_operator(const PoissonOperator& A);
+  // p = A⁻¹ b on the unknowns of the factored operator (b compatible, pins at 0).
+  void direct(const Field& b, Field& p) const;
   const PoissonOperator* op_ = nullptr;
   std::vector<std::int32_t> index_;  // grid storage index -> unknown number, -1 if not an unknown
   std::vector<std::size_t> cell_;    // unknown number -> grid storage index
   std::vector<std::size_t> pins_;
   SparseCholesky chol_;
+  std::unique_ptr<Whole> whole_;
 };
 
 }  // namespace sl

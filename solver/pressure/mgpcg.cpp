@@ -91,17 +91,21 @@ void region(bool par, F&& f) {
   f();
 }
 
-// Deterministic reduction over the interior of a level-0 field: per-(k) partials summed in
-// order, independent of the thread count.
+// Deterministic reduction over the interior of a level-0 field: row(k, part) adds plane k's
+// terms into part[i] per x plane i (nx of them; one in the 2D layout), the partials are summed
+// over the planes k in order per x plane, then over the x planes in global order
+// (Comm::sum_planes): independent of the thread and the rank count, as Comm::sum_cells.
 template <class RowFn>
-double slab_sum(const std::vector<double>& kw, int nz, RowFn&& row) {
-  thread_local std::vector<double> part;  // this caller's partials, kept: no allocation per sum
-  part.assign(static_cast<std::size_t>(nz), 0.0);
+double plane_sum(const Comm& comm, const std::vector<double>& kw, int nx, int nz, RowFn&& row) {
+  thread_local std::vector<double> part, plane;  // this caller's partials, kept: no allocation per sum
+  const std::size_t snx = static_cast<std::size_t>(nx);
+  part.assign(snx * static_cast<std::size_t>(nz), 0.0);
   double* pk = part.data();  // (the team's threads write the caller's partials)
-  region(kw.back() > kParallelWork, [&] { for_my_planes(kw, [&](int k) { pk[k] = row(k); }); });
-  double s = 0.0;
-  for (int k = 0; k < nz; ++k) s += pk[k];
-  return s;
+  region(kw.back() > kParallelWork, [&] { for_my_planes(kw, [&](int k) { row(k, pk + snx * static_cast<std::size_t>(k)); }); });
+  plane.assign(snx, 0.0);
+  for (int k = 0; k < nz; ++k)
+    for (std::size_t i = 0; i < snx; ++i) plane[i] += pk[snx * static_cast<std::size_t>(k) + i];
+  return comm.sum_planes(plane);
 }
 
 // 1/diagonal of cell c if it is active with a positive diagonal, else 0 (the smoother leaves such
@@ -174,7 +178,7 @@ void wrap_level(const std::array<int, 3>& n, const std::array<bool, 3>& per, std
 // The 2D layout without x ghosts applies to grids of one x cell with no periodic direction
 // whose x coefficients all vanish (walls on both x sides).
 bool MgPcg::compact_layout_possible(const PoissonOperator& A) const {
-  if (!mo_.compact_2d) return false;
+  if (!mo_.compact_2d || A.comm->size() > 1) return false;
   const Grid& g = *A.grid;
   if (g.nx() != 1 || g.x().periodic() || g.y().periodic() || g.z().periodic()) return false;
   if (sing_) return false;  // make_compatible works on grid fields
@@ -185,12 +189,94 @@ bool MgPcg::compact_layout_possible(const PoissonOperator& A) const {
 }
 
 void MgPcg::exchange(const Level& L, double* a) const {
-  if (!(L.periodic[0] || L.periodic[1] || L.periodic[2])) return;
-  if (L.fx) {
-    if (a == L.fx->data()) op_->comm->exchange_periodic(*L.fx);
+  if (L.fx) {  // level 0's x is a grid field: the Comm's exchange (slabs and wraps)
+    if (a == L.fx->data() && (L.dist || L.periodic[0] || L.periodic[1] || L.periodic[2])) op_->comm->exchange_ghosts(*L.fx);
     return;
   }
-  wrap_level(L.n, L.periodic, L.sy, L.sz, L.off, a);
+  exchange_level(L, a);
+}
+
+// The ghosts of a level array: the x neighbours' planes on a slab level, then the periodic wraps
+// (x only on a whole level: across slabs the exchange wraps it).
+template <class T>
+void MgPcg::exchange_level(const Level& L, T* a) const {
+  std::array<bool, 3> per = L.periodic;
+  if (L.dist) {
+    op_->comm->exchange_x_planes(a, sizeof(T), L.n[0], static_cast<std::size_t>(L.sy), L.size / static_cast<std::size_t>(L.sy));
+    per[0] = false;
+  }
+  if (per[0] || per[1] || per[2]) wrap_level(L.n, per, L.sy, L.sz, L.off, a);
+}
+
+// A slab level whose next level (coarsened as F.coarsen says) stays a slab level: every rank's
+// children pairs along x are its own (its first x cell even, an even count but at the last
+// rank's domain edge) and keep at least two planes. Collective.
+bool MgPcg::slab_can_coarsen(const Level& F) const {
+  const Comm& comm = *op_->comm;
+  bool ok = F.n[0] >= 2;
+  if (F.coarsen[0]) {
+    const bool last = comm.rank() == comm.size() - 1;
+    ok = F.x0 % 2 == 0 && (F.n[0] % 2 == 0 || (last && !F.periodic[0])) && (F.n[0] + 1) / 2 >= 2;
+  }
+  return comm.min(ok ? 1.0 : 0.0) > 0.5;
+}
+
+// Level l, a slab level, becomes a shell: its whole (coefficients and flags; x and b are gathered
+// per cycle) goes to rank 0 as level l + 1, in the layout a single rank's level has, from which
+// rank 0 builds the rest of the hierarchy. Collective.
+void MgPcg::gather_level(std::size_t l) {
+  const Comm& comm = *op_->comm;
+  const bool root = comm.rank() == 0;
+  Level G;
+  {
+    Level& F = lv_[l];
+    F.shell = true;
+    G.single = F.single;
+    G.n = {F.nx_all, F.n[1], F.n[2]};
+    G.h = F.h;
+    G.periodic = F.periodic;
+    G.nx_all = F.nx_all;
+    G.bounds = {0, F.nx_all};
+    G.depth = F.depth;
+    G.sy = G.n[0] + 2;
+    G.sz = G.sy * (G.n[1] + 2);
+    G.off = 1 + G.sy + G.sz;
+    G.size = static_cast<std::size_t>(G.sz) * static_cast<std::size_t>(G.n[2] + 2);
+    if (root) {
+      if (G.single)
+        G.f_cx.assign(G.size, 0.0f), G.f_cy.assign(G.size, 0.0f), G.f_cz.assign(G.size, 0.0f), G.f_dd.assign(G.size, 0.0f);
+      else
+        G.s_cx.assign(G.size, 0.0), G.s_cy.assign(G.size, 0.0), G.s_cz.assign(G.size, 0.0), G.s_dd.assign(G.size, 0.0);
+      G.s_x.assign(G.size, 0.0), G.s_b.assign(G.size, 0.0);
+      G.s_act.assign(G.size, 0);
+    }
+    const std::size_t rows = F.size / static_cast<std::size_t>(F.sy), fsx = static_cast<std::size_t>(F.sy),
+                      gsx = static_cast<std::size_t>(G.sy);
+    auto gather = [&](const auto* from, auto& to) {
+      comm.gather_planes(from, sizeof(*from), fsx, rows, F.bounds, root ? static_cast<void*>(to.data()) : nullptr, gsx);
+    };
+    if (G.single) {
+      gather(F.cx32, G.f_cx), gather(F.cy32, G.f_cy), gather(F.cz32, G.f_cz), gather(F.dd32, G.f_dd);
+    } else {
+      gather(F.cx, G.s_cx), gather(F.cy, G.s_cy), gather(F.cz, G.s_cz), gather(F.dd, G.s_dd);
+    }
+    gather(F.act, G.s_act);
+  }
+  if (!root) return;
+  G.bind_storage();
+  // Ghosts as a single rank's level has them: zero toward walls (as allocated), wrapped otherwise.
+  if (G.single) {
+    wrap_level(G.n, G.periodic, G.sy, G.sz, G.off, G.f_cx.data());
+    wrap_level(G.n, G.periodic, G.sy, G.sz, G.off, G.f_cy.data());
+    wrap_level(G.n, G.periodic, G.sy, G.sz, G.off, G.f_cz.data());
+  } else {
+    wrap_level(G.n, G.periodic, G.sy, G.sz, G.off, G.s_cx.data());
+    wrap_level(G.n, G.periodic, G.sy, G.sz, G.off, G.s_cy.data());
+    wrap_level(G.n, G.periodic, G.sy, G.sz, G.off, G.s_cz.data());
+  }
+  wrap_level(G.n, G.periodic, G.sy, G.sz, G.off, G.s_act.data());
+  lv_.push_back(std::move(G));
+  lv_.back().bind_storage();  // after the move
 }
 
 void MgPcg::Level::bind_storage() {
@@ -204,6 +290,7 @@ void MgPcg::Level::bind_storage() {
 void MgPcg::setup(const PoissonOperator& A) {
   op_ = &A;
   const Grid& g = *A.grid;
+  const Comm& comm = *A.comm;
   // Keep the previous hierarchy's buffers: a setup per time step then reuses them (no page
   // faults and kernel zeroing of fresh mmap'd memory each step).
   spare_ = std::move(lv_);
@@ -215,6 +302,13 @@ void MgPcg::setup(const PoissonOperator& A) {
     L0.periodic[static_cast<std::size_t>(d)] = g.axis(d).periodic();
     L0.h[static_cast<std::size_t>(d)] = (g.axis(d).hi() - g.axis(d).lo()) / g.n(d);
   }
+  // The decomposition: level 0 is the operator's slab; its mean x spacing is the whole axis'.
+  L0.dist = comm.size() > 1;
+  L0.x0 = comm.x_offset();
+  L0.nx_all = comm.nx_global();
+  L0.bounds = comm.bounds();
+  L0.periodic[0] = comm.x_periodic();
+  if (L0.dist) L0.h[0] = (comm.max(g.x().hi()) - comm.min(g.x().lo())) / L0.nx_all;
   if (!spare_.empty()) {
     Level& S = spare_[0];
     L0.s_cx = std::move(S.s_cx), L0.s_cy = std::move(S.s_cy), L0.s_cz = std::move(S.s_cz), L0.s_dd = std::move(S.s_dd);
@@ -262,30 +356,43 @@ void MgPcg::setup(const PoissonOperator& A) {
   }
   for (;;) {
     Level& F = lv_.back();
-    const std::size_t cells = static_cast<std::size_t>(F.n[0]) * static_cast<std::size_t>(F.n[1]) * static_cast<std::size_t>(F.n[2]);
-    if (cells <= mo_.coarsest_cells) break;
-    double maxh = 0.0;
-    for (std::size_t d = 0; d < 3; ++d)
-      if (F.n[d] >= 2) maxh = std::max(maxh, F.h[d]);
-    // Semi-coarsening: halve only the directions clearly finer than the coarsest one; when all
-    // are within the limit of each other, halve all (full coarsening).
-    auto can = [&](std::size_t d) { return F.n[d] >= 2 && (!F.periodic[d] || F.n[d] % 2 == 0); };
-    bool any = false;
-    for (std::size_t d = 0; d < 3; ++d) {
-      F.coarsen[d] = (can(d) && F.h[d] * mo_.anisotropy_limit <= maxh) ? 1 : 0;
-      any = any || F.coarsen[d];
-    }
-    if (!any)
+    // The whole level's cell counts (a slab level holds n[0] of its nx_all x cells).
+    const std::array<int, 3> N{F.nx_all, F.n[1], F.n[2]};
+    const std::size_t cells = static_cast<std::size_t>(N[0]) * static_cast<std::size_t>(N[1]) * static_cast<std::size_t>(N[2]);
+    bool stop = cells <= mo_.coarsest_cells;
+    if (!stop) {
+      double maxh = 0.0;
+      for (std::size_t d = 0; d < 3; ++d)
+        if (N[d] >= 2) maxh = std::max(maxh, F.h[d]);
+      // Semi-coarsening: halve only the directions clearly finer than the coarsest one; when all
+      // are within the limit of each other, halve all (full coarsening).
+      auto can = [&](std::size_t d) { return N[d] >= 2 && (!F.periodic[d] || N[d] % 2 == 0); };
+      bool any = false;
       for (std::size_t d = 0; d < 3; ++d) {
-        F.coarsen[d] = can(d) ? 1 : 0;
+        F.coarsen[d] = (can(d) && F.h[d] * mo_.anisotropy_limit <= maxh) ? 1 : 0;
         any = any || F.coarsen[d];
       }
-    if (!any) break;
+      if (!any)
+        for (std::size_t d = 0; d < 3; ++d) {
+          F.coarsen[d] = can(d) ? 1 : 0;
+          any = any || F.coarsen[d];
+        }
+      stop = !any;
+    }
+    // A slab level that is the coarsest, or whose next level would not be one, is gathered onto
+    // rank 0, which goes on alone (the coarsest level is factored by CHOLMOD on one rank).
+    if (F.dist && (stop || !slab_can_coarsen(F))) {
+      gather_level(lv_.size() - 1);
+      if (comm.rank() != 0) break;
+      continue;
+    }
+    if (stop) break;
     build_coarse(lv_.size() - 1);
   }
   for (Level& L : lv_) compute_plane_work(L);
   spare_.clear();
-  setup_coarsest();
+  if (!lv_.back().shell) setup_coarsest();
+  levels_ = comm.broadcast(lv_.back().depth + 1);
   bind_work_vectors(g);
 }
 
@@ -392,6 +499,16 @@ void MgPcg::build_coarse_t(std::size_t l) {
       C.h[d] = F.h[d] * (F.coarsen[d] ? 2.0 : 1.0);
       C.periodic[d] = F.periodic[d];
     }
+    // A slab level's children are its own (slab_can_coarsen): the coarse slab starts at x0 / 2.
+    C.dist = F.dist;
+    C.depth = F.depth + 1;
+    C.x0 = F.coarsen[0] ? F.x0 / 2 : F.x0;
+    C.nx_all = F.coarsen[0] ? (F.nx_all + 1) / 2 : F.nx_all;
+    C.bounds = F.bounds;
+    if (F.coarsen[0]) {
+      for (int& b : C.bounds) b /= 2;
+      C.bounds.back() = C.nx_all;  // (bounds is never empty: {0, n} on a whole level)
+    }
     if (compact_) {  // no x ghosts (see setup)
       C.sy = 1;
       C.sz = C.n[1] + 2;
@@ -434,11 +551,12 @@ void MgPcg::build_coarse_t(std::size_t l) {
           C.f_cz[c] = static_cast<float>(w2 * sz), C.f_dd[c] = a ? static_cast<float>(wd * sd) : 0.0f;
         }
   }
-  // Ghost faces: zero toward non-periodic edges (already), wrapped otherwise.
-  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.f_cx.data());
-  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.f_cy.data());
-  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.f_cz.data());
-  wrap_level(C.n, C.periodic, C.sy, C.sz, C.off, C.s_act.data());
+  // Ghost faces: zero toward non-periodic edges (already), from the x neighbours on a slab level,
+  // wrapped otherwise.
+  exchange_level(C, C.f_cx.data());
+  exchange_level(C, C.f_cy.data());
+  exchange_level(C, C.f_cz.data());
+  exchange_level(C, C.s_act.data());
   lv_.push_back(std::move(C));
   lv_.back().bind_storage();  // after the move (vector moves keep their buffers, but re-point to be safe)
 }
@@ -593,7 +711,7 @@ void MgPcg::smooth_init_colour_t(const Level& L, int colour) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
       for (int i = 0; i < L.n[0]; ++i) {
         const std::ptrdiff_t c = row + i;
-        X[c] = (((i + j + k + colour) & 1) == 0) ? B[c] * inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz) : 0.0;
+        X[c] = (((i + L.x0 + j + k + colour) & 1) == 0) ? B[c] * inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz) : 0.0;
       }
     }
 }
@@ -612,7 +730,7 @@ void MgPcg::smooth_colour_t(const Level& L, int colour) {
   for (int k = 0; k < L.n[2]; ++k)
     for (int j = 0; j < L.n[1]; ++j) {
       const std::ptrdiff_t row = L.off + sy * j + sz * k;
-      for (int i = (colour + j + k) & 1; i < L.n[0]; i += 2) {
+      for (int i = (colour + j + k + L.x0) & 1; i < L.n[0]; i += 2) {  // colours by the global parity
         const std::ptrdiff_t c = row + i;
         const double id = inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz);
         if (id == 0.0) continue;
@@ -637,13 +755,14 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
   const bool y_line = L.n[0] == 1;
   const int lines = y_line ? 1 : L.n[1], len = y_line ? L.n[1] : L.n[0];
   const std::ptrdiff_t step = y_line ? sy : 1;
+  const int px = y_line ? 0 : L.x0;  // the global parity of the line's first cell
   if (!init && !L.plane_live(k)) return;  // nothing to relax
   for (int j = 0; j < lines; ++j) {  // in 2D the position t along the line is the y index
     const std::ptrdiff_t row = L.off + sy * j + sz * k;
     if (init) {
       for (int t = 0; t < len; ++t) {
         const std::ptrdiff_t c = row + step * t;
-        X[c] = (((t + j + k + colour) & 1) == 0) ? B[c] * inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz) : 0.0;
+        X[c] = (((t + px + j + k + colour) & 1) == 0) ? B[c] * inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz) : 0.0;
       }
       continue;
     }
@@ -651,7 +770,7 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
     if (L.no_x) {
       // the x terms are 0 · x: the diagonal's sum starts with +0 + +0 and the update adds ±0 to
       // b, so leaving them out changes no bit of a non-zero result (and saves a fifth of the loads)
-      for (int t = (colour + j + k) & 1; t < len; t += 2) {
+      for (int t = (colour + j + k + px) & 1; t < len; t += 2) {
         const std::ptrdiff_t c = row + step * t;
         const double id = inverse_diagonal_yz(CY, CZ, D, act, c, sy, sz);
         if (id == 0.0) continue;
@@ -659,7 +778,7 @@ void MgPcg::relax_plane_t(const Level& L, int k, int colour, bool init) const {
       }
       continue;
     }
-    for (int t = (colour + j + k) & 1; t < len; t += 2) {
+    for (int t = (colour + j + k + px) & 1; t < len; t += 2) {
       const std::ptrdiff_t c = row + step * t;
       const double id = inverse_diagonal(CX, CY, CZ, D, act, c, sy, sz);
       if (id == 0.0) continue;
@@ -684,7 +803,8 @@ void MgPcg::smooth_sweep(const Level& L, int first, bool zero_guess) {
 
 template <class T>
 void MgPcg::smooth_sweep_t(const Level& L, int first, bool zero_guess) {
-  if (!mo_.fused_sweeps || L.periodic[0] || L.periodic[1] || L.periodic[2]) {  // periodic: wrap between colours
+  // periodic or a slab level: the ghosts are exchanged between the colours
+  if (!mo_.fused_sweeps || L.dist || L.periodic[0] || L.periodic[1] || L.periodic[2]) {
     if (zero_guess)
       smooth_init_colour_t<T>(L, first);
     else
@@ -865,6 +985,18 @@ void MgPcg::prolong_add(const Level& C, const Level& F) {
 
 void MgPcg::vcycle(std::size_t l, bool zero_guess) {
   Level& L = lv_[l];
+  if (L.shell) {  // b (and x) to rank 0, whose whole copy of the level cycles; x back to the slabs
+    const Comm& comm = *op_->comm;
+    const bool root = comm.rank() == 0;
+    Level* G = root ? &lv_[l + 1] : nullptr;
+    const std::size_t rows = L.size / static_cast<std::size_t>(L.sy), sx = static_cast<std::size_t>(L.sy);
+    const std::size_t gsx = root ? static_cast<std::size_t>(G->sy) : 0;
+    comm.gather_planes(L.b, sizeof(double), sx, rows, L.bounds, root ? G->b : nullptr, gsx);
+    if (!zero_guess) comm.gather_planes(L.x, sizeof(double), sx, rows, L.bounds, root ? G->x : nullptr, gsx);
+    if (root) vcycle(l + 1, zero_guess);
+    comm.scatter_planes(root ? G->x : nullptr, gsx, L.bounds, L.x, sizeof(double), sx, rows);
+    return;
+  }
   if (l + 1 == lv_.size()) {
     const std::size_t n = coarse_cell_.size();
     for (std::size_t u = 0; u < n; ++u) coarse_rhs_[u] = L.b[coarse_cell_[u]];
@@ -878,7 +1010,7 @@ void MgPcg::vcycle(std::size_t l, bool zero_guess) {
   restrict_residual(L, lv_[l + 1]);
   // γ coarse cycles (γ = 2: W-cycle); the second starts from the first's result, so the coarse
   // approximate inverse is 2B − B A_c B, symmetric like B.
-  const bool coarsest_next = l + 2 == lv_.size();
+  const bool coarsest_next = L.depth + 2 == levels_;
   const int gamma = coarsest_next ? 1 : std::max(1, mo_.gamma);
   for (int c = 0; c < gamma; ++c) vcycle(l + 1, c == 0);
   prolong_add(lv_[l + 1], L);
@@ -972,28 +1104,41 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
   // rows without active cells add +0 to the sums (which start at +0) and change nothing: skipped
   // (a plane-long row in the 2D layout is live when its plane is)
   auto live = [&](int j, int k) { return plane_row ? L0.plane_live(k) : L0.row_live(j, k); };
-  const bool par0 = L0.kw.back() > kParallelWork;  // as slab_sum
+  const bool par0 = L0.kw.back() > kParallelWork;  // as plane_sum
   // (A v)_c: without the x terms in the 2D layout (level_stencil_yz: bitwise the same)
   const bool yz = plane_row && L0.no_x;
   auto Ax = [&](const double* V, std::ptrdiff_t c) {
     return yz ? level_stencil_yz(CY, CZ, DD, V, c, sy, sz) : stencil_apply(CX, CY, CZ, DD, V, c, sy, sz);
   };
-  // u·v over the active cells: per-plane partials summed in plane order (as PoissonOperator::dot)
-  auto dot = [&](const double* U, const double* V) {
-    return slab_sum(L0.kw, nz, [&](int k) {
-      double s = 0.0;
-      for (int j = 0; j < nyr; ++j) {
-        if (!live(j, k)) continue;
-        const std::ptrdiff_t row = row0(j, k);
-        for (int i = 0; i < nxr; ++i) s += act[row + i] ? U[row + i] * V[row + i] : 0.0;
+  // The sums' partials: per (z plane, x plane) on the grid, per z plane in the 2D layout (its one
+  // x plane), summed as PoissonOperator::dot and Comm::sum_cells (plane_sum). rows(k, s, term)
+  // adds term(c, i) of plane k's live rows into s[i] (grid) or, in the 2D layout, where a row is
+  // a whole plane, into one running sum s[0], kept in a register (restrict: s aliases no field).
+  const Comm& comm = *A.comm;
+  const int pnx = plane_row ? 1 : nx;
+  auto rows = [&](int k, double* __restrict s, auto&& term) {
+    for (int j = 0; j < nyr; ++j) {
+      if (!live(j, k)) continue;
+      const std::ptrdiff_t row = row0(j, k);
+      if (plane_row) {
+        double a = s[0];
+        for (int i = 0; i < nxr; ++i) a += term(row + i);
+        s[0] = a;
+      } else {
+        for (int i = 0; i < nxr; ++i) s[i] += term(row + i);
       }
-      return s;
+    }
+  };
+  // u·v over the active cells
+  auto dot = [&](const double* U, const double* V) {
+    return plane_sum(comm, L0.kw, pnx, nz, [&](int k, double* s) {
+      rows(k, s, [&](std::ptrdiff_t c) { return act[c] ? U[c] * V[c] : 0.0; });
     });
   };
   // out = b − A p on the active cells, 0 elsewhere; returns |out| (as PoissonOperator::residual).
   // out = nullptr: only the norm.
   auto residual = [&](double* out) {
-    if (!cmp) op_->comm->exchange_periodic(p);
+    if (!cmp) op_->comm->exchange_ghosts(p);
     if (out != nullptr) {
       const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(n_all);
       region(par0, [&] {
@@ -1002,20 +1147,13 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
           if (!act[c]) out[c] = 0.0;
       });
     }
-    const double s = slab_sum(L0.kw, nz, [&](int k) {
-      double acc = 0.0;
-      for (int j = 0; j < nyr; ++j) {
-        if (!live(j, k)) continue;
-        const std::ptrdiff_t row = row0(j, k);
-        for (int i = 0; i < nxr; ++i) {
-          const std::ptrdiff_t c = row + i;
-          if (!act[c]) continue;
-          const double rc = B[c] - Ax(P, c);
-          if (out != nullptr) out[c] = rc;
-          acc += rc * rc;
-        }
-      }
-      return acc;
+    const double s = plane_sum(comm, L0.kw, pnx, nz, [&](int k, double* acc) {
+      rows(k, acc, [&](std::ptrdiff_t c) {
+        if (!act[c]) return 0.0;  // adds +0 to a sum that starts at +0 (as skipping the cell)
+        const double rc = B[c] - Ax(P, c);
+        if (out != nullptr) out[c] = rc;
+        return rc * rc;
+      });
     });
     return std::sqrt(s);
   };
@@ -1042,36 +1180,22 @@ SolveStats MgPcg::solve(const PoissonOperator& A, const Field& b_in, Field& p, c
     while (it < opt.max_iterations) {
       // d·(A d) (per-plane partials in plane order, as dot); q = A d is not stored: the update
       // pass recomputes it (the same expression, the same bits), one grid vector less
-      if (!cmp) op_->comm->exchange_periodic(*d_);
-      const double dq = slab_sum(L0.kw, nz, [&](int k) {
-        double s = 0.0;
-        for (int j = 0; j < nyr; ++j) {
-          if (!live(j, k)) continue;
-          const std::ptrdiff_t row = row0(j, k);
-          for (int i = 0; i < nxr; ++i) {
-            const std::ptrdiff_t c = row + i;
-            const double v = Ax(D, c);
-            const double qc = act[c] ? v : 0.0;
-            s += act[c] ? D[c] * qc : 0.0;
-          }
-        }
-        return s;
+      if (!cmp) op_->comm->exchange_ghosts(*d_);
+      const double dq = plane_sum(comm, L0.kw, pnx, nz, [&](int k, double* s) {
+        rows(k, s, [&](std::ptrdiff_t c) {
+          const double v = Ax(D, c);
+          const double qc = act[c] ? v : 0.0;
+          return act[c] ? D[c] * qc : 0.0;
+        });
       });
       const double alpha = rz / dq;
-      const double rr = slab_sum(L0.kw, nz, [&](int k) {
-        double s = 0.0;
-        for (int j = 0; j < nyr; ++j) {
-          if (!live(j, k)) continue;
-          const std::ptrdiff_t row = row0(j, k);
-          for (int i = 0; i < nxr; ++i) {
-            const std::ptrdiff_t c = row + i;
-            if (!act[c]) continue;
-            P[c] += alpha * D[c];
-            R[c] -= alpha * Ax(D, c);
-            s += R[c] * R[c];
-          }
-        }
-        return s;
+      const double rr = plane_sum(comm, L0.kw, pnx, nz, [&](int k, double* s) {
+        rows(k, s, [&](std::ptrdiff_t c) {
+          if (!act[c]) return 0.0;
+          P[c] += alpha * D[c];
+          R[c] -= alpha * Ax(D, c);
+          return R[c] * R[c];
+        });
       });
       ++it;
       rnorm = std::sqrt(rr);

@@ -1,7 +1,9 @@
 // Multigrid-preconditioned conjugate gradients for the pressure equation (3.18): a symmetric
 // geometric multigrid cycle (red-black Gauss–Seidel, R = Pᵀ with piecewise-constant P,
 // semi-coarsening, coarse operators from the fine face sums, coarsest level by CHOLMOD; V- or
-// W-cycle) as the preconditioner of CG. See mgpcg.cpp for the algorithm.
+// W-cycle) as the preconditioner of CG. See mgpcg.cpp for the algorithm. Across MPI ranks the
+// levels stay slabs of the operator's decomposition while they coarsen in step with it; the
+// first level that cannot is gathered onto rank 0, which runs the rest of the hierarchy.
 #pragma once
 #include "solver/pressure/cholmod_solver.hpp"
 #include "solver/pressure/pressure_solver.hpp"
@@ -38,7 +40,15 @@ class MgPcg final : public PressureSolver {
 
   // z = M⁻¹ r: one cycle from a zero guess (the preconditioner; symmetric positive definite).
   void apply_preconditioner(const Field& r, Field& z);
-  int levels() const { return static_cast<int>(lv_.size()); }
+  // Levels of the hierarchy (the same for any number of ranks; a gathered level counts once).
+  int levels() const { return levels_; }
+  // Of them, the levels split over the ranks like the operator (the last one gathered onto rank 0
+  // for the rest); 0 on one rank.
+  int slab_levels() const {
+    int n = 0;
+    for (const Level& L : lv_) n += L.dist ? 1 : 0;
+    return n;
+  }
   std::array<int, 3> level_cells(int l) const { return lv_[static_cast<std::size_t>(l)].n; }
   // Model of the memory traffic of one cycle (bytes; counts γ visits of the coarse levels), from the arrays each kernel streams.
   double vcycle_bytes() const;
@@ -51,6 +61,13 @@ class MgPcg final : public PressureSolver {
     std::array<int, 3> coarsen{};      // 1 if the next level halves this direction
     std::array<bool, 3> periodic{};
     std::array<double, 3> h{};         // mean spacing (for the coarsening rule)
+    // Decomposition (MPI): a slab level (dist) holds the x cells [x0, x0 + n[0]) of nx_all; its
+    // x ghosts come from the neighbouring ranks, its colours from the global parity. A shell is
+    // the last slab level: rank 0 holds the gathered whole of it as the next level (gathered).
+    bool dist = false, shell = false;
+    int x0 = 0, nx_all = 0;
+    std::vector<int> bounds;           // slab levels: each rank's first x cell, then nx_all
+    int depth = 0;                     // index in the hierarchy a single rank builds
     std::ptrdiff_t sy = 0, sz = 0, off = 0;  // storage index = off + i + sy j + sz k
     std::size_t size = 0;              // storage size
     // Level 0's coefficients are the operator's own (double), or their 2D copy; the coarse
@@ -98,6 +115,9 @@ class MgPcg final : public PressureSolver {
   template <class T> static void compute_plane_work_t(Level& L);
   template <class T> void setup_coarsest_t();
   void exchange(const Level& L, double* a) const;
+  template <class T> void exchange_level(const Level& L, T* a) const;
+  bool slab_can_coarsen(const Level& F) const;
+  void gather_level(std::size_t l);
   template <class T> void smooth_init_colour_t(const Level& L, int colour);
   template <class T> void smooth_colour_t(const Level& L, int colour);
   template <class T> void relax_plane_t(const Level& L, int k, int colour, bool init) const;
@@ -121,6 +141,7 @@ class MgPcg final : public PressureSolver {
   bool sing_ = false;     // the operator of the last setup is singular (PoissonOperator::singular)
   BigVector<double> c_p_, c_b_, c_d_;  // CG vectors in that layout (r, z: level 0's b, x)
   std::vector<Level> lv_;
+  int levels_ = 0;  // the hierarchy's depth (levels()): rank 0's, broadcast
   std::vector<Level> spare_;  // the previous hierarchy during setup (buffer reuse)
   SparseCholesky coarse_{CholeskyKind::simplicial};
   // The coarsest level's factorisation (setup_coarsest_t): its unknowns (a mask over the level's

@@ -6,6 +6,16 @@
 
 namespace sl {
 
+namespace {
+// Per x plane: the (z plane, x plane) partials part[k nx + i] summed over k in order.
+std::vector<double> sum_over_z(const std::vector<double>& part, std::size_t nx) {
+  std::vector<double> plane(nx, 0.0);
+  for (std::size_t o = 0; o < part.size(); o += nx)
+    for (std::size_t i = 0; i < nx; ++i) plane[i] += part[o + i];
+  return plane;
+}
+}  // namespace
+
 PoissonOperator::PoissonOperator(const Grid& g, const Comm& c)
     : grid(&g), comm(&c), cx(g, Where::FaceX, "cx"), cy(g, Where::FaceY, "cy"), cz(g, Where::FaceZ, "cz"),
       dirichlet(g, Where::Cell, "dirichlet"), active(g, Where::Cell, "active") {}
@@ -13,23 +23,21 @@ PoissonOperator::PoissonOperator(const Grid& g, const Comm& c)
 void PoissonOperator::finalize() {
   const Grid& g = *grid;
   const int nx = g.nx(), ny = g.ny(), nz = g.nz(), ng = Grid::ng;
-  // Inactive ghosts unless periodic (exchange wraps active flags and coefficients).
-  comm->exchange_periodic(active);
-  const bool px = g.x().periodic(), py = g.y().periodic(), pz = g.z().periodic();
+  // Every ghost inactive, then the exchange brings back the flags of the ghosts that are images of
+  // cells (periodic wraps, the neighbouring slabs): the others are walls.
 #pragma omp parallel for collapse(2)
   for (int k = -ng; k < nz + ng; ++k)
     for (int j = -ng; j < ny + ng; ++j) {
       const bool row_inside = j >= 0 && j < ny && k >= 0 && k < nz;
-      const bool row_wraps = (j < 0 || j >= ny ? py : true) && (k < 0 || k >= nz ? pz : true);
       for (int i = -ng; i < nx + ng; ++i) {
-        const bool i_inside = i >= 0 && i < nx;
-        if (row_inside && i_inside) {
+        if (row_inside && i == 0) {
           i = nx - 1;  // the row's interior is left as assembled
           continue;
         }
-        if (!((i_inside || px) && row_wraps)) active(i, j, k) = 0;
+        active(i, j, k) = 0;
       }
     }
+  comm->exchange_ghosts(active);
 #pragma omp parallel for collapse(2)
   for (int k = -ng; k < nz + ng - 1; ++k)
     for (int j = -ng; j < ny + ng - 1; ++j)
@@ -40,14 +48,14 @@ void PoissonOperator::finalize() {
         if (!a || !active(i, j, k + 1)) cz(i, j, k) = 0.0;
         if (!a) dirichlet(i, j, k) = 0.0;
       }
-  comm->exchange_periodic(cx);
-  comm->exchange_periodic(cy);
-  comm->exchange_periodic(cz);
+  comm->exchange_ghosts(cx);
+  comm->exchange_ghosts(cy);
+  comm->exchange_ghosts(cz);
 }
 
 void PoissonOperator::apply(Field& x, Field& y) const {
   const Grid& g = *grid;
-  comm->exchange_periodic(x);
+  comm->exchange_ghosts(x);
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
   const double* X = x.data();
@@ -68,9 +76,10 @@ void PoissonOperator::apply(Field& x, Field& y) const {
 }
 
 double PoissonOperator::residual(Field& x, const Field& b, Field& r) const {
-  // One pass: r = b − A x and the per-slab partial sums of r² (summed in slab order as dot()).
+  // One pass: r = b − A x and the partial sums of r² per (z plane, x plane), summed as
+  // Comm::sum_cells does (rank and thread count independent).
   const Grid& g = *grid;
-  comm->exchange_periodic(x);
+  comm->exchange_ghosts(x);
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(g.stride(1)), sz = static_cast<std::ptrdiff_t>(g.stride(2));
   const double* X = x.data();
@@ -80,7 +89,8 @@ double PoissonOperator::residual(Field& x, const Field& b, Field& r) const {
   const std::uint8_t* act = active.data();
   // ghost layers of r are 0 (as before: r was b − A x on active cells, 0 elsewhere)
   const std::size_t n = g.size();
-  std::vector<double> slab(static_cast<std::size_t>(nz), 0.0);
+  const std::size_t snx = static_cast<std::size_t>(nx);
+  std::vector<double> part(snx * static_cast<std::size_t>(nz), 0.0);
 #pragma omp parallel
   {
 #pragma omp for schedule(static)
@@ -88,7 +98,7 @@ double PoissonOperator::residual(Field& x, const Field& b, Field& r) const {
       if (!act[c]) R[c] = 0.0;
 #pragma omp for schedule(static)
     for (int k = 0; k < nz; ++k) {
-      double s = 0.0;
+      double* s = part.data() + snx * static_cast<std::size_t>(k);
       for (int j = 0; j < ny; ++j) {
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
         for (int i = 0; i < nx; ++i) {
@@ -96,15 +106,12 @@ double PoissonOperator::residual(Field& x, const Field& b, Field& r) const {
           if (!act[c]) continue;
           const double rc = B[c] - stencil_apply(CX, CY, CZ, D, X, c, sy, sz);
           R[c] = rc;
-          s += rc * rc;
+          s[i] += rc * rc;
         }
       }
-      slab[static_cast<std::size_t>(k)] = s;
     }
   }
-  double s = 0.0;
-  for (double v : slab) s += v;
-  return std::sqrt(comm->sum(s));
+  return std::sqrt(comm->sum_planes(sum_over_z(part, snx)));
 }
 
 bool PoissonOperator::singular() const {
@@ -117,27 +124,25 @@ std::size_t PoissonOperator::unknowns() const {
 }
 
 double PoissonOperator::dot(const Field& a, const Field& b) const {
-  // Same order as comm->sum_cells (per-z-slab partials, i fastest), with raw row pointers.
+  // Same order as comm->sum_cells (per (z plane, x plane) partials over j), with raw row pointers.
   const Grid& g = *grid;
-  const int ny = g.ny(), nz = g.nz(), i0 = comm->x_begin(), i1 = comm->x_end();
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const double *A = a.data(), *B = b.data();
   const std::uint8_t* act = active.data();
-  std::vector<double> slab(static_cast<std::size_t>(nz), 0.0);
+  const std::size_t snx = static_cast<std::size_t>(nx);
+  std::vector<double> part(snx * static_cast<std::size_t>(nz), 0.0);
 #pragma omp parallel for schedule(static)
   for (int k = 0; k < nz; ++k) {
-    double s = 0.0;
+    double* s = part.data() + snx * static_cast<std::size_t>(k);
     for (int j = 0; j < ny; ++j) {
       const std::size_t row = g.idx(0, j, k);
-      for (int i = i0; i < i1; ++i) {
+      for (int i = 0; i < nx; ++i) {
         const std::size_t c = row + static_cast<std::size_t>(i);
-        s += act[c] ? A[c] * B[c] : 0.0;
+        s[i] += act[c] ? A[c] * B[c] : 0.0;
       }
     }
-    slab[static_cast<std::size_t>(k)] = s;
   }
-  double s = 0.0;
-  for (double v : slab) s += v;
-  return comm->sum(s);
+  return comm->sum_planes(sum_over_z(part, snx));
 }
 
 }  // namespace sl

@@ -15,10 +15,10 @@ void sor_sweep(const PoissonOperator& A, const Field& b, Field& p, double omega,
   const double *CX = A.cx.data(), *CY = A.cy.data(), *CZ = A.cz.data(), *D = A.dirichlet.data(), *B = b.data();
   const std::uint8_t* act = A.active.data();
   double* P = p.data();
-  const int x0 = A.comm->x_begin();
+  const int x0 = A.comm->x_offset();  // colours by the global index parity
   for (int pass = 0; pass < 2; ++pass) {
     const int colour = forward ? pass : 1 - pass;
-    A.comm->exchange_periodic(p);
+    A.comm->exchange_ghosts(p);
 #pragma omp parallel for collapse(2) schedule(static)
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j) {

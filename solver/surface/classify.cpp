@@ -156,7 +156,7 @@ void FreeSurfaceFlow::classify_cells() {
     for (std::size_t c : add) pcell_[c] = 1;
   }
   st_.fresh_cells = fresh;
-  comm_.exchange_periodic(pcell_);
+  comm_.exchange_ghosts(pcell_);
   // momentum mask: every open face next to a pressure cell
   const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
   const std::array<int, 3> n{nx, ny, nz};
@@ -178,7 +178,7 @@ void FreeSurfaceFlow::classify_cells() {
           const bool wl = pcell_(i, j, k) != 0, wr = pcell_(R[0], R[1], R[2]) != 0;
           if (wl || wr) md(i, j, k) = 1;
         }
-    comm_.exchange_periodic(md);
+    comm_.exchange_ghosts(md);
   }
 }
 

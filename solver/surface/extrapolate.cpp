@@ -173,7 +173,7 @@ void FreeSurfaceFlow::limit_sliver_velocities() {
       const double a = Ad(i, j, k);
       if (a > 0.0 && a < amin) q(i, j, k) = std::clamp(q(i, j, k), -U, U);
     });
-    comm_.exchange_periodic(q);
+    comm_.exchange_ghosts(q);
   }
 }
 

@@ -216,7 +216,7 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
           const double dp = wl ? (interface_pressure(f) - s_.p[f]) / th : (s_.p[r] - interface_pressure(r)) / th;  // p_R − p_L
           q[f] = qs[f] - dt / rho * dp / axd.dc(id[d]);
         }
-    comm_.exchange_periodic(q);
+    comm_.exchange_ghosts(q);
   }
   s_.t = star_.t;
   st.max_divergence = moved_ ? max_divergence_moving(dt) : max_divergence(op_, ap_, s_);
@@ -306,7 +306,7 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
         const double hx = g_.x().h(i), hy = g_.y().h(j), hz = g_.z().h(k);
         div[c] = flow::net_outflow(q, Af, st, static_cast<std::ptrdiff_t>(c), hy * hz, hx * hz, hx * hy);
       }
-  comm_.exchange_periodic(div);
+  comm_.exchange_ghosts(div);
   for (int d = 0; d < 3; ++d) {
     Field& qs = star_.vel(d);
     const Field& qn = s_.vel(d);
@@ -332,7 +332,7 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
           qs[f] += dt * qn[f] * 0.5 * (div[f] + div[f + sd]) / V;
         }
     });
-    comm_.exchange_periodic(qs);
+    comm_.exchange_ghosts(qs);
   }
 }
 

@@ -76,7 +76,7 @@ void FreeSurfaceFlow::fill_fb_start(Field& out) const {
   for (int k = r.lo[2]; k <= r.hi[2]; ++k)
     for (int j = r.lo[1]; j <= r.hi[1]; ++j)
       for (int i = r.lo[0]; i <= r.hi[0]; ++i) out(i, j, k) = fb_start_[n++];
-  comm_.exchange_periodic(out);
+  comm_.exchange_ghosts(out);
 }
 
 }  // namespace sl

@@ -31,7 +31,7 @@ TEST(Comm, PeriodicExchangeAndOrderedSum) {
   Field f(g, Where::Cell, "f");
   for (int k = 0; k < 5; ++k)
     for (int j = 0; j < 6; ++j) f(0, j, k) = 10 * j + k;
-  comm.exchange_periodic(f);
+  comm.exchange_ghosts(f);
   for (int gj = 1; gj <= Grid::ng; ++gj) {  // every ghost layer is the periodic image
     EXPECT_EQ(f(0, -gj, 2), f(0, 6 - gj, 2));
     EXPECT_EQ(f(0, 5 + gj, 3), f(0, gj - 1, 3));

@@ -84,8 +84,8 @@ TEST(Sponge, DampingExactAndLocal) {
   // periodic images in the random fields, as the predictor leaves them
   Comm comm(g);
   for (int q = 0; q < 3; ++q) {
-    comm.exchange_periodic(un.vel(q));
-    comm.exchange_periodic(star.vel(q));
+    comm.exchange_ghosts(un.vel(q));
+    comm.exchange_ghosts(star.vel(q));
   }
   FlowState before(g);
   for (int q = 0; q < 3; ++q) before.vel(q).copy_values(star.vel(q));

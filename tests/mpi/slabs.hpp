@@ -1,0 +1,83 @@
+// Test fixtures for the MPI tests: the whole grid of a problem and this rank's slab of it
+// (Comm's slab decomposition over MPI_COMM_WORLD), and values hashed from a cell's global index,
+// so that a rank and the serial whole grid fill the same cells with the same numbers.
+#pragma once
+#include "solver/comm.hpp"
+#include "solver/pressure/poisson_operator.hpp"
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace sl::mpitest {
+
+inline int world_rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+inline int world_size() {
+  int s = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &s);
+  return s;
+}
+
+// A number in [0, 1) from (global i, j, k, salt): splitmix64 of the packed key.
+inline double hashed(int i, int j, int k, unsigned salt) {
+  std::uint64_t z = (static_cast<std::uint64_t>(i + 4096) << 40) ^ (static_cast<std::uint64_t>(j + 4096) << 20) ^
+                    static_cast<std::uint64_t>(k + 4096) ^ (static_cast<std::uint64_t>(salt) << 58);
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53;
+}
+
+// The whole grid, a serial Comm on it, and this rank's slab with the MPI Comm.
+struct Slabs {
+  Grid whole;
+  Comm whole_comm;
+  std::vector<int> bounds;
+  Grid local;
+  Comm comm;
+  explicit Slabs(Grid w)
+      : whole(std::move(w)),
+        whole_comm(whole),
+        bounds(slab_bounds(whole.nx(), world_size())),
+        local(slab_grid(whole, bounds, world_rank())),
+        comm(local, MPI_COMM_WORLD, bounds, whole.x().periodic()) {}
+  Slabs(const Slabs&) = delete;
+  Slabs& operator=(const Slabs&) = delete;
+  int x0() const { return comm.x_offset(); }
+};
+
+// Random cut-cell pressure operator (3.18) from hashed global indices, assembled on the cells and
+// the +x, +y, +z faces a process owns (the others come from Comm::exchange_ghosts in finalize):
+// apertures in [0.05, 1] times face area over centre distance, inactive cells with probability
+// `inactive`, ghost-fluid Dirichlet coefficients (θ in [0.05, 1]) with probability `dirichlet`,
+// the right-hand side in [-1, 1] on the active cells.
+struct RandomOperator {
+  double inactive = 0.0;
+  double dirichlet = 0.05;
+  void assemble(PoissonOperator& A, Field& rhs, int x0) const {
+    const Grid& g = *A.grid;
+    for (int k = 0; k < g.nz(); ++k)
+      for (int j = 0; j < g.ny(); ++j)
+        for (int i = 0; i < g.nx(); ++i) {
+          const int gi = i + x0;
+          const bool act = hashed(gi, j, k, 1) >= inactive;
+          A.active(i, j, k) = act ? 1 : 0;
+          const double hx = g.x().h(i), hy = g.y().h(j), hz = g.z().h(k);
+          A.cx(i, j, k) = (0.05 + 0.95 * hashed(gi, j, k, 2)) * hy * hz / g.x().dc(i);
+          A.cy(i, j, k) = (0.05 + 0.95 * hashed(gi, j, k, 3)) * hx * hz / g.y().dc(j);
+          A.cz(i, j, k) = (0.05 + 0.95 * hashed(gi, j, k, 4)) * hx * hy / g.z().dc(k);
+          A.dirichlet(i, j, k) =
+              hashed(gi, j, k, 5) < dirichlet ? hx * hy / hz / (0.05 + 0.95 * hashed(gi, j, k, 6)) : 0.0;
+          rhs(i, j, k) = act ? 2.0 * hashed(gi, j, k, 7) - 1.0 : 0.0;
+        }
+    A.finalize();
+  }
+};
+
+}  // namespace sl::mpitest
