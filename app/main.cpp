@@ -18,7 +18,11 @@
 #include <cstdlib>
 
 #ifdef SIDELAUNCH_HAVE_MPI
+#include "solver/comm.hpp"
+
 #include <mpi.h>
+
+#include <string>
 #endif
 
 int main(int argc, char** argv) {
@@ -27,10 +31,16 @@ int main(int argc, char** argv) {
     execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
   }
 #ifdef SIDELAUNCH_HAVE_MPI
-  int provided = 0, rank = 0, size = 1;
-  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0, size = 1;
+  std::string why;
+  const bool funneled = sl::init_mpi_funneled(&argc, &argv, &why);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (!funneled) {
+    if (rank == 0) std::fprintf(stderr, "sidelaunch: %s\n", why.c_str());
+    MPI_Finalize();
+    return sl::kExitInternal;
+  }
   if (size > 1) {
     if (rank == 0)
       std::fprintf(stderr,

@@ -24,11 +24,24 @@ import sys
 
 
 def slab_bounds(nx, ranks):
-    base, extra = divmod(nx, ranks)
-    b = [0]
-    for r in range(ranks):
-        b.append(b[-1] + base + (1 if r < extra else 0))
-    return b
+    """solver/comm.cpp's slab_bounds: balanced, aligned to 16, 8, 4 or 2 planes when that costs
+    no slab more than the plain balance's largest or 10 % over the mean."""
+    def split(align):
+        units = nx // align
+        base, extra = divmod(units, ranks)
+        b = [0]
+        for r in range(ranks):
+            b.append(b[-1] + align * (base + (1 if r < extra else 0)))
+        b[-1] = nx
+        return b
+    limit = max((nx + ranks - 1) // ranks, 1.1 * nx / ranks)
+    for align in (16, 8, 4, 2):
+        if nx // align < ranks:
+            continue
+        b = split(align)
+        if max(b[r + 1] - b[r] for r in range(ranks)) <= limit:
+            return b
+    return split(1)
 
 
 def hierarchy(n, h, ranks, periodic_x=False, coarsest=3000, limit=1.5):

@@ -2,12 +2,26 @@
 // plane exchange between neighbouring slabs (MPI builds).
 #include "solver/comm.hpp"
 
+#include <algorithm>
+#include <climits>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 namespace sl {
 
 static_assert(Grid::ng == 1, "the plane exchange moves one ghost plane per side");
+
+namespace {
+// MPI's counts (an int each) of one call: a clear error past INT_MAX bytes.
+int mpi_count(std::size_t bytes, const char* what) {
+  if (bytes > static_cast<std::size_t>(INT_MAX))
+    throw std::overflow_error(std::string(what) + ": " + std::to_string(bytes) +
+                              " bytes in one MPI call, more than its int count can hold (2^31 - 1)");
+  return static_cast<int>(bytes);
+}
+
+}  // namespace
 
 std::vector<int> slab_bounds(int nx, int ranks) {
   if (ranks < 1) throw std::invalid_argument("slab decomposition: need at least one rank, got " + std::to_string(ranks));
@@ -16,10 +30,29 @@ std::vector<int> slab_bounds(int nx, int ranks) {
                                 " cannot be split over " + std::to_string(ranks) +
                                 " ranks (each rank owns at least one x plane" +
                                 (nx == 1 ? "; a 2D grid runs on one rank)" : ")"));
-  std::vector<int> b(static_cast<std::size_t>(ranks) + 1, 0);
-  const int base = nx / ranks, extra = nx % ranks;
-  for (int r = 0; r < ranks; ++r) b[static_cast<std::size_t>(r) + 1] = b[static_cast<std::size_t>(r)] + base + (r < extra ? 1 : 0);
-  return b;
+  // Bounds in units of `align` planes (the remainder to the last rank), so that the multigrid's
+  // levels stay slabs through log2(align) halvings of x (MgPcg: each rank's children pairs must be
+  // its own): the largest align of 16, 8, 4, 2 whose slabs are no larger than the plain balance's
+  // largest, or 10 % over the mean; else align 1, the plain balance.
+  auto split = [&](int align) {
+    std::vector<int> b(static_cast<std::size_t>(ranks) + 1, 0);
+    const int units = nx / align, base = units / ranks, extra = units % ranks;
+    for (int r = 0; r < ranks; ++r)
+      b[static_cast<std::size_t>(r) + 1] = b[static_cast<std::size_t>(r)] + align * (base + (r < extra ? 1 : 0));
+    b.back() = nx;
+    return b;
+  };
+  const int plain_max = (nx + ranks - 1) / ranks;
+  const double limit = std::max(static_cast<double>(plain_max), 1.1 * nx / ranks);
+  for (int align = 16; align >= 2; align /= 2) {
+    if (nx / align < ranks) continue;
+    const std::vector<int> b = split(align);
+    int largest = 0;
+    for (int r = 0; r < ranks; ++r)
+      largest = std::max(largest, b[static_cast<std::size_t>(r) + 1] - b[static_cast<std::size_t>(r)]);
+    if (largest <= limit) return b;
+  }
+  return split(1);
 }
 
 Grid slab_grid(const Grid& whole, const std::vector<int>& bounds, int rank) {
@@ -30,13 +63,39 @@ Grid slab_grid(const Grid& whole, const std::vector<int>& bounds, int rank) {
   return Grid(Axis::slab(whole.x(), i0, i1, whole.x().periodic() && one_rank), whole.y(), whole.z());
 }
 
+#ifdef SIDELAUNCH_HAVE_MPI
+bool init_mpi_funneled(int* argc, char*** argv, std::string* why) {
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  if (provided >= MPI_THREAD_FUNNELED) return true;
+  const std::string reason =
+      "the MPI library offers thread support level " + std::to_string(provided) + ", below MPI_THREAD_FUNNELED";
+  if (why == nullptr) {
+    std::fprintf(stderr, "%s\n", reason.c_str());
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  *why = reason;
+  return false;
+}
+#endif
+
 Comm::Comm(const Grid& g) : g_(&g), bounds_{0, g.nx()}, x_periodic_(g.x().periodic()) {}
 
 #ifdef SIDELAUNCH_HAVE_MPI
 Comm::Comm(const Grid& local, MPI_Comm comm, std::vector<int> bounds, bool x_periodic)
-    : g_(&local), bounds_(std::move(bounds)), x_periodic_(x_periodic), mpi_(comm) {
-  MPI_Comm_rank(comm, &rank_);
-  MPI_Comm_size(comm, &size_);
+    : g_(&local), bounds_(std::move(bounds)), x_periodic_(x_periodic) {
+  // A communicator of its own (collective): the halo tags cannot meet the caller's messages.
+  auto* own = new MPI_Comm(MPI_COMM_NULL);
+  MPI_Comm_dup(comm, own);
+  mpi_owner_ = std::shared_ptr<MPI_Comm>(own, [](MPI_Comm* c) {
+    int finalized = 0;
+    MPI_Finalized(&finalized);
+    if (!finalized) MPI_Comm_free(c);
+    delete c;
+  });
+  mpi_ = *own;
+  MPI_Comm_rank(mpi_, &rank_);
+  MPI_Comm_size(mpi_, &size_);
   if (bounds_.size() != static_cast<std::size_t>(size_) + 1)
     throw std::invalid_argument("Comm: the decomposition has " + std::to_string(bounds_.size() - 1) + " slabs for " +
                                 std::to_string(size_) + " ranks");
@@ -107,7 +166,7 @@ void Comm::exchange_x_planes(void* base, std::size_t elem, int nx, std::size_t s
   MPI_Request req[4];
   int nreq = 0;
   const int tag_east = 1, tag_west = 2;  // the direction a message travels
-  const int count = static_cast<int>(plane_bytes);
+  const int count = mpi_count(plane_bytes, "the halo exchange");
   if (west_ >= 0) MPI_Irecv(from_west.data(), count, MPI_BYTE, west_, tag_east, mpi_, &req[nreq++]);
   if (east_ >= 0) MPI_Irecv(from_east.data(), count, MPI_BYTE, east_, tag_west, mpi_, &req[nreq++]);
   if (west_ >= 0) {
@@ -153,11 +212,13 @@ struct PlaneCounts {
   PlaneCounts(const std::vector<int>& bounds, std::size_t elem, std::size_t rows) {
     const std::size_t n = bounds.size() - 1;
     counts.resize(n), displs.resize(n);
+    std::size_t sum = 0;
     for (std::size_t u = 0; u < n; ++u) {
-      counts[u] = static_cast<int>(static_cast<std::size_t>(bounds[u + 1] - bounds[u]) * elem * rows);
-      displs[u] = total;
-      total += counts[u];
+      counts[u] = mpi_count(static_cast<std::size_t>(bounds[u + 1] - bounds[u]) * elem * rows, "gathering planes");
+      displs[u] = mpi_count(sum, "gathering planes");
+      sum += static_cast<std::size_t>(counts[u]);
     }
+    total = mpi_count(sum, "gathering planes");
   }
 };
 }  // namespace
@@ -174,7 +235,7 @@ void Comm::gather_planes(const void* local, std::size_t elem, std::size_t sx, st
 #ifdef SIDELAUNCH_HAVE_MPI
   const PlaneCounts pc(bounds, elem, rows);
   std::vector<unsigned char> all(rank_ == 0 ? static_cast<std::size_t>(pc.total) : 0);
-  MPI_Gatherv(mine.data(), static_cast<int>(mine.size()), MPI_BYTE, all.data(), pc.counts.data(), pc.displs.data(), MPI_BYTE,
+  MPI_Gatherv(mine.data(), mpi_count(mine.size(), "gathering planes"), MPI_BYTE, all.data(), pc.counts.data(), pc.displs.data(), MPI_BYTE,
               0, mpi_);
   ++traffic_.collectives, traffic_.bytes += rank_ == 0 ? 0 : mine.size();
   if (rank_ == 0)
@@ -202,7 +263,7 @@ void Comm::scatter_planes(const void* whole, std::size_t whole_sx, const std::ve
         pack_planes(static_cast<const unsigned char*>(whole), elem, whole_sx, rows, bounds[u], bounds[u + 1] - bounds[u],
                     all.data() + pc.displs[u]);
       }
-    MPI_Scatterv(all.data(), pc.counts.data(), pc.displs.data(), MPI_BYTE, mine.data(), static_cast<int>(mine.size()),
+    MPI_Scatterv(all.data(), pc.counts.data(), pc.displs.data(), MPI_BYTE, mine.data(), mpi_count(mine.size(), "scattering planes"),
                  MPI_BYTE, 0, mpi_);
     ++traffic_.collectives, traffic_.bytes += rank_ == 0 ? static_cast<std::size_t>(pc.total) - mine.size() : 0;
 #endif

@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <memory>
+#include <string>
 #include <vector>
 
 #ifdef SIDELAUNCH_HAVE_MPI
@@ -28,6 +30,13 @@ std::vector<int> slab_bounds(int nx, int ranks);
 // y and z as whole's).
 Grid slab_grid(const Grid& whole, const std::vector<int>& bounds, int rank);
 
+#ifdef SIDELAUNCH_HAVE_MPI
+// MPI_Init_thread asking for MPI_THREAD_FUNNELED (OpenMP threads run beside the main thread's MPI
+// calls); false, with the reason in why, when the library offers less (MPI is initialised then);
+// without why, the reason is printed and every rank aborted (tests, benchmarks).
+bool init_mpi_funneled(int* argc, char*** argv, std::string* why = nullptr);
+#endif
+
 class Comm {
  public:
   // One process owns the whole grid g.
@@ -35,7 +44,8 @@ class Comm {
 #ifdef SIDELAUNCH_HAVE_MPI
   // Rank `rank of comm` owns `local`, its slab of a decomposition with the given bounds (the
   // same on every rank; bounds.size() == ranks + 1). x_periodic: the whole x axis is periodic
-  // (rank 0 and the last rank are then neighbours). comm is borrowed: it must outlive the Comm.
+  // (rank 0 and the last rank are then neighbours). Collective: the Comm works on its own
+  // duplicate of comm.
   Comm(const Grid& local, MPI_Comm comm, std::vector<int> bounds, bool x_periodic);
 #endif
 
@@ -106,6 +116,7 @@ class Comm {
   mutable Traffic traffic_;
 #ifdef SIDELAUNCH_HAVE_MPI
   MPI_Comm mpi_ = MPI_COMM_NULL;
+  std::shared_ptr<MPI_Comm> mpi_owner_;  // the duplicate of the caller's communicator (freed last)
 #endif
 };
 

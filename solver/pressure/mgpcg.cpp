@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 // The coarse levels are float and level 0 is double (Level::single); their kernels are templates
@@ -391,7 +392,23 @@ void MgPcg::setup(const PoissonOperator& A) {
   }
   for (Level& L : lv_) compute_plane_work(L);
   spare_.clear();
-  if (!lv_.back().shell) setup_coarsest();
+  if (comm.size() == 1) {
+    setup_coarsest();
+  } else {
+    // Only rank 0 factors; a failure there (CHOLMOD's) must stop every rank, not leave the others
+    // waiting in the next collective.
+    std::string failed;
+    if (!lv_.back().shell) {
+      try {
+        setup_coarsest();
+      } catch (const std::exception& e) {
+        failed = e.what();
+        if (failed.empty()) failed = "the coarsest level's factorisation failed";
+      }
+    }
+    if (comm.broadcast(failed.empty() ? 1 : 0) == 0)
+      throw std::runtime_error(comm.rank() == 0 ? failed : "mgpcg: rank 0 failed to factor the coarsest level");
+  }
   levels_ = comm.broadcast(lv_.back().depth + 1);
   bind_work_vectors(g);
 }
@@ -1232,6 +1249,7 @@ double MgPcg::vcycle_bytes() const {
   double bytes = 0.0, visits = 1.0;
   for (std::size_t l = 0; l + 1 < lv_.size(); ++l) {
     const Level& L = lv_[l];
+    if (L.shell) continue;  // its cycle runs on rank 0's whole copy
     const double w = L.single ? 4.0 : 8.0, sweep = 4 * w + 25, restr = 4 * w + 17, prol = 17;
     const double cells = static_cast<double>(L.n[0]) * L.n[1] * L.n[2];
     bytes += visits * cells * ((mo_.pre_sweeps + mo_.post_sweeps) * sweep + restr + prol);

@@ -49,10 +49,18 @@ class MgPcg final : public PressureSolver {
     for (const Level& L : lv_) n += L.dist ? 1 : 0;
     return n;
   }
-  std::array<int, 3> level_cells(int l) const { return lv_[static_cast<std::size_t>(l)].n; }
-  // Model of the memory traffic of one cycle (bytes; counts γ visits of the coarse levels), from the arrays each kernel streams.
+  // Cells per direction of level l of the hierarchy (the whole level's, also on a slab level); on
+  // ranks other than 0, {0, 0, 0} for the levels past the gathered one (rank 0's alone).
+  std::array<int, 3> level_cells(int l) const {
+    for (const Level& L : lv_)
+      if (L.depth == l && (!L.shell || &L == &lv_.back())) return {L.nx_all, L.n[1], L.n[2]};
+    return {0, 0, 0};
+  }
+  // Model of the memory traffic of one cycle on this rank (bytes; counts γ visits of the coarse
+  // levels), from the arrays each kernel streams.
   double vcycle_bytes() const;
-  // Bytes held by the coarse levels and the solver's work fields (for the memory budget).
+  // Bytes held by this rank's coarse levels and the solver's work fields (for the memory budget;
+  // rank 0 holds the gathered level too).
   double memory_bytes() const;
 
  private:

@@ -1,10 +1,13 @@
 // GoogleTest under MPI: every rank runs every test; rank 0 prints the usual report, the other
 // ranks only their failures (prefixed with the rank), and the exit code is non-zero on every
 // rank when a test failed on any rank (so mpiexec fails).
+#include "solver/comm.hpp"
+
 #include <gtest/gtest.h>
 #include <mpi.h>
 
 #include <cstdio>
+#include <string>
 
 namespace {
 class FailurePrinter : public ::testing::EmptyTestEventListener {
@@ -22,8 +25,7 @@ class FailurePrinter : public ::testing::EmptyTestEventListener {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int provided = 0;
-  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  sl::init_mpi_funneled(&argc, &argv);
   ::testing::InitGoogleTest(&argc, argv);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);

@@ -15,10 +15,17 @@ Grid test_grid(bool px, bool py, bool pz) {
   return Grid(Axis::stretched(13, 0.0, 2.0, 1.07, px), Axis::uniform(9, -0.5, 0.4, py), Axis::stretched(7, 0.0, 0.7, 0.93, pz));
 }
 
+// Balanced, and aligned to 2^m planes where that costs no slab more than the plain balance's
+// largest (or 10 % over the mean), so that the multigrid's levels stay slabs through m halvings.
 TEST(MpiComm, SlabBoundsBalanceThePlanes) {
-  EXPECT_EQ(slab_bounds(13, 4), (std::vector<int>{0, 4, 7, 10, 13}));
+  EXPECT_EQ(slab_bounds(13, 4), (std::vector<int>{0, 4, 8, 10, 13}));  // pairs; the largest stays 4
   EXPECT_EQ(slab_bounds(13, 1), (std::vector<int>{0, 13}));
   EXPECT_EQ(slab_bounds(4, 4), (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(slab_bounds(26, 4), (std::vector<int>{0, 7, 14, 20, 26}));  // pairs would give 8: plain
+  EXPECT_EQ(slab_bounds(62, 2), (std::vector<int>{0, 32, 62}));         // 16-plane units
+  EXPECT_EQ(slab_bounds(80, 2), (std::vector<int>{0, 40, 80}));
+  EXPECT_EQ(slab_bounds(80, 3), (std::vector<int>{0, 28, 56, 80}));  // 4-plane units, 28 < 29.3
+  EXPECT_EQ(slab_bounds(64, 3), (std::vector<int>{0, 22, 44, 64}));
   try {
     slab_bounds(1, 2);
     ADD_FAILURE() << "a 2D grid split over 2 ranks was accepted";

@@ -124,6 +124,14 @@ TEST(MpiPressure, MgPcgIsBitwiseTheSerialSolve) {
     if (np == 4) {
       EXPECT_EQ(slabs, 1);  // 7+7+6+6: level 0 is gathered
     }
+    // isotropic cells: x halves from level 0; the aligned slabs (32+30, 20+20+22, 16+16+16+14)
+    // keep three levels or more as slabs
+    check_solver("mgpcg (isotropic, 62 x cells)", c,
+                 Grid(Axis::uniform(62, 0.0, 1.24, c.px), Axis::uniform(24, 0.0, 0.48, c.py), Axis::uniform(20, -0.4, 0.0)),
+                 deep_mg, &levels, 5, &slabs);
+    if (np > 1) {
+      EXPECT_GE(slabs, 3);
+    }
     check_solver("mgpcg (semi-coarsening)", c,
                  Grid(Axis::uniform(16, 0.0, 4.0, c.px), Axis::uniform(40, 0.0, 0.4, c.py), Axis::uniform(24, -0.24, 0.0)),
                  deep_mg, &levels, 5, &slabs);
