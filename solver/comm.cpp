@@ -146,6 +146,14 @@ double Comm::sum_planes(const std::vector<double>& plane) const {
   return s;
 }
 
+double Comm::sum_partials(const std::vector<double>& part) const {
+  const std::size_t nx = static_cast<std::size_t>(g_->nx());
+  std::vector<double> plane(nx, 0.0);
+  for (std::size_t o = 0; o + nx <= part.size(); o += nx)
+    for (std::size_t i = 0; i < nx; ++i) plane[i] += part[o + i];
+  return sum_planes(plane);
+}
+
 void Comm::exchange_x_planes(void* base, std::size_t elem, int nx, std::size_t sx, std::size_t rows) const {
 #ifdef SIDELAUNCH_HAVE_MPI
   if (size_ < 2) return;

@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <exception>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -65,6 +67,16 @@ class Comm {
   // global plane order after the ranks' planes are gathered (the same bits on every rank and for
   // any number of ranks).
   double sum_planes(const std::vector<double>& plane) const;
+  // The sum of (z plane, x plane) partials, part[k nx + i] for the local x planes i: summed over
+  // k in order per x plane, then sum_planes. Every sum over cells ends here (sum_cells, the
+  // pressure operator's dot and residual, the multigrid's CG sums).
+  double sum_partials(const std::vector<double>& part) const;
+
+  // fn() on rank 0 alone (work on a gathered whole, e.g. a factorisation); an exception there is
+  // thrown on every rank (rank 0's message; `what` on the others), so that no rank is left
+  // waiting in the next collective. On one rank, fn() as it is. Collective.
+  template <class Fn>
+  void on_root(Fn&& fn, const char* what) const;
 
   // Fill the ghost layers that are images of cells: the neighbouring slabs' planes along x (MPI),
   // then the periodic wraps (x on one rank, y, z), for any field location (a face field along a
@@ -168,10 +180,25 @@ double Comm::sum_cells(Fn&& fn) const {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) p[i] += fn(i, j, k);
   }
-  std::vector<double> plane(snx, 0.0);
-  for (int k = 0; k < nz; ++k)
-    for (std::size_t i = 0; i < snx; ++i) plane[i] += part[snx * static_cast<std::size_t>(k) + i];
-  return sum_planes(plane);
+  return sum_partials(part);
+}
+
+template <class Fn>
+void Comm::on_root(Fn&& fn, const char* what) const {
+  if (size_ == 1) {
+    fn();
+    return;
+  }
+  std::string failed;
+  if (rank_ == 0) {
+    try {
+      fn();
+    } catch (const std::exception& e) {
+      failed = e.what();
+      if (failed.empty()) failed = what;
+    }
+  }
+  if (broadcast(failed.empty() ? 1 : 0) == 0) throw std::runtime_error(rank_ == 0 ? failed : std::string(what));
 }
 
 template <class Fn>

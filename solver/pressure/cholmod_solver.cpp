@@ -113,18 +113,7 @@ void CholmodSolver::setup(const PoissonOperator& A) {
   op_ = &A;
   if (A.comm->size() > 1) {
     gather_operator(A);
-    // a failure on rank 0 stops every rank (the others would wait in the solve's collectives)
-    std::string failed;
-    if (A.comm->rank() == 0) {
-      try {
-        factor(whole_->op);
-      } catch (const std::exception& e) {
-        failed = e.what();
-        if (failed.empty()) failed = "CHOLMOD: factorisation failed";
-      }
-    }
-    if (A.comm->broadcast(failed.empty() ? 1 : 0) == 0)
-      throw std::runtime_error(A.comm->rank() == 0 ? failed : "cholmod: rank 0 failed to factor the gathered operator");
+    A.comm->on_root([&] { factor(whole_->op); }, "cholmod: rank 0 failed to factor the gathered operator");
     return;
   }
   whole_.reset();

@@ -93,20 +93,16 @@ void region(bool par, F&& f) {
 }
 
 // Deterministic reduction over the interior of a level-0 field: row(k, part) adds plane k's
-// terms into part[i] per x plane i (nx of them; one in the 2D layout), the partials are summed
-// over the planes k in order per x plane, then over the x planes in global order
-// (Comm::sum_planes): independent of the thread and the rank count, as Comm::sum_cells.
+// terms into part[i] per x plane i (nx of them; one in the 2D layout), summed by
+// Comm::sum_partials: independent of the thread and the rank count, as Comm::sum_cells.
 template <class RowFn>
 double plane_sum(const Comm& comm, const std::vector<double>& kw, int nx, int nz, RowFn&& row) {
-  thread_local std::vector<double> part, plane;  // this caller's partials, kept: no allocation per sum
+  thread_local std::vector<double> part;  // this caller's partials, kept: no allocation per sum
   const std::size_t snx = static_cast<std::size_t>(nx);
   part.assign(snx * static_cast<std::size_t>(nz), 0.0);
   double* pk = part.data();  // (the team's threads write the caller's partials)
   region(kw.back() > kParallelWork, [&] { for_my_planes(kw, [&](int k) { row(k, pk + snx * static_cast<std::size_t>(k)); }); });
-  plane.assign(snx, 0.0);
-  for (int k = 0; k < nz; ++k)
-    for (std::size_t i = 0; i < snx; ++i) plane[i] += pk[snx * static_cast<std::size_t>(k) + i];
-  return comm.sum_planes(plane);
+  return comm.sum_partials(part);
 }
 
 // 1/diagonal of cell c if it is active with a positive diagonal, else 0 (the smoother leaves such
@@ -392,23 +388,8 @@ void MgPcg::setup(const PoissonOperator& A) {
   }
   for (Level& L : lv_) compute_plane_work(L);
   spare_.clear();
-  if (comm.size() == 1) {
-    setup_coarsest();
-  } else {
-    // Only rank 0 factors; a failure there (CHOLMOD's) must stop every rank, not leave the others
-    // waiting in the next collective.
-    std::string failed;
-    if (!lv_.back().shell) {
-      try {
-        setup_coarsest();
-      } catch (const std::exception& e) {
-        failed = e.what();
-        if (failed.empty()) failed = "the coarsest level's factorisation failed";
-      }
-    }
-    if (comm.broadcast(failed.empty() ? 1 : 0) == 0)
-      throw std::runtime_error(comm.rank() == 0 ? failed : "mgpcg: rank 0 failed to factor the coarsest level");
-  }
+  // across ranks the coarsest level is rank 0's alone (the others end at the shell)
+  comm.on_root([&] { setup_coarsest(); }, "mgpcg: rank 0 failed to factor the coarsest level");
   levels_ = comm.broadcast(lv_.back().depth + 1);
   bind_work_vectors(g);
 }

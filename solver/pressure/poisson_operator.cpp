@@ -6,15 +6,6 @@
 
 namespace sl {
 
-namespace {
-// Per x plane: the (z plane, x plane) partials part[k nx + i] summed over k in order.
-std::vector<double> sum_over_z(const std::vector<double>& part, std::size_t nx) {
-  std::vector<double> plane(nx, 0.0);
-  for (std::size_t o = 0; o < part.size(); o += nx)
-    for (std::size_t i = 0; i < nx; ++i) plane[i] += part[o + i];
-  return plane;
-}
-}  // namespace
 
 PoissonOperator::PoissonOperator(const Grid& g, const Comm& c)
     : grid(&g), comm(&c), cx(g, Where::FaceX, "cx"), cy(g, Where::FaceY, "cy"), cz(g, Where::FaceZ, "cz"),
@@ -111,7 +102,7 @@ double PoissonOperator::residual(Field& x, const Field& b, Field& r) const {
       }
     }
   }
-  return std::sqrt(comm->sum_planes(sum_over_z(part, snx)));
+  return std::sqrt(comm->sum_partials(part));
 }
 
 bool PoissonOperator::singular() const {
@@ -142,7 +133,7 @@ double PoissonOperator::dot(const Field& a, const Field& b) const {
       }
     }
   }
-  return comm->sum_planes(sum_over_z(part, snx));
+  return comm->sum_partials(part);
 }
 
 }  // namespace sl
