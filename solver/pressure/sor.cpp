@@ -50,6 +50,15 @@ SolveStats RedBlackSor::solve(const PoissonOperator& A, const Field& b_in, Field
     return st;
   }
   double rnorm = A.residual(p, b, r);
+  // A periodic direction of an odd number of cells puts two neighbours across the wrap in the
+  // same colour: the ordering is not consistent, Young's relation does not hold, and the adjusted
+  // ω diverged (residual 1e47 on 13 periodic x cells). There ω stays 1 (red-black Gauss–Seidel,
+  // the same-colour pair updated as in Jacobi), which converges for this operator.
+  const int counts[3] = {A.comm->nx_global(), g.ny(), g.nz()};
+  const bool periodic[3] = {A.comm->x_periodic(), g.y().periodic(), g.z().periodic()};
+  bool consistent = true;
+  for (int d = 0; d < 3; ++d) consistent = consistent && !(periodic[d] && counts[d] % 2 == 1);
+  if (!consistent) omega_ = 1.0;
   double r_mark = rnorm;  // residual when ω was last changed
   int it = 0, it_mark = 0;
   const int m = std::max(1, check_every);
@@ -65,7 +74,7 @@ SolveStats RedBlackSor::solve(const PoissonOperator& A, const Field& b_in, Field
     // λ = ω − 1 (complex pair), where the relation is a fixed point that noise would ratchet
     // upward: re-estimate only while λ is clearly above ω − 1.
     const int span = it - it_mark;
-    if (span >= 2 * m && rnorm > 0.0 && r_mark > 0.0) {
+    if (consistent && span >= 2 * m && rnorm > 0.0 && r_mark > 0.0) {
       const double rate = std::pow(rnorm / r_mark, 1.0 / span);
       if (rate < 1.0 && rate > (omega_ - 1.0) + 0.3 * (2.0 - omega_)) {
         const double mu2 = std::clamp((rate + omega_ - 1.0) * (rate + omega_ - 1.0) / (rate * omega_ * omega_), 0.0, 1.0 - 1e-12);

@@ -21,9 +21,8 @@ struct Case {
   RandomOperator op;
 };
 
-// 13 x cells walled (uneven slabs: 7+6, 5+4+4, 4+3+3+3), 14 periodic (red-black colours need an
-// even count across a periodic wrap, else SOR is not consistently ordered and its adjusted ω
-// diverges, serial or not).
+// 13 x cells walled (uneven slabs), 14 periodic (an odd periodic count holds SOR's ω at 1: the
+// colours clash across the wrap; the even one lets ω adjust, the case worth comparing).
 Grid case_grid(const Case& c) {
   return Grid(Axis::stretched(c.px ? 14 : 13, 0.0, 1.3, 1.05, c.px), Axis::uniform(10, 0.0, 0.8, c.py), Axis::stretched(9, -0.45, 0.0, 0.95));
 }

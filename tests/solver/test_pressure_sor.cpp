@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
+#include <random>
 
 namespace sl {
 namespace {
@@ -40,6 +42,55 @@ TEST(PressureSor, AgreesWithPcgJacobiOnRandomOperator) {
   EXPECT_GT(rb->omega(), 1.3);
   std::printf("SOR: %d sweeps, omega %.3f, residual %.2e; PCG-Jacobi %d iterations\n", s1.iterations, rb->omega(), s1.residual,
               s2.iterations);
+}
+
+}  // namespace
+}  // namespace sl
+
+namespace sl {
+namespace {
+
+// A periodic y of n cells, random apertures and a few Dirichlet cells (an SPD operator).
+std::unique_ptr<ptest::PoissonProblem> periodic_y_problem(int ny) {
+  auto pr = std::make_unique<ptest::PoissonProblem>(
+      Grid(Axis::uniform(8, 0.0, 1.0), Axis::uniform(ny, 0.0, 1.0, true), Axis::uniform(8, 0.0, 1.0)));
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  PoissonOperator& A = pr->op;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < 8; ++i) {
+        A.active(i, j, k) = 1;
+        A.cx(i, j, k) = 0.1 + U(rng), A.cy(i, j, k) = 0.1 + U(rng), A.cz(i, j, k) = 0.1 + U(rng);
+        A.dirichlet(i, j, k) = U(rng) < 0.03 ? 1.0 + U(rng) : 0.0;
+        pr->rhs(i, j, k) = 2.0 * U(rng) - 1.0;
+      }
+  A.finalize();
+  return pr;
+}
+
+// An odd periodic count puts two neighbours across the wrap in one colour: the adjusted ω had
+// diverged there (residual 1e47). ω is held at 1 and the solve converges to CHOLMOD's solution;
+// with an even count ω still adjusts.
+TEST(PressureSor, OddPeriodicCountHoldsOmegaAndConverges) {
+  for (int ny : {13, 12}) {
+    auto pr = periodic_y_problem(ny);
+    SolverOptions opt{1e-10, 20000};
+    Field p1(pr->grid, Where::Cell, "p1"), p2(pr->grid, Where::Cell, "p2");
+    RedBlackSor sor;
+    sor.setup(pr->op);
+    const SolveStats s = sor.solve(pr->op, pr->rhs, p1, opt);
+    auto direct = make_pressure_solver("cholmod");
+    direct->setup(pr->op);
+    direct->solve(pr->op, pr->rhs, p2, opt);
+    EXPECT_TRUE(s.converged) << "ny " << ny << ": residual " << s.residual;
+    EXPECT_LT(rel_diff(pr->op, p1, p2), 1e-7) << "ny " << ny;
+    if (ny % 2 == 1) {
+      EXPECT_EQ(sor.omega(), 1.0);
+    } else {
+      EXPECT_GT(sor.omega(), 1.2);
+    }
+  }
 }
 
 }  // namespace
