@@ -14,7 +14,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release, Debug, RelWithDebInfo, Sanitize)" FORCE)
 endif()
 
-option(SIDELAUNCH_MPI "Build with MPI slab decomposition (so far: Comm and the pressure solvers; tests/mpi)" OFF)
+option(SIDELAUNCH_MPI "Build with MPI slab decomposition (so far: Comm, the pressure solvers, the filled flow core and the HDF5 output; tests/mpi)" OFF)
 option(SIDELAUNCH_HYPRE_BENCH "Compare against hypre PFMG in benchmarks/ when libHYPRE is found" ON)
 option(SIDELAUNCH_TESTS "Build the tests" ON)
 option(SIDELAUNCH_BENCHMARKS "Build the benchmarks" ON)

@@ -9,8 +9,17 @@ find_package(Eigen3 3.3 NO_MODULE QUIET)
 sidelaunch_require(Eigen3 "Install the Debian package libeigen3-dev.")
 find_package(OpenMP QUIET COMPONENTS CXX)
 sidelaunch_require(OpenMP "Use a compiler with OpenMP (g++ has it).")
+# An MPI build writes one file collectively (io/h5_output.cpp): HDF5 built with MPI (Debian's
+# libhdf5-openmpi-dev, installed beside the serial libhdf5-dev); a serial build takes the serial one.
+if(SIDELAUNCH_MPI)
+  set(HDF5_PREFER_PARALLEL TRUE)
+endif()
 find_package(HDF5 QUIET COMPONENTS C)
 sidelaunch_require(HDF5 "Install the Debian package libhdf5-dev.")
+if(SIDELAUNCH_MPI AND NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "SIDELAUNCH_MPI=ON needs HDF5 built with MPI, found a serial one (${HDF5_INCLUDE_DIRS}). Install the "
+                      "Debian package libhdf5-openmpi-dev (scripts/setup installs it) and configure a fresh build directory.")
+endif()
 find_package(tomlplusplus QUIET)
 sidelaunch_require(tomlplusplus "Install the Debian package libtomlplusplus-dev.")
 find_package(CLI11 QUIET)

@@ -51,11 +51,31 @@
 #include <sstream>
 #include <stdexcept>
 
+#if defined(SIDELAUNCH_HAVE_MPI) && defined(H5_HAVE_PARALLEL)
+#define SIDELAUNCH_PARALLEL_HDF5 1
+#endif
+
 namespace sl::io {
+
+namespace detail {
+// How this process takes part in the file's raw-data writes. Serial: it writes everything. A file
+// open on several MPI ranks (MPI-IO): every rank makes every HDF5 call (metadata operations are
+// collective), the data transfers are collective, and the data of the small datasets (grid,
+// case, time series, events) is rank 0's, the other ranks selecting nothing; a 3D field is each
+// rank's hyperslab of x planes.
+struct Xfer {
+  bool parallel = false;
+  bool root = true;
+  hid_t dxpl = H5P_DEFAULT;  // collective transfers when parallel
+  int x0 = 0;                // the global x index of this rank's first plane
+};
+}  // namespace detail
 
 namespace {
 
 namespace fs = std::filesystem;
+
+using detail::Xfer;
 
 void check(herr_t r, const char* what) {
   if (r < 0) throw std::runtime_error(std::string("HDF5: ") + what + " failed");
@@ -165,13 +185,30 @@ void describe(hid_t obj, const std::string& unit, const std::string& description
   string_attribute(obj, "description", description);
 }
 
-void write_1d(hid_t loc, const std::string& name, const std::vector<double>& v, const std::string& unit,
+// H5Dwrite of the selections (H5S_ALL: the whole dataset) of data only rank 0 holds: in a
+// parallel file every rank takes part in the collective transfer, the others selecting nothing.
+void write_by_root(const Xfer& x, hid_t ds, hid_t mem_type, hid_t mspace, hid_t fspace, hid_t dxpl, const void* buf,
+                   const char* what) {
+  if (!x.parallel) {
+    check(H5Dwrite(ds, mem_type, mspace, fspace, dxpl, buf), what);
+    return;
+  }
+  H fs(fspace == H5S_ALL ? H5Dget_space(ds) : H5Scopy(fspace), H5Sclose, "dataspace");
+  H ms(mspace == H5S_ALL ? H5Scopy(fs) : H5Scopy(mspace), H5Sclose, "dataspace");
+  if (!x.root) {
+    check(H5Sselect_none(fs), "select none");
+    check(H5Sselect_none(ms), "select none");
+  }
+  check(H5Dwrite(ds, mem_type, ms, fs, x.dxpl, buf), what);
+}
+
+void write_1d(const Xfer& x, hid_t loc, const std::string& name, const std::vector<double>& v, const std::string& unit,
               const std::string& description) {
   const hsize_t n = v.size();
   H space(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace");
   H ds(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
        "dataset create");
-  if (n > 0) check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "dataset write");
+  if (n > 0) write_by_root(x, ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data(), "dataset write");
   describe(ds, unit, description);
 }
 
@@ -189,18 +226,29 @@ hid_t string_transfer() {
   return dxpl;
 }
 
-// A 1D variable-length UTF-8 string dataset.
-void write_strings(hid_t loc, const std::string& name, const std::vector<std::string>& v, const std::string& unit,
-                   const std::string& description) {
+// A 1D UTF-8 string dataset: variable-length strings; in a parallel file fixed-length ones of the
+// longest string's length, null-padded (HDF5's parallel I/O cannot write variable-length data).
+void write_strings(const Xfer& x, hid_t loc, const std::string& name, const std::vector<std::string>& v,
+                   const std::string& unit, const std::string& description) {
   const hsize_t n = v.size();
-  H type(H5Tcopy(H5T_C_S1), H5Tclose, "string type");
-  check(H5Tset_size(type, H5T_VARIABLE), "string size");
-  check(H5Tset_cset(type, H5T_CSET_UTF8), "string cset");
+  std::size_t longest = 1;
+  for (const auto& s : v) longest = std::max(longest, s.size());
+  H type(x.parallel ? string_type(longest) : H5Tcopy(H5T_C_S1), H5Tclose, "string type");
+  if (!x.parallel) {
+    check(H5Tset_size(type, H5T_VARIABLE), "string size");
+    check(H5Tset_cset(type, H5T_CSET_UTF8), "string cset");
+  }
   H space(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace");
   H ds(H5Dcreate2(loc, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "dataset create");
-  std::vector<const char*> p;
-  for (const auto& s : v) p.push_back(s.c_str());
-  if (n > 0) check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, string_transfer(), p.data()), "dataset write");
+  if (n > 0 && x.parallel) {
+    std::vector<char> packed(longest * v.size(), '\0');
+    for (std::size_t i = 0; i < v.size(); ++i) std::copy(v[i].begin(), v[i].end(), packed.begin() + static_cast<std::ptrdiff_t>(i * longest));
+    write_by_root(x, ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data(), "dataset write");
+  } else if (n > 0) {
+    std::vector<const char*> p;
+    for (const auto& s : v) p.push_back(s.c_str());
+    check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, string_transfer(), p.data()), "dataset write");
+  }
   describe(ds, unit, description);
 }
 
@@ -217,14 +265,18 @@ std::array<hsize_t, 3> field_chunk(const Grid& g) {
   return {cz, cy, cx};
 }
 
-// A (nz, ny, nx) dataset written one slab of chunk-deep planes at a time: fill(k0, k1, buf) puts
-// planes k0 <= k < k1 into buf (x fastest, elem bytes per value). The staging buffer is a slab,
-// not the field: at a snapshot write it costs a few planes instead of 8 bytes per cell (the whole
-// field staged put the run's peak memory there), and every chunk is complete in one H5Dwrite, so
-// HDF5 never reads one back.
-void write_3d(hid_t loc, const std::string& name, const Grid& g, hid_t file_type, hid_t mem_type, std::size_t elem,
-              const std::function<void(int, int, void*)>& fill, const std::string& unit, const std::string& description) {
+// A (nz, ny, nx) dataset of the whole grid g written one slab of chunk-deep planes at a time:
+// fill(k0, k1, buf) puts this process' cells of planes k0 <= k < k1 into buf (x fastest, elem
+// bytes per value; nx_local x cells from x.x0 on). The staging buffer is a slab, not the field: at
+// a snapshot write it costs a few planes instead of 8 bytes per cell (the whole field staged put
+// the run's peak memory there), and every chunk is complete in one H5Dwrite, so HDF5 never reads
+// one back. In a parallel file each rank writes its x planes of the slab in one collective
+// transfer (HDF5 then compresses the chunks the ranks share).
+void write_3d(const Xfer& x, hid_t loc, const std::string& name, const Grid& g, int nx_local, hid_t file_type,
+              hid_t mem_type, std::size_t elem, const std::function<void(int, int, void*)>& fill,
+              const std::string& unit, const std::string& description) {
   const hsize_t dims[3] = {static_cast<hsize_t>(g.nz()), static_cast<hsize_t>(g.ny()), static_cast<hsize_t>(g.nx())};
+  const hsize_t nxl = static_cast<hsize_t>(nx_local), x0 = static_cast<hsize_t>(x.x0);
   const std::array<hsize_t, 3> chunk = field_chunk(g);
   H space(H5Screate_simple(3, dims, nullptr), H5Sclose, "dataspace");
   H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, "property list");
@@ -232,14 +284,14 @@ void write_3d(hid_t loc, const std::string& name, const Grid& g, hid_t file_type
   check(H5Pset_shuffle(dcpl), "set shuffle");
   check(H5Pset_deflate(dcpl, 4), "set deflate");
   H ds(H5Dcreate2(loc, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), H5Dclose, "dataset create");
-  std::vector<unsigned char> buf(static_cast<std::size_t>(chunk[0] * dims[1] * dims[2]) * elem);
+  std::vector<unsigned char> buf(static_cast<std::size_t>(chunk[0] * dims[1] * nxl) * elem);
   for (hsize_t k0 = 0; k0 < dims[0]; k0 += chunk[0]) {
     const hsize_t nk = std::min(chunk[0], dims[0] - k0);
     fill(static_cast<int>(k0), static_cast<int>(k0 + nk), buf.data());
-    const hsize_t start[3] = {k0, 0, 0}, count[3] = {nk, dims[1], dims[2]};
+    const hsize_t start[3] = {k0, 0, x0}, count[3] = {nk, dims[1], nxl};
     check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr), "slab select");
     H mem(H5Screate_simple(3, count, nullptr), H5Sclose, "dataspace");
-    check(H5Dwrite(ds, mem_type, mem, space, H5P_DEFAULT, buf.data()), "dataset write");
+    check(H5Dwrite(ds, mem_type, mem, space, x.dxpl, buf.data()), "dataset write");
   }
   describe(ds, unit, description);
 }
@@ -308,11 +360,11 @@ void copy_attributes(hid_t src, hid_t dst) {
 }
 
 // Rows [start, start + count) of the 1D float64 dataset ds from or into v.
-void write_rows(hid_t ds, hsize_t start, hsize_t count, const double* v) {
+void write_rows(const Xfer& x, hid_t ds, hsize_t start, hsize_t count, const double* v) {
   H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
   check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr), "select");
   H mspace(H5Screate_simple(1, &count, nullptr), H5Sclose, "dataspace");
-  check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, v), "time-series write");
+  write_by_root(x, ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, v, "time-series write");
 }
 void read_rows(hid_t ds, hsize_t start, hsize_t count, double* v) {
   H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
@@ -325,7 +377,7 @@ void read_rows(hid_t ds, hsize_t start, hsize_t count, double* v) {
 // description and position, chunked by `capacity` rows. With a group `like`, each column first
 // takes the first `like_rows` rows of like's column of its name (copied kCopyRows at a time) and
 // the attributes like and its columns have (what write_attribute put there); then `rows` follow.
-hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, hsize_t capacity, hid_t like,
+hid_t build_timeseries_group(const Xfer& x, hid_t file, const std::vector<Column>& columns, hsize_t capacity, hid_t like,
                              hsize_t like_rows, const std::vector<std::vector<double>>& rows) {
   H gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose, "property list");
   std::size_t names_size = 64;
@@ -354,11 +406,11 @@ hid_t build_timeseries_group(hid_t file, const std::vector<Column>& columns, hsi
         for (hsize_t r0 = 0; r0 < like_rows; r0 += kCopyRows) {
           const hsize_t m = std::min(kCopyRows, like_rows - r0);
           read_rows(old, r0, m, col.data());
-          write_rows(ds, r0, m, col.data());
+          write_rows(x, ds, r0, m, col.data());
         }
       }
       for (std::size_t r = 0; r < rows.size(); ++r) col[r] = rows[r][c];
-      if (add > 0) write_rows(ds, like_rows, add, col.data());
+      if (add > 0) write_rows(x, ds, like_rows, add, col.data());
       i64_attribute(ds, "column", static_cast<long long>(c));
       describe(ds, columns[c].unit.empty() ? "unknown" : columns[c].unit,
                columns[c].description.empty() ? "time-series column " + columns[c].name : columns[c].description);
@@ -439,28 +491,74 @@ std::vector<double> cell_centred(const Field& f) {
 }
 
 RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid& g)
-    : g_(&g), t_end_(std::numeric_limits<double>::quiet_NaN()), opened_(std::chrono::steady_clock::now()),
+    : g_(&g), local_(&g), t_end_(std::numeric_limits<double>::quiet_NaN()), opened_(std::chrono::steady_clock::now()),
       last_sample_write_(opened_) {
-  fs::create_directories(dir);
+  open(dir, stem);
+}
+
+RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid& whole, const Comm& comm)
+    : g_(&whole), local_(&comm.grid()), comm_(&comm), parallel_(comm.size() > 1), root_(comm.rank() == 0),
+      t_end_(std::numeric_limits<double>::quiet_NaN()), opened_(std::chrono::steady_clock::now()),
+      last_sample_write_(opened_) {
+  const Grid& l = comm.grid();
+  if (l.ny() != whole.ny() || l.nz() != whole.nz() || comm.nx_global() != whole.nx() ||
+      comm.x_offset() + l.nx() > whole.nx())
+    throw std::invalid_argument("RunOutput: the rank's grid (" + l.describe() + " from x plane " +
+                                std::to_string(comm.x_offset()) + ") is not a slab of the whole grid (" +
+                                whole.describe() + ")");
+#ifndef SIDELAUNCH_PARALLEL_HDF5
+  if (parallel_)
+    throw std::logic_error("RunOutput: a file shared by " + std::to_string(comm.size()) +
+                           " ranks needs HDF5 built with MPI (an MPI build with libhdf5-openmpi-dev)");
+#endif
+  open(dir, stem);
+}
+
+template <class Fn>
+void RunOutput::on_root(Fn&& fn, const char* what) const {
+  if (comm_ != nullptr)
+    comm_->on_root(std::forward<Fn>(fn), what);
+  else
+    fn();
+}
+
+Xfer RunOutput::xfer() const {
+  return Xfer{parallel_, root_, parallel_ ? static_cast<hid_t>(dxpl_) : H5P_DEFAULT, comm_ != nullptr ? comm_->x_offset() : 0};
+}
+
+void RunOutput::open(const std::string& dir, const std::string& stem) {
+  const Grid& g = *g_;
   const fs::path base = fs::path(dir) / stem;
   h5_ = base.string() + ".h5";
   xmf_ = base.string() + ".xmf";
   csv_ = base.string() + ".csv";
   if (H5Zfilter_avail(H5Z_FILTER_DEFLATE) <= 0) throw std::runtime_error("HDF5: the deflate filter is not available");
-  // A run replaces the previous results of the same stem: exactly these names, nothing else.
-  for (const char* suffix : {".h5", ".xmf", ".csv", ".events.csv", ".summary.csv", ".h5.tmp", ".xmf.tmp", ".csv.tmp",
-                             ".summary.csv.tmp", ".h5.part", ".xmf.part", ".csv.part", ".events.csv.part"}) {
-    const fs::path p = base.string() + suffix;
-    std::error_code ec;
-    const fs::file_status st = fs::symlink_status(p, ec);
-    if (ec || !fs::exists(st)) continue;
-    if (fs::is_directory(st)) throw std::runtime_error("cannot replace " + p.string() + ": it is a directory");
-    if (!fs::remove(p, ec) && ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
-  }
+  on_root([&] {
+    fs::create_directories(dir);
+    // A run replaces the previous results of the same stem: exactly these names, nothing else.
+    for (const char* suffix : {".h5", ".xmf", ".csv", ".events.csv", ".summary.csv", ".h5.tmp", ".xmf.tmp", ".csv.tmp",
+                               ".summary.csv.tmp", ".h5.part", ".xmf.part", ".csv.part", ".events.csv.part"}) {
+      const fs::path p = base.string() + suffix;
+      std::error_code ec;
+      const fs::file_status st = fs::symlink_status(p, ec);
+      if (ec || !fs::exists(st)) continue;
+      if (fs::is_directory(st)) throw std::runtime_error("cannot replace " + p.string() + ": it is a directory");
+      if (!fs::remove(p, ec) && ec) throw std::runtime_error("cannot remove " + p.string() + ": " + ec.message());
+    }
+  }, "RunOutput: rank 0 could not prepare the output directory");
   // The file is built under a temporary name and renamed once its first state is on disk, so
   // <stem>.h5 never names a file that HDF5 cannot open. The handle stays valid across the rename.
   const std::string tmp = h5_ + ".tmp";
   H fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "property list");
+#ifdef SIDELAUNCH_PARALLEL_HDF5
+  if (parallel_) {
+    check(H5Pset_fapl_mpio(fapl, comm_->mpi_comm(), MPI_INFO_NULL), "MPI-IO file access");
+    // every process writes the file's metadata in one collective operation at a flush
+    check(H5Pset_coll_metadata_write(fapl, true), "collective metadata writes");
+    dxpl_ = check_id(H5Pcreate(H5P_DATASET_XFER), "property list");
+    check(H5Pset_dxpl_mpio(dxpl_, H5FD_MPIO_COLLECTIVE), "collective transfers");
+  }
+#endif
 #if H5_VERSION_GE(1, 10, 7)
   check(H5Pset_file_locking(fapl, 0, 1), "file locking off");
 #endif
@@ -475,7 +573,11 @@ RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid
   // run grew by 140 KiB per 8-field snapshot (the 3D draft test to 60 s, 121 snapshots: 58 MiB
   // at the peak for 99900 cells; 15 s of a 12825-cell grid with 61 snapshots: 34.3 -> 17.5 MiB).
   // The time-series columns, opened and closed once per batch, reread theirs from the file.
+  // HDF5 built with MPI (an MPI build) does not offer it, not even for a serial file: its files
+  // keep the metadata cache.
+#ifndef H5_HAVE_PARALLEL
   check(H5Pset_evict_on_close(fapl, 1), "evict on close");
+#endif
   // Symbol-table nodes of 128 entries instead of 8: /fields splits a node (a new allocation that
   // the flush references before it declares it, see the top of this file) every 64 snapshots
   // instead of every 4. Costs 5 KiB per group. The B-tree rank stays the default 16.
@@ -494,9 +596,10 @@ RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid
       const char* count[3] = {"nx", "ny", "nz"};
       for (int d = 0; d < 3; ++d) {
         const std::string a = axis[d];
-        write_1d(grid, a, faces(g.axis(d)), "m",
+        write_1d(xfer(), grid, a, faces(g.axis(d)), "m",
                  a + " coordinates of the " + count[d] + " + 1 cell faces (the XDMF VXVYVZ geometry)");
-        write_1d(grid, a + "_centre", centres(g.axis(d)), "m", a + " coordinates of the " + count[d] + " cell centres");
+        write_1d(xfer(), grid, a + "_centre", centres(g.axis(d)), "m",
+                 a + " coordinates of the " + count[d] + " cell centres");
         i64_attribute(grid, count[d], g.n(d));
       }
       string_attribute(grid, "layout", "datasets are (nz, ny, nx), x fastest; x, y, z are face coordinates");
@@ -522,12 +625,16 @@ RunOutput::RunOutput(const std::string& dir, const std::string& stem, const Grid
     }
     write_status_attributes();
     flush_file();
-    fs::rename(tmp, h5_);
+    on_root([&] { fs::rename(tmp, h5_); }, "RunOutput: rank 0 could not rename the new HDF5 file");
   } catch (...) {
     H5Fclose(file_);
     file_ = -1;
-    std::error_code ec;
-    fs::remove(tmp, ec);
+    if (dxpl_ >= 0) H5Pclose(static_cast<hid_t>(dxpl_));
+    dxpl_ = -1;
+    if (root_) {
+      std::error_code ec;
+      fs::remove(tmp, ec);
+    }
     throw;
   }
 }
@@ -553,6 +660,8 @@ RunOutput::~RunOutput() {
     H5Fclose(file_);
     file_ = -1;
   }
+  if (dxpl_ >= 0) H5Pclose(static_cast<hid_t>(dxpl_));
+  dxpl_ = -1;
   if (csv_fd_ >= 0) ::close(csv_fd_);
   csv_fd_ = -1;
 }
@@ -569,7 +678,9 @@ void RunOutput::write_status_attributes() {
   fixed_string_attribute(status, "reason", reason_, kReasonCapacity);
   f64_attribute(status, "t_reached", t_reached_);
   f64_attribute(status, "t_end", t_end_);
-  f64_attribute(status, "wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_).count());
+  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_).count();
+  if (parallel_) wall = comm_->broadcast(wall);  // every rank writes the same attribute value
+  f64_attribute(status, "wall_time_s", wall);
 }
 
 void RunOutput::write_metadata(const std::vector<std::pair<std::string, std::string>>& kv) {
@@ -593,7 +704,7 @@ void RunOutput::write_case(const std::string& toml_text) {
   H type(string_type(toml_text.size()), H5Tclose, "string type");
   H space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
   H ds(H5Dcreate_anon(file_, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "dataset create");
-  check(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, toml_text.empty() ? " " : toml_text.c_str()), "case write");
+  write_by_root(xfer(), ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, toml_text.empty() ? " " : toml_text.c_str(), "case write");
   string_attribute(ds, "format", "TOML (sidelaunch case file, resolved)");
   describe(ds, "n/a", "the resolved case file (TOML text) this run was started with");
   publish("case", ds);
@@ -616,13 +727,15 @@ void RunOutput::set_timeseries_columns(const std::vector<Column>& columns) {
     for (std::size_t d = 0; d < c; ++d)
       if (columns[d].name == n) throw std::invalid_argument("RunOutput: time-series column " + n + " given twice");
   }
-  H ts(build_timeseries_group(file_, columns, kSampleChunk, -1, 0, {}), H5Gclose, "time-series group");
+  H ts(build_timeseries_group(xfer(), file_, columns, kSampleChunk, -1, 0, {}), H5Gclose, "time-series group");
   publish("timeseries", ts);
   columns_ = columns;
   t_column_ = -1;
   for (std::size_t c = 0; c < columns.size(); ++c)
     if (columns[c].name == "t") t_column_ = static_cast<int>(c);
-  // The CSV appears under its final name with its header; rows are appended to the open file.
+  // The CSV appears under its final name with its header; rows are appended to the open file
+  // (rank 0's).
+  if (!root_) return;
   const std::string tmp = csv_ + ".tmp";
   csv_fd_ = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (csv_fd_ < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
@@ -643,9 +756,11 @@ void RunOutput::append_sample(const std::vector<double>& row) {
   ++samples_;
   // Buffered: the hydrostatic model appends at every step, and a write with its flush costs far
   // more than a step. Reading the clock costs some 20 ns.
-  if (pending_.size() >= kMaxPendingSamples ||
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sample_write_).count() >=
-          kSampleWriteInterval_s) {
+  bool due = pending_.size() >= kMaxPendingSamples ||
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sample_write_).count() >=
+                 kSampleWriteInterval_s;
+  if (parallel_) due = comm_->broadcast(due ? 1 : 0) != 0;  // rank 0's clock decides for all (collective writes)
+  if (due) {
     write_pending_samples();
     write_status_attributes();
     flush_file();
@@ -661,7 +776,7 @@ void RunOutput::publish(const char* name, hid_t obj) {
 void RunOutput::rebuild_timeseries(std::size_t rows_on_disk, const std::vector<std::vector<double>>& add,
                                    const std::function<void(hid_t)>& edit) {
   H ts(H5Gopen2(file_, "timeseries", H5P_DEFAULT), H5Gclose, "group open");
-  H full(build_timeseries_group(file_, columns_, sample_capacity(rows_on_disk + add.size()), ts, rows_on_disk, add),
+  H full(build_timeseries_group(xfer(), file_, columns_, sample_capacity(rows_on_disk + add.size()), ts, rows_on_disk, add),
          H5Gclose, "time-series group");
   if (edit) edit(full);
   // published while ts is open: closing the unlinked old group frees its space, which must not
@@ -687,7 +802,7 @@ void RunOutput::write_pending_samples() {
       H ds(H5Dopen2(ts, columns_[c].name.c_str(), H5P_DEFAULT), H5Dclose, "dataset open");
       check(H5Dset_extent(ds, &new_n), "set extent");
       for (std::size_t r = 0; r < pending_.size(); ++r) col[r] = pending_[r][c];
-      write_rows(ds, old_n, add, col.data());
+      write_rows(xfer(), ds, old_n, add, col.data());
     }
   }
   if (t_column_ >= 0) t_reached_ = std::max(t_reached_, pending_.back()[static_cast<std::size_t>(t_column_)]);
@@ -733,20 +848,27 @@ void RunOutput::write_snapshot(const Snapshot& s) {
     f64_attribute(grp, "time", s.t);
     i64_attribute(grp, "step", static_cast<long long>(s.step));
     string_attribute(grp, "time_unit", "s");
-    for (const auto& [fname, f] : s.fields) {
-      if (&f->grid() != g_ && f->grid().cells() != g.cells())
+    // a field of this process' cells: the whole grid, or the rank's slab (a face field's ghost
+    // faces at the slab's west end exchanged, as cell_centred_planes averages them)
+    auto check_grid = [&](const Grid& fg, const std::string& fname) {
+      if (&fg != local_ && (fg.nx() != local_->nx() || fg.ny() != local_->ny() || fg.nz() != local_->nz()))
         throw std::invalid_argument("RunOutput: field " + fname + " is on another grid");
+    };
+    const int nxl = local_->nx();
+    for (const auto& [fname, f] : s.fields) {
+      check_grid(f->grid(), fname);
       const auto [unit, description] = doc(fname);
       write_3d(
-          grp, fname, g, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sizeof(double),
+          xfer(), grp, fname, g, nxl, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, sizeof(double),
           [&](int k0, int k1, void* buf) { cell_centred_planes(*f, k0, k1, static_cast<double*>(buf)); }, unit,
           description);
       info.names.push_back(fname);
     }
     for (const auto& [lname, l] : s.labels) {
+      check_grid(l->grid(), lname);
       const auto [unit, description] = doc(lname);
       write_3d(
-          grp, lname, g, H5T_STD_U8LE, H5T_NATIVE_UINT8, 1,
+          xfer(), grp, lname, g, nxl, H5T_STD_U8LE, H5T_NATIVE_UINT8, 1,
           [&](int k0, int k1, void* buf) { cell_centred_planes(*l, k0, k1, static_cast<std::uint8_t*>(buf)); }, unit,
           description);
       info.u8_names.push_back(lname);
@@ -782,6 +904,7 @@ herr_t collect_link_name(hid_t, const char* name, const H5L_info_t*, void* out) 
 
 void RunOutput::adopt_snapshots(const std::string& old_h5, std::size_t count) {
   require_open("adopt_snapshots");
+  if (parallel_) throw std::logic_error("RunOutput: continuing a previous output is not supported across MPI ranks yet");
   if (!snaps_.empty()) throw std::logic_error("RunOutput: adopt_snapshots after a snapshot was written");
   if (count == 0) return;
   const hid_t oid = H5Fopen(old_h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -827,6 +950,7 @@ void RunOutput::adopt_snapshots(const std::string& old_h5, std::size_t count) {
 
 void RunOutput::adopt_samples(const std::string& old_h5, std::size_t count) {
   require_open("adopt_samples");
+  if (parallel_) throw std::logic_error("RunOutput: continuing a previous output is not supported across MPI ranks yet");
   if (samples_ != 0) throw std::logic_error("RunOutput: adopt_samples after a sample was appended");
   if (count == 0) return;
   const hid_t oid = H5Fopen(old_h5.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -913,10 +1037,10 @@ void RunOutput::write_events(const std::vector<EventRow>& events) {
   }
   H grp(H5Gcreate_anon(file_, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, "group create");
   string_attribute(grp, "description", "the events of the run, one entry per event in time order");
-  write_1d(grp, "t", t, "s", "time of the event");
-  write_strings(grp, "kind", kind, "n/a", "kind of the event (a short keyword)");
-  write_1d(grp, "value", value, "see description", "a value of the event; its meaning and unit are stated in the event's description");
-  write_strings(grp, "description", description, "n/a", "what happened, in one line");
+  write_1d(xfer(), grp, "t", t, "s", "time of the event");
+  write_strings(xfer(), grp, "kind", kind, "n/a", "kind of the event (a short keyword)");
+  write_1d(xfer(), grp, "value", value, "see description", "a value of the event; its meaning and unit are stated in the event's description");
+  write_strings(xfer(), grp, "description", description, "n/a", "what happened, in one line");
   publish("events", grp);
 }
 
@@ -976,7 +1100,7 @@ std::string xdmf_text(const Grid& g, const std::string& h5_name, const std::vect
 }
 
 void RunOutput::write_xdmf() const {
-  if (snaps_.empty()) return;  // an XDMF without a time step makes ParaView crash
+  if (snaps_.empty() || !root_) return;  // an XDMF without a time step makes ParaView crash; rank 0 writes it
   std::vector<std::pair<long, double>> st;
   std::vector<std::vector<std::string>> f64, u8;
   for (const auto& s : snaps_) {
@@ -1005,6 +1129,8 @@ void RunOutput::close() {
   write_xdmf();
   const herr_t r = H5Fclose(file_);
   file_ = -1;
+  if (dxpl_ >= 0) H5Pclose(static_cast<hid_t>(dxpl_));
+  dxpl_ = -1;
   if (csv_fd_ >= 0) ::close(csv_fd_);
   csv_fd_ = -1;
   closed_ = true;

@@ -8,6 +8,7 @@
 // says how far the run got and why it ended, and (once there is a snapshot) an XDMF sidecar
 // that lists only snapshots complete in the HDF5 file.
 #pragma once
+#include "solver/comm.hpp"
 #include "solver/field.hpp"
 #include "solver/grid.hpp"
 
@@ -22,6 +23,10 @@
 #include <vector>
 
 namespace sl::io {
+
+namespace detail {
+struct Xfer;  // how this process takes part in the file's data writes (h5_output.cpp)
+}
 
 // One set of fields at one output time.
 struct Snapshot {
@@ -86,9 +91,24 @@ struct EventRow {
 //   reason       one line: why the run ended (empty unless set_status gave one)
 // A file whose state is still "running" after its process is gone belongs to a run that was
 // killed (SIGKILL: the out-of-memory killer, a batch system's time limit) at or after t_reached.
+//
+// Across MPI ranks (the second constructor, an MPI build with parallel HDF5) the one file is
+// written collectively: every rank makes every call with the same arguments, in the same order
+// (the file's metadata operations are collective), and a snapshot's fields are each rank's slab
+// of x planes, written as its hyperslab of the whole grid's datasets. Rank 0 alone writes the CSV
+// and the XDMF, removes the previous results and renames the files; the small datasets' data and
+// the wall time in /status are rank 0's. The file holds the same datasets and values as a serial
+// run's, except that /events/kind and /events/description are fixed-length strings (HDF5's
+// parallel I/O cannot write variable-length ones). Continuing a previous output (adopt_*) is not
+// yet supported across ranks. A rank that throws while the others go on leaves them waiting in
+// the next collective call: across ranks an error must end every rank (MPI_Abort).
 class RunOutput {
  public:
   RunOutput(const std::string& dir, const std::string& stem, const Grid& g);
+  // The file of the whole grid `whole`, shared by the ranks of comm: comm.grid() is this rank's
+  // slab (Axis::slab of whole's x planes from comm.x_offset()), the grid of the snapshot fields
+  // it is given. On one rank the same as the serial constructor. Collective.
+  RunOutput(const std::string& dir, const std::string& stem, const Grid& whole, const Comm& comm);
   // Without close() (an exception unwinding): a state still "running" becomes "failed" with
   // reason "aborted"; pending samples are written, the file is flushed and closed. The files
   // keep their final names: they are this run's results, marked failed.
@@ -175,8 +195,18 @@ class RunOutput {
   void flush_file();
   void write_xdmf() const;
   void require_open(const char* what) const;
+  void open(const std::string& dir, const std::string& stem);
+  detail::Xfer xfer() const;
+  // fn() on rank 0 (files other than the HDF5 one); its exception thrown on every rank.
+  template <class Fn>
+  void on_root(Fn&& fn, const char* what) const;
 
-  const Grid* g_;
+  const Grid* g_;      // the whole grid (the datasets' extent, /grid, the XDMF)
+  const Grid* local_;  // the cells this process holds (g_ unless the file is shared by ranks)
+  const Comm* comm_ = nullptr;
+  bool parallel_ = false;  // the file is open on every rank of comm_ (MPI-IO)
+  bool root_ = true;       // rank 0 (or serial)
+  std::int64_t dxpl_ = -1;  // collective transfer property list (parallel)
   std::string h5_, xmf_, csv_;
   std::int64_t file_ = -1;  // hid_t
   int csv_fd_ = -1;

@@ -264,14 +264,14 @@ void compute_prepared_in(const Grid& g, const Comm& comm, const std::vector<Conv
   }
   const CellRange& r = region;
 
-  // Face ranges: A_a for the faces attached to the region's cells. On a non-periodic axis the
-  // domain-edge faces (index −1 and n−1) are walls and stay 0; on a periodic one faces 0..n−1
-  // are computed and face −1 is the wrapped copy of n−1.
+  // Face ranges: A_a for the faces attached to the region's cells. The domain-edge faces (index
+  // −1 and n−1 at a wall) stay 0; otherwise faces 0..n−1 are computed and face −1 is the copy of
+  // n−1 (periodic) or of the west slab's face n−1, brought by the exchange.
   std::array<CellRange, 3> fr;
   for (int a = 0; a < 3; ++a) {
     fr[a] = r;
     const int n = g.n(a);
-    const int fhi = g.axis(a).periodic() ? n - 1 : n - 2;
+    const int fhi = comm.domain_edge(a, 1) ? n - 2 : n - 1;
     fr[a].lo[a] = std::max(r.lo[a] - 1, 0);
     fr[a].hi[a] = std::min(r.hi[a], fhi);
   }
@@ -394,10 +394,10 @@ void ApertureBuilder::restore(const CellRange& old_r, const CellRange& new_r) {
 
 double ApertureBuilder::static_face_aperture(int axis, std::array<int, 3> idx) const {
   const int n = g_->n(axis);
-  if (idx[axis] == -1 || idx[axis] == n - 1) {
-    if (!g_->axis(axis).periodic()) return 0.0;  // a wall
-    idx[axis] = n - 1;  // face −1 is the periodic image of face n−1
-  }
+  if ((idx[axis] == -1 && comm_->domain_edge(axis, 0)) || (idx[axis] == n - 1 && comm_->domain_edge(axis, 1)))
+    return 0.0;  // a wall
+  if (idx[axis] == -1 && g_->axis(axis).periodic()) idx[axis] = n - 1;  // the periodic image of face n−1
+  // (a slab's face −1 is its west neighbour's face n−1, clipped here the same way)
   if (static_pieces_.empty()) return 1.0;  // what face_aperture gives with no solid (|face| > 0)
   return face_aperture(*g_, axis, idx, static_pieces_, *static_prep_);
 }

@@ -289,4 +289,14 @@ int Comm::broadcast(int v) const {
   return v;
 }
 
+double Comm::broadcast(double v) const {
+#ifdef SIDELAUNCH_HAVE_MPI
+  if (size_ > 1) {
+    MPI_Bcast(&v, 1, MPI_DOUBLE, 0, mpi_);
+    ++traffic_.collectives, traffic_.bytes += rank_ == 0 ? sizeof(double) : 0;
+  }
+#endif
+  return v;
+}
+
 }  // namespace sl

@@ -59,6 +59,14 @@ class Comm {
   const std::vector<int>& bounds() const { return bounds_; }
   // The whole x axis is periodic (a slab of it split over ranks is not periodic itself).
   bool x_periodic() const { return x_periodic_; }
+  // The local grid's side (d, hi) is a wall of the whole domain: neither a periodic wrap nor the
+  // edge of a neighbouring slab, whose ghost cells are then real cells (filled by exchange_ghosts).
+  // Every "is this face a domain wall" test of the flow asks here, not Axis::periodic(): a slab's
+  // own x axis is not periodic, yet its inner ends are no walls.
+  bool domain_edge(int d, int hi) const {
+    if (d != 0 || size_ == 1) return !g_->axis(d).periodic();
+    return (hi != 0 ? east_ : west_) < 0;
+  }
 
   // Extrema over all ranks (exact: independent of the order).
   double max(double local) const;
@@ -109,6 +117,12 @@ class Comm {
                       std::size_t elem, std::size_t sx, std::size_t rows) const;
   // The value of rank 0 on every rank.
   int broadcast(int v) const;
+  double broadcast(double v) const;
+#ifdef SIDELAUNCH_HAVE_MPI
+  // The communicator the ranks share (a duplicate of the one given; MPI_COMM_NULL on one rank
+  // without MPI): collective libraries such as parallel HDF5 open their files on it.
+  MPI_Comm mpi_comm() const { return mpi_; }
+#endif
 
   // What this rank has sent since the last reset (benchmarks/mpi_poisson.cpp, the communication
   // model): point-to-point messages and collective calls, and the bytes it contributed to them.

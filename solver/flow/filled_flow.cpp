@@ -6,7 +6,7 @@ namespace sl {
 
 FilledFlow::FilledFlow(const Grid& g, const Comm& comm, const Apertures& ap, const FlowBoundary& bc,
                        const FluidProps& fluid, const FlowOptions& opt)
-    : g_(g), comm_(comm), ap_(ap), bc_(bc), fluid_(fluid), opt_(opt), mask_(open_face_mask(g, ap)), op_(g, comm),
+    : g_(g), comm_(comm), ap_(ap), bc_(bc), fluid_(fluid), opt_(opt), mask_(open_face_mask(g, comm, ap)), op_(g, comm),
       solver_(make_pressure_solver(opt.pressure_solver)), s_(g), star_(g), rhs_(g, Where::Cell, "rhs"),
       p_dyn_(g, Where::Cell, "p_dyn"), p_hyd_(g, Where::Cell, "p_hyd") {
   assemble_pressure_operator(g_, comm_, ap_, op_);

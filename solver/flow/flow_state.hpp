@@ -27,6 +27,9 @@ struct FlowBoundary {
   // Every side no-slip except the periodic axes of `g`, which become Periodic; in 2D (one cell
   // in x) the x sides are free-slip (the x direction carries no shear).
   static FlowBoundary walls(const Grid& g);
+  // The same for the whole grid a comm's slab belongs to (its x axis periodic when the whole is,
+  // 2D when the whole has one x cell).
+  static FlowBoundary walls(const Comm& comm);
 };
 
 struct FluidProps {
@@ -59,11 +62,19 @@ struct FaceMask {
 // The default momentum mask: every face with aperture > 0 between two cells with F_b > 0
 // (so every masked face is also a pressure-coupled face) that is not on a non-periodic domain
 // edge (a wall).
-FaceMask open_face_mask(const Grid& g, const Apertures& ap);
+FaceMask open_face_mask(const Grid& g, const Comm& comm, const Apertures& ap);
 
-// Index range of the faces of family d that can be unknowns: [0, n-1) for a walled axis (faces
-// -1 and n-1 are the walls), [0, n) for a periodic one (face n-1 is the image of face -1).
-inline int last_face(const Grid& g, int d) { return g.axis(d).periodic() ? g.n(d) - 1 : g.n(d) - 2; }
+// Index range of the faces of family d that can be unknowns of this process: [0, n-1) when the
+// high side is a domain wall (faces -1 and n-1 are walls), [0, n) otherwise: along a periodic axis
+// face n-1 is the image of face -1, and a slab owns the face n-1 it shares with its east neighbour
+// (whose face -1 is a ghost, filled by the exchange). Face -1 is never an unknown of this process.
+inline int last_face(const Comm& comm, int d) {
+  const int n = comm.grid().n(d);
+  return comm.domain_edge(d, 1) ? n - 2 : n - 1;
+}
+// The lowest face index of family d that joins two cells (open or not): 0 at a domain wall, -1
+// across a periodic wrap (as the image of face n-1) or a slab's west edge.
+inline int first_joining_face(const Comm& comm, int d) { return comm.domain_edge(d, 0) ? 0 : -1; }
 
 // Cell or face index i of an axis of n cells, wrapped into [0, n) when the axis is periodic
 // (left as it is on a walled axis, where the caller tests the range).

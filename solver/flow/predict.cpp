@@ -42,17 +42,18 @@ void with_family(int d, Fn&& fn) {
 
 // Visit the masked faces of family d: fn(flat index, view, control-volume geometry).
 template <int d, class Fn>
-void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, const FaceMask& mask, double min_cv,
-                      Fn&& fn) {
+void for_masked_faces(const Grid& g, const Comm& comm, const Apertures& ap, const FlowState& s, const FaceMask& mask,
+                      double min_cv, Fn&& fn) {
   const flow::MomentumView m = view_of(g, ap, s, min_cv);
   const LabelField& md = mask.at(d);
   int hi[3] = {g.nx() - 1, g.ny() - 1, g.nz() - 1};
-  hi[d] = last_face(g, d);
+  hi[d] = last_face(comm, d);
   const Axis* ax[3] = {&g.x(), &g.y(), &g.z()};
-  bool per[3];
+  bool wall_lo[3], wall_hi[3];  // the local sides that are domain walls (not wraps, not slab ends)
   int n[3];
   for (int e = 0; e < 3; ++e) {
-    per[e] = ax[e]->periodic();
+    wall_lo[e] = comm.domain_edge(e, 0);
+    wall_hi[e] = comm.domain_edge(e, 1);
     n[e] = ax[e]->n();
   }
   const std::vector<double> cum = flagged_work(g, md.data(), hi);  // the planes shared by their wet faces
@@ -66,15 +67,15 @@ void for_masked_faces(const Grid& g, const Apertures& ap, const FlowState& s, co
         flow::FaceGeom G{};
         G.h0 = ax[d]->h(id[d]);
         G.h1 = ax[d]->h(id[d] + 1);
-        G.end_m = !per[d] && id[d] == 0;
-        G.end_p = !per[d] && id[d] == n[d] - 2;
+        G.end_m = wall_lo[d] && id[d] == 0;
+        G.end_p = wall_hi[d] && id[d] == n[d] - 2;
         for (int e = 0; e < 3; ++e) {
           if (e == d) continue;
           G.h[e] = ax[e]->h(id[e]);
           G.dm[e] = ax[e]->dc(id[e] - 1);
           G.dp[e] = ax[e]->dc(id[e]);
-          G.wall_m[e] = !per[e] && id[e] == 0;
-          G.wall_p[e] = !per[e] && id[e] == n[e] - 1;
+          G.wall_m[e] = wall_lo[e] && id[e] == 0;
+          G.wall_p[e] = wall_hi[e] && id[e] == n[e] - 1;
         }
         fn(f, m, G);
       }
@@ -94,7 +95,7 @@ void momentum_rhs(const Grid& g, const Comm& comm, const Apertures& ap, const Fl
     const flow::SolidShear solid = solid_shear(opt);
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
-      for_masked_faces<dd>(g, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      for_masked_faces<dd>(g, comm, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
         const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
         Rd[f] = flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, solid) + gd;
       });
@@ -117,7 +118,7 @@ void predict_velocity(const Grid& g, const Comm& comm, const Apertures& ap, cons
     const flow::SolidShear solid = solid_shear(opt);
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
-      for_masked_faces<dd>(g, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      for_masked_faces<dd>(g, comm, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
         const std::ptrdiff_t fi = static_cast<std::ptrdiff_t>(f);
         qs[f] = qn[f] + dt * (flow::momentum_rhs_d<dd>(m, fi, G, nu, beta, opt.convect, solid) + gd);
       });
@@ -137,7 +138,7 @@ double momentum_diffusive_dt_limit(const Grid& g, const Comm& comm, const Apertu
     Field rate(g, mask.at(d).where(), "rate");
     with_family(d, [&](auto D) {
       constexpr int dd = decltype(D)::value;
-      for_masked_faces<dd>(g, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
+      for_masked_faces<dd>(g, comm, ap, s, mask, opt.min_cv_fraction, [&](std::size_t f, const flow::MomentumView& m, const flow::FaceGeom& G) {
         rate[f] = flow::diffusion_rate(m, dd, static_cast<std::ptrdiff_t>(f), G, fluid.nu, solid);
       });
     });

@@ -38,15 +38,18 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
-  const std::array<int, 3> hi{last_face(g, 0), last_face(g, 1), last_face(g, 2)};
+  // the faces that join two cells of this process or its ghosts: [flo, hi] along each axis (a
+  // periodic face −1 is wrapped to n−1 first; a slab's face −1 is its west neighbour's)
+  const std::array<int, 3> flo{first_joining_face(comm, 0), first_joining_face(comm, 1), first_joining_face(comm, 2)};
+  const std::array<int, 3> hi{last_face(comm, 0), last_face(comm, 1), last_face(comm, 2)};
   const Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
   Field* C[3] = {&op.cx, &op.cy, &op.cz};
   const Field& Fb = ap.Fb;
-  // face (d; q) with q[d] in [-1, n-1]: faces off the range [0, hi] (walls) are closed
+  // face (d; q) with q[d] in [-1, n-1]: faces off the range [flo, hi] (walls) are closed
   auto face_in_range = [&](int d, std::array<int, 3>& q) {
     const std::size_t ds = static_cast<std::size_t>(d);
     q[ds] = wrap_index(q[ds], n[ds], per[ds]);
-    return q[ds] >= 0 && q[ds] <= hi[ds];
+    return q[ds] >= flo[ds] && q[ds] <= hi[ds];
   };
   auto right_of = [&](int d, std::array<int, 3> q) {
     const std::size_t ds = static_cast<std::size_t>(d);
@@ -75,7 +78,7 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
   // open_face(d, q) on a walled domain for the face q_d of cell c's column (q_d in [-1, n−1]);
   // `at` is the face's storage index (its left cell)
   auto open_walled = [&](int d, int qd, std::ptrdiff_t at) {
-    return qd >= 0 && qd <= hi[static_cast<std::size_t>(d)] && Ad[d][at] > 0.0 && FB[at] > 0.0 && FB[at + s[d]] > 0.0;
+    return qd >= flo[static_cast<std::size_t>(d)] && qd <= hi[static_cast<std::size_t>(d)] && Ad[d][at] > 0.0 && FB[at] > 0.0 && FB[at + s[d]] > 0.0;
   };
   // 1. active cells
   std::size_t unknowns = 0;

@@ -35,7 +35,7 @@ void correct_velocity(const PoissonOperator& A, const FaceMask& mask, Field& p, 
     const Axis& axd = g.axis(d);
     const std::size_t sd = g.stride(d);
     int hi[3] = {g.nx() - 1, g.ny() - 1, g.nz() - 1};
-    hi[d] = last_face(g, d);
+    hi[d] = last_face(*A.comm, d);
 #pragma omp parallel for collapse(2)
     for (int k = 0; k <= hi[2]; ++k)
       for (int j = 0; j <= hi[1]; ++j)

@@ -165,7 +165,7 @@ void FreeSurfaceFlow::classify_cells() {
     LabelField& md = mask_.at(d);
     md.fill(0);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
-    hi[d] = last_face(g_, d);
+    hi[d] = last_face(comm_, d);
     const std::size_t ds = static_cast<std::size_t>(d);
 #pragma omp parallel for collapse(2)
     for (int k = 0; k <= hi[2]; ++k)

@@ -22,7 +22,7 @@ void FreeSurfaceFlow::extrapolate() {
 #pragma omp parallel for collapse(2)
       for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j)
-          for (int i = 0; i <= last_face(g_, 0); ++i) q(i, j, k) = 0.0;
+          for (int i = 0; i <= last_face(comm_, 0); ++i) q(i, j, k) = 0.0;
       continue;
     }
     if (known_.size() != g_.size()) known_ = LabelField(g_, where_of(d), "known", 0);
@@ -37,7 +37,7 @@ void FreeSurfaceFlow::extrapolate() {
       for (std::ptrdiff_t c = 0; c < n; ++c) known[c] = m[c];
     }
     int hi[3] = {nx - 1, ny - 1, nz - 1};
-    hi[d] = last_face(g_, d);
+    hi[d] = last_face(comm_, d);
     // Planes k whose faces are all known (under water) or all unknown with no known face in the
     // planes beside them (air away from the surface) have nothing to scan: a layer reaches only
     // faces next to known ones. A plane's state changes only where a layer reaches it, so the
@@ -147,7 +147,7 @@ void FreeSurfaceFlow::limit_sliver_velocities() {
   const CellRange r = widen(g_, region_, 1);
   // fn(i, j, k) for every d-face of the cells of r, both ends included
   auto for_faces = [&](int d, const auto& fn) {
-    const int hi_d = std::min(r.hi[d], last_face(g_, d));
+    const int hi_d = std::min(r.hi[d], last_face(comm_, d));
     for (int k = (d == 2 ? r.lo[2] - 1 : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
       for (int j = (d == 1 ? r.lo[1] - 1 : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)
         for (int i = (d == 0 ? r.lo[0] - 1 : r.lo[0]); i <= (d == 0 ? hi_d : r.hi[0]); ++i) fn(i, j, k);
@@ -187,7 +187,7 @@ void FreeSurfaceFlow::set_body_face_velocities() {
   for (int d = 0; d < 3; ++d) {
     Field& q = s_.vel(d);
     const Field& Ad = *A[d];
-    const int lo_d = r.lo[d] - 1, hi_d = std::min(r.hi[d], last_face(g_, d));
+    const int lo_d = r.lo[d] - 1, hi_d = std::min(r.hi[d], last_face(comm_, d));
 #pragma omp parallel for collapse(2)
     for (int k = (d == 2 ? lo_d : r.lo[2]); k <= (d == 2 ? hi_d : r.hi[2]); ++k)
       for (int j = (d == 1 ? lo_d : r.lo[1]); j <= (d == 1 ? hi_d : r.hi[1]); ++j)

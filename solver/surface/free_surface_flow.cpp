@@ -199,7 +199,7 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
     const Axis& axd = g_.axis(d);
     const std::size_t sd = g_.stride(d);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
-    hi[d] = last_face(g_, d);
+    hi[d] = last_face(comm_, d);
     const bool per = axd.periodic();
     const int nd_ = g_.n(d);
 #pragma omp parallel for collapse(2)
@@ -314,7 +314,7 @@ void FreeSurfaceFlow::to_advective_form(double dt) {
     const Axis& axd = g_.axis(d);
     const std::size_t sd = g_.stride(d);
     int hi[3] = {nx - 1, ny - 1, nz - 1};
-    hi[d] = last_face(g_, d);
+    hi[d] = last_face(comm_, d);
     const std::vector<double> cum = flagged_work(g_, md.data(), hi);  // the planes shared by their wet faces, as the predictor's
 #pragma omp parallel
     for_plane_share(cum, [&](int k) {

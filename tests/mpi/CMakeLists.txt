@@ -3,7 +3,7 @@
 # problem serially too and checks its slab against it. Label `mpi`: `ctest -L mpi`.
 file(GLOB srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(test_mpi ${srcs})
-target_link_libraries(test_mpi PRIVATE sidelaunch_solver GTest::gtest sidelaunch_warnings)
+target_link_libraries(test_mpi PRIVATE sidelaunch_solver sidelaunch_io GTest::gtest sidelaunch_warnings)
 if(NOT SIDELAUNCH_MPIEXEC)
   message(FATAL_ERROR "SIDELAUNCH_MPI=ON: mpiexec was not found (Debian package openmpi-bin)")
 endif()
@@ -21,3 +21,13 @@ add_test(NAME Mpi.RunOnTwoRanksIsRefused
                  ${SIDELAUNCH_MPIEXEC} $<TARGET_FILE:sidelaunch> ${CMAKE_CURRENT_BINARY_DIR}/refused-run)
 set_tests_properties(Mpi.RunOnTwoRanksIsRefused PROPERTIES LABELS mpi TIMEOUT 120
                      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+# ParaView's own readers open the file the ranks wrote together (MpiOutput on 3 ranks leaves it in
+# mpi_output/np3/shared): 13 x 6 x 5 = 390 cells, 2 time steps, the arrays written.
+find_program(SIDELAUNCH_PVBATCH NAMES pvbatch)
+if(SIDELAUNCH_PVBATCH)
+  add_test(NAME Mpi.ParallelOutputOpensInParaView
+           COMMAND ${SIDELAUNCH_PVBATCH} ${PROJECT_SOURCE_DIR}/tests/io/pv_check.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_output/np3/shared/run.xmf 390 2 p u surface_labels)
+  set_tests_properties(Mpi.ParallelOutputOpensInParaView PROPERTIES LABELS mpi DEPENDS Mpi.Np3 TIMEOUT 300
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()

@@ -36,14 +36,14 @@ TEST(FlowCfl, DiffusiveLimitWithApertures) {
   fl.nu = 1e-2;
   MomentumOptions mo;
   mo.no_slip_cut_walls = true;
-  const double open = momentum_diffusive_dt_limit(g, comm, ap, fl, mo, open_face_mask(g, ap));
+  const double open = momentum_diffusive_dt_limit(g, comm, ap, fl, mo, open_face_mask(g, comm, ap));
   EXPECT_NEAR(open, diffusive_dt_limit(g, fl.nu), 1e-12 * open);
   // cut the top row: F_b = 0.4, its top faces are walls already; side faces 0.4 open
   for (int j = -Grid::ng; j < 8 + Grid::ng; ++j) {
     ap.Fb(0, j, 7) = j >= 0 && j < 8 ? 0.4 : 0.0;
     if (j >= 0 && j < 7) ap.Ay(0, j, 7) = 0.4;
   }
-  const double cut = momentum_diffusive_dt_limit(g, comm, ap, fl, mo, open_face_mask(g, ap));
+  const double cut = momentum_diffusive_dt_limit(g, comm, ap, fl, mo, open_face_mask(g, comm, ap));
   std::printf("diffusive limit: open %.4e s, with a cut row %.4e s\n", open, cut);
   EXPECT_LT(cut, 0.8 * open);
 }

@@ -75,7 +75,7 @@ double projected_divergence(const CutDomain& D, const std::string& solver_name, 
   const Grid& g = D.g;
   PoissonOperator A(g, D.comm);
   assemble_pressure_operator(g, D.comm, D.ap, A);
-  const FaceMask mask = open_face_mask(g, D.ap);
+  const FaceMask mask = open_face_mask(g, D.comm, D.ap);
   FlowState star(g), s(g);
   std::mt19937 rng(12345);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
