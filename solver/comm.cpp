@@ -79,7 +79,10 @@ bool init_mpi_funneled(int* argc, char*** argv, std::string* why) {
 }
 #endif
 
-Comm::Comm(const Grid& g) : g_(&g), bounds_{0, g.nx()}, x_periodic_(g.x().periodic()) {}
+Comm::Comm(const Grid& g) : g_(&g), bounds_{0, g.nx()}, x_periodic_(g.x().periodic()) {
+  x_faces_.resize(static_cast<std::size_t>(g.nx()) + 1);
+  for (int i = 0; i <= g.nx(); ++i) x_faces_[static_cast<std::size_t>(i)] = g.x().face(i);
+}
 
 #ifdef SIDELAUNCH_HAVE_MPI
 Comm::Comm(const Grid& local, MPI_Comm comm, std::vector<int> bounds, bool x_periodic)
@@ -107,6 +110,19 @@ Comm::Comm(const Grid& local, MPI_Comm comm, std::vector<int> bounds, bool x_per
     throw std::invalid_argument("Comm: a slab of a split periodic axis must not be periodic itself (Axis::slab)");
   west_ = rank_ > 0 ? rank_ - 1 : (x_periodic ? size_ - 1 : -1);
   east_ = rank_ < size_ - 1 ? rank_ + 1 : (x_periodic ? 0 : -1);
+  // The whole x axis: each rank's faces of its cells (the last rank's end face too), gathered.
+  const int nxg = bounds_.back();
+  x_faces_.assign(static_cast<std::size_t>(nxg) + 1, 0.0);
+  std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
+  for (int r = 0; r < size_; ++r) {
+    const std::size_t rs = static_cast<std::size_t>(r);
+    displs[rs] = bounds_[rs];
+    counts[rs] = bounds_[rs + 1] - bounds_[rs] + (r == size_ - 1 ? 1 : 0);
+  }
+  std::vector<double> mine(static_cast<std::size_t>(counts[static_cast<std::size_t>(rank_)]));
+  for (std::size_t i = 0; i < mine.size(); ++i) mine[i] = local.x().face(static_cast<int>(i));
+  MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, x_faces_.data(), counts.data(), displs.data(),
+                 MPI_DOUBLE, mpi_);
 }
 #endif
 
@@ -192,6 +208,58 @@ void Comm::exchange_x_planes(void* base, std::size_t elem, int nx, std::size_t s
   if (east_ >= 0) copy_plane(nx, from_east.data(), false);
 #else
   (void)base, (void)elem, (void)nx, (void)sx, (void)rows;
+#endif
+}
+
+void Comm::exchange_band(const Field& f, int width, std::vector<double>& lo, std::vector<double>& hi) const {
+  lo.clear();
+  hi.clear();
+  if (size_ < 2) return;
+#ifdef SIDELAUNCH_HAVE_MPI
+  for (int r = 0; r < size_; ++r)
+    if (bounds_[static_cast<std::size_t>(r) + 1] - bounds_[static_cast<std::size_t>(r)] < width)
+      throw std::invalid_argument("Comm: rank " + std::to_string(r) + "'s slab holds " +
+                                  std::to_string(bounds_[static_cast<std::size_t>(r) + 1] - bounds_[static_cast<std::size_t>(r)]) +
+                                  " x planes, fewer than the " + std::to_string(width) +
+                                  " a stencil reaches across a slab end: use fewer ranks");
+  const Grid& g = *g_;
+  const int nx = g.nx();
+  const std::size_t rows = g.sy() * static_cast<std::size_t>(g.nz() + 2 * Grid::ng), sx = g.sx();
+  const std::size_t n = rows * static_cast<std::size_t>(width);
+  const double* a = f.data();
+  // planes i0 .. i0 + width - 1 of every row, plane-major
+  auto pack = [&](int i0, std::vector<double>& out) {
+    out.resize(n);
+    for (int p = 0; p < width; ++p)
+      for (std::size_t r = 0; r < rows; ++r)
+        out[static_cast<std::size_t>(p) * rows + r] = a[r * sx + static_cast<std::size_t>(i0 + p + Grid::ng)];
+  };
+  std::vector<double> to_west, to_east;
+  MPI_Request req[4];
+  int nreq = 0;
+  const int tag_east = 3, tag_west = 4;
+  const int count = mpi_count(n * sizeof(double), "the band exchange") / static_cast<int>(sizeof(double));
+  if (west_ >= 0) {
+    lo.resize(n);
+    MPI_Irecv(lo.data(), count, MPI_DOUBLE, west_, tag_east, mpi_, &req[nreq++]);
+  }
+  if (east_ >= 0) {
+    hi.resize(n);
+    MPI_Irecv(hi.data(), count, MPI_DOUBLE, east_, tag_west, mpi_, &req[nreq++]);
+  }
+  if (west_ >= 0) {
+    pack(0, to_west);
+    MPI_Isend(to_west.data(), count, MPI_DOUBLE, west_, tag_west, mpi_, &req[nreq++]);
+  }
+  if (east_ >= 0) {
+    pack(nx - width, to_east);
+    MPI_Isend(to_east.data(), count, MPI_DOUBLE, east_, tag_east, mpi_, &req[nreq++]);
+  }
+  MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE);
+  const std::size_t sends = static_cast<std::size_t>((west_ >= 0) + (east_ >= 0));
+  traffic_.messages += sends, traffic_.bytes += sends * n * sizeof(double);
+#else
+  (void)f, (void)width;
 #endif
 }
 

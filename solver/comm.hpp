@@ -68,6 +68,22 @@ class Comm {
     return (hi != 0 ? east_ : west_) < 0;
   }
 
+  // Width of the x cell with local index i, for any cell of the whole axis (i from -x_offset()
+  // to nx_global() - x_offset() - 1): the neighbouring slabs' cells beyond the ghost layer too,
+  // as the whole axis gives it (the same bits as Axis::h of the slab's own cells).
+  double x_width(int i) const {
+    const std::size_t gi = static_cast<std::size_t>(i + x_offset());
+    return x_faces_[gi + 1] - x_faces_[gi];
+  }
+  // The `width` x planes beyond each end of the slab that is no domain wall, for stencils that
+  // reach further than the ghost layer (the height functions' 7-cell columns): lo[p rows + r]
+  // holds local plane p - width of storage row r (rows = sy (nz + 2), a plane's (j, k) rows with
+  // their ghosts, row r = (j + 1) + sy (k + 1)), hi[p rows + r] plane nx + p; from the west and
+  // east neighbours' owned planes (across the periodic wrap too). Sides that are domain walls (and
+  // every side on one rank) are left empty. Collective; throws std::invalid_argument on every rank
+  // when a slab holds fewer than `width` planes.
+  void exchange_band(const Field& f, int width, std::vector<double>& lo, std::vector<double>& hi) const;
+
   // Extrema over all ranks (exact: independent of the order).
   double max(double local) const;
   double min(double local) const;
@@ -138,6 +154,7 @@ class Comm {
   int rank_ = 0, size_ = 1;
   std::vector<int> bounds_;
   int west_ = -1, east_ = -1;  // neighbour ranks along x (-1: none, a domain edge)
+  std::vector<double> x_faces_;  // the whole x axis' faces 0 .. nx_global()
   bool x_periodic_ = false;
   mutable Traffic traffic_;
 #ifdef SIDELAUNCH_HAVE_MPI

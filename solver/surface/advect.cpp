@@ -177,7 +177,7 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     const std::size_t ds = static_cast<std::size_t>(d);
     const bool last = s + 1 == order.size();
     if (s > 0) sweep_fraction();
-    if (s > 0 || !fresh) reconstruct(g, Fb_sweep, vof);
+    if (s > 0 || !fresh) reconstruct(g, Fb_sweep, vof, &comm);
     const Field& U = d == 0 ? u : (d == 1 ? v : w);
     const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
     // fluxes through the high face of every cell (face index = cell index along d), on storage
@@ -266,7 +266,7 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   }
   redistribute(g, ap, vof);
   equivalent_fraction(g, ap, vof);
-  reconstruct(g, ap, vof);
+  reconstruct(g, ap, vof, &comm);
   vof.planes_current = true;
 }
 

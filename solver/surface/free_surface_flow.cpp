@@ -75,7 +75,7 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<ge
 
 void FreeSurfaceFlow::initialise() {
   equivalent_fraction(g_, ap_, vof_);
-  reconstruct(g_, ap_, vof_);
+  reconstruct(g_, ap_, vof_, &comm_);
   vof_.planes_current = true;
   relabel(g_, ap_, vof_);
   s_.p.fill(opt_.p0);

@@ -154,24 +154,60 @@ void equivalent_fraction(const Grid& g, const Field& open_fraction, Vof& vof) {
       }
 }
 
-void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
+void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof, const Comm* comm) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  const bool two_d = g.is_2d();
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
   const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
   const bool use_hf = vof.opt.height_functions;
   int hf_count = 0, y_count = 0;
-  // c at a (possibly out-of-range) cell: clamped at walls (zero gradient), wrapped if periodic.
-  auto cell = [&](std::array<int, 3> q) {
-    for (std::size_t d = 0; d < 3; ++d) q[d] = wrap_clamp(q[d], n[d], per[d]);
-    return q;
-  };
+  // A slab of a grid split over ranks: the columns reach 3 cells beyond its ends that are no
+  // walls, into the neighbours' planes (Comm::exchange_band); a slab is never a 2D grid.
+  const bool slab = comm != nullptr && comm->size() > 1;
+  if (slab && nx < 3)
+    throw std::invalid_argument("reconstruct: a slab of " + std::to_string(nx) +
+                                " x planes; the height-function columns need at least 3 on every rank");
+  const bool two_d = g.is_2d() && !slab;
+  const bool open_lo = slab && !comm->domain_edge(0, 0), open_hi = slab && !comm->domain_edge(0, 1);
+  constexpr int kBand = 3;
+  std::vector<double> cv_lo, cv_hi, of_lo, of_hi;
+  if (slab) {
+    comm->exchange_band(vof.c, kBand, cv_lo, cv_hi);
+    comm->exchange_band(open_fraction, kBand, of_lo, of_hi);
+  }
+  const std::size_t band_rows = g.sy() * static_cast<std::size_t>(nz + 2 * Grid::ng);
   // Storage-index access: OF/CV at index q; a cell three or more cells from every edge of the
   // grid (along the directions it has) reaches all its stencil cells (Youngs' 3×3(×3), the
   // height functions' 7-cell columns one cell aside) without clamping or wrapping, by strides.
   const double* OF = open_fraction.data();
   const double* CV = vof.c.data();
+  // OF and c of a (possibly out-of-range) cell: clamped at walls (zero gradient), wrapped if
+  // periodic, from the band beyond a slab's end that is no wall.
+  auto sample = [&](std::array<int, 3> q, double& of, double& cv) {
+    q[1] = wrap_clamp(q[1], n[1], per[1]);
+    q[2] = wrap_clamp(q[2], n[2], per[2]);
+    if ((open_lo && q[0] < 0) || (open_hi && q[0] >= nx)) {
+      const bool low = q[0] < 0;
+      const std::size_t p = static_cast<std::size_t>(low ? q[0] + kBand : q[0] - nx);
+      const std::size_t r = static_cast<std::size_t>(q[1] + Grid::ng) + g.sy() * static_cast<std::size_t>(q[2] + Grid::ng);
+      of = (low ? of_lo : of_hi)[p * band_rows + r];
+      cv = (low ? cv_lo : cv_hi)[p * band_rows + r];
+      return;
+    }
+    q[0] = wrap_clamp(q[0], n[0], per[0]);
+    const std::size_t c = g.idx(q[0], q[1], q[2]);
+    of = OF[c];
+    cv = CV[c];
+  };
+  // the index along axis d of cell q after the clamp or wrap of sample() (beyond a slab's open
+  // end: as it is), and the width of that cell along d
+  auto index_along = [&](int d, int qd) {
+    if (d == 0 && ((open_lo && qd < 0) || (open_hi && qd >= nx))) return qd;
+    return wrap_clamp(qd, n[static_cast<std::size_t>(d)], per[static_cast<std::size_t>(d)]);
+  };
+  auto width_along = [&](int d, int qd) {
+    return d == 0 && slab && (qd < -Grid::ng || qd > nx - 1 + Grid::ng) ? comm->x_width(qd) : g.axis(d).h(qd);
+  };
   const std::array<std::ptrdiff_t, 3> str{1, static_cast<std::ptrdiff_t>(g.stride(1)), static_cast<std::ptrdiff_t>(g.stride(2))};
   auto has_plane_at = [&](std::size_t q) {
     const double cc = CV[q];
@@ -230,20 +266,25 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
         if (!has_plane_at(c0)) continue;
         const double cc = CV[c0];
         const bool deep = deep_jk && (two_d || deep_in(i, nx));
-        // storage index of the cell at offset (di, dj, dk), clamped at walls, wrapped if periodic
-        auto at = [&](int di, int dj, int dk) -> std::size_t {
-          if (deep) return static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c0) + di * str[0] + dj * str[1] + dk * str[2]);
-          const auto q = cell({i + di, j + dj, k + dk});
-          return g.idx(q[0], q[1], q[2]);
+        // OF and c of the cell at offset (di, dj, dk): by strides deep inside, else sample()
+        auto get = [&](int di, int dj, int dk, double& of, double& cv) {
+          if (deep) {
+            const std::size_t q = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(c0) + di * str[0] + dj * str[1] + dk * str[2]);
+            of = OF[q];
+            cv = CV[q];
+            return;
+          }
+          sample({i + di, j + dj, k + dk}, of, cv);
         };
         // c of a neighbour; a closed neighbour takes the value of the centre column at its
         // height (offset (0, 0, dk)), else the centre's: a level interface against a wall or a
         // slope keeps a vertical normal.
         auto C = [&](int di, int dj, int dk) {
-          const std::size_t q = at(di, dj, dk);
-          if (OF[q] >= minFb) return CV[q];
-          const std::size_t r = at(0, 0, dk);
-          if (OF[r] >= minFb) return CV[r];
+          double of, cv;
+          get(di, dj, dk, of, cv);
+          if (of >= minFb) return cv;
+          get(0, 0, dk, of, cv);
+          if (of >= minFb) return cv;
           return cc;
         };
         // Youngs: centred differences of c averaged with weights (1, 2, 1) across (index space).
@@ -286,22 +327,17 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
               std::array<int, 3> off{0, 0, 0};
               off[dds] += s;
               if (d1 >= 0) off[static_cast<std::size_t>(d1)] += t1;
-              std::size_t q;
-              int qd;  // the cell's index along dd
+              double of, cv, h;
+              get(off[0], off[1], off[2], of, cv);
               if (deep) {
-                q = at(off[0], off[1], off[2]);
-                qd = base[dds] + s;
+                h = axd.h(base[dds] + s);
               } else {
-                std::array<int, 3> qq{i + off[0], j + off[1], k + off[2]};
-                qq = cell(qq);
-                q = g.idx(qq[0], qq[1], qq[2]);
-                qd = qq[dds];
+                h = width_along(dd, index_along(dd, base[dds] + off[dds]));
               }
-              if (OF[q] < minFb) return false;
-              const double cv = CV[q];
+              if (of < minFb) return false;
               if (s == -3 && !(fluid_low ? cv >= 1.0 - tol : cv <= tol)) return false;
               if (s == 3 && !(fluid_low ? cv <= tol : cv >= 1.0 - tol)) return false;
-              H += cv * axd.h(qd);
+              H += cv * h;
             }
             return true;
           };
@@ -315,7 +351,9 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
             const std::size_t ts = static_cast<std::size_t>(t);
             const Axis& ax = g.axis(t);
             const int it = base[ts];
-            const bool has_lo = per[ts] || it > 0, has_hi = per[ts] || it < n[ts] - 1;
+            // a neighbouring column exists unless a domain wall is next to the cell
+            const bool has_lo = per[ts] || it > 0 || (ts == 0 && open_lo);
+            const bool has_hi = per[ts] || it < n[ts] - 1 || (ts == 0 && open_hi);
             double Hm = H0, Hp = H0, xm = ax.centre(it), xp = ax.centre(it);
             if (has_lo) {
               if (!column(t, -1, Hm)) { hf_ok = false; break; }
@@ -345,7 +383,7 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof) {
 
 void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) { equivalent_fraction(g, ap.Fb, vof); }
 
-void reconstruct(const Grid& g, const Apertures& ap, Vof& vof) { reconstruct(g, ap.Fb, vof); }
+void reconstruct(const Grid& g, const Apertures& ap, Vof& vof, const Comm* comm) { reconstruct(g, ap.Fb, vof, comm); }
 
 void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();

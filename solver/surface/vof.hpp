@@ -120,8 +120,11 @@ void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof);
 void equivalent_fraction(const Grid& g, const Field& open_fraction, Vof& vof);
 
 // PLIC reconstruction of every interface cell from c (call equivalent_fraction first).
-void reconstruct(const Grid& g, const Apertures& ap, Vof& vof);
-void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof);
+// On a slab of a grid split over ranks (comm with more than one rank) the stencils reach into the
+// neighbouring slabs' planes of c and the open fraction (exchanged here; collective, at least 3
+// planes a rank); the planes are this rank's cells'.
+void reconstruct(const Grid& g, const Apertures& ap, Vof& vof, const Comm* comm = nullptr);
+void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof, const Comm* comm = nullptr);
 
 // Labels E/S/F (and X) per cell from F_s (thesis 3.2.1).
 void relabel(const Grid& g, const Apertures& ap, Vof& vof);
