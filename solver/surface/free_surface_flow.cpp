@@ -77,7 +77,7 @@ void FreeSurfaceFlow::initialise() {
   equivalent_fraction(g_, ap_, vof_);
   reconstruct(g_, ap_, vof_, &comm_);
   vof_.planes_current = true;
-  relabel(g_, ap_, vof_);
+  relabel(g_, ap_, vof_, &comm_);
   s_.p.fill(opt_.p0);
   apply_bc();
 }
@@ -246,7 +246,7 @@ void FreeSurfaceFlow::advect_surface(double dt) {
   } else {
     advect(g_, comm_, ap_, s_.u, s_.v, s_.w, dt, vof_);
   }
-  relabel(g_, ap_, vof_);
+  relabel(g_, ap_, vof_, &comm_);
   st_.vof = vof_.stats;
   phase(FreeSurfacePhase::Diagnostics);
   st_.volume = water_volume(g_, comm_, vof_);

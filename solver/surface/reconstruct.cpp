@@ -385,10 +385,16 @@ void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) { equival
 
 void reconstruct(const Grid& g, const Apertures& ap, Vof& vof, const Comm* comm) { reconstruct(g, ap.Fb, vof, comm); }
 
-void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
+void relabel(const Grid& g, const Apertures& ap, Vof& vof, const Comm* comm) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
+  // a slab's ends that are no walls: the ghost cells beyond them are the neighbours' cells
+  const bool slab = comm != nullptr && comm->size() > 1;
+  if (slab && nx < 3)
+    throw std::invalid_argument("relabel: a slab of " + std::to_string(nx) + " x planes; at least 3 on every rank");
+  const bool open_lo = slab && !comm->domain_edge(0, 0), open_hi = slab && !comm->domain_edge(0, 1);
+  if (slab) comm->exchange_ghosts(vof.Fs);
   const double etol = vof.opt.empty_tol, minFb = vof.opt.min_Fb;
   const double *FB = ap.Fb.data(), *FS = vof.Fs.data();
   auto empty_at = [&](std::ptrdiff_t c) { return FS[c] <= etol * FB[c]; };
@@ -398,7 +404,8 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
     q = {i, j, k};
     const std::size_t ds = static_cast<std::size_t>(d);
     q[ds] += hi ? 1 : -1;
-    if (q[ds] < 0 || q[ds] >= n[ds]) {
+    const bool open_end = d == 0 && (hi ? open_hi : open_lo);
+    if ((q[ds] < 0 || q[ds] >= n[ds]) && !open_end) {
       if (!per[ds]) return false;
       q[ds] = wrap_clamp(q[ds], n[ds], true);
     }
@@ -461,16 +468,20 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof) {
         LB[c] = l;
       }
     }
+  if (slab) comm->exchange_ghosts(vof.cell_label);
 }
 
-SurfaceFaceLabel face_label(const Grid& g, const Apertures& ap, const Vof& vof, int d, int i, int j, int k) {
+SurfaceFaceLabel face_label(const Grid& g, const Apertures& ap, const Vof& vof, int d, int i, int j, int k,
+                            const Comm* comm) {
   const std::array<int, 3> n{g.nx(), g.ny(), g.nz()};
   const std::size_t ds = static_cast<std::size_t>(d);
   const bool periodic = g.axis(d).periodic();
-  // cells f and f+1 along d (wrapped if periodic, absent beyond a wall)
+  // cells f and f+1 along d (wrapped if periodic, absent beyond a wall; beyond a slab's end that
+  // is no wall, the ghost cell)
+  const bool slab_x = comm != nullptr && comm->size() > 1 && d == 0;
   std::array<int, 3> L{i, j, k}, R{i, j, k};
   R[ds] += 1;
-  bool hasL = L[ds] >= 0, hasR = R[ds] < n[ds];
+  bool hasL = L[ds] >= 0 || (slab_x && !comm->domain_edge(0, 0)), hasR = R[ds] < n[ds] || (slab_x && !comm->domain_edge(0, 1));
   if (periodic) {
     L[ds] = wrap_clamp(L[ds], n[ds], true);
     R[ds] = wrap_clamp(R[ds], n[ds], true);

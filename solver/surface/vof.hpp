@@ -127,11 +127,16 @@ void reconstruct(const Grid& g, const Apertures& ap, Vof& vof, const Comm* comm 
 void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof, const Comm* comm = nullptr);
 
 // Labels E/S/F (and X) per cell from F_s (thesis 3.2.1).
-void relabel(const Grid& g, const Apertures& ap, Vof& vof);
+// On a slab (comm with more than one rank) the neighbours across its ends are the ghost cells: F_s'
+// ghosts are exchanged first, the labels' after (collective).
+void relabel(const Grid& g, const Apertures& ap, Vof& vof, const Comm* comm = nullptr);
 // The velocity label FF…BB (thesis 3.2.1) of the face on the high side of cell (i, j, k) along
 // d (index −1 along d: the domain's low edge) from the cell labels of the last relabel. Nothing
 // in the solver reads them, so they are derived on demand instead of stored per face.
-SurfaceFaceLabel face_label(const Grid& g, const Apertures& ap, const Vof& vof, int d, int i, int j, int k);
+// With a slab's comm, a face at a slab end that is no wall joins the owned cell to the ghost cell
+// (the labels exchanged by relabel).
+SurfaceFaceLabel face_label(const Grid& g, const Apertures& ap, const Vof& vof, int d, int i, int j, int k,
+                            const Comm* comm = nullptr);
 
 // One conservative geometric advection step of F_s with the face velocities u, v, w (m/s) over
 // δt (Weymouth & Yue 2010): directional sweeps (order alternating every step), fluxes from the

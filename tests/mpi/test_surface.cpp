@@ -2,6 +2,7 @@
 // normals from 7-cell columns, Youngs' gradient elsewhere). The columns along x reach 3 cells
 // beyond a slab's end into the neighbours' planes (Comm::exchange_band); every owned interface
 // cell gets bitwise the serial whole grid's plane, and the method counts add up to the serial ones.
+// The cell labels (relabel) and the face labels across the slab ends are the serial ones too.
 #include "solver/apertures.hpp"
 #include "solver/flow/open_apertures.hpp"
 #include "solver/surface/vof.hpp"
@@ -97,13 +98,46 @@ void check_reconstruction(bool front, bool px, bool cut) {
                         << b.n[1] << ", " << b.n[2] << ") " << b.alpha;
       }
   EXPECT_EQ(differ, 0);
+  // the E/S/F/X labels of the owned cells and the ghost planes, and the face labels of the owned
+  // faces and the slab's west face
+  relabel(s.whole, aw, vw, &s.whole_comm);
+  relabel(s.local, al, vl, &s.comm);
+  int label_differ = 0, surface = 0;
+  const int NX = s.whole.nx();
+  for (int k = 0; k < s.local.nz(); ++k)
+    for (int j = 0; j < s.local.ny(); ++j)
+      for (int i = -1; i <= s.local.nx(); ++i) {
+        int gi = i + s.x0();
+        if (px) gi = (gi + NX) % NX;
+        if (gi < 0 || gi >= NX) continue;
+        const bool ghost = i < 0 || i >= s.local.nx();  // an image of a neighbour's cell only across a slab end
+        if (ghost && (world_size() == 1 || s.comm.domain_edge(0, i < 0 ? 0 : 1))) continue;
+        if (vl.cell_label(i, j, k) != vw.cell_label(gi, j, k) && ++label_differ <= 3)
+          ADD_FAILURE() << "label of cell (" << gi << ", " << j << ", " << k << "): " << int(vl.cell_label(i, j, k))
+                        << " instead of " << int(vw.cell_label(gi, j, k));
+        if (i < s.local.nx() && vw.cell_label(gi, j, k) == kCellS) ++surface;
+        for (int d = 0; d < 3; ++d) {
+          if (i == s.local.nx() || (i == -1 && d != 0)) continue;
+          if (i == -1 && !px && gi < 0) continue;
+          const int fj = j, fk = k;
+          if (face_label(s.local, al, vl, d, i, fj, fk, &s.comm) != face_label(s.whole, aw, vw, d, i == -1 && px && s.x0() == 0 ? -1 : gi, fj, fk, &s.whole_comm) &&
+              ++label_differ <= 3)
+            ADD_FAILURE() << "face label (" << d << "; " << gi << ", " << j << ", " << k << ")";
+        }
+      }
+  EXPECT_EQ(label_differ, 0);
+  int surfaces = 0;
+  MPI_Allreduce(&surface, &surfaces, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_GT(surfaces, 20);  // S cells, whose neighbours across the slab ends decide them
   int counts[3] = {planes, vl.stats.hf_normals, vl.stats.youngs_normals}, total[3] = {0, 0, 0};
   MPI_Allreduce(counts, total, 3, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
   EXPECT_EQ(total[1], vw.stats.hf_normals);
   EXPECT_EQ(total[2], vw.stats.youngs_normals);
   EXPECT_EQ(total[0], vw.stats.hf_normals + vw.stats.youngs_normals);
   EXPECT_GT(vw.stats.hf_normals, 40);
-  if (cut) EXPECT_GT(vw.stats.youngs_normals, 5);  // the closed cells break columns: Youngs there
+  if (cut) {
+    EXPECT_GT(vw.stats.youngs_normals, 5);  // the closed cells break columns: Youngs there
+  }
   if (world_rank() == 0)
     std::printf("reconstruction (%s%s%s): %d planes, %d height-function and %d Youngs normals\n",
                 front ? "front along x" : "level in z", px ? ", periodic x" : "", cut ? ", cut cells" : "", total[0],
