@@ -68,12 +68,19 @@ class Comm {
     return (hi != 0 ? east_ : west_) < 0;
   }
 
+  // The whole grid's x axis (every slab's faces; periodic when the whole is).
+  Axis whole_x_axis() const { return Axis::from_faces(x_faces_, x_periodic_); }
   // Width of the x cell with local index i, for any cell of the whole axis (i from -x_offset()
-  // to nx_global() - x_offset() - 1): the neighbouring slabs' cells beyond the ghost layer too,
-  // as the whole axis gives it (the same bits as Axis::h of the slab's own cells).
+  // to nx_global() - x_offset() - 1, any i when x is periodic: the index wraps): the neighbouring
+  // slabs' cells beyond the ghost layer too, as the whole axis gives it (the same bits as Axis::h
+  // of the slab's own cells; a ghost cell's Axis::h across a periodic wrap, built from the
+  // whole's ghost faces, may differ from its image's in the last bit).
   double x_width(int i) const {
-    const std::size_t gi = static_cast<std::size_t>(i + x_offset());
-    return x_faces_[gi + 1] - x_faces_[gi];
+    int gi = i + x_offset();
+    const int n = nx_global();
+    if (x_periodic_) gi = ((gi % n) + n) % n;
+    const std::size_t u = static_cast<std::size_t>(gi);
+    return x_faces_[u + 1] - x_faces_[u];
   }
   // The `width` x planes beyond each end of the slab that is no domain wall, for stencils that
   // reach further than the ghost layer (the height functions' 7-cell columns): lo[p rows + r]

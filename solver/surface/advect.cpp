@@ -5,6 +5,9 @@
 #include "solver/surface/vof.hpp"
 
 #include <algorithm>
+#include <memory>
+#include <stdexcept>
+#include <string>
 #include <cmath>
 #include <unordered_set>
 #include <vector>
@@ -22,18 +25,40 @@ namespace {
 // any thread count).
 constexpr std::size_t kMaxVisited = 4096;
 
-void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
+// The fields redistribute() works on: the whole grid's on one rank, or gathered onto rank 0.
+struct Bounds {
+  const Field& Fb;
+  const Field* A[3];
+  Field& Fs;
+};
+
+// The largest bound violation |F_s − F_b| or |F_s| (F_s > F_b or < 0) over the cells.
+double max_violation(const Grid& g, const Field& Fb, const Field& Fs) {
+  double vmax = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : vmax)
+  for (int k = 0; k < g.nz(); ++k)
+    for (int j = 0; j < g.ny(); ++j)
+      for (int i = 0; i < g.nx(); ++i) {
+        const double f = Fs(i, j, k), b = Fb(i, j, k);
+        vmax = std::max(vmax, f > b ? f - b : (f < 0.0 ? -f : 0.0));
+      }
+  return vmax;
+}
+
+void redistribute(const Grid& g, const Bounds& B, const VofOptions& opt, VofStats& stats) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
-  const double tol = vof.opt.clamp_tol, minFb = vof.opt.min_Fb;
-  vof.stats.redistributed_cells = 0;
-  vof.stats.max_violation = 0.0;
-  vof.stats.residual_violation = 0.0;
+  const double tol = opt.clamp_tol, minFb = opt.min_Fb;
+  const Field& Fb = B.Fb;
+  Field& Fs = B.Fs;
+  stats.redistributed_cells = 0;
+  stats.max_violation = 0.0;
+  stats.residual_violation = 0.0;
   auto violation = [&](int i, int j, int k) {
-    const double Fs = vof.Fs(i, j, k), Fb = ap.Fb(i, j, k);
-    if (Fs > Fb) return Fs - Fb;
-    if (Fs < 0.0) return Fs;
+    const double fs = Fs(i, j, k), fb = Fb(i, j, k);
+    if (fs > fb) return fs - fb;
+    if (fs < 0.0) return fs;
     return 0.0;
   };
   std::vector<std::vector<std::array<int, 3>>> slabs(static_cast<std::size_t>(nz));
@@ -46,7 +71,7 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
         vmax = std::max(vmax, v);
         if (v > tol) slabs[static_cast<std::size_t>(k)].push_back({i, j, k});
       }
-  vof.stats.max_violation = vmax;
+  stats.max_violation = vmax;
   std::vector<std::array<int, 3>> front, next, visited;
   std::unordered_set<std::size_t> visit_mark;
   std::vector<double> room;
@@ -57,7 +82,7 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
       const double V = g.cell_volume(i, j, k);
       const double e = violation(i, j, k) * V;  // > 0 excess, < 0 deficit (m³)
       if (std::abs(e) <= tol * V) continue;
-      ++vof.stats.redistributed_cells;
+      ++stats.redistributed_cells;
       // breadth-first collection of cells with room
       visit_mark.clear();
       visited.assign(1, c0);
@@ -80,14 +105,14 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
               }
               std::array<int, 3> f = c;
               if (!hi) f[ds] -= 1;
-              const Field& A = d == 0 ? ap.Ax : (d == 1 ? ap.Ay : ap.Az);
+              const Field& A = *B.A[d];
               // a cell the solid has covered (F_b < min_Fb, all faces closed) hands its water
               // to its face-neighbours across the closed faces
-              const bool covered = ap.Fb(c[0], c[1], c[2]) < minFb;
-              if ((!covered && !(A(f[0], f[1], f[2]) > 0.0)) || ap.Fb(q[0], q[1], q[2]) < minFb) continue;
+              const bool covered = Fb(c[0], c[1], c[2]) < minFb;
+              if ((!covered && !(A(f[0], f[1], f[2]) > 0.0)) || Fb(q[0], q[1], q[2]) < minFb) continue;
               if (!visit_mark.insert(g.idx(q[0], q[1], q[2])).second) continue;
               const double Vq = g.cell_volume(q[0], q[1], q[2]);
-              const double Fq = vof.Fs(q[0], q[1], q[2]), Fbq = ap.Fb(q[0], q[1], q[2]);
+              const double Fq = Fs(q[0], q[1], q[2]), Fbq = Fb(q[0], q[1], q[2]);
               const double r = std::max(0.0, e > 0 ? (Fbq - Fq) * Vq : Fq * Vq);
               visited.push_back(q);
               room.push_back(r);
@@ -101,15 +126,58 @@ void redistribute(const Grid& g, const Apertures& ap, Vof& vof) {
         continue;
       }
       const double moved = std::min(std::abs(e), total), sgn = e > 0 ? 1.0 : -1.0;
-      vof.Fs(i, j, k) -= sgn * moved / V;
-      if (moved == std::abs(e)) vof.Fs(i, j, k) = e > 0 ? ap.Fb(i, j, k) : 0.0;  // exactly at the bound
+      Fs(i, j, k) -= sgn * moved / V;
+      if (moved == std::abs(e)) Fs(i, j, k) = e > 0 ? Fb(i, j, k) : 0.0;  // exactly at the bound
       for (std::size_t a = 1; a < visited.size(); ++a) {
         const auto& q = visited[a];
-        vof.Fs(q[0], q[1], q[2]) += sgn * moved * (room[a] / total) / g.cell_volume(q[0], q[1], q[2]);
+        Fs(q[0], q[1], q[2]) += sgn * moved * (room[a] / total) / g.cell_volume(q[0], q[1], q[2]);
       }
       vres = std::max(vres, (std::abs(e) - moved) / V);
     }
-  vof.stats.residual_violation = vres;
+  stats.residual_violation = vres;
+}
+
+// redistribute() on a slab of a grid split over ranks: its breadth-first searches cross the slab
+// ends and go on in the serial order of the violating cells, so the fields are gathered onto rank
+// 0, repaired there on the whole grid exactly as one process would, and F_s scattered back. Only
+// in steps with a violation above the tolerance on some rank (the test is one reduction). The
+// gather moves and holds the whole grid's F_s, F_b, A_x, A_y and A_z on rank 0 (40 B per cell
+// there, transient): a window of the planes the searches reach would do with less.
+void redistribute_across(const Grid& g, const Comm& comm, const Apertures& ap, Vof& vof) {
+  const double vmax = comm.max(max_violation(g, ap.Fb, vof.Fs));
+  vof.stats.redistributed_cells = 0;
+  vof.stats.residual_violation = 0.0;
+  vof.stats.max_violation = vmax;
+  if (!(vmax > vof.opt.clamp_tol)) return;
+  const bool root = comm.rank() == 0;
+  std::unique_ptr<Grid> whole;
+  std::vector<Field> W;  // Fs, Fb, Ax, Ay, Az of the whole grid (rank 0)
+  if (root) {
+    whole = std::make_unique<Grid>(comm.whole_x_axis(), g.y(), g.z());
+    W.emplace_back(*whole, Where::Cell, "F_s");
+    W.emplace_back(*whole, Where::Cell, "F_b", 0.0);
+    W.emplace_back(*whole, Where::FaceX, "A_x", 0.0);
+    W.emplace_back(*whole, Where::FaceY, "A_y", 0.0);
+    W.emplace_back(*whole, Where::FaceZ, "A_z", 0.0);
+  }
+  const std::size_t rows = g.sy() * static_cast<std::size_t>(g.nz() + 2 * Grid::ng);
+  const Field* local[5] = {&vof.Fs, &ap.Fb, &ap.Ax, &ap.Ay, &ap.Az};
+  for (int f = 0; f < 5; ++f)
+    comm.gather_planes(local[f]->data(), sizeof(double), g.sx(), rows, comm.bounds(),
+                       root ? W[static_cast<std::size_t>(f)].data() : nullptr, root ? whole->sx() : 0);
+  VofStats st;
+  comm.on_root([&] {
+    // the whole grid's ghosts as one process has them: walls solid and closed, periodic images
+    if (whole->x().periodic()) {
+      const Comm one(*whole);
+      for (Field& f : W) one.exchange_ghosts(f);
+    }
+    redistribute(*whole, Bounds{W[1], {&W[2], &W[3], &W[4]}, W[0]}, vof.opt, st);
+  }, "redistributing the bound violations on rank 0 failed");
+  comm.scatter_planes(root ? W[0].data() : nullptr, root ? whole->sx() : 0, comm.bounds(), vof.Fs.data(), sizeof(double),
+                      g.sx(), rows);
+  vof.stats.redistributed_cells = comm.broadcast(st.redistributed_cells);
+  vof.stats.residual_violation = comm.broadcast(st.residual_violation);
 }
 
 }  // namespace
@@ -125,7 +193,11 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   const std::array<int, 3> n{nx, ny, nz};
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
   const double tol = vof.opt.plane_tol, minFb = vof.opt.min_Fb;
-  (void)comm;
+  // A slab of a grid split over ranks: the x sweep's fluxes through its ends that are no walls are
+  // computed by the rank that holds the donor cell (its PLIC plane) and sent to the other.
+  const bool slab = comm.size() > 1;
+  if (slab && nx < 3) throw std::invalid_argument("advect: a slab of " + std::to_string(nx) + " x planes; at least 3 on every rank");
+  const bool open_lo = slab && !comm.domain_edge(0, 0), open_hi = slab && !comm.domain_edge(0, 1);
 
   const bool fresh = vof.planes_current;
   // reconstruction between sweeps: against F_bⁿ when the solid moved (see MovingSolidStep)
@@ -165,12 +237,24 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   Field& qflux = *scratch[1];  // A S u δt at the high face (m³)
   Field& corr_sum = *scratch[2];
   corr_sum.fill(0.0);
-  // cell widths per direction (Axis::h), so that a cell's volume is hw[0][i]·hw[1][j]·hw[2][k]
-  std::array<std::vector<double>, 3> hw;
+  // cell widths per direction (Axis::h) from the ghost cell −1 on, so that a cell's volume is
+  // hw[0][i]·hw[1][j]·hw[2][k] (hw[a] points at cell 0)
+  std::array<std::vector<double>, 3> hw_store;
+  std::array<const double*, 3> hw;
   for (std::size_t a = 0; a < 3; ++a) {
-    hw[a].resize(static_cast<std::size_t>(n[a]));
-    for (int t = 0; t < n[a]; ++t) hw[a][static_cast<std::size_t>(t)] = g.axis(static_cast<int>(a)).h(t);
+    hw_store[a].resize(static_cast<std::size_t>(n[a]) + 2);
+    for (int t = -1; t <= n[a]; ++t)  // beyond a slab's ends: the neighbours' cells (their images across a wrap)
+      hw_store[a][static_cast<std::size_t>(t + 1)] =
+          a == 0 && slab && (t < 0 || t >= nx) ? comm.x_width(t) : g.axis(static_cast<int>(a)).h(t);
+    hw[a] = hw_store[a].data() + 1;
   }
+  // the x sweep's fluxes through a slab's ends, (Φ, q, 1 if this rank holds the donor) in rows of
+  // 4 per (j, k): the west neighbour's east end, this rank's west end (face −1), its east end
+  // (face nx − 1), the east neighbour's west end (the layout of Comm::exchange_x_planes with two
+  // owned planes)
+  std::vector<std::array<double, 3>> ends;
+  const std::size_t end_rows = static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+  if (slab) ends.assign(4 * end_rows, {0.0, 0.0, 0.0});
 
   for (std::size_t s = 0; s < order.size(); ++s) {
     const int d = order[s];
@@ -186,28 +270,33 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     const std::ptrdiff_t wrap = static_cast<std::ptrdiff_t>(n[ds] - 1) * sd;
     const double *UU = U.data(), *AA = A.data(), *FB = ap.Fb.data(), *FS = vof.Fs.data(), *CC = vof.c.data();
     double *FL = flux.data(), *QF = qflux.data();
-    const double* hd = hw[ds].data();
+    const double* hd = hw[ds];
 #pragma omp parallel for collapse(2) schedule(static)
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j) {
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
-        const double hjk = hw[1][static_cast<std::size_t>(j)], hkk = hw[2][static_cast<std::size_t>(k)];
-        for (int i = 0; i < nx; ++i) {
+        const double hjk = hw[1][j], hkk = hw[2][k];
+        // along x on a slab, the face −1 of its open west end too (from the ghost cell)
+        const int i0 = d == 0 && open_lo ? -1 : 0;
+        for (int i = i0; i < nx; ++i) {
           const std::ptrdiff_t c = row + i;
           const int t = d == 0 ? i : (d == 1 ? j : k);
           double phi = 0.0, q = 0.0;
           const double Uf = UU[c], Af = AA[c];
-          const bool open = t + 1 < n[ds] || per[ds];
-          if (open && Af > 0.0 && Uf != 0.0 && FB[c] >= minFb) {
-            const std::ptrdiff_t r = t + 1 < n[ds] ? c + sd : c - wrap;
+          const bool open = t + 1 < n[ds] || per[ds] || (d == 0 && open_hi);
+          // a slab end's face: this rank holds the donor (upwind) cell, or the other rank does
+          const bool end = d == 0 && (i == -1 || (i == nx - 1 && open_hi));
+          const bool mine = !end || (i == -1 ? !(Uf > 0.0) : Uf > 0.0);
+          if (open && mine && Af > 0.0 && Uf != 0.0 && FB[c] >= minFb) {
+            const std::ptrdiff_t r = t + 1 < n[ds] || !per[ds] ? c + sd : c - wrap;
             if (FB[r] >= minFb) {
-              const double hi_ = hw[0][static_cast<std::size_t>(i)];
+              const double hi_ = hw[0][i];
               const double Vc = hi_ * hjk * hkk;  // g.cell_volume(i, j, k)
               const double S = Vc / hd[t];        // face area
               q = Af * S * Uf * dt;
               const bool from_left = Uf > 0.0;
               const std::ptrdiff_t D = from_left ? c : r;  // donor
-              const int tD = from_left ? t : (t + 1 < n[ds] ? t + 1 : 0);
+              const int tD = from_left ? t : (t + 1 < n[ds] || !per[ds] ? t + 1 : 0);
               // the donor's volume: the cell's with the width along d of the donor's
               double VD = Vc;
               if (tD != t) {
@@ -231,8 +320,29 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
           }
           FL[c] = phi;
           QF[c] = q;
+          if (end)
+            ends[4 * (static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j)) + (i == -1 ? 1 : 2)] = {phi, q, mine ? 1.0 : 0.0};
         }
       }
+    if (d == 0 && slab) {
+      // each end's flux from the rank that holds its donor: the west neighbour's east end is
+      // this rank's face −1, the east neighbour's west end its face nx − 1
+      comm.exchange_x_planes(ends.data(), sizeof(ends[0]), 2, 4, end_rows);
+      for (int k = 0; k < nz; ++k)
+        for (int j = 0; j < ny; ++j) {
+          const std::size_t r = static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j);
+          const std::array<double, 3>& west = ends[4 * r];      // the west neighbour's east end
+          const std::array<double, 3>& east = ends[4 * r + 3];  // the east neighbour's west end
+          if (open_lo && west[2] != 0.0) {
+            FL[g.idx(-1, j, k)] = west[0];
+            QF[g.idx(-1, j, k)] = west[1];
+          }
+          if (open_hi && east[2] != 0.0) {
+            FL[g.idx(nx - 1, j, k)] = east[0];
+            QF[g.idx(nx - 1, j, k)] = east[1];
+          }
+        }
+    }
     // update
     double* FSw = vof.Fs.data();
     const std::uint8_t* C0 = c0.data();
@@ -241,18 +351,18 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j) {
         const std::ptrdiff_t row = static_cast<std::ptrdiff_t>(g.idx(0, j, k));
-        const double hjk = hw[1][static_cast<std::size_t>(j)], hkk = hw[2][static_cast<std::size_t>(k)];
+        const double hjk = hw[1][j], hkk = hw[2][k];
         for (int i = 0; i < nx; ++i) {
           const std::ptrdiff_t c = row + i;
           if (FB[c] < minFb) continue;
           const int t = d == 0 ? i : (d == 1 ? j : k);
           double phi_in = 0.0, q_in = 0.0;
-          if (t > 0 || per[ds]) {
-            const std::ptrdiff_t up = t > 0 ? c - sd : c + wrap;
+          if (t > 0 || per[ds] || (d == 0 && open_lo)) {
+            const std::ptrdiff_t up = t > 0 || !per[ds] ? c - sd : c + wrap;
             phi_in = FL[up];
             q_in = QF[up];
           }
-          const double V = hw[0][static_cast<std::size_t>(i)] * hjk * hkk;  // g.cell_volume(i, j, k)
+          const double V = hw[0][i] * hjk * hkk;  // g.cell_volume(i, j, k)
           double corr;
           if (!last) {
             corr = (C0[c] != 0 ? 1.0 : 0.0) * (QF[c] - q_in) / V;
@@ -264,7 +374,10 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
         }
       }
   }
-  redistribute(g, ap, vof);
+  if (slab)
+    redistribute_across(g, comm, ap, vof);
+  else
+    redistribute(g, Bounds{ap.Fb, {&ap.Ax, &ap.Ay, &ap.Az}, vof.Fs}, vof.opt, vof.stats);
   equivalent_fraction(g, ap, vof);
   reconstruct(g, ap, vof, &comm);
   vof.planes_current = true;

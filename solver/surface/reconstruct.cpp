@@ -206,7 +206,7 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof, const Comm
     return wrap_clamp(qd, n[static_cast<std::size_t>(d)], per[static_cast<std::size_t>(d)]);
   };
   auto width_along = [&](int d, int qd) {
-    return d == 0 && slab && (qd < -Grid::ng || qd > nx - 1 + Grid::ng) ? comm->x_width(qd) : g.axis(d).h(qd);
+    return d == 0 && slab && (qd < 0 || qd > nx - 1) ? comm->x_width(qd) : g.axis(d).h(qd);
   };
   const std::array<std::ptrdiff_t, 3> str{1, static_cast<std::ptrdiff_t>(g.stride(1)), static_cast<std::ptrdiff_t>(g.stride(2))};
   auto has_plane_at = [&](std::size_t q) {

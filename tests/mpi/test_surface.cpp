@@ -1,9 +1,10 @@
-// The free surface on x slabs, first part: the PLIC reconstruction (thesis 3.2.1; height-function
+// The free surface on x slabs: the geometric advection (below) and the PLIC reconstruction (thesis 3.2.1; height-function
 // normals from 7-cell columns, Youngs' gradient elsewhere). The columns along x reach 3 cells
 // beyond a slab's end into the neighbours' planes (Comm::exchange_band); every owned interface
 // cell gets bitwise the serial whole grid's plane, and the method counts add up to the serial ones.
 // The cell labels (relabel) and the face labels across the slab ends are the serial ones too.
 #include "solver/apertures.hpp"
+#include "solver/flow/flow_state.hpp"
 #include "solver/flow/open_apertures.hpp"
 #include "solver/surface/vof.hpp"
 #include "tests/mpi/slabs.hpp"
@@ -142,6 +143,75 @@ void check_reconstruction(bool front, bool px, bool cut) {
     std::printf("reconstruction (%s%s%s): %d planes, %d height-function and %d Youngs normals\n",
                 front ? "front along x" : "level in z", px ? ", periodic x" : "", cut ? ", cut cells" : "", total[0],
                 total[1], total[2]);
+}
+
+// Six advection steps (Weymouth & Yue's split sweeps, the x sweep's fluxes through the slab ends
+// from the donor's rank) in a velocity field with hashed, divergent face values, so that the bounds
+// are violated and redistributed (gathered onto rank 0) in most steps: F_s in every owned cell, the
+// water volume and the redistribution counts are bitwise the serial whole grid's.
+void check_advection(bool front, bool px, bool cut) {
+  SCOPED_TRACE(std::string(front ? "front along x" : "level in z") + (px ? ", periodic x" : "") + (cut ? ", cut cells" : ""));
+  Slabs s(surface_grid(px));
+  Apertures aw(s.whole), al(s.local);
+  if (cut) {
+    compute_apertures(s.whole, s.whole_comm, block(), aw);
+    compute_apertures(s.local, s.comm, block(), al);
+  } else {
+    fill_open_box_apertures(s.whole, s.whole_comm, aw);
+    fill_open_box_apertures(s.local, s.comm, al);
+  }
+  const int NX = s.whole.nx();
+  Vof vw(s.whole), vl(s.local);
+  FlowState fw(s.whole), fl(s.local);
+  auto fill = [&](const Grid& g, int x0, const Apertures& ap, Vof& v, FlowState& f) {
+    for (int k = 0; k < g.nz(); ++k)
+      for (int j = 0; j < g.ny(); ++j)
+        for (int i = 0; i < g.nx(); ++i) v.Fs(i, j, k) = ap.Fb(i, j, k) * fraction(s.whole, i + x0, j, k, front);
+    // a swirl plus hashed noise of the same size: divergent, |u| dt / h below 1/2
+    for (int k = -1; k <= g.nz(); ++k)
+      for (int j = -1; j <= g.ny(); ++j)
+        for (int i = -1; i <= g.nx(); ++i) {
+          int gi = i + x0;
+          if (px) gi = (gi + NX) % NX;
+          const double y = s.whole.y().centre(j), z = s.whole.z().centre(k);
+          f.u(i, j, k) = 0.3 * std::cos(3.0 * y) + 0.3 * (hashed(gi, j, k, 41) - 0.5);
+          f.v(i, j, k) = 0.2 * std::sin(4.0 * z) + 0.3 * (hashed(gi, j, k, 42) - 0.5);
+          f.w(i, j, k) = 0.2 * std::sin(5.0 * y) + 0.3 * (hashed(gi, j, k, 43) - 0.5);
+        }
+  };
+  fill(s.whole, 0, aw, vw, fw);
+  fill(s.local, s.x0(), al, vl, fl);
+  for (Vof* v : {&vw, &vl}) v->pieces = nullptr;
+  const double dt = 0.04;
+  int redistributed = 0;
+  for (int n = 0; n < 6; ++n) {
+    SCOPED_TRACE("step " + std::to_string(n + 1));
+    advect(s.whole, s.whole_comm, aw, fw.u, fw.v, fw.w, dt, vw);
+    advect(s.local, s.comm, al, fl.u, fl.v, fl.w, dt, vl);
+    int differ = 0;
+    for (int k = 0; k < s.local.nz(); ++k)
+      for (int j = 0; j < s.local.ny(); ++j)
+        for (int i = 0; i < s.local.nx(); ++i)
+          if (vl.Fs(i, j, k) != vw.Fs(i + s.x0(), j, k) && ++differ <= 3)
+            ADD_FAILURE() << "rank " << world_rank() << " F_s(" << i + s.x0() << ", " << j << ", " << k
+                          << ") = " << vl.Fs(i, j, k) << " instead of " << vw.Fs(i + s.x0(), j, k);
+    EXPECT_EQ(differ, 0);
+    EXPECT_EQ(water_volume(s.local, s.comm, vl), water_volume(s.whole, s.whole_comm, vw));
+    EXPECT_EQ(vl.stats.redistributed_cells, vw.stats.redistributed_cells);
+    EXPECT_EQ(vl.stats.max_violation, vw.stats.max_violation);
+    EXPECT_EQ(vl.stats.residual_violation, vw.stats.residual_violation);
+    redistributed += vw.stats.redistributed_cells;
+  }
+  EXPECT_GT(redistributed, 10);  // the bounds were violated and repaired across the slab ends
+  if (world_rank() == 0)
+    std::printf("advection (%s%s%s): 6 steps, %d cells redistributed, volume %.17g m^3\n", front ? "front along x" : "level in z",
+                px ? ", periodic x" : "", cut ? ", cut cells" : "", redistributed, water_volume(s.whole, s.whole_comm, vw));
+}
+
+TEST(MpiSurface, AdvectionIsBitwiseTheSerialAdvection) {
+  check_advection(true, false, true);
+  check_advection(true, true, false);
+  check_advection(false, false, false);
 }
 
 TEST(MpiSurface, FrontAcrossSlabEndsReconstructsAsSerial) {
