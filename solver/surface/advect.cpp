@@ -245,7 +245,7 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     hw_store[a].resize(static_cast<std::size_t>(n[a]) + 2);
     for (int t = -1; t <= n[a]; ++t)  // beyond a slab's ends: the neighbours' cells (their images across a wrap)
       hw_store[a][static_cast<std::size_t>(t + 1)] =
-          a == 0 && slab && (t < 0 || t >= nx) ? comm.x_width(t) : g.axis(static_cast<int>(a)).h(t);
+          a == 0 && ((t < 0 && open_lo) || (t >= nx && open_hi)) ? comm.x_width(t) : g.axis(static_cast<int>(a)).h(t);
     hw[a] = hw_store[a].data() + 1;
   }
   // the x sweep's fluxes through a slab's ends, (Φ, q, 1 if this rank holds the donor) in rows of

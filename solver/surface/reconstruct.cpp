@@ -379,6 +379,45 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof, const Comm
   }
   vof.stats.hf_normals = hf_count;
   vof.stats.youngs_normals = y_count;
+  if (slab) exchange_ghost_planes(g, *comm, vof);
+}
+
+void exchange_ghost_planes(const Grid& g, const Comm& comm, Vof& vof) {
+  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
+  comm.exchange_ghosts(vof.c);  // Vof::plane of a cell without a plane reads its c
+  // per (j, k) row 4 records: the west neighbour's last plane of cells, this rank's first and
+  // last, the east neighbour's first (Comm::exchange_x_planes' layout with two owned planes)
+  struct Rec {
+    double n0, n1, n2, alpha, has;
+  };
+  const std::size_t rows = static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+  std::vector<Rec> rec(4 * rows, Rec{0.0, 0.0, 0.0, 0.0, 0.0});
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t r = static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j);
+      for (int side = 0; side < 2; ++side) {
+        const int i = side == 0 ? 0 : nx - 1;
+        if (vof.plane_id(i, j, k) < 0) continue;
+        const vof::PlicPlane p = vof.plane(i, j, k);
+        rec[4 * r + 1 + static_cast<std::size_t>(side)] = Rec{p.n[0], p.n[1], p.n[2], p.alpha, 1.0};
+      }
+    }
+  comm.exchange_x_planes(rec.data(), sizeof(Rec), 2, 4, rows);
+  const bool open[2] = {!comm.domain_edge(0, 0), !comm.domain_edge(0, 1)};
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j) {
+      const std::size_t r = static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j);
+      for (int side = 0; side < 2; ++side) {
+        const int i = side == 0 ? -1 : nx;
+        const Rec& q = rec[4 * r + (side == 0 ? 0 : 3)];
+        std::int32_t id = -1;
+        if (open[side] && q.has != 0.0) {
+          id = static_cast<std::int32_t>(vof.planes.size());
+          vof.planes.push_back(vof::PlicPlane{{q.n0, q.n1, q.n2}, q.alpha});
+        }
+        vof.plane_id(i, j, k) = id;
+      }
+    }
 }
 
 void equivalent_fraction(const Grid& g, const Apertures& ap, Vof& vof) { equivalent_fraction(g, ap.Fb, vof); }

@@ -122,9 +122,13 @@ void equivalent_fraction(const Grid& g, const Field& open_fraction, Vof& vof);
 // PLIC reconstruction of every interface cell from c (call equivalent_fraction first).
 // On a slab of a grid split over ranks (comm with more than one rank) the stencils reach into the
 // neighbouring slabs' planes of c and the open fraction (exchanged here; collective, at least 3
-// planes a rank); the planes are this rank's cells'.
+// planes a rank); the planes are this rank's cells' and, from the neighbours, its x ghost cells'.
 void reconstruct(const Grid& g, const Apertures& ap, Vof& vof, const Comm* comm = nullptr);
 void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof, const Comm* comm = nullptr);
+// On a slab: the x ghost cells' c and PLIC planes from the neighbours (reconstruct calls it), so
+// that Vof::plane of a ghost cell is its owner's plane; ghosts beyond a domain wall get none.
+// Collective.
+void exchange_ghost_planes(const Grid& g, const Comm& comm, Vof& vof);
 
 // Labels E/S/F (and X) per cell from F_s (thesis 3.2.1).
 // On a slab (comm with more than one rank) the neighbours across its ends are the ghost cells: F_s'

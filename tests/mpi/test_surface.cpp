@@ -99,6 +99,27 @@ void check_reconstruction(bool front, bool px, bool cut) {
                         << b.n[1] << ", " << b.n[2] << ") " << b.alpha;
       }
   EXPECT_EQ(differ, 0);
+  // the ghost cells across the slab ends hold their owners' planes
+  int ghost_planes = 0;
+  for (int side = 0; side < 2 && world_size() > 1; ++side) {
+    if (s.comm.domain_edge(0, side)) continue;
+    const int i = side == 0 ? -1 : s.local.nx(), NXW = s.whole.nx();
+    const int gi = (i + s.x0() + NXW) % NXW;
+    for (int k = 0; k < s.local.nz(); ++k)
+      for (int j = 0; j < s.local.ny(); ++j) {
+        const bool has_l = vl.plane_id(i, j, k) >= 0, has_w = vw.plane_id(gi, j, k) >= 0;
+        const vof::PlicPlane a = vl.plane(i, j, k), b = vw.plane(gi, j, k);
+        ghost_planes += has_l ? 1 : 0;
+        if ((has_l != has_w || !(a.n == b.n && a.alpha == b.alpha)) && ++differ <= 3)
+          ADD_FAILURE() << "ghost cell (" << gi << ", " << j << ", " << k << "): plane " << has_l << " vs " << has_w;
+      }
+  }
+  EXPECT_EQ(differ, 0);
+  int all_ghost_planes = 0;
+  MPI_Allreduce(&ghost_planes, &all_ghost_planes, 1, MPI_INT, MPI_SUM, MPI_COMM_WORLD);
+  if (world_size() > 1 && front) {
+    EXPECT_GT(all_ghost_planes, 4);  // the front crosses the slab ends
+  }
   // the E/S/F/X labels of the owned cells and the ghost planes, and the face labels of the owned
   // faces and the slab's west face
   relabel(s.whole, aw, vw, &s.whole_comm);
