@@ -347,24 +347,28 @@ void Comm::scatter_planes(const void* whole, std::size_t whole_sx, const std::ve
   unpack_planes(mine.data(), elem, sx, rows, 0, n_own, static_cast<unsigned char*>(local));
 }
 
-int Comm::broadcast(int v) const {
+namespace {
+// Rank 0's v on every rank of comm (one MPI_Bcast), counted in traffic.
+template <class T>
+T broadcast_value(T v, int size, int rank, Comm::Traffic& traffic, [[maybe_unused]] const void* mpi) {
 #ifdef SIDELAUNCH_HAVE_MPI
-  if (size_ > 1) {
-    MPI_Bcast(&v, 1, MPI_INT, 0, mpi_);
-    ++traffic_.collectives, traffic_.bytes += rank_ == 0 ? sizeof(int) : 0;
+  if (size > 1) {
+    MPI_Bcast(&v, static_cast<int>(sizeof(T)), MPI_BYTE, 0, *static_cast<const MPI_Comm*>(mpi));
+    ++traffic.collectives, traffic.bytes += rank == 0 ? sizeof(T) : 0;
   }
+#else
+  (void)size, (void)rank, (void)traffic;
 #endif
   return v;
 }
+}  // namespace
 
-double Comm::broadcast(double v) const {
 #ifdef SIDELAUNCH_HAVE_MPI
-  if (size_ > 1) {
-    MPI_Bcast(&v, 1, MPI_DOUBLE, 0, mpi_);
-    ++traffic_.collectives, traffic_.bytes += rank_ == 0 ? sizeof(double) : 0;
-  }
+int Comm::broadcast(int v) const { return broadcast_value(v, size_, rank_, traffic_, &mpi_); }
+double Comm::broadcast(double v) const { return broadcast_value(v, size_, rank_, traffic_, &mpi_); }
+#else
+int Comm::broadcast(int v) const { return broadcast_value(v, size_, rank_, traffic_, nullptr); }
+double Comm::broadcast(double v) const { return broadcast_value(v, size_, rank_, traffic_, nullptr); }
 #endif
-  return v;
-}
 
 }  // namespace sl

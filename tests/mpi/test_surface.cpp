@@ -55,10 +55,8 @@ std::vector<geo::ConvexPiece> block() {
   return {b};
 }
 
-void check_reconstruction(bool front, bool px, bool cut) {
-  SCOPED_TRACE(std::string(front ? "front along x" : "level in z") + (px ? ", periodic x" : "") + (cut ? ", cut cells" : ""));
-  Slabs s(surface_grid(px));
-  Apertures aw(s.whole), al(s.local);
+// The apertures of the whole grid and of the slab: the cut block, or an open box.
+void apertures(const Slabs& s, bool cut, Apertures& aw, Apertures& al) {
   if (cut) {
     compute_apertures(s.whole, s.whole_comm, block(), aw);
     compute_apertures(s.local, s.comm, block(), al);
@@ -66,6 +64,13 @@ void check_reconstruction(bool front, bool px, bool cut) {
     fill_open_box_apertures(s.whole, s.whole_comm, aw);
     fill_open_box_apertures(s.local, s.comm, al);
   }
+}
+
+void check_reconstruction(bool front, bool px, bool cut) {
+  SCOPED_TRACE(std::string(front ? "front along x" : "level in z") + (px ? ", periodic x" : "") + (cut ? ", cut cells" : ""));
+  Slabs s(surface_grid(px));
+  Apertures aw(s.whole), al(s.local);
+  apertures(s, cut, aw, al);
   Vof vw(s.whole), vl(s.local);
   auto fill = [&](const Grid& g, int x0, const Apertures& ap, Vof& v) {
     for (int k = 0; k < g.nz(); ++k)
@@ -174,13 +179,7 @@ void check_advection(bool front, bool px, bool cut) {
   SCOPED_TRACE(std::string(front ? "front along x" : "level in z") + (px ? ", periodic x" : "") + (cut ? ", cut cells" : ""));
   Slabs s(surface_grid(px));
   Apertures aw(s.whole), al(s.local);
-  if (cut) {
-    compute_apertures(s.whole, s.whole_comm, block(), aw);
-    compute_apertures(s.local, s.comm, block(), al);
-  } else {
-    fill_open_box_apertures(s.whole, s.whole_comm, aw);
-    fill_open_box_apertures(s.local, s.comm, al);
-  }
+  apertures(s, cut, aw, al);
   const int NX = s.whole.nx();
   Vof vw(s.whole), vl(s.local);
   FlowState fw(s.whole), fl(s.local);
