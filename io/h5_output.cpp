@@ -187,10 +187,10 @@ void describe(hid_t obj, const std::string& unit, const std::string& description
 
 // H5Dwrite of the selections (H5S_ALL: the whole dataset) of data only rank 0 holds: in a
 // parallel file every rank takes part in the collective transfer, the others selecting nothing.
-void write_by_root(const Xfer& x, hid_t ds, hid_t mem_type, hid_t mspace, hid_t fspace, hid_t dxpl, const void* buf,
+void write_by_root(const Xfer& x, hid_t ds, hid_t mem_type, hid_t mspace, hid_t fspace, const void* buf,
                    const char* what) {
   if (!x.parallel) {
-    check(H5Dwrite(ds, mem_type, mspace, fspace, dxpl, buf), what);
+    check(H5Dwrite(ds, mem_type, mspace, fspace, H5P_DEFAULT, buf), what);
     return;
   }
   H fs(fspace == H5S_ALL ? H5Dget_space(ds) : H5Scopy(fspace), H5Sclose, "dataspace");
@@ -208,7 +208,7 @@ void write_1d(const Xfer& x, hid_t loc, const std::string& name, const std::vect
   H space(H5Screate_simple(1, &n, nullptr), H5Sclose, "dataspace");
   H ds(H5Dcreate2(loc, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose,
        "dataset create");
-  if (n > 0) write_by_root(x, ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data(), "dataset write");
+  if (n > 0) write_by_root(x, ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, v.data(), "dataset write");
   describe(ds, unit, description);
 }
 
@@ -243,7 +243,7 @@ void write_strings(const Xfer& x, hid_t loc, const std::string& name, const std:
   if (n > 0 && x.parallel) {
     std::vector<char> packed(longest * v.size(), '\0');
     for (std::size_t i = 0; i < v.size(); ++i) std::copy(v[i].begin(), v[i].end(), packed.begin() + static_cast<std::ptrdiff_t>(i * longest));
-    write_by_root(x, ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data(), "dataset write");
+    write_by_root(x, ds, type, H5S_ALL, H5S_ALL, packed.data(), "dataset write");
   } else if (n > 0) {
     std::vector<const char*> p;
     for (const auto& s : v) p.push_back(s.c_str());
@@ -364,7 +364,7 @@ void write_rows(const Xfer& x, hid_t ds, hsize_t start, hsize_t count, const dou
   H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
   check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr), "select");
   H mspace(H5Screate_simple(1, &count, nullptr), H5Sclose, "dataspace");
-  write_by_root(x, ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, v, "time-series write");
+  write_by_root(x, ds, H5T_NATIVE_DOUBLE, mspace, fspace, v, "time-series write");
 }
 void read_rows(hid_t ds, hsize_t start, hsize_t count, double* v) {
   H fspace(H5Dget_space(ds), H5Sclose, "dataspace");
@@ -704,7 +704,7 @@ void RunOutput::write_case(const std::string& toml_text) {
   H type(string_type(toml_text.size()), H5Tclose, "string type");
   H space(H5Screate(H5S_SCALAR), H5Sclose, "scalar space");
   H ds(H5Dcreate_anon(file_, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Dclose, "dataset create");
-  write_by_root(xfer(), ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, toml_text.empty() ? " " : toml_text.c_str(), "case write");
+  write_by_root(xfer(), ds, type, H5S_ALL, H5S_ALL, toml_text.empty() ? " " : toml_text.c_str(), "case write");
   string_attribute(ds, "format", "TOML (sidelaunch case file, resolved)");
   describe(ds, "n/a", "the resolved case file (TOML text) this run was started with");
   publish("case", ds);

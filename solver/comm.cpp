@@ -211,56 +211,39 @@ void Comm::exchange_x_planes(void* base, std::size_t elem, int nx, std::size_t s
 #endif
 }
 
+void Comm::require_slab_width(int planes, const char* what) const {
+  for (std::size_t r = 0; r + 1 < bounds_.size(); ++r)
+    if (bounds_[r + 1] - bounds_[r] < planes)
+      throw std::invalid_argument(std::string(what) + ": rank " + std::to_string(r) + "'s slab holds " +
+                                  std::to_string(bounds_[r + 1] - bounds_[r]) + " x planes, fewer than the " +
+                                  std::to_string(planes) + " it needs across a slab end: use fewer ranks");
+}
+
 void Comm::exchange_band(const Field& f, int width, std::vector<double>& lo, std::vector<double>& hi) const {
   lo.clear();
   hi.clear();
   if (size_ < 2) return;
-#ifdef SIDELAUNCH_HAVE_MPI
-  for (int r = 0; r < size_; ++r)
-    if (bounds_[static_cast<std::size_t>(r) + 1] - bounds_[static_cast<std::size_t>(r)] < width)
-      throw std::invalid_argument("Comm: rank " + std::to_string(r) + "'s slab holds " +
-                                  std::to_string(bounds_[static_cast<std::size_t>(r) + 1] - bounds_[static_cast<std::size_t>(r)]) +
-                                  " x planes, fewer than the " + std::to_string(width) +
-                                  " a stencil reaches across a slab end: use fewer ranks");
+  require_slab_width(width, "the band exchange");
   const Grid& g = *g_;
   const int nx = g.nx();
   const std::size_t rows = g.sy() * static_cast<std::size_t>(g.nz() + 2 * Grid::ng), sx = g.sx();
-  const std::size_t n = rows * static_cast<std::size_t>(width);
+  const std::size_t w = static_cast<std::size_t>(width);
   const double* a = f.data();
-  // planes i0 .. i0 + width - 1 of every row, plane-major
-  auto pack = [&](int i0, std::vector<double>& out) {
-    out.resize(n);
-    for (int p = 0; p < width; ++p)
-      for (std::size_t r = 0; r < rows; ++r)
-        out[static_cast<std::size_t>(p) * rows + r] = a[r * sx + static_cast<std::size_t>(i0 + p + Grid::ng)];
+  // per row the 4 records of exchange_ends, each `width` planes
+  std::vector<double> rec(4 * w * rows);
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t p = 0; p < w; ++p) {
+      rec[(4 * r + 1) * w + p] = a[r * sx + p + Grid::ng];
+      rec[(4 * r + 2) * w + p] = a[r * sx + static_cast<std::size_t>(nx) - w + p + Grid::ng];
+    }
+  exchange_ends(rec.data(), w * sizeof(double), rows);
+  auto unpack = [&](std::size_t col, std::vector<double>& out) {
+    out.resize(w * rows);
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::size_t p = 0; p < w; ++p) out[p * rows + r] = rec[(4 * r + col) * w + p];
   };
-  std::vector<double> to_west, to_east;
-  MPI_Request req[4];
-  int nreq = 0;
-  const int tag_east = 3, tag_west = 4;
-  const int count = mpi_count(n * sizeof(double), "the band exchange") / static_cast<int>(sizeof(double));
-  if (west_ >= 0) {
-    lo.resize(n);
-    MPI_Irecv(lo.data(), count, MPI_DOUBLE, west_, tag_east, mpi_, &req[nreq++]);
-  }
-  if (east_ >= 0) {
-    hi.resize(n);
-    MPI_Irecv(hi.data(), count, MPI_DOUBLE, east_, tag_west, mpi_, &req[nreq++]);
-  }
-  if (west_ >= 0) {
-    pack(0, to_west);
-    MPI_Isend(to_west.data(), count, MPI_DOUBLE, west_, tag_west, mpi_, &req[nreq++]);
-  }
-  if (east_ >= 0) {
-    pack(nx - width, to_east);
-    MPI_Isend(to_east.data(), count, MPI_DOUBLE, east_, tag_east, mpi_, &req[nreq++]);
-  }
-  MPI_Waitall(nreq, req, MPI_STATUSES_IGNORE);
-  const std::size_t sends = static_cast<std::size_t>((west_ >= 0) + (east_ >= 0));
-  traffic_.messages += sends, traffic_.bytes += sends * n * sizeof(double);
-#else
-  (void)f, (void)width;
-#endif
+  if (slab_end(0)) unpack(0, lo);
+  if (slab_end(1)) unpack(3, hi);
 }
 
 namespace {

@@ -67,6 +67,12 @@ class Comm {
     if (d != 0 || size_ == 1) return !g_->axis(d).periodic();
     return (hi != 0 ? east_ : west_) < 0;
   }
+  // The x end (hi: east) borders another rank's slab (across the periodic wrap too): the cells
+  // beyond it are that rank's, reached through the exchanges.
+  bool slab_end(int hi) const { return size_ > 1 && (hi != 0 ? east_ : west_) >= 0; }
+  // Throws std::invalid_argument, on every rank alike (the bounds are the same everywhere), when
+  // a slab holds fewer than `planes` x planes: what a stencil `what` needs across a slab end.
+  void require_slab_width(int planes, const char* what) const;
 
   // The whole grid's x axis (every slab's faces; periodic when the whole is).
   Axis whole_x_axis() const { return Axis::from_faces(x_faces_, x_periodic_); }
@@ -90,6 +96,13 @@ class Comm {
   // every side on one rank) are left empty. Collective; throws std::invalid_argument on every rank
   // when a slab holds fewer than `width` planes.
   void exchange_band(const Field& f, int width, std::vector<double>& lo, std::vector<double>& hi) const;
+  // Records of the two slab ends: `rec` holds per row 4 records of `elem` bytes, [the west
+  // neighbour's east end | this rank's west end | its east end | the east neighbour's west end];
+  // the middle two are sent, the outer two received (those of a side without a neighbour are left
+  // as they are). The advection's fluxes, the ghost cells' PLIC planes, the band. Collective.
+  void exchange_ends(void* rec, std::size_t elem, std::size_t rows) const {
+    exchange_x_planes(rec, elem, 2, 4, rows);
+  }
 
   // Extrema over all ranks (exact: independent of the order).
   double max(double local) const;

@@ -120,22 +120,13 @@ void CholmodSolver::setup(const PoissonOperator& A) {
   factor(A);
 }
 
-// The whole grid (its x faces from every slab) and the operator's fields onto rank 0; there,
+// The whole grid (Comm's whole x axis) and the operator's fields onto rank 0; there,
 // finalize() gives the ghosts a single rank's operator has (walls, periodic wraps).
 void CholmodSolver::gather_operator(const PoissonOperator& A) {
   const Comm& comm = *A.comm;
   const Grid& g = *A.grid;
   const bool root = comm.rank() == 0;
-  const int nx = g.nx(), NX = comm.nx_global();
-  std::vector<double> faces(static_cast<std::size_t>(nx) + 2, 0.0), all(root ? static_cast<std::size_t>(NX) + 2 : 0, 0.0);
-  for (int i = 0; i < nx; ++i) faces[static_cast<std::size_t>(i) + 1] = g.x().face(i);  // the west face of each cell
-  comm.gather_planes(faces.data(), sizeof(double), faces.size(), 1, comm.bounds(), all.data(), all.size());
-  const double hi = comm.max(g.x().hi());
-  if (root) {
-    std::vector<double> f(all.begin() + 1, all.begin() + 1 + NX);
-    f.push_back(hi);
-    whole_ = std::make_unique<Whole>(Grid(Axis::from_faces(std::move(f), comm.x_periodic()), g.y(), g.z()));
-  }
+  if (root) whole_ = std::make_unique<Whole>(Grid(comm.whole_x_axis(), g.y(), g.z()));
   const Grid* w = root ? &whole_->grid : nullptr;
   const std::size_t rows = g.sy() * static_cast<std::size_t>(g.nz() + 2 * Grid::ng);
   auto gather = [&](const auto& local, auto* whole) {

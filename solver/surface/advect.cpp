@@ -196,8 +196,8 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
   // A slab of a grid split over ranks: the x sweep's fluxes through its ends that are no walls are
   // computed by the rank that holds the donor cell (its PLIC plane) and sent to the other.
   const bool slab = comm.size() > 1;
-  if (slab && nx < 3) throw std::invalid_argument("advect: a slab of " + std::to_string(nx) + " x planes; at least 3 on every rank");
-  const bool open_lo = slab && !comm.domain_edge(0, 0), open_hi = slab && !comm.domain_edge(0, 1);
+  if (slab) comm.require_slab_width(3, "advect");
+  const bool open_lo = comm.slab_end(0), open_hi = comm.slab_end(1);
 
   const bool fresh = vof.planes_current;
   // reconstruction between sweeps: against F_bⁿ when the solid moved (see MovingSolidStep)
@@ -248,10 +248,9 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
           a == 0 && ((t < 0 && open_lo) || (t >= nx && open_hi)) ? comm.x_width(t) : g.axis(static_cast<int>(a)).h(t);
     hw[a] = hw_store[a].data() + 1;
   }
-  // the x sweep's fluxes through a slab's ends, (Φ, q, 1 if this rank holds the donor) in rows of
-  // 4 per (j, k): the west neighbour's east end, this rank's west end (face −1), its east end
-  // (face nx − 1), the east neighbour's west end (the layout of Comm::exchange_x_planes with two
-  // owned planes)
+  // the x sweep's fluxes through a slab's ends, (Φ, q, 1 if this rank holds the donor), per (j, k)
+  // the 4 records of Comm::exchange_ends: the west neighbour's east end, this rank's west end
+  // (face −1), its east end (face nx − 1), the east neighbour's west end
   std::vector<std::array<double, 3>> ends;
   const std::size_t end_rows = static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
   if (slab) ends.assign(4 * end_rows, {0.0, 0.0, 0.0});
@@ -327,7 +326,7 @@ void advect(const Grid& g, const Comm& comm, const Apertures& ap, const Field& u
     if (d == 0 && slab) {
       // each end's flux from the rank that holds its donor: the west neighbour's east end is
       // this rank's face −1, the east neighbour's west end its face nx − 1
-      comm.exchange_x_planes(ends.data(), sizeof(ends[0]), 2, 4, end_rows);
+      comm.exchange_ends(ends.data(), sizeof(ends[0]), end_rows);
       for (int k = 0; k < nz; ++k)
         for (int j = 0; j < ny; ++j) {
           const std::size_t r = static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j);

@@ -164,12 +164,10 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof, const Comm
   // A slab of a grid split over ranks: the columns reach 3 cells beyond its ends that are no
   // walls, into the neighbours' planes (Comm::exchange_band); a slab is never a 2D grid.
   const bool slab = comm != nullptr && comm->size() > 1;
-  if (slab && nx < 3)
-    throw std::invalid_argument("reconstruct: a slab of " + std::to_string(nx) +
-                                " x planes; the height-function columns need at least 3 on every rank");
-  const bool two_d = g.is_2d() && !slab;
-  const bool open_lo = slab && !comm->domain_edge(0, 0), open_hi = slab && !comm->domain_edge(0, 1);
   constexpr int kBand = 3;
+  if (slab) comm->require_slab_width(kBand, "reconstruct (the height-function columns)");
+  const bool two_d = g.is_2d() && !slab;
+  const bool open_lo = slab && comm->slab_end(0), open_hi = slab && comm->slab_end(1);
   std::vector<double> cv_lo, cv_hi, of_lo, of_hi;
   if (slab) {
     comm->exchange_band(vof.c, kBand, cv_lo, cv_hi);
@@ -385,8 +383,8 @@ void reconstruct(const Grid& g, const Field& open_fraction, Vof& vof, const Comm
 void exchange_ghost_planes(const Grid& g, const Comm& comm, Vof& vof) {
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   comm.exchange_ghosts(vof.c);  // Vof::plane of a cell without a plane reads its c
-  // per (j, k) row 4 records: the west neighbour's last plane of cells, this rank's first and
-  // last, the east neighbour's first (Comm::exchange_x_planes' layout with two owned planes)
+  // per (j, k) row the 4 records of Comm::exchange_ends: the west neighbour's last plane of
+  // cells, this rank's first and last, the east neighbour's first
   struct Rec {
     double n0, n1, n2, alpha, has;
   };
@@ -402,8 +400,8 @@ void exchange_ghost_planes(const Grid& g, const Comm& comm, Vof& vof) {
         rec[4 * r + 1 + static_cast<std::size_t>(side)] = Rec{p.n[0], p.n[1], p.n[2], p.alpha, 1.0};
       }
     }
-  comm.exchange_x_planes(rec.data(), sizeof(Rec), 2, 4, rows);
-  const bool open[2] = {!comm.domain_edge(0, 0), !comm.domain_edge(0, 1)};
+  comm.exchange_ends(rec.data(), sizeof(Rec), rows);
+  const bool open[2] = {comm.slab_end(0), comm.slab_end(1)};
   for (int k = 0; k < nz; ++k)
     for (int j = 0; j < ny; ++j) {
       const std::size_t r = static_cast<std::size_t>(k) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(j);
@@ -430,9 +428,8 @@ void relabel(const Grid& g, const Apertures& ap, Vof& vof, const Comm* comm) {
   const std::array<bool, 3> per{g.x().periodic(), g.y().periodic(), g.z().periodic()};
   // a slab's ends that are no walls: the ghost cells beyond them are the neighbours' cells
   const bool slab = comm != nullptr && comm->size() > 1;
-  if (slab && nx < 3)
-    throw std::invalid_argument("relabel: a slab of " + std::to_string(nx) + " x planes; at least 3 on every rank");
-  const bool open_lo = slab && !comm->domain_edge(0, 0), open_hi = slab && !comm->domain_edge(0, 1);
+  if (slab) comm->require_slab_width(3, "relabel");
+  const bool open_lo = slab && comm->slab_end(0), open_hi = slab && comm->slab_end(1);
   if (slab) comm->exchange_ghosts(vof.Fs);
   const double etol = vof.opt.empty_tol, minFb = vof.opt.min_Fb;
   const double *FB = ap.Fb.data(), *FS = vof.Fs.data();
@@ -517,10 +514,10 @@ SurfaceFaceLabel face_label(const Grid& g, const Apertures& ap, const Vof& vof, 
   const bool periodic = g.axis(d).periodic();
   // cells f and f+1 along d (wrapped if periodic, absent beyond a wall; beyond a slab's end that
   // is no wall, the ghost cell)
-  const bool slab_x = comm != nullptr && comm->size() > 1 && d == 0;
+  const bool slab_x = comm != nullptr && d == 0;
   std::array<int, 3> L{i, j, k}, R{i, j, k};
   R[ds] += 1;
-  bool hasL = L[ds] >= 0 || (slab_x && !comm->domain_edge(0, 0)), hasR = R[ds] < n[ds] || (slab_x && !comm->domain_edge(0, 1));
+  bool hasL = L[ds] >= 0 || (slab_x && comm->slab_end(0)), hasR = R[ds] < n[ds] || (slab_x && comm->slab_end(1));
   if (periodic) {
     L[ds] = wrap_clamp(L[ds], n[ds], true);
     R[ds] = wrap_clamp(R[ds], n[ds], true);
