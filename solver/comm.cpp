@@ -33,7 +33,9 @@ std::vector<int> slab_bounds(int nx, int ranks) {
   // Bounds in units of `align` planes (the remainder to the last rank), so that the multigrid's
   // levels stay slabs through log2(align) halvings of x (MgPcg: each rank's children pairs must be
   // its own): the largest align of 16, 8, 4, 2 whose slabs are no larger than the plain balance's
-  // largest, or 10 % over the mean; else align 1, the plain balance.
+  // largest, or 10 % over the mean, and whose smallest slab holds as many planes as the plain
+  // balance's smallest or 3 (the free surface's stencils reach 3 planes across a slab end:
+  // Comm::require_slab_width); else align 1, the plain balance.
   auto split = [&](int align) {
     std::vector<int> b(static_cast<std::size_t>(ranks) + 1, 0);
     const int units = nx / align, base = units / ranks, extra = units % ranks;
@@ -47,10 +49,13 @@ std::vector<int> slab_bounds(int nx, int ranks) {
   for (int align = 16; align >= 2; align /= 2) {
     if (nx / align < ranks) continue;
     const std::vector<int> b = split(align);
-    int largest = 0;
-    for (int r = 0; r < ranks; ++r)
-      largest = std::max(largest, b[static_cast<std::size_t>(r) + 1] - b[static_cast<std::size_t>(r)]);
-    if (largest <= limit) return b;
+    int largest = 0, smallest = nx;
+    for (int r = 0; r < ranks; ++r) {
+      const int w = b[static_cast<std::size_t>(r) + 1] - b[static_cast<std::size_t>(r)];
+      largest = std::max(largest, w);
+      smallest = std::min(smallest, w);
+    }
+    if (largest <= limit && smallest >= std::min(3, nx / ranks)) return b;
   }
   return split(1);
 }
@@ -160,6 +165,64 @@ double Comm::sum_planes(const std::vector<double>& plane) const {
   double s = 0.0;
   for (double v : *all) s += v;
   return s;
+}
+
+std::vector<double> Comm::sum_planes(const std::vector<double>& plane, std::size_t width) const {
+  std::vector<double> sums(width, 0.0);
+  if (width == 0) return sums;
+  const std::vector<double>* all = &plane;
+#ifdef SIDELAUNCH_HAVE_MPI
+  std::vector<double> gathered;
+  if (size_ > 1) {
+    std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
+    for (int r = 0; r < size_; ++r) {
+      const std::size_t u = static_cast<std::size_t>(r);
+      displs[u] = mpi_count(static_cast<std::size_t>(bounds_[u]) * width, "summing planes");
+      counts[u] = mpi_count(static_cast<std::size_t>(bounds_[u + 1] - bounds_[u]) * width, "summing planes");
+    }
+    gathered.resize(static_cast<std::size_t>(nx_global()) * width);
+    MPI_Allgatherv(plane.data(), mpi_count(plane.size(), "summing planes"), MPI_DOUBLE, gathered.data(), counts.data(),
+                   displs.data(), MPI_DOUBLE, mpi_);
+    ++traffic_.collectives, traffic_.bytes += plane.size() * sizeof(double);
+    all = &gathered;
+  }
+#endif
+  for (std::size_t o = 0; o + width <= all->size(); o += width)
+    for (std::size_t w = 0; w < width; ++w) sums[w] += (*all)[o + w];
+  return sums;
+}
+
+long Comm::sum_count(long local) const {
+#ifdef SIDELAUNCH_HAVE_MPI
+  if (size_ > 1) {
+    long s = 0;
+    MPI_Allreduce(&local, &s, 1, MPI_LONG, MPI_SUM, mpi_);
+    ++traffic_.collectives, traffic_.bytes += sizeof(long);
+    return s;
+  }
+#endif
+  return local;
+}
+
+void Comm::all_gather_bytes(const void* mine, std::size_t bytes, std::vector<unsigned char>& all) const {
+  const auto* m = static_cast<const unsigned char*>(mine);
+  if (size_ == 1) {
+    all.assign(m, m + bytes);
+    return;
+  }
+#ifdef SIDELAUNCH_HAVE_MPI
+  const int n = mpi_count(bytes, "gathering a table");
+  std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, mpi_);
+  std::size_t total = 0;
+  for (std::size_t u = 0; u < counts.size(); ++u) {
+    displs[u] = mpi_count(total, "gathering a table");
+    total += static_cast<std::size_t>(counts[u]);
+  }
+  all.resize(total);
+  MPI_Allgatherv(m, n, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, mpi_);
+  traffic_.collectives += 2, traffic_.bytes += sizeof(int) + bytes;
+#endif
 }
 
 double Comm::sum_partials(const std::vector<double>& part) const {

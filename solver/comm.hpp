@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstring>
 #include <exception>
 #include <memory>
 #include <stdexcept>
@@ -111,6 +112,21 @@ class Comm {
   // global plane order after the ranks' planes are gathered (the same bits on every rank and for
   // any number of ranks).
   double sum_planes(const std::vector<double>& plane) const;
+  // `width` sums at once: plane[i width + w] for the local x planes i, each column w summed in
+  // global plane order as sum_planes (one gather for all; the pressure pockets' sums).
+  std::vector<double> sum_planes(const std::vector<double>& plane, std::size_t width) const;
+  // An exact integer sum over the ranks (counts).
+  long sum_count(long local) const;
+  // Every rank's `mine`, concatenated in rank order, on every rank (trivially copyable T; the
+  // small per-rank tables of a global decision, such as the pockets' components). Collective.
+  template <class T>
+  std::vector<T> all_gather(const std::vector<T>& mine) const {
+    std::vector<unsigned char> all;
+    all_gather_bytes(mine.data(), mine.size() * sizeof(T), all);
+    std::vector<T> out(all.size() / sizeof(T));
+    if (!out.empty()) std::memcpy(out.data(), all.data(), all.size());
+    return out;
+  }
   // The sum of (z plane, x plane) partials, part[k nx + i] for the local x planes i: summed over
   // k in order per x plane, then sum_planes. Every sum over cells ends here (sum_cells, the
   // pressure operator's dot and residual, the multigrid's CG sums).
@@ -169,6 +185,7 @@ class Comm {
   void reset_traffic() const { traffic_ = Traffic{}; }
 
  private:
+  void all_gather_bytes(const void* mine, std::size_t bytes, std::vector<unsigned char>& all) const;
 
   const Grid* g_;
   int rank_ = 0, size_ = 1;

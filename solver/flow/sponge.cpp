@@ -13,12 +13,14 @@ namespace {
 
 // Depth along axis a of its faces (storage index i ↦ face(i + 1)) or of its cell centres
 // (i ↦ centre(i)), for every stored index i ∈ [−ng, n + ng − 1]; all 0 on a periodic axis.
-std::vector<double> depths(const Axis& a, const std::array<double, 2>& length, bool faces) {
+// lo, hi, periodic: the domain's axis (the whole x axis for a slab).
+std::vector<double> depths(const Axis& a, double lo, double hi, bool periodic, const std::array<double, 2>& length,
+                           bool faces) {
   const int ng = Grid::ng, n = a.n();
   std::vector<double> s(static_cast<std::size_t>(n + 2 * ng), 0.0);
-  if (a.periodic() || !(length[0] > 0.0 || length[1] > 0.0)) return s;
+  if (periodic || !(length[0] > 0.0 || length[1] > 0.0)) return s;
   for (int i = -ng; i < n + ng; ++i)
-    s[static_cast<std::size_t>(i + ng)] = flow::sponge_depth(a, length, faces ? a.face(i + 1) : a.centre(i));
+    s[static_cast<std::size_t>(i + ng)] = flow::sponge_depth(lo, hi, length, faces ? a.face(i + 1) : a.centre(i));
   return s;
 }
 
@@ -36,13 +38,22 @@ double sponge_sigma(const Grid& g, const SpongeZones& z, const Vec3& x) {
 }
 
 void apply_sponge(const Grid& g, const SpongeZones& z, double dt, const FlowState& u_n, FlowState& star) {
+  apply_sponge(g, Comm(g), z, dt, u_n, star);
+}
+
+void apply_sponge(const Grid& g, const Comm& comm, const SpongeZones& z, double dt, const FlowState& u_n, FlowState& star) {
   if (!z.active() || !(dt > 0.0)) return;
+  const Axis whole_x = comm.whole_x_axis();
   const int ng = Grid::ng;
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const double rate = z.rate;
   for (int q = 0; q < 3; ++q) {
     std::array<std::vector<double>, 3> s;
-    for (int d = 0; d < 3; ++d) s[static_cast<std::size_t>(d)] = depths(g.axis(d), z.length[static_cast<std::size_t>(d)], d == q);
+    for (int d = 0; d < 3; ++d) {
+      const Axis& a = g.axis(d);
+      const Axis& whole = d == 0 ? whole_x : a;
+      s[static_cast<std::size_t>(d)] = depths(a, whole.lo(), whole.hi(), whole.periodic(), z.length[static_cast<std::size_t>(d)], d == q);
+    }
     bool x_zone = false;
     for (double v : s[0]) x_zone = x_zone || v > 0.0;
     const double* sx = s[0].data();

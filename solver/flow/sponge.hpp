@@ -3,6 +3,7 @@
 // at the zone's inner edge to `rate` at the domain end (Israeli & Orszag 1981; the quadratic ramp
 // of numerical wave tanks), so radiated waves are absorbed instead of reflected.
 #pragma once
+#include "solver/comm.hpp"
 #include "geometry/vec.hpp"
 #include "solver/flow/flow_state.hpp"
 #include "solver/grid.hpp"
@@ -29,11 +30,15 @@ namespace flow {
 
 // Depth s ∈ [0, 1] of coordinate x into the zones of one (non-periodic) axis: 0 at and beyond a
 // zone's inner edge, 1 at the domain end (and beyond it, in the ghosts); the larger of the two ends.
-inline double sponge_depth(const Axis& a, const std::array<double, 2>& length, double x) {
+// lo, hi: the domain's ends along the axis (a slab's x axis is part of the whole one).
+inline double sponge_depth(double lo, double hi, const std::array<double, 2>& length, double x) {
   double s = 0.0;
-  if (length[0] > 0.0) s = std::max(s, std::min(1.0, (a.lo() + length[0] - x) / length[0]));
-  if (length[1] > 0.0) s = std::max(s, std::min(1.0, (x - (a.hi() - length[1])) / length[1]));
+  if (length[0] > 0.0) s = std::max(s, std::min(1.0, (lo + length[0] - x) / length[0]));
+  if (length[1] > 0.0) s = std::max(s, std::min(1.0, (x - (hi - length[1])) / length[1]));
   return s;
+}
+inline double sponge_depth(const Axis& a, const std::array<double, 2>& length, double x) {
+  return sponge_depth(a.lo(), a.hi(), length, x);
 }
 
 // σ from the largest depth over the axes (max_zones rate·s² = rate·(max s)², s >= 0).
@@ -54,6 +59,8 @@ double sponge_sigma(const Grid& g, const SpongeZones& z, const Vec3& x);
 // centres along the others); faces with σ = 0 are not touched. Ghost faces included: periodic
 // images get their image's factor (zones ignore periodic axes), wall ghosts are rewritten by
 // apply_velocity_bc anyway. Nothing is done when !z.active().
+// On x slabs the x zones are measured from the whole domain's ends (comm's whole x axis).
+void apply_sponge(const Grid& g, const Comm& comm, const SpongeZones& z, double dt, const FlowState& u_n, FlowState& star);
 void apply_sponge(const Grid& g, const SpongeZones& z, double dt, const FlowState& u_n, FlowState& star);
 
 }  // namespace sl

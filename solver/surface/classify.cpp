@@ -97,7 +97,8 @@ bool FreeSurfaceFlow::submerged(int i, int j, int k) const {
     for (int o = -1; o <= 1; o += 2) {
       std::array<int, 3> q{i, j, k};
       q[ds] = wrap_index(q[ds] + o, n[ds], per[ds]);
-      if (q[ds] < 0 || q[ds] >= n[ds]) continue;
+      // beyond a domain wall there is no neighbour; beyond a slab's other ends, the ghost cell
+      if ((q[ds] < 0 && comm_.domain_edge(d, 0)) || (q[ds] >= n[ds] && comm_.domain_edge(d, 1))) continue;
       if (ap_.Fb(q[0], q[1], q[2]) >= minFb && vof_.c(q[0], q[1], q[2]) <= tol) return false;
     }
   }
@@ -133,6 +134,7 @@ void FreeSurfaceFlow::classify_cells() {
   // an open face are pressure cells: the swept-volume continuity makes the water flow in and
   // fill them, instead of a void opening behind the hull.
   int fresh = 0;
+  if (moved_ && comm_.size() > 1) comm_.exchange_ghosts(pcell_);  // the neighbours across the slab ends
   if (moved_) {
     const Field* Af[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};
     const CellRange& r = region_;
@@ -148,14 +150,16 @@ void FreeSurfaceFlow::classify_cells() {
             if (g_.n(d) == 1) continue;
             const std::size_t sd = g_.stride(d);
             const int id[3] = {i, j, k};
-            if (id[d] > 0 && (*Af[d])[c - sd] > 0.0 && pcell_[c - sd]) nb = true;
-            if (id[d] < g_.n(d) - 1 && (*Af[d])[c] > 0.0 && pcell_[c + sd]) nb = true;
+            // (across a slab's end that is no wall: the ghost cell, exchanged above)
+            const bool lo_open = d == 0 && comm_.slab_end(0), hi_open = d == 0 && comm_.slab_end(1);
+            if ((id[d] > 0 || lo_open) && (*Af[d])[c - sd] > 0.0 && pcell_[c - sd]) nb = true;
+            if ((id[d] < g_.n(d) - 1 || hi_open) && (*Af[d])[c] > 0.0 && pcell_[c + sd]) nb = true;
           }
           if (nb) add.push_back(c);
         }
     for (std::size_t c : add) pcell_[c] = 1;
   }
-  st_.fresh_cells = fresh;
+  st_.fresh_cells = static_cast<int>(comm_.sum_count(fresh));
   comm_.exchange_ghosts(pcell_);
   // momentum mask: every open face next to a pressure cell
   const Field* A[3] = {&ap_.Ax, &ap_.Ay, &ap_.Az};

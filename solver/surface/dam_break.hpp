@@ -22,6 +22,9 @@ struct DamBreakOptions {
   Convection convection = Convection::Upwind;
   double theta_min = 1e-3;  // FreeSurfaceOptions::theta_min
   bool no_slip = true;      // tank walls and bottom no-slip (ν = 1e-6 m²/s); the x sides are always free-slip
+  // The column's length in x as a fraction of the tank's, from x = 0 (1: the whole tank, the
+  // flow has no x dependence; below 1 the column collapses along x too: a 3D dam break).
+  double column_x = 1.0;
 };
 
 struct DamBreakSample {
@@ -37,24 +40,39 @@ struct DamBreakSample {
 class DamBreak {
  public:
   explicit DamBreak(const DamBreakOptions& opt);
+#ifdef SIDELAUNCH_HAVE_MPI
+  // The same tank split into x slabs over the ranks of comm (Comm's decomposition), this rank
+  // holding its slab. Collective: every rank constructs, steps and samples alike.
+  DamBreak(const DamBreakOptions& opt, MPI_Comm comm);
+#endif
   // Advance one step (δt from the CFL rule); returns the sample after it.
   DamBreakSample step();
   DamBreakSample sample() const;
-  // Front position (m from the wall) of the x-column i: where the bottom row's F_s crosses 1/2
+  // Front position (m from the wall) of the x-column i (global; on slabs the rank that holds it
+  // measures, every rank gets the value: collective): where the bottom row's F_s crosses 1/2
   // (linear between cell centres: the F = 1/2 contour at z = h/2, the usual VOF front), or with
   // volume_measure the water length Σ_j F_s(i, j, 0) h_y of the bottom row (counts thin films).
   double front(int i = 0, bool volume_measure = false) const;
   double initial_volume() const { return V0_; }
-  const Grid& grid() const { return *g_; }
+  const Grid& grid() const { return *g_; }  // this rank's (its slab on slabs)
+  const Comm& comm() const { return *comm_; }
   FreeSurfaceFlow& flow() { return *flow_; }
   const FreeSurfaceFlow& flow() const { return *flow_; }
   const DamBreakOptions& options() const { return opt_; }
   double time() const { return flow_->time(); }
   int steps() const { return steps_; }
+  // The free-surface step's statistics of the last step.
+  const FreeSurfaceStats& last_stats() const { return last_stats_; }
   // Wall time per step phase summed over the steps so far (s).
   const std::array<double, static_cast<std::size_t>(FreeSurfacePhase::Count)>& phase_seconds() const { return phase_total_; }
 
  private:
+  double front_of_column(int i, bool volume_measure) const;  // front() of the local column i
+  // The tank of opt on grid g_ with comm_ (both set).
+  void set_up();
+  // The whole tank's grid.
+  static Grid tank_grid(const DamBreakOptions& opt);
+
   DamBreakOptions opt_;
   std::unique_ptr<Grid> g_;
   std::unique_ptr<Comm> comm_;
@@ -64,6 +82,7 @@ class DamBreak {
   int steps_ = 0, last_iterations_ = 0;
   std::array<double, static_cast<std::size_t>(FreeSurfacePhase::Count)> phase_total_{};
   double last_dt_ = 0.0;
+  FreeSurfaceStats last_stats_;
 };
 
 }  // namespace sl

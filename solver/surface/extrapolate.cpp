@@ -38,6 +38,10 @@ void FreeSurfaceFlow::extrapolate() {
     }
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(comm_, d);
+    // On a slab the faces beyond its ends that are no walls (the ghost layer) are neighbours
+    // too: their known flags and values come from the owners before every layer.
+    const bool open_lo = comm_.slab_end(0), open_hi = comm_.slab_end(1), slab = open_lo || open_hi;
+    const int lo_x = open_lo ? -1 : 0, hi_x = open_hi ? hi[0] + 1 : hi[0];
     // Planes k whose faces are all known (under water) or all unknown with no known face in the
     // planes beside them (air away from the surface) have nothing to scan: a layer reaches only
     // faces next to known ones. A plane's state changes only where a layer reaches it, so the
@@ -53,10 +57,12 @@ void FreeSurfaceFlow::extrapolate() {
         for (int i = 0; i <= hi[0]; ++i) m += known[g_.idx(i, j, k)] ? 1 : 0;
       plane_known_[static_cast<std::size_t>(k)] = m;
     }
+    // per plane: a ghost face beyond a slab end is known (it may reach the plane's own faces)
+    std::vector<std::uint8_t> ghost_known(static_cast<std::size_t>(planes), 0);
     auto scan_plane = [&](int k) {
       const long m = plane_known_[static_cast<std::size_t>(k)];
       if (m == plane_faces) return false;  // all known
-      if (m > 0) return true;              // both kinds
+      if (m > 0 || ghost_known[static_cast<std::size_t>(k)]) return true;  // both kinds
       return (k > 0 && plane_known_[static_cast<std::size_t>(k - 1)] > 0) ||
              (k + 1 < planes && plane_known_[static_cast<std::size_t>(k + 1)] > 0);
     };
@@ -67,6 +73,16 @@ void FreeSurfaceFlow::extrapolate() {
     // pass only clears)
     const int layers = opt_.extrapolation_layers, passes = std::max(layers, 1);
     for (int layer = 0; layer < passes; ++layer) {
+      if (slab && layer < layers) {
+        comm_.exchange_ghosts(known_);
+        comm_.exchange_ghosts(q);
+        for (int k = 0; k < planes; ++k) {
+          std::uint8_t any = 0;
+          for (int j = 0; j <= hi[1] && !any; ++j)
+            any = (open_lo && known[g_.idx(-1, j, k)] == 1) || (open_hi && known[g_.idx(hi_x, j, k)] == 1) ? 1 : 0;
+          ghost_known[static_cast<std::size_t>(k)] = any;
+        }
+      }
       scan_.resize(static_cast<std::size_t>(planes));
       for (int k = 0; k < planes; ++k) scan_[static_cast<std::size_t>(k)] = scan_plane(k) ? 1 : 0;
       if (layer < layers) {
@@ -89,7 +105,7 @@ void FreeSurfaceFlow::extrapolate() {
               for (int e = 0; e < 3; ++e)
                 for (int o = -1; o <= 1; o += 2) {
                   const int je = id[e] + o;
-                  if (je < 0 || je > hi[e]) continue;
+                  if (e == 0 ? (je < lo_x || je > hi_x) : (je < 0 || je > hi[e])) continue;
                   const std::size_t nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(f) + o * st[e]);
                   std::uint8_t kn;  // another thread may be marking nb 2 (not known either way)
 #pragma omp atomic read

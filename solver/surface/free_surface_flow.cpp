@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace sl {
 
@@ -64,6 +65,8 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<ge
       ap_(builder_->apertures()), body_geom_(std::move(body)), bc_(bc),
       fluid_(fluid), opt_(opt), vof_(g), s_(g), star_(g), mask_(g), pcell_(g, Where::Cell, "pressure_cell", 0),
       op_(g, comm), solver_(make_pressure_solver(opt.pressure_solver)), rhs_(g, Where::Cell, "rhs") {
+  if (comm.size() > 1)
+    throw std::invalid_argument("the free-surface flow: a moving hull is not decomposed over x slabs yet; run it on one rank");
   vof_.opt = opt.vof;
   lend_work_storage();
   vof_.opt.full_tol = std::max(vof_.opt.full_tol, 1e-6);  // see VofOptions::full_tol
@@ -74,6 +77,10 @@ FreeSurfaceFlow::FreeSurfaceFlow(const Grid& g, const Comm& comm, std::vector<ge
 }
 
 void FreeSurfaceFlow::initialise() {
+  // (the same decision on every rank: no rank is left waiting)
+  if (comm_.size() > 1 && opt_.sigma > 0.0)
+    throw std::invalid_argument("the free-surface flow: surface tension (sigma > 0) is not decomposed over x slabs yet; "
+                                "run it on one rank");
   equivalent_fraction(g_, ap_, vof_);
   reconstruct(g_, ap_, vof_, &comm_);
   vof_.planes_current = true;
@@ -86,11 +93,17 @@ double FreeSurfaceFlow::cfl_dt(double cfl) const {
   const double c1 = cfl_number(g_, comm_, s_, 1.0);
   double dt = c1 > 0.0 ? cfl / c1 : 1e300;
   if (opt_.sigma > 0.0) {  // capillary waves (Brackbill, Kothe & Zemach 1992): δt ≤ √(ρ h³/(2πσ))
-    double h = std::min(g_.y().min_h(), g_.z().min_h());
-    if (!g_.is_2d()) h = std::min(h, g_.x().min_h());
+    const double h = min_cell_width();
     dt = std::min(dt, std::sqrt(fluid_.rho * h * h * h / (2.0 * M_PI * opt_.sigma)));
   }
   return dt;
+}
+
+// The narrowest cell of the whole grid along the axes with more than one cell (x over every slab).
+double FreeSurfaceFlow::min_cell_width() const {
+  double h = std::min(g_.y().min_h(), g_.z().min_h());
+  if (comm_.nx_global() > 1) h = std::min(h, comm_.min(g_.x().min_h()));
+  return h;
 }
 
 double FreeSurfaceFlow::max_wet_velocity() const {
@@ -162,7 +175,7 @@ void FreeSurfaceFlow::predict(double dt) {
   apply_bc();
   predict_velocity(g_, comm_, ap_, s_, fluid_, opt_.momentum, mask_, dt, star_);
   if (opt_.advective_form && opt_.momentum.convect) to_advective_form(dt);
-  if (opt_.sponge.active()) apply_sponge(g_, opt_.sponge, dt, s_, star_);
+  if (opt_.sponge.active()) apply_sponge(g_, comm_, opt_.sponge, dt, s_, star_);
 }
 
 // 3.–5. the pressure system (assemble.cpp), its solve, the correction (3.17) and the velocities
@@ -181,8 +194,8 @@ void FreeSurfaceFlow::solve_pressure_system(double dt, const SolverOptions& so) 
   solver_->setup(op_);
   phase(FreeSurfacePhase::Solve);
   st_.pressure = solver_->solve(op_, rhs_, s_.p, so);
-  st_.unknowns = unknowns;
-  st_.dirichlet_faces = nd;
+  st_.unknowns = static_cast<std::size_t>(comm_.sum_count(static_cast<long>(unknowns)));
+  st_.dirichlet_faces = static_cast<std::size_t>(comm_.sum_count(static_cast<long>(nd)));
 }
 
 // 4.–5. the correction, the pressure outside the water and the dry faces' velocities
@@ -227,6 +240,7 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i)
         if (!op_.active(i, j, k)) s_.p(i, j, k) = p0;
+  if (comm_.size() > 1) comm_.exchange_ghosts(s_.p);  // the probes and the wrench read across a slab end
   // 5. velocities of the dry faces next to the water
   phase(FreeSurfacePhase::Extrapolate);
   limit_sliver_velocities();
@@ -284,9 +298,7 @@ double FreeSurfaceFlow::body_dt(const RigidState& body, double cells) const {
       const Vec3 x = body.x + body.q * xb;
       vmax = std::max(vmax, body.point_velocity(x).norm());
     }
-  double h = std::min(g_.y().min_h(), g_.z().min_h());
-  if (!g_.is_2d()) h = std::min(h, g_.x().min_h());
-  return vmax > 0.0 ? cells * h / vmax : 1e300;
+  return vmax > 0.0 ? cells * min_cell_width() / vmax : 1e300;
 }
 
 // ũ_f += δt q_f ½(D_c0 + D_c1)/V_f: the flow core's control-volume fluxes sum to ½(D_c0 + D_c1)
@@ -341,11 +353,14 @@ double FreeSurfaceFlow::interface_pressure(std::size_t c) const {
 }
 
 double FreeSurfaceFlow::pressure_at(const Vec3& x) const {
-  // trilinear over the 8 surrounding cell centres (clamped to the domain)
+  // trilinear over the 8 surrounding cell centres (clamped to the domain); along x the whole
+  // axis' centres, base[0] a global index until it is made local below
+  const bool slab = comm_.size() > 1;
+  const Axis whole_x = slab ? comm_.whole_x_axis() : Axis();
   int base[3];
   double w[3];
   for (int d = 0; d < 3; ++d) {
-    const Axis& ax = g_.axis(d);
+    const Axis& ax = slab && d == 0 ? whole_x : g_.axis(d);
     if (ax.n() == 1) {
       base[d] = 0;
       w[d] = 0.0;
@@ -357,6 +372,11 @@ double FreeSurfaceFlow::pressure_at(const Vec3& x) const {
     base[d] = i;
     w[d] = std::clamp((x[d] - ax.centre(i)) / ax.dc(i), 0.0, 1.0);
   }
+  if (slab) {
+    base[0] -= comm_.x_offset();
+    // the owner of the lower centre (its upper neighbour is at most the ghost plane)
+    if (base[0] < 0 || base[0] >= g_.nx()) return comm_.max(-HUGE_VAL);
+  }
   double p = 0.0;
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b)
@@ -365,7 +385,7 @@ double FreeSurfaceFlow::pressure_at(const Vec3& x) const {
         if (wt == 0.0) continue;
         p += wt * s_.p(base[0] + a, base[1] + b, base[2] + c);
       }
-  return p;
+  return slab ? comm_.max(p) : p;
 }
 
 void FreeSurfaceFlow::record_probes() {

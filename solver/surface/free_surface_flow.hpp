@@ -235,7 +235,9 @@ class FreeSurfaceFlow {
   void add_probe(const Probe& p) { probes_.push_back(p); probe_stats_.emplace_back(); }
   const std::vector<Probe>& probes() const { return probes_; }
   const ProbeStats& probe_stats(std::size_t i) const { return probe_stats_[i]; }
-  // Pressure at a point: trilinear in the cell-centred p (p0 in cells outside the water).
+  // Pressure at a point: trilinear in the cell-centred p (p0 in cells outside the water). On x
+  // slabs the rank that holds the point's lower x centre interpolates and every rank gets its
+  // value: collective.
   double pressure_at(const Vec3& x) const;
 
   Vof& vof() { return vof_; }
@@ -338,6 +340,7 @@ class FreeSurfaceFlow {
   }
   double dirichlet_theta_general(int d, int i, int j, int k) const;  // boundary, periodic and mixed faces
 
+  double min_cell_width() const;    // the whole grid's narrowest cell
   void classify_cells();            // pressure cells and momentum mask
   bool submerged(int i, int j, int k) const;  // no open face-neighbour is empty
   double max_divergence_moving(double dt) const;

@@ -5,7 +5,10 @@
 #include "solver/comm.hpp"
 #include "solver/pressure/poisson_operator.hpp"
 
+#include <gtest/gtest.h>
 #include <mpi.h>
+
+#include <cmath>
 
 #include <cstdint>
 #include <vector>
@@ -79,5 +82,33 @@ struct RandomOperator {
     A.finalize();
   }
 };
+
+// Every stored value of a rank's field (ghosts included) against the whole grid's field at the
+// global index (x0: the rank's first global plane); x ghosts across a periodic wrap against their
+// image. Returns the number that differ (the first three reported as failures). ghosts = false:
+// the owned values only (fields whose ghosts the serial step does not keep current, such as F_s).
+template <class T>
+int differences(const BasicField<T>& local, const BasicField<T>& whole, int x0, const char* what, bool ghosts = true) {
+  const Grid& g = local.grid();
+  const Grid& w = whole.grid();
+  const int ng = ghosts ? Grid::ng : 0, NX = w.nx();
+  int differ = 0;
+  for (int k = -ng; k < g.nz() + ng; ++k)
+    for (int j = -ng; j < g.ny() + ng; ++j)
+      for (int i = -ng; i < g.nx() + ng; ++i) {
+        int gi = i + x0;
+        if (w.x().periodic()) gi = (gi + NX) % NX;
+        if (gi < -ng || gi >= NX + ng) continue;
+        const T a = local(i, j, k), b = whole(gi, j, k);
+        if (!(a == b) && !(std::isnan(static_cast<double>(a)) && std::isnan(static_cast<double>(b))) && ++differ <= 3)
+          ADD_FAILURE() << what << " on rank " << world_rank() << " at (" << i + x0 << ", " << j << ", " << k
+                        << "): " << a << " instead of " << b;
+      }
+  return differ;
+}
+template <class T>
+int differences(const BasicField<T>& local, const BasicField<T>& whole, const Slabs& s, const char* what, bool ghosts = true) {
+  return differences(local, whole, s.x0(), what, ghosts);
+}
 
 }  // namespace sl::mpitest

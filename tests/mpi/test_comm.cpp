@@ -18,7 +18,8 @@ Grid test_grid(bool px, bool py, bool pz) {
 // Balanced, and aligned to 2^m planes where that costs no slab more than the plain balance's
 // largest (or 10 % over the mean), so that the multigrid's levels stay slabs through m halvings.
 TEST(MpiComm, SlabBoundsBalanceThePlanes) {
-  EXPECT_EQ(slab_bounds(13, 4), (std::vector<int>{0, 4, 8, 10, 13}));  // pairs; the largest stays 4
+  EXPECT_EQ(slab_bounds(13, 4), (std::vector<int>{0, 4, 7, 10, 13}));  // pairs would leave a slab of 2 (< 3): plain
+  EXPECT_EQ(slab_bounds(17, 4), (std::vector<int>{0, 4, 8, 12, 17}));  // 4-plane units, the last 5 <= the plain largest
   EXPECT_EQ(slab_bounds(13, 1), (std::vector<int>{0, 13}));
   EXPECT_EQ(slab_bounds(4, 4), (std::vector<int>{0, 1, 2, 3, 4}));
   EXPECT_EQ(slab_bounds(26, 4), (std::vector<int>{0, 7, 14, 20, 26}));  // pairs would give 8: plain

@@ -56,28 +56,6 @@ Grid flow_grid(const FlowCase& c) {
               Axis::uniform(9, 0.0, 0.8));
 }
 
-// Every stored value of f (ghosts included) against the whole grid's at the global index; x
-// ghosts across a periodic wrap against their image. Returns the number that differ (the first
-// three reported).
-template <class T>
-int differences(const BasicField<T>& local, const BasicField<T>& whole, const Slabs& s, const char* what) {
-  const Grid& g = s.local;
-  const int ng = Grid::ng, NX = s.whole.nx();
-  int differ = 0;
-  for (int k = -ng; k < g.nz() + ng; ++k)
-    for (int j = -ng; j < g.ny() + ng; ++j)
-      for (int i = -ng; i < g.nx() + ng; ++i) {
-        int gi = i + s.x0();
-        if (s.whole.x().periodic()) gi = (gi + NX) % NX;
-        if (gi < -ng || gi >= NX + ng) continue;
-        const T a = local(i, j, k), b = whole(gi, j, k);
-        if (!(a == b) && !(std::isnan(static_cast<double>(a)) && std::isnan(static_cast<double>(b))) && ++differ <= 3)
-          ADD_FAILURE() << what << " on rank " << world_rank() << " at (" << i + s.x0() << ", " << j << ", " << k
-                        << "): " << a << " instead of " << b;
-      }
-  return differ;
-}
-
 struct Setup {
   Apertures ap;
   FlowBoundary bc;
