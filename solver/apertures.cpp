@@ -184,23 +184,6 @@ Aabb face_box(const Grid& g, int axis, const std::array<int, 3>& idx) {
   return b;
 }
 
-// Cells whose labels depend on F_b in r: r widened by one, clamped to the interior; along a
-// periodic axis, the whole axis once the widened range reaches an end (the neighbour wraps).
-CellRange label_range(const Grid& g, const CellRange& r) {
-  CellRange l;
-  if (r.empty()) return l;
-  for (int d = 0; d < 3; ++d) {
-    const int n = g.n(d);
-    l.lo[d] = std::max(r.lo[d] - 1, 0);
-    l.hi[d] = std::min(r.hi[d] + 1, n - 1);
-    if (g.axis(d).periodic() && (r.lo[d] - 1 < 0 || r.hi[d] + 1 > n - 1)) {
-      l.lo[d] = 0;
-      l.hi[d] = n - 1;
-    }
-  }
-  return l;
-}
-
 void exchange_all(const Comm& comm, Apertures& ap) {
   comm.exchange_ghosts(ap.Fb);
   comm.exchange_ghosts(ap.Ax);
@@ -255,26 +238,55 @@ double face_aperture(const Grid& g, int axis, const std::array<int, 3>& idx, con
   return std::clamp(1.0 - solid_measure(fb, axis, idx, pieces, P) / area, 0.0, 1.0);
 }
 
-// compute_apertures_in with the pieces already prepared.
-void compute_prepared_in(const Grid& g, const Comm& comm, const std::vector<ConvexPiece>& pieces, const Prepared& P,
-                         const CellRange& region, Apertures& ap) {
-  if (region.empty()) {
-    exchange_all(comm, ap);
-    return;
-  }
-  const CellRange& r = region;
+// What a recomputation of the cells `reach` touches on this process. reach is in this grid's
+// indices but may extend beyond a slab's x ends into cells other ranks own (a serial grid's reach
+// lies in it): the cells are reach clipped to the grid; the faces attached to reach's cells that
+// this grid owns (the domain-edge faces, index −1 and n−1 at a wall, stay 0; otherwise faces
+// 0..n−1, face −1 being the copy of n−1 (periodic) or of the west slab's face n−1, brought by the
+// exchange); the labels of reach widened by one (label_range), clipped.
+struct Touched {
+  CellRange cells, labels;
+  std::array<CellRange, 3> faces;
+};
 
-  // Face ranges: A_a for the faces attached to the region's cells. The domain-edge faces (index
-  // −1 and n−1 at a wall) stay 0; otherwise faces 0..n−1 are computed and face −1 is the copy of
-  // n−1 (periodic) or of the west slab's face n−1, brought by the exchange.
-  std::array<CellRange, 3> fr;
+Touched touched(const Grid& g, const Comm& comm, const CellRange& reach) {
+  Touched t;
+  if (reach.empty()) return t;
+  t.cells = reach;
   for (int a = 0; a < 3; ++a) {
-    fr[a] = r;
     const int n = g.n(a);
-    const int fhi = comm.domain_edge(a, 1) ? n - 2 : n - 1;
-    fr[a].lo[a] = std::max(r.lo[a] - 1, 0);
-    fr[a].hi[a] = std::min(r.hi[a], fhi);
+    t.cells.lo[a] = std::max(reach.lo[a], 0);
+    t.cells.hi[a] = std::min(reach.hi[a], n - 1);
+    CellRange& f = t.faces[static_cast<std::size_t>(a)];
+    f = t.cells;
+    f.lo[a] = std::max(reach.lo[a] - 1, 0);
+    f.hi[a] = std::min(reach.hi[a], comm.domain_edge(a, 1) ? n - 2 : n - 1);
   }
+  // the cells whose labels depend on F_b in reach: reach widened by one, clamped to the interior
+  for (int d = 0; d < 3; ++d) {
+    t.labels.lo[d] = std::max(reach.lo[d] - 1, 0);
+    t.labels.hi[d] = std::min(reach.hi[d] + 1, g.n(d) - 1);
+  }
+  // along a periodic axis, the whole axis once the widened range reaches an end (the neighbour
+  // wraps): x split over ranks in the whole axis' indices
+  for (int d = 0; d < 3; ++d) {
+    const bool split = d == 0 && comm.size() > 1;
+    const int lo = reach.lo[d] + (split ? comm.x_offset() : 0), n = split ? comm.nx_global() : g.n(d);
+    if ((split ? comm.x_periodic() : g.axis(d).periodic()) && (lo - 1 < 0 || reach.hi[d] - reach.lo[d] + lo + 1 > n - 1)) {
+      t.labels.lo[d] = 0;
+      t.labels.hi[d] = g.n(d) - 1;
+    }
+  }
+  // a range whose cells lie beyond the slab has no cells here (its faces and labels may)
+  for (int d = 0; d < 3; ++d)
+    if (t.cells.hi[d] < t.cells.lo[d]) t.cells = CellRange{};
+  return t;
+}
+
+// F_b and the face apertures of what t touches, for the prepared `pieces`; no exchange.
+void compute_values(const Grid& g, const std::vector<ConvexPiece>& pieces, const Prepared& P, const Touched& t,
+                    Apertures& ap) {
+  const CellRange& r = t.cells;
   Field* A[3] = {&ap.Ax, &ap.Ay, &ap.Az};
   // One parallel region (one barrier) for the four independent loops.
 #pragma omp parallel
@@ -290,7 +302,7 @@ void compute_prepared_in(const Grid& g, const Comm& comm, const std::vector<Conv
         }
     // A_a = 1 − |face ∩ solid| / |face|
     for (int a = 0; a < 3; ++a) {
-      const CellRange& f = fr[static_cast<std::size_t>(a)];
+      const CellRange& f = t.faces[static_cast<std::size_t>(a)];
       if (f.empty()) continue;
       Field& Af = *A[a];
 #pragma omp for collapse(2) schedule(dynamic, 4) nowait
@@ -299,10 +311,12 @@ void compute_prepared_in(const Grid& g, const Comm& comm, const std::vector<Conv
           for (int i = f.lo[0]; i <= f.hi[0]; ++i) Af(i, j, k) = face_aperture(g, a, {i, j, k}, pieces, P);
     }
   }
-  comm.exchange_ghosts(ap.Fb);
+}
 
-  // Labels: F if F_b >= 1/2; B if F_b < 1/2 and a face-neighbour is F; else X.
-  const CellRange l = label_range(g, r);
+// Labels of the cells l from F_b (its ghosts current): F if F_b >= 1/2; B if F_b < 1/2 and a
+// face-neighbour is F; else X.
+void compute_labels(const Grid& g, const CellRange& l, Apertures& ap) {
+  (void)g;
 #pragma omp parallel for collapse(2) schedule(static)
   for (int k = l.lo[2]; k <= l.hi[2]; ++k)
     for (int j = l.lo[1]; j <= l.hi[1]; ++j)
@@ -315,6 +329,25 @@ void compute_prepared_in(const Grid& g, const Comm& comm, const std::vector<Conv
                           ap.Fb(i, j + 1, k) >= 0.5 || ap.Fb(i, j, k - 1) >= 0.5 || ap.Fb(i, j, k + 1) >= 0.5;
         ap.label(i, j, k) = nb_f ? kGeomB : kGeomX;
       }
+}
+
+// One recomputation: each (pieces, prepared, reach) of `jobs` in turn, then the exchanges and
+// the labels. Every rank makes the same collective calls whatever its jobs touch.
+struct Job {
+  const std::vector<ConvexPiece>* pieces;
+  const Prepared* P;
+  CellRange reach;
+};
+void recompute(const Grid& g, const Comm& comm, const std::vector<Job>& jobs, Apertures& ap) {
+  std::vector<Touched> ts;
+  ts.reserve(jobs.size());
+  for (const Job& j : jobs) {
+    ts.push_back(touched(g, comm, j.reach));
+    compute_values(g, *j.pieces, *j.P, ts.back(), ap);
+  }
+  comm.exchange_ghosts(ap.Fb);
+  for (const Touched& t : ts)
+    if (!t.labels.empty()) compute_labels(g, t.labels, ap);
   comm.exchange_ghosts(ap.Ax);
   comm.exchange_ghosts(ap.Ay);
   comm.exchange_ghosts(ap.Az);
@@ -329,7 +362,8 @@ void compute_apertures_in(const Grid& g, const Comm& comm, const std::vector<Con
     exchange_all(comm, ap);
     return;
   }
-  compute_prepared_in(g, comm, pieces, prepare(g, pieces), region, ap);
+  const Prepared P = prepare(g, pieces);
+  recompute(g, comm, {Job{&pieces, &P, region}}, ap);
 }
 
 void compute_apertures(const Grid& g, const Comm& comm, const std::vector<ConvexPiece>& pieces, Apertures& ap) {
@@ -349,19 +383,51 @@ void compute_apertures(const Grid& g, const Comm& comm, const std::vector<Convex
 }
 
 ApertureBuilder::ApertureBuilder(const Grid& g, const Comm& comm, std::vector<ConvexPiece> static_pieces)
-    : g_(&g), comm_(&comm), static_pieces_(std::move(static_pieces)),
+    : g_(&g), comm_(&comm), whole_x_(comm.whole_x_axis()), static_pieces_(std::move(static_pieces)),
       static_prep_(std::make_shared<const PreparedPieces>(prepare(g, static_pieces_))), current_(g) {
   compute_apertures(g, comm, static_pieces_, current_);
 }
 
-CellRange ApertureBuilder::region_of(const std::vector<ConvexPiece>& moving) const {
+CellRange ApertureBuilder::reach_of(const std::vector<ConvexPiece>& moving) const {
   CellRange r;
-  for (const auto& p : moving)
-    r = range_union(r, cells_overlapping(*g_, p.bounds));  // touching cells included; faces and labels widen it
+  const int x0 = comm_->x_offset();
+  for (const auto& p : moving) {
+    // cells_overlapping on the whole grid (x: the whole axis), in this grid's x indices
+    const Aabb& b = p.bounds;
+    if (b.empty()) continue;
+    CellRange c;
+    bool outside = false;
+    for (int d = 0; d < 3 && !outside; ++d) {
+      const Axis& a = d == 0 ? whole_x_ : g_->axis(d);
+      if (b.hi[d] < a.lo() || b.lo[d] > a.hi()) {
+        outside = true;
+        continue;
+      }
+      c.lo[d] = std::max(a.locate(b.lo[d]), 0) - (d == 0 ? x0 : 0);
+      c.hi[d] = std::min(a.locate(b.hi[d]), a.n() - 1) - (d == 0 ? x0 : 0);
+    }
+    if (!outside) r = range_union(r, c);  // touching cells included; faces and labels widen it
+  }
   return r;
 }
 
-void ApertureBuilder::restore(const CellRange& old_r, const CellRange& new_r) {
+namespace {
+// r clipped to the cells of g.
+CellRange clip(const Grid& g, CellRange r) {
+  if (r.empty()) return r;
+  for (int d = 0; d < 3; ++d) {
+    r.lo[d] = std::max(r.lo[d], 0);
+    r.hi[d] = std::min(r.hi[d], g.n(d) - 1);
+  }
+  return r.empty() ? CellRange{} : r;
+}
+}  // namespace
+
+CellRange ApertureBuilder::region_of(const std::vector<ConvexPiece>& moving) const { return clip(*g_, reach_of(moving)); }
+
+CellRange ApertureBuilder::last_region() const { return clip(*g_, last_reach_); }
+
+void ApertureBuilder::restore(const CellRange& old_r, const CellRange& new_r, std::vector<RestoreJob>& jobs) const {
   if (old_r.empty()) return;
   // old_r minus new_r as disjoint slabs: along each axis in turn, the parts of what is left of
   // old_r below and above new_r. The cells of new_r (and their faces and labels) are recomputed
@@ -372,7 +438,7 @@ void ApertureBuilder::restore(const CellRange& old_r, const CellRange& new_r) {
     return true;
   }();
   if (!overlap) {
-    compute_prepared_in(*g_, *comm_, static_pieces_, *static_prep_, old_r, current_);
+    jobs.push_back(old_r);
     return;
   }
   CellRange rest = old_r;
@@ -380,13 +446,13 @@ void ApertureBuilder::restore(const CellRange& old_r, const CellRange& new_r) {
     if (rest.lo[d] < new_r.lo[d]) {
       CellRange s = rest;
       s.hi[d] = new_r.lo[d] - 1;
-      compute_prepared_in(*g_, *comm_, static_pieces_, *static_prep_, s, current_);
+      jobs.push_back(s);
       rest.lo[d] = new_r.lo[d];
     }
     if (rest.hi[d] > new_r.hi[d]) {
       CellRange s = rest;
       s.lo[d] = new_r.hi[d] + 1;
-      compute_prepared_in(*g_, *comm_, static_pieces_, *static_prep_, s, current_);
+      jobs.push_back(s);
       rest.hi[d] = new_r.hi[d];
     }
   }
@@ -403,20 +469,27 @@ double ApertureBuilder::static_face_aperture(int axis, std::array<int, 3> idx) c
 }
 
 const Apertures& ApertureBuilder::update(const std::vector<ConvexPiece>& moving) {
-  const CellRange r = region_of(moving);
-  // Outside the previous region the apertures are the static ones: the cells, faces and labels
+  // The ranges are the whole grid's (a slab's x indices may reach beyond its ends): each rank
+  // recomputes its share of what one process would, and all make the same exchanges.
+  const CellRange r = reach_of(moving);
+  // Outside the previous range the apertures are the static ones: the cells, faces and labels
   // the previous moving pieces changed get their static values back by clipping them with the
   // static pieces alone (the same arithmetic as the full static computation).
-  restore(last_region_, r);
+  std::vector<RestoreJob> back;
+  restore(last_reach_, r, back);
   std::vector<ConvexPiece> all;
   if (!r.empty()) {
     all.reserve(static_pieces_.size() + moving.size());
     all = static_pieces_;
     all.insert(all.end(), moving.begin(), moving.end());
   }
-  compute_apertures_in(*g_, *comm_, all, r, current_);
-  last_region_ = r;
-  last_cells_ = r.count();
+  const Prepared P = prepare(*g_, all);
+  std::vector<Job> jobs;
+  for (const CellRange& b : back) jobs.push_back(Job{&static_pieces_, static_prep_.get(), b});
+  jobs.push_back(Job{&all, &P, r});
+  recompute(*g_, *comm_, jobs, current_);
+  last_reach_ = r;
+  last_cells_ = clip(*g_, r).count();
   return current_;
 }
 

@@ -51,21 +51,28 @@ class ApertureBuilder {
   // Open fraction of face `axis` with index idx (−1 … n−1 along axis, interior across it) for
   // the static pieces alone: bitwise the value compute_apertures gives for them (0 on a wall).
   double static_face_aperture(int axis, std::array<int, 3> idx) const;
-  // The cells update(moving) recomputes: those overlapping the moving pieces' bounds.
+  // The cells update(moving) recomputes: those of this grid overlapping the moving pieces' bounds.
   CellRange region_of(const std::vector<geo::ConvexPiece>& moving) const;
   std::size_t last_recomputed_cells() const { return last_cells_; }
-  // Cells overlapping the moving pieces' bounds at the last update.
-  const CellRange& last_region() const { return last_region_; }
+  // Cells of this grid overlapping the moving pieces' bounds at the last update.
+  CellRange last_region() const;
 
  private:
-  // Static values back in the cells of old_r outside new_r, their faces and labels.
-  void restore(const CellRange& old_r, const CellRange& new_r);
+  // The whole grid's cells overlapping the moving pieces' bounds, in this grid's indices: on an
+  // x slab the x range may extend beyond its ends (the faces and labels at a slab end depend on
+  // the neighbour's cells).
+  CellRange reach_of(const std::vector<geo::ConvexPiece>& moving) const;
+  // The ranges of old_r outside new_r (whole-grid ranges as reach_of's), to be given back their
+  // static values with their faces and labels.
+  using RestoreJob = CellRange;
+  void restore(const CellRange& old_r, const CellRange& new_r, std::vector<RestoreJob>& jobs) const;
   const Grid* g_;
   const Comm* comm_;
+  Axis whole_x_;  // the whole grid's x axis (the slab's own on one rank)
   std::vector<geo::ConvexPiece> static_pieces_;
   std::shared_ptr<const PreparedPieces> static_prep_;  // immutable, shared by copies
   Apertures current_;
-  CellRange last_region_;
+  CellRange last_reach_;
   std::size_t last_cells_ = 0;
 };
 

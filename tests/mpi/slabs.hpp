@@ -102,7 +102,7 @@ int differences(const BasicField<T>& local, const BasicField<T>& whole, int x0, 
         const T a = local(i, j, k), b = whole(gi, j, k);
         if (!(a == b) && !(std::isnan(static_cast<double>(a)) && std::isnan(static_cast<double>(b))) && ++differ <= 3)
           ADD_FAILURE() << what << " on rank " << world_rank() << " at (" << i + x0 << ", " << j << ", " << k
-                        << "): " << a << " instead of " << b;
+                        << "): " << +a << " instead of " << +b;  // (+: a label as a number)
       }
   return differ;
 }
