@@ -87,6 +87,7 @@ bool init_mpi_funneled(int* argc, char*** argv, std::string* why) {
 Comm::Comm(const Grid& g) : g_(&g), bounds_{0, g.nx()}, x_periodic_(g.x().periodic()) {
   x_faces_.resize(static_cast<std::size_t>(g.nx()) + 1);
   for (int i = 0; i <= g.nx(); ++i) x_faces_[static_cast<std::size_t>(i)] = g.x().face(i);
+  x_axis_ = Axis::from_faces(x_faces_, x_periodic_);
 }
 
 #ifdef SIDELAUNCH_HAVE_MPI
@@ -128,6 +129,7 @@ Comm::Comm(const Grid& local, MPI_Comm comm, std::vector<int> bounds, bool x_per
   for (std::size_t i = 0; i < mine.size(); ++i) mine[i] = local.x().face(static_cast<int>(i));
   MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_DOUBLE, x_faces_.data(), counts.data(), displs.data(),
                  MPI_DOUBLE, mpi_);
+  x_axis_ = Axis::from_faces(x_faces_, x_periodic_);
 }
 #endif
 
@@ -165,31 +167,6 @@ double Comm::sum_planes(const std::vector<double>& plane) const {
   double s = 0.0;
   for (double v : *all) s += v;
   return s;
-}
-
-std::vector<double> Comm::sum_planes(const std::vector<double>& plane, std::size_t width) const {
-  std::vector<double> sums(width, 0.0);
-  if (width == 0) return sums;
-  const std::vector<double>* all = &plane;
-#ifdef SIDELAUNCH_HAVE_MPI
-  std::vector<double> gathered;
-  if (size_ > 1) {
-    std::vector<int> counts(static_cast<std::size_t>(size_)), displs(static_cast<std::size_t>(size_));
-    for (int r = 0; r < size_; ++r) {
-      const std::size_t u = static_cast<std::size_t>(r);
-      displs[u] = mpi_count(static_cast<std::size_t>(bounds_[u]) * width, "summing planes");
-      counts[u] = mpi_count(static_cast<std::size_t>(bounds_[u + 1] - bounds_[u]) * width, "summing planes");
-    }
-    gathered.resize(static_cast<std::size_t>(nx_global()) * width);
-    MPI_Allgatherv(plane.data(), mpi_count(plane.size(), "summing planes"), MPI_DOUBLE, gathered.data(), counts.data(),
-                   displs.data(), MPI_DOUBLE, mpi_);
-    ++traffic_.collectives, traffic_.bytes += plane.size() * sizeof(double);
-    all = &gathered;
-  }
-#endif
-  for (std::size_t o = 0; o + width <= all->size(); o += width)
-    for (std::size_t w = 0; w < width; ++w) sums[w] += (*all)[o + w];
-  return sums;
 }
 
 long Comm::sum_count(long local) const {

@@ -71,12 +71,26 @@ class Comm {
   // The x end (hi: east) borders another rank's slab (across the periodic wrap too): the cells
   // beyond it are that rank's, reached through the exchanges.
   bool slab_end(int hi) const { return size_ > 1 && (hi != 0 ? east_ : west_) >= 0; }
+  // The same, not across the periodic wrap: the neighbour's cells are the whole grid's next ones
+  // (for stencils that one process does not wrap either, such as the extrapolation's layers).
+  bool inner_slab_end(int hi) const {
+    return slab_end(hi) && (hi != 0 ? x_offset() + g_->nx() < nx_global() : x_offset() > 0);
+  }
   // Throws std::invalid_argument, on every rank alike (the bounds are the same everywhere), when
   // a slab holds fewer than `planes` x planes: what a stencil `what` needs across a slab end.
   void require_slab_width(int planes, const char* what) const;
 
   // The whole grid's x axis (every slab's faces; periodic when the whole is).
-  Axis whole_x_axis() const { return Axis::from_faces(x_faces_, x_periodic_); }
+  const Axis& whole_x_axis() const { return x_axis_; }
+  // Local x index i (a cell, or the face on its high side) in the whole axis' indices as one
+  // process numbers it: i + x_offset(), and a slab's face −1 across a periodic wrap as the face
+  // n − 1 one process wraps it to. Geometry beside a slab's end evaluated on the whole axis at
+  // this index has the serial bits (the ghost cells' own widths across a wrap may differ in the
+  // last bit: see x_width).
+  int x_global(int i) const {
+    const int gi = i + x_offset();
+    return x_periodic_ && gi < 0 ? gi + nx_global() : gi;
+  }
   // Width of the x cell with local index i, for any cell of the whole axis (i from -x_offset()
   // to nx_global() - x_offset() - 1, any i when x is periodic: the index wraps): the neighbouring
   // slabs' cells beyond the ghost layer too, as the whole axis gives it (the same bits as Axis::h
@@ -112,9 +126,6 @@ class Comm {
   // global plane order after the ranks' planes are gathered (the same bits on every rank and for
   // any number of ranks).
   double sum_planes(const std::vector<double>& plane) const;
-  // `width` sums at once: plane[i width + w] for the local x planes i, each column w summed in
-  // global plane order as sum_planes (one gather for all; the pressure pockets' sums).
-  std::vector<double> sum_planes(const std::vector<double>& plane, std::size_t width) const;
   // An exact integer sum over the ranks (counts).
   long sum_count(long local) const;
   // Every rank's `mine`, concatenated in rank order, on every rank (trivially copyable T; the
@@ -192,6 +203,7 @@ class Comm {
   std::vector<int> bounds_;
   int west_ = -1, east_ = -1;  // neighbour ranks along x (-1: none, a domain edge)
   std::vector<double> x_faces_;  // the whole x axis' faces 0 .. nx_global()
+  Axis x_axis_;                  // the whole x axis (from x_faces_)
   bool x_periodic_ = false;
   mutable Traffic traffic_;
 #ifdef SIDELAUNCH_HAVE_MPI

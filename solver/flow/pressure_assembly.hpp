@@ -64,7 +64,9 @@ std::size_t assemble_pressure_operator(const Grid& g, const Comm& comm, const Ap
   auto coefficient = [&](int d, const std::array<int, 3>& q) {  // q in range, face open
     const std::size_t e1 = static_cast<std::size_t>((d + 1) % 3), e2 = static_cast<std::size_t>((d + 2) % 3);
     const double S = g.axis(static_cast<int>(e1)).h(q[e1]) * g.axis(static_cast<int>(e2)).h(q[e2]);
-    return (*A[d])(q[0], q[1], q[2]) * S / g.axis(d).dc(q[static_cast<std::size_t>(d)]);
+    // (x: the whole axis' centre distance, the serial bits across a slab's periodic wrap)
+    const double dc = d == 0 ? comm.whole_x_axis().dc(comm.x_global(q[0])) : g.axis(d).dc(q[static_cast<std::size_t>(d)]);
+    return (*A[d])(q[0], q[1], q[2]) * S / dc;
   };
   // A walled domain (no periodic direction) takes the same tests and the same arithmetic on
   // storage indices, without wrapping each face's index (the general form was 6 % of a 2D

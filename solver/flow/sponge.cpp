@@ -43,7 +43,7 @@ void apply_sponge(const Grid& g, const SpongeZones& z, double dt, const FlowStat
 
 void apply_sponge(const Grid& g, const Comm& comm, const SpongeZones& z, double dt, const FlowState& u_n, FlowState& star) {
   if (!z.active() || !(dt > 0.0)) return;
-  const Axis whole_x = comm.whole_x_axis();
+  const Axis& whole_x = comm.whole_x_axis();
   const int ng = Grid::ng;
   const int nx = g.nx(), ny = g.ny(), nz = g.nz();
   const double rate = z.rate;

@@ -27,8 +27,13 @@ double FreeSurfaceFlow::theta(int d, int i, int j, int k, bool low_is_water) con
     for (std::size_t e = 0; e < 3; ++e) q[e] = wrap_index(q[e], n[e], per[e]);
     return q;
   };
+  // the geometry of an unwrapped cell index along axis e: x on the whole axis, in the frame one
+  // process uses for this face (Comm::x_global; across a slab's periodic wrap the serial bits)
+  const int gx = comm_.x_global(i) - i;
+  auto axis = [&](int e) -> const Axis& { return e == 0 ? comm_.whole_x_axis() : g_.axis(e); };
+  auto geo = [&](int e, int qe) { return e == 0 ? qe + gx : qe; };
   auto centre = [&](const std::array<int, 3>& q) {
-    return Vec3(g_.x().centre(q[0]), g_.y().centre(q[1]), g_.z().centre(q[2]));
+    return Vec3(axis(0).centre(geo(0, q[0])), g_.y().centre(q[1]), g_.z().centre(q[2]));
   };
   // plane of cell q (unwrapped q gives its geometry) evaluated at point x
   auto plane_at = [&](const std::array<int, 3>& q, const Vec3& x) {
@@ -36,8 +41,8 @@ double FreeSurfaceFlow::theta(int d, int i, int j, int k, bool low_is_water) con
     const vof::PlicPlane p = vof_.plane(qd[0], qd[1], qd[2]);
     double s = -p.alpha;
     for (int e = 0; e < 3; ++e) {
-      const Axis& ax = g_.axis(e);
-      const int qe = q[static_cast<std::size_t>(e)];
+      const Axis& ax = axis(e);
+      const int qe = geo(e, q[static_cast<std::size_t>(e)]);
       s += p.n[static_cast<std::size_t>(e)] * (x[e] - ax.face(qe)) / ax.h(qe);
     }
     return s;
@@ -66,8 +71,8 @@ double FreeSurfaceFlow::theta(int d, int i, int j, int k, bool low_is_water) con
   if (cnt > 0) {
     th = sum / cnt;
   } else {
-    const Axis& ax = g_.axis(d);
-    th = 0.5 * ax.h(W[ds]) / ax.dc(L[ds]);  // interface on the face
+    const Axis& ax = axis(d);
+    th = 0.5 * ax.h(geo(d, W[ds])) / ax.dc(geo(d, L[ds]));  // interface on the face
   }
   return std::clamp(th, opt_.theta_min, 1.0);
 }
@@ -150,8 +155,9 @@ void FreeSurfaceFlow::classify_cells() {
             if (g_.n(d) == 1) continue;
             const std::size_t sd = g_.stride(d);
             const int id[3] = {i, j, k};
-            // (across a slab's end that is no wall: the ghost cell, exchanged above)
-            const bool lo_open = d == 0 && comm_.slab_end(0), hi_open = d == 0 && comm_.slab_end(1);
+            // (across a slab's end that is no wall: the ghost cell, exchanged above; not across
+            // a periodic wrap, which one process does not look across either)
+            const bool lo_open = d == 0 && comm_.inner_slab_end(0), hi_open = d == 0 && comm_.inner_slab_end(1);
             if ((id[d] > 0 || lo_open) && (*Af[d])[c - sd] > 0.0 && pcell_[c - sd]) nb = true;
             if ((id[d] < g_.n(d) - 1 || hi_open) && (*Af[d])[c] > 0.0 && pcell_[c + sd]) nb = true;
           }

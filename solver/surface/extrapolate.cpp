@@ -39,8 +39,9 @@ void FreeSurfaceFlow::extrapolate() {
     int hi[3] = {nx - 1, ny - 1, nz - 1};
     hi[d] = last_face(comm_, d);
     // On a slab the faces beyond its ends that are no walls (the ghost layer) are neighbours
-    // too: their known flags and values come from the owners before every layer.
-    const bool open_lo = comm_.slab_end(0), open_hi = comm_.slab_end(1), slab = open_lo || open_hi;
+    // too: their known flags and values come from the owners before every layer. Not across a
+    // periodic wrap, which the layers of one process do not cross either.
+    const bool open_lo = comm_.inner_slab_end(0), open_hi = comm_.inner_slab_end(1), slab = comm_.size() > 1;
     const int lo_x = open_lo ? -1 : 0, hi_x = open_hi ? hi[0] + 1 : hi[0];
     // Planes k whose faces are all known (under water) or all unknown with no known face in the
     // planes beside them (air away from the surface) have nothing to scan: a layer reaches only

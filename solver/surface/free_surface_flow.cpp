@@ -99,7 +99,7 @@ double FreeSurfaceFlow::cfl_dt(double cfl) const {
   return dt;
 }
 
-// The narrowest cell of the whole grid along the axes with more than one cell (x over every slab).
+// The narrowest cell of the whole grid: y and z, and x (over every slab) unless the grid is 2D.
 double FreeSurfaceFlow::min_cell_width() const {
   double h = std::min(g_.y().min_h(), g_.z().min_h());
   if (comm_.nx_global() > 1) h = std::min(h, comm_.min(g_.x().min_h()));
@@ -240,7 +240,7 @@ void FreeSurfaceFlow::correct_and_extrapolate(double dt) {
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i)
         if (!op_.active(i, j, k)) s_.p(i, j, k) = p0;
-  if (comm_.size() > 1) comm_.exchange_ghosts(s_.p);  // the probes and the wrench read across a slab end
+  comm_.exchange_ghosts(s_.p);  // the images and slab ends as their cells (probes and wrench read across a slab end)
   // 5. velocities of the dry faces next to the water
   phase(FreeSurfacePhase::Extrapolate);
   limit_sliver_velocities();
@@ -356,7 +356,7 @@ double FreeSurfaceFlow::pressure_at(const Vec3& x) const {
   // trilinear over the 8 surrounding cell centres (clamped to the domain); along x the whole
   // axis' centres, base[0] a global index until it is made local below
   const bool slab = comm_.size() > 1;
-  const Axis whole_x = slab ? comm_.whole_x_axis() : Axis();
+  const Axis& whole_x = comm_.whole_x_axis();
   int base[3];
   double w[3];
   for (int d = 0; d < 3; ++d) {

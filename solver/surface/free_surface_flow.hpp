@@ -384,7 +384,8 @@ class FreeSurfaceFlow {
   // being held apart (the budget is 250 B per cell): star_'s velocities (dead after the
   // correction; the predictor rewrites every value) are the extrapolation's and the advection's
   // scratch; s_'s velocities (dead from the right-hand side to the correction, which rewrites
-  // them) the pressure solver's CG vectors, and s_.u before that solve_pockets' search stack;
+  // them) the pressure solver's CG vectors, and before that solve_pockets' search stack (s_.u) and
+  // piece labels (s_.v);
   // rhs_ holds the net outflow of uⁿ before it holds the right-hand side, and F_bⁿ of every
   // cell for the advection of a moving solid (dead from the solve to the next step's predictor).
   // star_.p, which nothing reads, is released at construction (lend_work_storage).

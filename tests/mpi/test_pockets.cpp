@@ -3,7 +3,8 @@
 // pressure is pinned), one half full. The full chambers cross slab ends, and with periodic x one
 // of them is a single pocket across the wrap. From a random, divergent initial velocity, after
 // every step on 1 to 4 ranks: the number of pockets, every stored u, v, w, p and F_s and the
-// step's statistics are bitwise the serial whole tank's.
+// step's statistics are bitwise the serial whole tank's. With periodic x the free surface can
+// also lie across the wrap (the middle chamber full instead).
 #include "solver/flow/flow_state.hpp"
 #include "solver/surface/free_surface_flow.hpp"
 #include "tests/mpi/slabs.hpp"
@@ -38,7 +39,9 @@ std::vector<geo::ConvexPiece> partitions() {
 struct Tank {
   FlowBoundary bc;
   std::unique_ptr<FreeSurfaceFlow> flow;
-  Tank(const Grid& g, const Comm& comm, int x0) {
+  // outer_full: the outer chambers full and the middle one half (else the other way round);
+  // with periodic x the outer chambers are one, across the wrap
+  Tank(const Grid& g, const Comm& comm, int x0, bool outer_full) {
     bc = FlowBoundary::walls(comm);
     FreeSurfaceOptions fo;
     fo.pressure.rel_tol = 1e-11;
@@ -49,8 +52,10 @@ struct Tank {
       b.hi = Vec3(x1b, 2.0, z1);
       return b;
     };
-    // the outer chambers full (to the lid), the middle one to z = 0.33
-    fill_water_boxes(g, flow->apertures(), {box(-1.0, 0.225, 2.0), box(0.71, 2.0, 2.0), box(0.225, 0.71, 0.33)},
+    // full: to the lid; else the middle chamber to z = 0.33, or the outer ones to 0.42 east of
+    // x = 0 and to 0.25 west of the end (a step in the level across the periodic wrap)
+    const double east = outer_full ? 2.0 : 0.42, west = outer_full ? 2.0 : 0.25, middle = outer_full ? 0.33 : 2.0;
+    fill_water_boxes(g, flow->apertures(), {box(-1.0, 0.225, east), box(0.71, 2.0, west), box(0.225, 0.71, middle)},
                      partitions(), flow->vof());
     flow->initialise();
     // a random velocity on the open faces of wet cells (divergent: the pockets' b is incompatible)
@@ -68,10 +73,11 @@ struct Tank {
   }
 };
 
-void check_pockets(bool px, int expect_pockets) {
-  SCOPED_TRACE(px ? "periodic x" : "walled x");
+void check_pockets(bool px, bool outer_full, int expect_pockets) {
+  const std::string name = std::string(px ? "periodic x" : "walled x") + (outer_full ? ", outer chambers full" : ", middle chamber full");
+  SCOPED_TRACE(name);
   Slabs s(tank(px));
-  Tank W(s.whole, s.whole_comm, 0), L(s.local, s.comm, s.x0());
+  Tank W(s.whole, s.whole_comm, 0, outer_full), L(s.local, s.comm, s.x0(), outer_full);
   ASSERT_EQ(differences(L.flow->vof().Fs, W.flow->vof().Fs, s, "F_s at t = 0", false), 0);
   const double dt = 2e-3;
   for (int n = 0; n < 5; ++n) {
@@ -92,13 +98,16 @@ void check_pockets(bool px, int expect_pockets) {
     EXPECT_EQ(differences(L.flow->vof().Fs, W.flow->vof().Fs, s, "F_s", false), 0);
     if (world_rank() == 0 && n == 4)
       std::printf("[ pockets ] %s: %d pockets, %zu unknowns, %d pressure iterations, max divergence %.3g 1/s\n",
-                  px ? "periodic x" : "walled x", a.pockets, a.unknowns, a.pressure.iterations, a.max_divergence);
+                  name.c_str(), a.pockets, a.unknowns, a.pressure.iterations, a.max_divergence);
     if (::testing::Test::HasFailure()) break;
   }
 }
 
-TEST(MpiPockets, TwoFullChambersAcrossSlabEndsAreTwoPockets) { check_pockets(false, 2); }
-TEST(MpiPockets, AChamberAcrossThePeriodicWrapIsOnePocket) { check_pockets(true, 1); }
+TEST(MpiPockets, TwoFullChambersAcrossSlabEndsAreTwoPockets) { check_pockets(false, true, 2); }
+TEST(MpiPockets, AChamberAcrossThePeriodicWrapIsOnePocket) { check_pockets(true, true, 1); }
+// The free surface across the periodic wrap: the extrapolation's layers do not cross it (as on
+// one process), while the pocket is the middle chamber.
+TEST(MpiPockets, AFreeSurfaceAcrossThePeriodicWrap) { check_pockets(true, false, 1); }
 
 }  // namespace
 }  // namespace sl::mpitest
