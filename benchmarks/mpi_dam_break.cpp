@@ -10,6 +10,7 @@
 //   (default a/20, nx = 32: 32 x 240 x 88 = 675,840 cells; column_x 0.5: the water starts in the
 //   west half, on rank 0 of 2, so the ranks' loads differ; 1: the column over the whole length)
 #include "benchmarks/bench_common.hpp"
+#include "benchmarks/bench_mpi.hpp"
 #include "solver/surface/dam_break.hpp"
 
 #include <mpi.h>
@@ -23,11 +24,7 @@
 
 namespace {
 
-double max_over_ranks(double v) {
-  double m = v;
-  MPI_Allreduce(&v, &m, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  return m;
-}
+using sl::bench::max_over_ranks;
 
 }  // namespace
 

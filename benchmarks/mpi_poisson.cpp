@@ -7,6 +7,7 @@
 // Usage: mpiexec -n R build/mpi/benchmarks/bench_mpi_poisson [--grid NXxNYxNZ] [--reps N]
 //   (default the 80x200x80 tank of bench_poisson: cells 0.06 x 0.005 x 0.005 m)
 #include "benchmarks/bench_common.hpp"
+#include "benchmarks/bench_mpi.hpp"
 #include "solver/pressure/mgpcg.hpp"
 #include "solver/pressure/test_problems.hpp"
 
@@ -48,11 +49,7 @@ struct SlabProblem {
   }
 };
 
-double max_over_ranks(double v) {
-  double m = v;
-  MPI_Allreduce(&v, &m, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
-  return m;
-}
+using sl::bench::max_over_ranks;
 
 }  // namespace
 

@@ -180,17 +180,21 @@ int FreeSurfaceFlow::solve_pockets() {
       pp.pocket = static_cast<int>(q);
       pp.plane = static_cast<int>(x0) + i;
     }
-  auto pocket_at = [&](std::size_t c) { return act[c] ? pocket[static_cast<std::size_t>(label[c])] : -1; };
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t c = g_.idx(i, j, k);
-        const int q = pocket_at(c);
-        if (q < 0) continue;
-        PlanePartial& pp = part[seg[static_cast<std::size_t>(q)] + static_cast<std::size_t>(i - lo[static_cast<std::size_t>(q)])];
-        pp.sum += rhs_[c];
-        pp.count += 1.0;
-      }
+  // fn(c, i, pocket) for every cell of a pocket, in (k, j, i) order
+  auto for_pocket_cells = [&](auto&& fn) {
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          const std::size_t c = g_.idx(i, j, k);
+          const int q = act[c] ? pocket[static_cast<std::size_t>(label[c])] : -1;
+          if (q >= 0) fn(c, i, static_cast<std::size_t>(q));
+        }
+  };
+  for_pocket_cells([&](std::size_t c, int i, std::size_t q) {
+    PlanePartial& pp = part[seg[q] + static_cast<std::size_t>(i - lo[q])];
+    pp.sum += rhs_[c];
+    pp.count += 1.0;
+  });
   // gathered in rank order, the partials of each pocket come in global plane order
   const std::vector<PlanePartial> all_part = comm_.size() > 1 ? comm_.all_gather(part) : part;
   std::vector<double> sum(static_cast<std::size_t>(pockets), 0.0), count(static_cast<std::size_t>(pockets), 0.0);
@@ -199,15 +203,10 @@ int FreeSurfaceFlow::solve_pockets() {
     count[static_cast<std::size_t>(pp.pocket)] += pp.count;
   }
   // 5. the mean removed, and the first cell pinned by the rank that owns it
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t c = g_.idx(i, j, k);
-        const int q = pocket_at(c);
-        if (q < 0) continue;
-        rhs_[c] -= sum[static_cast<std::size_t>(q)] / count[static_cast<std::size_t>(q)];
-        seen[c] = 2;
-      }
+  for_pocket_cells([&](std::size_t c, int, std::size_t q) {
+    rhs_[c] -= sum[q] / count[q];
+    seen[c] = 2;
+  });
   for (const long key : pin) {
     const int pi = static_cast<int>(key % nxg - x0), pj = static_cast<int>((key / nxg) % ny), pk = static_cast<int>(key / nxg / ny);
     if (pi < 0 || pi >= nx) continue;

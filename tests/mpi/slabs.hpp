@@ -2,6 +2,7 @@
 // (Comm's slab decomposition over MPI_COMM_WORLD), and values hashed from a cell's global index,
 // so that a rank and the serial whole grid fill the same cells with the same numbers.
 #pragma once
+#include "geometry/convex.hpp"
 #include "solver/comm.hpp"
 #include "solver/pressure/poisson_operator.hpp"
 
@@ -82,6 +83,30 @@ struct RandomOperator {
     A.finalize();
   }
 };
+
+// A talus along x near y = 0: the slope of angle th up to y = y1 (its top at z = y1 tan th).
+inline geo::ConvexPiece talus(double th, double y1) {
+  geo::ConvexPiece t;
+  const double s = std::sin(th), c = std::cos(th);
+  t.planes = {{Vec3(0, s, c), y1 * s}, {Vec3(0, -1, 0), 1.0}, {Vec3(0, 0, -1), 1.0}, {Vec3(-1, 0, 0), 1.0},
+              {Vec3(1, 0, 0), 3.0}};
+  t.bounds.lo = Vec3(-1, -1, -1);
+  t.bounds.hi = Vec3(3, y1 + 1, y1 * std::tan(th) + 1);
+  return t;
+}
+
+// A box of half sizes a about x0, its axes the columns of R (bounds: the sphere about it).
+inline geo::ConvexPiece rotated_box(const Vec3& x0, const Mat3& R, const Vec3& a) {
+  geo::ConvexPiece b;
+  for (int d = 0; d < 3; ++d)
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+      const Vec3 n = sgn * R.col(d);
+      b.planes.push_back({n, n.dot(x0) + a[d]});
+    }
+  b.bounds.lo = x0 - Vec3::Constant(a.norm());
+  b.bounds.hi = x0 + Vec3::Constant(a.norm());
+  return b;
+}
 
 // Every stored value of a rank's field (ghosts included) against the whole grid's field at the
 // global index (x0: the rank's first global plane); x ghosts across a periodic wrap against their

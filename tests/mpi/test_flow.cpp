@@ -21,24 +21,9 @@ using geo::ConvexPiece;
 // A talus along x near y = 0 and a box rotated about x and y, cut by the slab ends.
 std::vector<ConvexPiece> obstacles() {
   std::vector<ConvexPiece> v;
-  ConvexPiece talus;
-  const double th = 0.55, s = std::sin(th), c = std::cos(th), y1 = 0.55;
-  talus.planes = {{Vec3(0, s, c), y1 * s}, {Vec3(0, -1, 0), 1.0}, {Vec3(0, 0, -1), 1.0}, {Vec3(-1, 0, 0), 1.0},
-                  {Vec3(1, 0, 0), 3.0}};
-  talus.bounds.lo = Vec3(-1, -1, -1);
-  talus.bounds.hi = Vec3(3, y1 + 1, y1 * std::tan(th) + 1);
-  v.push_back(talus);
+  v.push_back(talus(0.55, 0.55));
   const Mat3 R = (Eigen::AngleAxisd(0.37, Vec3::UnitX()) * Eigen::AngleAxisd(0.21, Vec3::UnitY())).toRotationMatrix();
-  const Vec3 x0(0.71, 0.93, 0.41), a(0.33, 0.17, 0.12);
-  ConvexPiece box;
-  for (int d = 0; d < 3; ++d)
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-      const Vec3 n = sgn * R.col(d);
-      box.planes.push_back({n, n.dot(x0) + a[d]});
-    }
-  box.bounds.lo = x0 - Vec3::Constant(a.norm());
-  box.bounds.hi = x0 + Vec3::Constant(a.norm());
-  v.push_back(box);
+  v.push_back(rotated_box(Vec3(0.71, 0.93, 0.41), R, Vec3(0.33, 0.17, 0.12)));
   return v;
 }
 

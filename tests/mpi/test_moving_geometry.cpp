@@ -17,35 +17,16 @@ namespace {
 
 using geo::ConvexPiece;
 
-ConvexPiece talus() {
-  ConvexPiece t;
-  const double th = 0.5, s = std::sin(th), c = std::cos(th), y1 = 0.4;
-  t.planes = {{Vec3(0, s, c), y1 * s}, {Vec3(0, -1, 0), 1.0}, {Vec3(0, 0, -1), 1.0}, {Vec3(-1, 0, 0), 1.0},
-              {Vec3(1, 0, 0), 3.0}};
-  t.bounds.lo = Vec3(-1, -1, -1);
-  t.bounds.hi = Vec3(3, y1 + 1, y1 * std::tan(th) + 1);
-  return t;
-}
-
 // A box of half sizes a about x0, rolled by phi about x and pitched by theta about y.
 ConvexPiece box(const Vec3& x0, double phi, double theta) {
   const Mat3 R = (Eigen::AngleAxisd(phi, Vec3::UnitX()) * Eigen::AngleAxisd(theta, Vec3::UnitY())).toRotationMatrix();
-  const Vec3 a(0.17, 0.21, 0.09);
-  ConvexPiece b;
-  for (int d = 0; d < 3; ++d)
-    for (int sgn = -1; sgn <= 1; sgn += 2) {
-      const Vec3 n = sgn * R.col(d);
-      b.planes.push_back({n, n.dot(x0) + a[d]});
-    }
-  b.bounds.lo = x0 - Vec3::Constant(a.norm());
-  b.bounds.hi = x0 + Vec3::Constant(a.norm());
-  return b;
+  return rotated_box(x0, R, Vec3(0.17, 0.21, 0.09));
 }
 
 void check_moving(bool px) {
   SCOPED_TRACE(px ? "periodic x" : "walled x");
   Slabs s(Grid(Axis::stretched(px ? 16 : 15, 0.0, 1.5, 1.03, px), Axis::uniform(10, 0.0, 1.0), Axis::stretched(9, 0.0, 0.7, 0.98)));
-  ApertureBuilder W(s.whole, s.whole_comm, {talus()}), L(s.local, s.comm, {talus()});
+  ApertureBuilder W(s.whole, s.whole_comm, {talus(0.5, 0.4)}), L(s.local, s.comm, {talus(0.5, 0.4)});
   long recomputed = 0;
   for (int n = 0; n <= 12; ++n) {
     SCOPED_TRACE("pose " + std::to_string(n));
