@@ -6,9 +6,10 @@
 // reads OMP_WAIT_POLICY once, when it is loaded, so the policy is set by re-executing the program
 // with it in the environment. A user's own OMP_WAIT_POLICY (or GOMP_SPINCOUNT) is respected.
 //
-// An MPI build (SIDELAUNCH_MPI=ON) initialises MPI here. So far only the communicator and the
-// pressure solvers are decomposed over ranks (tests/mpi); a run started on more than one rank is
-// refused before it reads anything, with exit code 2.
+// An MPI build (SIDELAUNCH_MPI=ON) initialises MPI here. So far the pressure solvers, the flow of a
+// fixed geometry, the moving hull's apertures and the output are decomposed over ranks (tests/mpi),
+// but not the moving hull's flow, which the flow models have (the hydrostatic model has no grid to
+// split); a run started on more than one rank is refused before it reads anything, with exit code 2.
 #include "app/cli.hpp"
 #include "app/exit_codes.hpp"
 
@@ -44,8 +45,9 @@ int main(int argc, char** argv) {
   if (size > 1) {
     if (rank == 0)
       std::fprintf(stderr,
-                   "sidelaunch: started on %d MPI ranks, but this version decomposes only the pressure solvers "
-                   "across ranks, not the flow, the geometry or the output: start it on one rank (nothing was run)\n",
+                   "sidelaunch: started on %d MPI ranks, but this version does not decompose the moving hull's "
+                   "flow (its wrench and the coupled step) across ranks yet, and the hydrostatic model has no grid to "
+                   "split: start it on one rank (nothing was run)\n",
                    size);
     MPI_Finalize();
     return sl::kExitInput;
